@@ -1,0 +1,51 @@
+# LatentWalk: latent-space control for ANYmal C (Mitchell et al., IROS 2020).
+# One project, one target per folder; dependencies point app -> widgets -> render -> planner.
+cmake_minimum_required(VERSION 3.25)
+project(LatentWalk VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LATENTWALK_WERROR "Treat warnings as errors (CI)" OFF)
+option(LATENTWALK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_library(latentwalk_warnings INTERFACE)
+# GCC 12 at -O3 reports false stringop/restrict/array-bounds warnings inside libstdc++
+# (std::string and std::vector inlining, GCC bug 105329) and maybe-uninitialized inside the
+# AVX-512 intrinsics Eigen uses: those stay warnings only.
+target_compile_options(latentwalk_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+  $<$<BOOL:${LATENTWALK_WERROR}>:-Werror -Wno-error=stringop-overflow -Wno-error=restrict -Wno-error=array-bounds -Wno-error=maybe-uninitialized>)
+if(LATENTWALK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3 -march=x86-64-v3)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+# Where the project's own data lives; the binaries look here for assets and the robot.
+set(LATENTWALK_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(planner)
+add_subdirectory(render)
+add_subdirectory(widgets)
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

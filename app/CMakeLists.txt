@@ -1,0 +1,12 @@
+# app: the executables. main()s, flags and wiring; no algorithm lives here.
+add_executable(latentwalk
+  main.cpp
+  cmd_bench.cpp
+  cmd_generate.cpp
+  cmd_train.cpp
+  interrupt.cpp
+  progress_bar.cpp
+  robot_setup.cpp
+)
+target_link_libraries(latentwalk PRIVATE latentwalk_planner latentwalk_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(latentwalk PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

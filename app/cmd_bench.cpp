@@ -1,0 +1,128 @@
+// `latentwalk bench`: speed of the planner's hot paths on this machine (median per call).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "inverse_kinematics.h"
+#include "kinematics.h"
+#include "robot_setup.h"
+#include "sampling.h"
+#include "stability_lp.h"
+#include "statics.h"
+
+namespace lw::app {
+namespace {
+
+struct BenchOptions {
+  RobotOptions robot;
+  int repeats = 200;
+  std::string json;
+};
+
+struct Timing {
+  std::string name;
+  double median_us, p90_us;
+  std::string target;
+};
+
+// Median over `repeats` batches of `batch` calls, as microseconds per call.
+Timing timeIt(const std::string& name, int repeats, int batch, const std::function<void(int)>& call, std::string target) {
+  std::vector<double> per_call;
+  int counter = 0;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int b = 0; b < batch; ++b) call(counter++);
+    const auto t1 = std::chrono::steady_clock::now();
+    per_call.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / batch);
+  }
+  std::sort(per_call.begin(), per_call.end());
+  return {name, per_call[per_call.size() / 2], per_call[per_call.size() * 9 / 10], std::move(target)};
+}
+
+volatile double g_sink = 0;  // keeps the optimiser from dropping benchmarked work
+
+void runBench(const BenchOptions& o) {
+  LoadedRobot robot = loadRobot(o.robot);
+  const RobotModel& model = robot.model;
+  SelfCollisionChecker collisions(model, robot.config.self_collision_excluded_pairs);
+  SamplingContext ctx{model, robot.config, collisions};
+  std::vector<Snapshot> snapshots;
+  Rng rng(7);
+  while (snapshots.size() < 256)
+    if (auto s = drawSnapshot(ctx, rng.index(kStances), rng)) snapshots.push_back(*s);
+  const auto pick = [&](int i) -> const Snapshot& { return snapshots[std::size_t(i) % snapshots.size()]; };
+
+  std::vector<Timing> timings;
+  timings.push_back(timeIt("FK + Jacobians, 4 legs", o.repeats, 1000, [&](int i) {
+    FootPositions feet;
+    LegJacobians jac;
+    forwardKinematics(model, pick(i).q, feet, &jac);
+    g_sink = g_sink + feet(0, 0) + jac[3](2, 2);
+  }, "<= 2 us"));
+  timings.push_back(timeIt("IK, 4 legs", o.repeats, 1000, [&](int i) {
+    auto q = inverseKinematics(model, pick(i).feet_in_base);
+    g_sink = g_sink + (*q)[0];
+  }, ""));
+  timings.push_back(timeIt("whole-body CoM", o.repeats, 1000, [&](int i) { g_sink = g_sink + centerOfMass(model, pick(i).q).x(); }, ""));
+  timings.push_back(timeIt("min-norm contact forces + torques", o.repeats, 1000, [&](int i) {
+    const Snapshot& s = pick(i);
+    LegJacobians jac;
+    FootPositions feet;
+    forwardKinematics(model, s.q, feet, &jac);
+    ContactForces f = minimumNormContactForces(feet, s.contact, s.com_in_base, s.gravity_force_in_base);
+    g_sink = g_sink + staticJointTorques(jac, f)[0];
+  }, ""));
+  timings.push_back(timeIt("stability LP (Clp)", o.repeats, 50, [&](int i) {
+    const Snapshot& s = pick(i);
+    StabilityProblem p;
+    forwardKinematics(model, s.q, p.feet_in_base, &p.jacobians_in_base);
+    p.contact = s.contact;
+    p.com_in_base = s.com_in_base;
+    p.gravity_force_in_base = s.gravity_force_in_base;
+    p.ground_normal_in_base = -s.gravity_force_in_base.normalized();
+    p.friction_coefficient = robot.config.friction_coefficient;
+    p.torque_limit_nm = robot.config.torque_limit_nm;
+    g_sink = g_sink + isStaticallyStable(p);
+  }, "<= 50 us"));
+  timings.push_back(timeIt("self-collision (Bullet)", o.repeats, 50, [&](int i) {
+    BodyPoses poses;
+    bodyPoses(model, pick(i).q, poses);
+    g_sink = g_sink + collisions.inCollision(poses);
+  }, ""));
+  timings.push_back(timeIt("one dataset sample (with rejections)", std::max(20, o.repeats / 4), 20, [&](int i) {
+    Rng r(std::uint64_t(i) + 99);
+    for (;;)
+      if (auto s = drawSnapshot(ctx, r.index(kStances), r)) {
+        g_sink = g_sink + s->q[0];
+        break;
+      }
+  }, "88,000 in <= 60 s on 2 threads"));
+
+  std::printf("%-40s %12s %12s   %s\n", "benchmark (one thread)", "median us", "p90 us", "target");
+  nlohmann::json out = nlohmann::json::array();
+  for (const Timing& t : timings) {
+    std::printf("%-40s %12.3f %12.3f   %s\n", t.name.c_str(), t.median_us, t.p90_us, t.target.c_str());
+    out.push_back({{"name", t.name}, {"median_us", t.median_us}, {"p90_us", t.p90_us}, {"target", t.target}});
+  }
+  if (!o.json.empty())
+    writeFileAtomically(o.json, [&](std::ostream& s) { s << out.dump(2) << '\n'; }, false);
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto options = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Measure the speed of kinematics, statics, the stability LP and sampling");
+  cmd->add_option("--repeats", options->repeats, "Timed batches per benchmark")->capture_default_str()->check(CLI::Range(5, 100000));
+  cmd->add_option("--json", options->json, "Also write the figures as JSON");
+  options->robot.addFlags(*cmd);
+  cmd->callback([options] { runBench(*options); });
+}
+
+}  // namespace lw::app

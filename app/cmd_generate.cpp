@@ -1,0 +1,84 @@
+// `latentwalk generate`: the paper's dataset (IV-A) with stability and stance labels.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "dataset.h"
+#include "interrupt.h"
+#include "progress_bar.h"
+#include "robot_setup.h"
+
+namespace lw::app {
+namespace {
+
+struct GenerateOptions {
+  RobotOptions robot;
+  int samples = 88000;
+  std::uint64_t seed = 1;
+  int threads = 2;
+  std::string out = "out/dataset.lwds";
+  std::string csv;
+};
+
+void printSummary(const Dataset& data, const GenerationStats& stats, const std::string& out) {
+  std::printf("\nDataset: %d samples (seed %llu), %s\n", data.rows, (unsigned long long)data.seed, out.c_str());
+  std::printf("  %-7s %-22s %8s %8s\n", "stance", "feet", "samples", "stable");
+  const char* names[] = {"4 down", "LH up", "4 down (LH stepped)", "LF up", "4 down (LF stepped)", "RH up",
+                         "4 down (RH stepped)", "RF up"};
+  int total_stable = 0, train = 0;
+  for (int k = 0; k < kStances; ++k) {
+    const int n = stats.samples_per_stance[k], st = stats.stable_per_stance[k];
+    total_stable += st;
+    std::printf("  %-7d %-22s %8d %7.1f%%\n", k, names[k], n, n ? 100.0 * st / n : 0.0);
+  }
+  for (int i = 0; i < data.rows; ++i) train += !data.isTest(i);
+  std::printf("  %-30s %8d %7.1f%%\n", "all", data.rows, 100.0 * total_stable / data.rows);
+  std::printf("  split: %d train, %d test\n", train, data.rows - train);
+  const long rejected = stats.rejections[1] + stats.rejections[2] + stats.rejections[3] + stats.rejections[4];
+  std::printf("  rejected draws: %ld (unreachable %ld, joint limits %ld, knee too low %ld, self-collision %ld)\n", rejected,
+              stats.rejections[1], stats.rejections[2], stats.rejections[3], stats.rejections[4]);
+  std::printf("  time: %.1f s (%.0f samples/s)\n", stats.seconds, data.rows / std::max(stats.seconds, 1e-9));
+}
+
+void runGenerate(const GenerateOptions& o) {
+  LoadedRobot robot = loadRobot(o.robot);
+  const auto parent = std::filesystem::path(o.out).parent_path();
+  ensureDirectory(parent.string());
+  if (!o.csv.empty()) ensureDirectory(std::filesystem::path(o.csv).parent_path().string());
+  std::printf("Generating %d samples with seed %llu on %d threads (robot: %s)\n", o.samples,
+              (unsigned long long)o.seed, o.threads, robot.model.urdf_path.c_str());
+  std::fflush(stdout);
+  ProgressBar bar("generate", o.samples);
+  GenerationOptions g;
+  g.samples = o.samples;
+  g.seed = o.seed;
+  g.threads = o.threads;
+  g.progress = [&](int done, int) { bar.update(done); };
+  g.cancel = &interruptRequested();
+  GenerationStats stats;
+  Dataset data = generateDataset(robot.model, robot.config, g, &stats);
+  bar.finish();
+  writeDataset(o.out, data);
+  if (!o.csv.empty()) writeDatasetCsv(o.csv, data);
+  printSummary(data, stats, o.out);
+  if (!o.csv.empty()) std::printf("  CSV: %s\n", o.csv.c_str());
+}
+
+}  // namespace
+
+void addGenerateCommand(CLI::App& app) {
+  auto options = std::make_shared<GenerateOptions>();
+  CLI::App* cmd = app.add_subcommand("generate", "Sample the dataset of static snapshots with LP stability and stance labels");
+  cmd->add_option("--samples", options->samples, "Number of samples (80 % train, 20 % test)")
+      ->capture_default_str()->check(CLI::Range(8, 10000000));
+  cmd->add_option("--seed", options->seed, "Random seed; the same seed gives a byte-identical dataset")->capture_default_str();
+  cmd->add_option("--threads", options->threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_option("--out", options->out, "Binary dataset file (.lwds)")->capture_default_str();
+  cmd->add_option("--csv", options->csv, "Also write the samples as CSV with named columns");
+  options->robot.addFlags(*cmd);
+  cmd->callback([options] { runGenerate(*options); });
+}
+
+}  // namespace lw::app

@@ -1,0 +1,11 @@
+// The subcommands of `latentwalk`; each registers its flags and its run callback.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace lw::app {
+
+void addGenerateCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
+void addTrainCommand(CLI::App& app);
+
+}  // namespace lw::app

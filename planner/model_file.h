@@ -1,0 +1,24 @@
+// The model file: one versioned, checksummed binary holding the latent model, the input
+// classifier, the standardisation statistics, the training record and the robot config hash.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "training.h"
+
+namespace lw {
+
+struct ModelFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint32_t kModelFormatVersion = 1;
+
+void writeModel(const std::string& path, const TrainedModel& model);
+// Throws ModelFileError for a corrupt, truncated or other-version file, and for a model made
+// for another robot config (unless expected_config_hash is 0).
+TrainedModel readModel(const std::string& path, std::uint64_t expected_config_hash);
+// assets/models/default.lwmodel
+std::string defaultModelPath();
+
+}  // namespace lw

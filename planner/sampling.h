@@ -1,0 +1,33 @@
+// Sampling one static snapshot per METHOD.md "Sampling the dataset": a stance, nominal feet
+// with noise, a CoM target, body height and attitude; joints by IK; rejection of unreachable,
+// out-of-limit, low-knee and self-colliding poses; then forces, torques and the LP label.
+#pragma once
+#include <optional>
+
+#include "random.h"
+#include "robot_config.h"
+#include "self_collision.h"
+#include "snapshot.h"
+
+namespace lw {
+
+enum class Rejection { None, Unreachable, JointLimits, KneeTooLow, SelfCollision };
+
+struct SamplingContext {
+  const RobotModel& model;
+  const RobotConfig& config;
+  SelfCollisionChecker& collisions;
+};
+
+// Forces, torques, gravity, CoM and the LP label for joint angles q with the base at
+// `base_in_world` and the given contact set (fills everything in `s` but the stance).
+void labelSnapshot(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                   const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s);
+
+// One draw for `stance`; nullopt (and the reason) when the draw is rejected.
+std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng, Rejection* why = nullptr);
+
+// The nominal standing pose (stance 0 feet, mid height, level), used by tests and the studio.
+std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx);
+
+}  // namespace lw

@@ -1,0 +1,137 @@
+#include "sampling.h"
+
+#include "inverse_kinematics.h"
+#include "kinematics.h"
+#include "stability_lp.h"
+#include "statics.h"
+
+namespace lw {
+namespace {
+
+Eigen::Matrix3d rotationFromRollPitchYaw(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+struct PoseTargets {
+  FootPositions feet_in_world;
+  Eigen::Vector2d com_xy;
+  double height;
+  Eigen::Matrix3d attitude;
+};
+
+// Places the base so that the whole-body CoM lands on the target; the CoM depends on q,
+// which depends on the base, so iterate (the legs weigh ~20 % of the robot: 4 steps suffice).
+std::optional<Snapshot> solvePose(SamplingContext& ctx, const PoseTargets& t, const ContactSet& contact, Rejection* why) {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = t.attitude;
+  base.translation() << t.com_xy, t.height;
+  JointVector q;
+  BodyPoses poses;
+  for (int iter = 0; iter < 4; ++iter) {
+    FootPositions feet_in_base = base.inverse() * t.feet_in_world.colwise().homogeneous();
+    auto solved = inverseKinematics(ctx.model, feet_in_base);
+    if (!solved) {
+      if (why) *why = Rejection::Unreachable;
+      return std::nullopt;
+    }
+    q = *solved;
+    bodyPoses(ctx.model, q, poses);
+    const Eigen::Vector3d com_world = base * centerOfMass(ctx.model, poses);
+    base.translation().head<2>() += t.com_xy - com_world.head<2>();
+  }
+  // The final base moved a little after the last IK: solve once more for exact feet.
+  FootPositions feet_in_base = base.inverse() * t.feet_in_world.colwise().homogeneous();
+  auto solved = inverseKinematics(ctx.model, feet_in_base);
+  if (!solved) {
+    if (why) *why = Rejection::Unreachable;
+    return std::nullopt;
+  }
+  q = *solved;
+  if (!withinJointLimits(ctx.model, q)) {
+    if (why) *why = Rejection::JointLimits;
+    return std::nullopt;
+  }
+  bodyPoses(ctx.model, q, poses);
+  for (int leg = 0; leg < kLegs; ++leg)
+    if ((base * kneePosition(poses, leg)).z() < ctx.config.min_knee_height) {
+      if (why) *why = Rejection::KneeTooLow;
+      return std::nullopt;
+    }
+  if (ctx.collisions.inCollision(poses)) {
+    if (why) *why = Rejection::SelfCollision;
+    return std::nullopt;
+  }
+  Snapshot s;
+  labelSnapshot(ctx.model, ctx.config, q, base, contact, s);
+  if (why) *why = Rejection::None;
+  return s;
+}
+
+}  // namespace
+
+void labelSnapshot(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                   const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s) {
+  s.q = q;
+  s.contact = contact;
+  LegJacobians jacobians;
+  forwardKinematics(model, q, s.feet_in_base, &jacobians);
+  s.com_in_base = centerOfMass(model, q);
+  const Eigen::Matrix3d world_to_base = base_in_world.linear().transpose();
+  s.gravity_force_in_base = world_to_base * Eigen::Vector3d(0, 0, -model.total_mass * config.gravity);
+  s.lambda_in_base = minimumNormContactForces(s.feet_in_base, contact, s.com_in_base, s.gravity_force_in_base);
+  s.tau = staticJointTorques(jacobians, s.lambda_in_base);
+  StabilityProblem lp;
+  lp.feet_in_base = s.feet_in_base;
+  lp.contact = contact;
+  lp.com_in_base = s.com_in_base;
+  lp.gravity_force_in_base = s.gravity_force_in_base;
+  lp.ground_normal_in_base = world_to_base * Eigen::Vector3d::UnitZ();
+  lp.friction_coefficient = config.friction_coefficient;
+  lp.jacobians_in_base = jacobians;
+  lp.torque_limit_nm = config.torque_limit_nm;
+  s.stable = isStaticallyStable(lp);
+  s.base_position_in_world = base_in_world.translation();
+  s.base_orientation_in_world = Eigen::Quaterniond(base_in_world.linear()).normalized();
+}
+
+std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng, Rejection* why) {
+  const RobotConfig& c = ctx.config;
+  PoseTargets t;
+  const auto offsets = nominalFootOffsetSteps(stance);
+  const int swing = swingLeg(stance);
+  const double swing_height = c.swing_heights[rng.index(int(c.swing_heights.size()))];
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double sx = isFrontLeg(leg) ? 1.0 : -1.0, sy = isLeftLeg(leg) ? 1.0 : -1.0;
+    t.feet_in_world(0, leg) = sx * c.nominal_foot_x + offsets[leg] * c.step_length + rng.uniform(-c.foot_noise, c.foot_noise);
+    t.feet_in_world(1, leg) = sy * c.nominal_foot_y + rng.uniform(-c.foot_noise, c.foot_noise);
+    t.feet_in_world(2, leg) = c.foot_radius + (leg == swing ? swing_height : 0.0);
+  }
+  t.com_xy = Eigen::Vector2d(rng.uniform(-c.com_range_x, c.com_range_x), rng.uniform(-c.com_range_y, c.com_range_y));
+  t.height = rng.uniform(c.body_height_range[0], c.body_height_range[1]);
+  const double a = c.body_attitude_range;
+  const double roll = rng.uniform(-a, a), pitch = rng.uniform(-a, a), yaw = rng.uniform(-a, a);
+  t.attitude = rotationFromRollPitchYaw(roll, pitch, yaw);
+  auto s = solvePose(ctx, t, stanceContacts(stance), why);
+  if (s) s->stance = stance;
+  return s;
+}
+
+std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx) {
+  const RobotConfig& c = ctx.config;
+  PoseTargets t;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    t.feet_in_world(0, leg) = (isFrontLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_x;
+    t.feet_in_world(1, leg) = (isLeftLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_y;
+    t.feet_in_world(2, leg) = c.foot_radius;
+  }
+  t.com_xy.setZero();
+  t.height = 0.5 * (c.body_height_range[0] + c.body_height_range[1]);
+  t.attitude.setIdentity();
+  auto s = solvePose(ctx, t, stanceContacts(0), nullptr);
+  if (s) s->stance = 0;
+  return s;
+}
+
+}  // namespace lw

@@ -1,0 +1,55 @@
+#include "stability_predictor.h"
+
+#include <thread>
+
+namespace lw {
+
+StabilityPredictor::StabilityPredictor(const TrainedModel& model) {
+  const int latent = model.latent.latent();
+  net_ = model.latent.encoder;
+  // x_std = (x - mean) / std  =>  W x_std + b = (W diag(1/std)) x + (b - W (mean / std)).
+  nn::Dense<float>& first = net_.layers.front();
+  const Eigen::VectorXf inv_std = model.standardizer.std_dev.cwiseInverse().cast<float>();
+  const Eigen::VectorXf mean = model.standardizer.mean.cast<float>();
+  first.bias -= first.weight * mean.cwiseProduct(inv_std);
+  first.weight = first.weight * inv_std.asDiagonal();
+  nn::Dense<float>& head = net_.layers.back();
+  head.weight = Eigen::MatrixXf(head.weight.topRows(latent));
+  head.bias = Eigen::VectorXf(head.bias.head(latent));
+  for (const auto& layer : model.latent.stability.layers) net_.layers.push_back(layer);
+}
+
+Eigen::VectorXf StabilityPredictor::logits(const Eigen::MatrixXf& xs) const {
+  nn::MlpWorkspace<float> ws;
+  return nn::forward(net_, xs, ws).row(0).transpose();
+}
+
+float StabilityPredictor::probability(const FeatureVector& x) const {
+  Eigen::VectorXf h = x.cast<float>();
+  for (const auto& layer : net_.layers) {
+    Eigen::VectorXf a = layer.bias;
+    a.noalias() += layer.weight * h;
+    if (layer.activation == nn::Activation::Elu) a = a.unaryExpr([](float v) { return v > 0.f ? v : std::expm1(v); });
+    h.swap(a);
+  }
+  return nn::sigmoid(h[0]);
+}
+
+Eigen::VectorXf StabilityPredictor::probabilities(const Eigen::MatrixXd& xs, int threads) const {
+  const int n = int(xs.cols());
+  Eigen::VectorXf out(n);
+  threads = std::max(1, std::min(threads, n / 64 + 1));
+  auto work = [&](int t) {
+    const int begin = n * t / threads, end = n * (t + 1) / threads;
+    if (end > begin)
+      out.segment(begin, end - begin) = logits(xs.middleCols(begin, end - begin).cast<float>()).unaryExpr(
+          [](float l) { return nn::sigmoid(l); });
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  return out;
+}
+
+}  // namespace lw

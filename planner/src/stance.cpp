@@ -1,0 +1,43 @@
+#include "stance.h"
+
+namespace lw {
+namespace {
+// The swing order and, for each four-feet stance, the feet from newest step to oldest.
+constexpr std::array<int, 4> kSwingOrder{LH, LF, RH, RF};
+}  // namespace
+
+StanceBits stanceBits(int stance) {
+  StanceBits bits{0, 0, 0, 0};
+  const int k = stance / 2;
+  bits[k] = 1;
+  if (stance % 2 == 1) bits[(k + 1) % 4] = 1;
+  return bits;
+}
+
+int swingLeg(int stance) { return stance % 2 == 1 ? kSwingOrder[stance / 2] : -1; }
+
+ContactSet stanceContacts(int stance) {
+  ContactSet c{true, true, true, true};
+  if (int leg = swingLeg(stance); leg >= 0) c[leg] = false;
+  return c;
+}
+
+std::array<double, kLegs> nominalFootOffsetSteps(int stance) {
+  // Four-feet stance 2k: the last foot to step (kSwingOrder[k-1]) is at +3/8 of a step,
+  // the one before at +1/8, then -1/8, and the next to swing at -3/8.
+  const int k = stance / 2;
+  std::array<double, kLegs> offsets{};
+  constexpr std::array<double, 4> by_age{3.0 / 8, 1.0 / 8, -1.0 / 8, -3.0 / 8};
+  for (int age = 0; age < 4; ++age) offsets[kSwingOrder[(k + 3 - age) % 4]] = by_age[age];
+  if (stance % 2 == 1) {
+    // Halfway between -3/8 and its next touch-down at +3/8 of the following stance, which
+    // sits a quarter step further on; then recentre so the four feet average zero.
+    offsets[kSwingOrder[k]] = 1.0 / 8;
+    double mean = 0;
+    for (double o : offsets) mean += o / kLegs;
+    for (double& o : offsets) o -= mean;
+  }
+  return offsets;
+}
+
+}  // namespace lw

@@ -1,0 +1,23 @@
+// The static stability label of the dataset (after Orsolino et al. 2019, "Feasible Region"):
+// does a set of contact forces exist that balances gravity about the CoM, lies in linearised
+// friction pyramids and needs joint torques within the limits? Solved with COIN-OR Clp.
+#pragma once
+#include "robot_model.h"
+
+namespace lw {
+
+struct StabilityProblem {
+  FootPositions feet_in_base = FootPositions::Zero();
+  ContactSet contact{};
+  Eigen::Vector3d com_in_base = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_force_in_base = Eigen::Vector3d::Zero();  // m g, N
+  Eigen::Vector3d ground_normal_in_base = Eigen::Vector3d::UnitZ();
+  double friction_coefficient = 0.5;
+  LegJacobians jacobians_in_base{};
+  double torque_limit_nm = 80.0;
+};
+
+// True iff the LP is feasible. Thread-safe (each call builds its own Clp model).
+bool isStaticallyStable(const StabilityProblem& problem);
+
+}  // namespace lw

@@ -1,0 +1,22 @@
+// The eight stances of the walk gait (swing order LH, LF, RH, RF; METHOD.md "Stances"):
+// their 4-bit labels, contact sets and nominal foot placements along the body.
+#pragma once
+#include <array>
+
+#include "robot_model.h"
+
+namespace lw {
+
+constexpr int kStances = 8;
+using StanceBits = std::array<double, 4>;
+
+// Stances 0, 2, 4, 6 are one-hot e0..e3; 1, 3, 5, 7 are two-hot e0+e1, e1+e2, e2+e3, e3+e0.
+StanceBits stanceBits(int stance);
+// The leg in the air in an odd stance (LH, LF, RH, RF for 1, 3, 5, 7); -1 in four-feet stances.
+int swingLeg(int stance);
+ContactSet stanceContacts(int stance);
+// Nominal longitudinal offset of each foot from the feet's centre, in step lengths. In a
+// four-feet stance the foot that stepped last is the most forward; a swing foot is halfway.
+std::array<double, kLegs> nominalFootOffsetSteps(int stance);
+
+}  // namespace lw
