@@ -7,5 +7,6 @@ namespace lw::app {
 void addGenerateCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addTrainCommand(CLI::App& app);
+void addEvaluateCommand(CLI::App& app);
 
 }  // namespace lw::app

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "latentwalk 0.1.0");
   lw::app::addGenerateCommand(app);
   lw::app::addTrainCommand(app);
+  lw::app::addEvaluateCommand(app);
   lw::app::addBenchCommand(app);
   lw::app::installInterruptHandler();
   try {

@@ -2,11 +2,15 @@
 add_library(latentwalk_planner STATIC
   src/activation_maximisation.cpp
   src/am_terms.cpp
+  src/am_evaluation.cpp
   src/atomic_file.cpp
   src/dataset.cpp
+  src/disturbance_rejection.cpp
   src/inverse_kinematics.cpp
+  src/kernel_pca.cpp
   src/kinematics.cpp
   src/model_file.cpp
+  src/rigid_fit.cpp
   src/robot_config.cpp
   src/robot_model.cpp
   src/robot_path.cpp
@@ -19,6 +23,7 @@ add_library(latentwalk_planner STATIC
   src/statics.cpp
   src/support_polygon.cpp
   src/training.cpp
+  src/trajectory_io.cpp
 )
 target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(latentwalk_planner PUBLIC LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")

@@ -1,0 +1,172 @@
+// `latentwalk evaluate`: the disturbance-rejection experiment (paper IV-C) in one command:
+// results.json, table1.md, episodes.csv, optional trajectories/ and the figures.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "disturbance_figures.h"
+#include "disturbance_rejection.h"
+#include "kinematics.h"
+#include "model_setup.h"
+#include "rigid_fit.h"
+#include "robot_setup.h"
+#include "trajectory_io.h"
+
+namespace lw::app {
+namespace {
+
+struct EvaluateOptions {
+  RobotOptions robot;
+  ModelOptions model;
+  std::string data = "out/dataset.lwds";
+  std::string out = "out/evaluate";
+  int episodes = 1000;
+  int steps = 300;
+  std::uint64_t seed = 1;
+  int threads = 2;
+  int save_trajectories = 0;
+  std::string optimiser = "normalised";
+  double step = 0.01;
+  double input_step = 0.01;
+  double stop = 0.99;
+  int ramp = 100;
+  bool figures = true;
+};
+
+AmOptimiser parseOptimiser(const std::string& name) {
+  if (name == "normalised") return AmOptimiser::NormalisedGd;
+  if (name == "plain") return AmOptimiser::PlainGd;
+  if (name == "adam") return AmOptimiser::Adam;
+  throw std::invalid_argument("unknown optimiser '" + name + "'");
+}
+
+std::string episodesCsv(const DisturbanceReport& r, const Dataset& data) {
+  std::ostringstream s;
+  s << "method,episode,dataset_row,stance";
+  for (const char* m : kSuccessMarginNames) s << ",success_m" << m;
+  s << ",success_lp,success_predicted_contacts,kin_feasible,within_joint_limits,collision_free,max_joint_velocity,"
+       "max_joint_acceleration,joint_change,com_shift,stance_foot_drift,hold_tick,final_p_stable\n";
+  s.precision(7);
+  for (const MethodRun* run : {&r.latent_am, &r.input_am, &r.stance_prototype})
+    for (std::size_t e = 0; e < run->outcomes.size(); ++e) {
+      const EpisodeOutcome& o = run->outcomes[e];
+      s << run->name << ',' << e << ',' << r.episode_rows[e] << ',' << data.stance(r.episode_rows[e]);
+      for (bool b : o.success_by_margin) s << ',' << int(b);
+      s << ',' << int(o.success_lp) << ',' << int(o.success_predicted_contacts) << ',' << int(o.kinematically_feasible()) << ','
+        << int(o.within_joint_limits) << ',' << int(o.collision_free) << ',' << o.max_joint_velocity << ','
+        << o.max_joint_acceleration << ',' << o.joint_change << ',' << o.com_shift << ',' << o.stance_foot_drift << ','
+        << o.hold_tick << ',' << o.final_p_stable << '\n';
+    }
+  return s.str();
+}
+
+// Replays one episode as a trajectory file: the contact feet stay where they stood at x0 and
+// the base is fitted to them every tick.
+Trajectory episodeTrajectory(const RobotModel& model, const RobotConfig& config, const MethodRun& run, std::size_t e,
+                             const Dataset& data, int row, double tick_hz) {
+  const Snapshot start = loadSnapshot(data.row(row));
+  Eigen::Isometry3d base0 = Eigen::Isometry3d::Identity();
+  base0.translation() = start.base_position_in_world;
+  base0.linear() = start.base_orientation_in_world.toRotationMatrix();
+  const FootPositions feet_world = base0 * start.feet_in_base.colwise().homogeneous();
+  Trajectory traj;
+  const auto& states = run.trajectories[e];
+  for (std::size_t t = 0; t < states.size(); ++t) {
+    FootPositions feet;
+    forwardKinematics(model, states[t].segment<kJoints>(kGroupQ), feet);
+    const RigidFit fit = fitRigidTransform(feet, feet_world, start.contact);
+    TrajectoryTick tick;
+    tick.tick = int(t);
+    tick.time = double(t) / tick_hz;
+    tick.p_stable = run.p_stable[e].empty() ? 0.0 : run.p_stable[e][t];
+    tick.state = snapshotFromFeatures(model, config, states[t], start.contact, start.stance, fit.transform);
+    traj.ticks.push_back(std::move(tick));
+  }
+  return traj;
+}
+
+void runEvaluate(const EvaluateOptions& o) {
+  LoadedRobot robot = loadRobot(o.robot);
+  const TrainedModel model = loadModel(o.model, robot.config.hash);
+  const Dataset data = readDataset(o.data);
+  if (data.config_hash != robot.config.hash)
+    throw DatasetError("'" + o.data + "' was generated for another robot config; regenerate it with `latentwalk generate`");
+  ensureDirectory(o.out);
+  DisturbanceOptions d;
+  d.episodes = o.episodes;
+  d.seed = o.seed;
+  d.am.optimiser = parseOptimiser(o.optimiser);
+  d.am.step = o.step;
+  d.am.stop_probability = o.stop;
+  d.am.ticks = o.steps;
+  d.am.offset_ramp_ticks = o.ramp;
+  d.am.threads = o.threads;
+  d.input_am = d.am;
+  d.input_am.step = o.input_step;
+  std::printf("Evaluating %s on %d unstable test configurations of %s (%d ticks, %s steps of %.3g, stop at p > %.4g)\n",
+              o.model.resolved().c_str(), o.episodes, o.data.c_str(), o.steps, o.optimiser.c_str(), o.step, o.stop);
+  std::fflush(stdout);
+  const auto start = std::chrono::steady_clock::now();
+  DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d, [](const std::string& stage) {
+    std::fprintf(stderr, "  %s ...\n", stage.c_str());
+  });
+  nlohmann::json results = disturbanceResults(report, robot.config);
+  results["model"] = o.model.resolved();
+  results["dataset"] = o.data;
+  results["episodes"] = o.episodes;
+  results["steps"] = o.steps;
+  results["seed"] = o.seed;
+  results["optimiser"] = {{"name", o.optimiser}, {"step", o.step}, {"input_step", o.input_step}, {"stop_probability", o.stop},
+                          {"offset_ramp_ticks", o.ramp}};
+  writeFileAtomically(o.out + "/results.json", [&](std::ostream& s) { s << results.dump(2) << '\n'; }, false);
+  writeFileAtomically(o.out + "/table1.md", [&](std::ostream& s) { s << tableOneMarkdown(results); }, false);
+  writeFileAtomically(o.out + "/episodes.csv", [&](std::ostream& s) { s << episodesCsv(report, data); }, false);
+  if (o.save_trajectories > 0) {
+    ensureDirectory(o.out + "/trajectories");
+    for (const MethodRun* run : {&report.latent_am, &report.input_am, &report.stance_prototype})
+      for (int e = 0; e < std::min<int>(o.save_trajectories, int(run->trajectories.size())); ++e) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/trajectories/%s_%03d.csv", run->name.c_str(), e);
+        writeTrajectoryCsv(o.out + name, episodeTrajectory(robot.model, robot.config, *run, std::size_t(e), data,
+                                                          report.episode_rows[std::size_t(e)], d.am.tick_hz));
+      }
+  }
+  std::vector<std::string> figures;
+  if (o.figures) figures = writeDisturbanceFigures(report, data, robot.config, o.out);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("\n%s\n", tableOneMarkdown(results).c_str());
+  std::printf("Wrote %s/results.json, table1.md, episodes.csv%s", o.out.c_str(), o.save_trajectories ? ", trajectories/" : "");
+  for (const auto& f : figures) std::printf(", %s", f.c_str());
+  std::printf("\nTime: %.1f s (latent-AM %.1f s, input-AM %.1f s, prototype %.1f s)\n", total, report.latent_am.seconds,
+              report.input_am.seconds, report.stance_prototype.seconds);
+}
+
+}  // namespace
+
+void addEvaluateCommand(CLI::App& app) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "Disturbance rejection: latent-AM against input-AM (Table I, Figs. 3-6)");
+  o->model.addFlags(*cmd);
+  cmd->add_option("--data", o->data, "Dataset (its test split supplies the unstable starts)")->capture_default_str();
+  cmd->add_option("--episodes", o->episodes, "Unstable test configurations")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--steps", o->steps, "AM updates per episode (one per 200 Hz tick)")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", o->seed, "Seed for the choice of episodes and the map landmarks")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_option("--save-trajectories", o->save_trajectories, "Write the first N episodes of each method tick by tick")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  cmd->add_option("--threads", o->threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_option("--optimiser", o->optimiser, "normalised (z -= step g/|g|), plain (z -= step g) or adam")
+      ->capture_default_str()->check(CLI::IsMember({"normalised", "plain", "adam"}));
+  cmd->add_option("--step", o->step, "Latent-AM step per tick")->capture_default_str()->check(CLI::Range(1e-9, 100.0));
+  cmd->add_option("--input-step", o->input_step, "Input-AM step per tick (standardised x)")->capture_default_str()->check(CLI::Range(1e-9, 100.0));
+  cmd->add_option("--stop", o->stop, "Hold the code once p_stable exceeds this (0: never)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--ramp", o->ramp, "Ticks over which the start offset x0 - decode(z0) ramps out")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_flag("!--no-figures", o->figures, "Skip the PNG figures");
+  o->robot.addFlags(*cmd);
+  cmd->callback([o] { runEvaluate(*o); });
+}
+
+}  // namespace lw::app

@@ -1,0 +1,77 @@
+#include "disturbance_figures.h"
+
+#include "plot.h"
+
+namespace lw::app {
+namespace {
+using render::Figure;
+using render::palette;
+
+void methodDistributionFigure(const DisturbanceReport& r, const RobotConfig& config, bool acceleration, const std::string& path) {
+  Figure fig(1100, 700, acceleration ? "Max joint acceleration per episode (Fig. 5)" : "Max joint velocity per episode (Fig. 4)",
+             "method", acceleration ? "max |d2q/dt2| over the trajectory (rad/s^2, log scale)" : "max |dq/dt| over the trajectory (rad/s, log scale)");
+  fig.setCategories({"latent-AM", "input-AM", "stance prototype"});
+  fig.setLogY(true);
+  int category = 0;
+  for (const MethodRun* run : {&r.latent_am, &r.input_am, &r.stance_prototype}) {
+    std::vector<double> values;
+    for (const auto& o : run->outcomes) values.push_back(std::max(acceleration ? o.max_joint_acceleration : o.max_joint_velocity, 1e-3));
+    fig.stripBox(category, values, palette()[std::size_t(category)], "", 7);
+    ++category;
+  }
+  if (!acceleration) {
+    fig.horizontalLine(config.velocity_limit_paper, {200, 0, 0}, "12 rad/s limit (paper)");
+    fig.horizontalLine(config.velocity_limit_urdf, {120, 120, 120}, "7.5 rad/s limit (URDF)");
+  }
+  fig.save(path);
+}
+
+void latentMapFigure(const DisturbanceReport& r, const Dataset& data, bool by_stance, const std::string& path) {
+  Figure fig(1000, 900, by_stance ? "Latent space by stance, kernel PCA (Fig. 3)" : "Latent space by stability with a latent-AM trajectory (Fig. 6)",
+             "kernel PC 1", "kernel PC 2");
+  const Eigen::MatrixXd& pts = r.map_test_points;
+  if (by_stance) {
+    const char* names[] = {"0: 4 down", "1: LH up", "2: 4 down", "3: LF up", "4: 4 down", "5: RH up", "6: 4 down", "7: RF up"};
+    for (int stance = 0; stance < kStances; ++stance) {
+      std::vector<double> x, y;
+      for (long i = 0; i < pts.rows(); ++i)
+        if (data.stance(r.map_test_rows[std::size_t(i)]) == stance) {
+          x.push_back(pts(i, 0));
+          y.push_back(pts(i, 1));
+        }
+      fig.scatter(x, y, palette()[std::size_t(stance)], 2.5, std::string("stance ") + names[stance], 0.6);
+    }
+  } else {
+    for (int stable = 1; stable >= 0; --stable) {
+      std::vector<double> x, y;
+      for (long i = 0; i < pts.rows(); ++i)
+        if (int(data.stable(r.map_test_rows[std::size_t(i)])) == stable) {
+          x.push_back(pts(i, 0));
+          y.push_back(pts(i, 1));
+        }
+      fig.scatter(x, y, stable ? render::Rgb{0, 158, 115} : render::Rgb{213, 94, 0}, 2.5, stable ? "stable" : "unstable", 0.45);
+    }
+    if (!r.map_latent_trails.empty()) {
+      const Eigen::MatrixXd& trail = r.map_latent_trails.front();
+      std::vector<double> x(trail.col(0).data(), trail.col(0).data() + trail.rows()), y(trail.col(1).data(), trail.col(1).data() + trail.rows());
+      fig.line(x, y, {0, 0, 0}, 2, "latent-AM episode 0");
+      fig.scatter({x.front()}, {y.front()}, {204, 0, 0}, 7, "start (unstable)");
+      fig.scatter({x.back()}, {y.back()}, {0, 90, 200}, 7, "end");
+    }
+  }
+  fig.save(path);
+}
+}  // namespace
+
+std::vector<std::string> writeDisturbanceFigures(const DisturbanceReport& report, const Dataset& data,
+                                                 const RobotConfig& config, const std::string& out_dir) {
+  std::vector<std::string> files{"fig3_latent_map_stance.png", "fig4_max_joint_velocity.png", "fig5_max_joint_acceleration.png",
+                                 "fig6_latent_map_stability.png"};
+  latentMapFigure(report, data, true, out_dir + "/" + files[0]);
+  methodDistributionFigure(report, config, false, out_dir + "/" + files[1]);
+  methodDistributionFigure(report, config, true, out_dir + "/" + files[2]);
+  latentMapFigure(report, data, false, out_dir + "/" + files[3]);
+  return files;
+}
+
+}  // namespace lw::app

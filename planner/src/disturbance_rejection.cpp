@@ -1,0 +1,311 @@
+#include "disturbance_rejection.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace lw {
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::json interval(const WilsonInterval& w) { return {{"p", w.p}, {"lo", w.lo}, {"hi", w.hi}, {"n", w.n}}; }
+
+template <typename Pred>
+nlohmann::json proportion(const std::vector<EpisodeOutcome>& outcomes, Pred pred) {
+  int k = 0;
+  for (const auto& o : outcomes) k += pred(o);
+  return interval(wilsonInterval(k, int(outcomes.size())));
+}
+
+// Mean stable training pose of each stance: the "stance prototype" baseline of METHOD.md.
+std::array<FeatureVector, kStances> stancePrototypes(const Dataset& data) {
+  std::array<FeatureVector, kStances> sum;
+  std::array<int, kStances> count{};
+  for (auto& s : sum) s.setZero();
+  for (int i = 0; i < data.rows; ++i)
+    if (!data.isTest(i) && data.stable(i)) {
+      sum[data.stance(i)] += data.features(i);
+      ++count[data.stance(i)];
+    }
+  for (int k = 0; k < kStances; ++k)
+    if (count[k]) sum[k] /= count[k];
+  return sum;
+}
+
+void evaluateRun(MethodRun& run, const RobotModel& robot, const RobotConfig& config, const std::vector<ContactSet>& contact0,
+                 const std::vector<std::optional<ContactSet>>& predicted, int threads, double tick_hz) {
+  std::vector<const std::vector<FeatureVector>*> ptrs;
+  for (const auto& t : run.trajectories) ptrs.push_back(&t);
+  run.outcomes = evaluateTrajectories(robot, config, ptrs, contact0, predicted, threads, tick_hz);
+  for (std::size_t i = 0; i < run.outcomes.size(); ++i)
+    if (!run.p_stable[i].empty()) run.outcomes[i].final_p_stable = run.p_stable[i].back();
+}
+
+MethodRun fromEpisodes(const std::string& name, std::vector<AmEpisode>& episodes) {
+  MethodRun run;
+  run.name = name;
+  for (auto& e : episodes) {
+    run.trajectories.push_back(std::move(e.commanded));
+    run.p_stable.push_back(std::move(e.p_stable));
+  }
+  return run;
+}
+}  // namespace
+
+DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
+                                          const Dataset& data, const DisturbanceOptions& o,
+                                          const std::function<void(const std::string&)>& stage) {
+  auto say = [&](const std::string& s) {
+    if (stage) stage(s);
+  };
+  DisturbanceReport report;
+  std::vector<int> unstable;
+  for (int i = 0; i < data.rows; ++i)
+    if (data.isTest(i) && !data.stable(i)) unstable.push_back(i);
+  if (o.episodes < 1 || o.episodes > int(unstable.size()))
+    throw std::invalid_argument("--episodes " + std::to_string(o.episodes) + " asks for more episodes than the " +
+                                std::to_string(unstable.size()) + " unstable configurations in the test split");
+  Rng rng(splitmix64(o.seed ^ 0xd157ull));
+  for (int i = int(unstable.size()) - 1; i > 0; --i) std::swap(unstable[i], unstable[rng.index(i + 1)]);
+  unstable.resize(std::size_t(o.episodes));
+  std::sort(unstable.begin(), unstable.end());
+  report.episode_rows = unstable;
+
+  std::vector<FeatureVector> x0;
+  std::vector<ContactSet> contact0;
+  for (int row : unstable) {
+    x0.push_back(data.features(row));
+    ContactSet c;
+    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
+    contact0.push_back(c);
+  }
+  const std::vector<AmTerm> terms{stabilityTerm()};
+  const int threads = o.am.threads;
+
+  say("latent-AM");
+  auto t0 = Clock::now();
+  std::vector<AmEpisode> latent = runActivationMaximisation(model, AmSpace::Latent, x0, terms, o.am);
+  std::vector<std::optional<ContactSet>> latent_predicted;
+  std::vector<Eigen::VectorXd> z0, zf;
+  for (const auto& e : latent) {
+    latent_predicted.push_back(predictedContacts(e.stance_probability.back()));
+    z0.push_back(e.z0);
+    zf.push_back(e.z_final);
+  }
+  std::vector<int> hold_latent;
+  for (const auto& e : latent) hold_latent.push_back(e.hold_tick);
+  report.latent_am = fromEpisodes("latent_am", latent);
+  evaluateRun(report.latent_am, robot, config, contact0, latent_predicted, threads, o.am.tick_hz);
+  for (std::size_t i = 0; i < hold_latent.size(); ++i) report.latent_am.outcomes[i].hold_tick = hold_latent[i];
+  report.latent_am.seconds = seconds(t0);
+
+  say("input-AM");
+  t0 = Clock::now();
+  std::vector<AmEpisode> input = runActivationMaximisation(model, AmSpace::Input, x0, terms, o.input_am);
+  std::vector<std::optional<ContactSet>> input_predicted;
+  std::vector<int> hold_input;
+  for (const auto& e : input) {
+    input_predicted.push_back(predictedContacts(e.stance_probability.back()));
+    hold_input.push_back(e.hold_tick);
+  }
+  report.input_am = fromEpisodes("input_am", input);
+  evaluateRun(report.input_am, robot, config, contact0, input_predicted, threads, o.input_am.tick_hz);
+  for (std::size_t i = 0; i < hold_input.size(); ++i) report.input_am.outcomes[i].hold_tick = hold_input[i];
+  report.input_am.seconds = seconds(t0);
+
+  say("stance prototype");
+  t0 = Clock::now();
+  const auto prototypes = stancePrototypes(data);
+  MethodRun& proto = report.stance_prototype;
+  proto.name = "stance_prototype";
+  std::vector<std::optional<ContactSet>> proto_predicted;
+  for (std::size_t i = 0; i < unstable.size(); ++i) {
+    const int stance = data.stance(unstable[i]);
+    std::vector<FeatureVector> traj(std::size_t(o.am.ticks) + 1, prototypes[stance]);
+    traj[0] = x0[i];
+    proto.trajectories.push_back(std::move(traj));
+    proto.p_stable.push_back({});
+    proto_predicted.push_back(stanceContacts(stance));
+  }
+  evaluateRun(proto, robot, config, contact0, proto_predicted, threads, o.am.tick_hz);
+  proto.seconds = seconds(t0);
+
+  say("latent variance and kernel-PCA map");
+  // Posterior variance per unit over the test split; motion of latent-AM per unit.
+  std::vector<int> test_rows;
+  for (int i = 0; i < data.rows; ++i)
+    if (data.isTest(i)) test_rows.push_back(i);
+  const int latent_dim = model.latent.latent();
+  Eigen::VectorXd variance_sum = Eigen::VectorXd::Zero(latent_dim);
+  Eigen::MatrixXd test_means(test_rows.size(), latent_dim);
+  for (std::size_t begin = 0; begin < test_rows.size(); begin += 2048) {
+    const std::size_t end = std::min(test_rows.size(), begin + 2048);
+    nn::Matrix<float> xs(kFeatureDim, long(end - begin));
+    for (std::size_t c = begin; c < end; ++c) xs.col(long(c - begin)) = model.standardizer.apply(data.features(test_rows[c])).cast<float>();
+    nn::MlpWorkspace<float> ws;
+    const nn::Matrix<float> enc = nn::forward(model.latent.encoder, xs, ws);
+    variance_sum += enc.bottomRows(latent_dim).array().exp().matrix().cast<double>().rowwise().sum();
+    test_means.middleRows(long(begin), long(end - begin)) = enc.topRows(latent_dim).transpose().cast<double>();
+  }
+  report.posterior_variance.resize(std::size_t(latent_dim));
+  report.latent_motion.assign(std::size_t(latent_dim), 0.0);
+  double motion_active = 0, motion_total = 0;
+  for (int u = 0; u < latent_dim; ++u) report.posterior_variance[std::size_t(u)] = variance_sum[u] / double(test_rows.size());
+  for (std::size_t e = 0; e < z0.size(); ++e) {
+    const Eigen::VectorXd dz = zf[e] - z0[e];
+    for (int u = 0; u < latent_dim; ++u) {
+      report.latent_motion[std::size_t(u)] += std::abs(dz[u]) / double(z0.size());
+      motion_total += dz[u] * dz[u];
+      if (report.posterior_variance[std::size_t(u)] < 0.5) motion_active += dz[u] * dz[u];
+    }
+  }
+  report.motion_fraction_in_active_units = motion_total > 0 ? motion_active / motion_total : 0;
+
+  // The map: fitted on training latents, then the test split and a few AM trails projected.
+  std::vector<int> train_rows;
+  for (int i = 0; i < data.rows; ++i)
+    if (!data.isTest(i)) train_rows.push_back(i);
+  Rng pick(splitmix64(o.seed ^ 0x6b7ca1ull));
+  const int landmarks = std::min<int>(o.kpca_landmarks, int(train_rows.size()));
+  nn::Matrix<float> xs(kFeatureDim, landmarks);
+  for (int c = 0; c < landmarks; ++c)
+    xs.col(c) = model.standardizer.apply(data.features(train_rows[std::size_t(pick.index(int(train_rows.size())))])).cast<float>();
+  const Eigen::MatrixXd train_latents = encodeMean(model.latent, xs).transpose().cast<double>();
+  report.map = fitKernelPca(train_latents, landmarks, o.seed);
+  const int shown = std::min<int>(4000, int(test_rows.size()));
+  report.map_test_rows.assign(test_rows.begin(), test_rows.begin() + shown);
+  report.map_test_points = projectKernelPca(report.map, Eigen::MatrixXd(test_means.topRows(shown)));
+  for (std::size_t e = 0; e < std::min<std::size_t>(8, report.latent_am.trajectories.size()); ++e) {
+    const auto& traj = report.latent_am.trajectories[e];
+    nn::Matrix<float> states(kFeatureDim, long(traj.size()));
+    for (std::size_t t = 0; t < traj.size(); ++t) states.col(long(t)) = model.standardizer.apply(traj[t]).cast<float>();
+    report.map_latent_trails.push_back(projectKernelPca(report.map, Eigen::MatrixXd(encodeMean(model.latent, states).transpose().cast<double>())));
+  }
+  return report;
+}
+
+nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) {
+  const auto& out = run.outcomes;
+  nlohmann::json j;
+  nlohmann::json margins;
+  for (std::size_t m = 0; m < kSuccessMargins.size(); ++m)
+    margins[kSuccessMarginNames[m]] = proportion(out, [m](const EpisodeOutcome& o) { return o.success_by_margin[m]; });
+  j["success_by_margin"] = margins;
+  j["success_lp"] = proportion(out, [](const EpisodeOutcome& o) { return o.success_lp; });
+  j["success_predicted_contacts"] = proportion(out, [](const EpisodeOutcome& o) { return o.success_predicted_contacts; });
+  j["kin_feasible"] = proportion(out, [](const EpisodeOutcome& o) { return o.kinematically_feasible(); });
+  j["within_joint_limits"] = proportion(out, [](const EpisodeOutcome& o) { return o.within_joint_limits; });
+  j["collision_free"] = proportion(out, [](const EpisodeOutcome& o) { return o.collision_free; });
+  const double v12 = config.velocity_limit_paper, v75 = config.velocity_limit_urdf;
+  j["dyn_feasible_12"] = proportion(out, [v12](const EpisodeOutcome& o) { return o.max_joint_velocity <= v12; });
+  j["dyn_feasible_7_5"] = proportion(out, [v75](const EpisodeOutcome& o) { return o.max_joint_velocity <= v75; });
+  j["success_and_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) {
+    return o.success_by_margin[0] && o.kinematically_feasible() && o.max_joint_velocity <= v12;
+  });
+  std::vector<double> vel, acc, change, shift, drift, hold;
+  for (const auto& o : out) {
+    vel.push_back(o.max_joint_velocity);
+    acc.push_back(o.max_joint_acceleration);
+    change.push_back(o.joint_change);
+    shift.push_back(o.com_shift);
+    drift.push_back(o.stance_foot_drift);
+    if (o.hold_tick >= 0) hold.push_back(o.hold_tick);
+  }
+  j["max_joint_velocity_median"] = median(vel);
+  j["max_joint_velocity_max"] = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
+  j["max_joint_acceleration_median"] = median(acc);
+  j["joint_change_median"] = median(change);
+  j["com_shift_median"] = median(shift);
+  j["stance_foot_drift_median"] = median(drift);
+  j["held_fraction"] = out.empty() ? 0.0 : double(hold.size()) / double(out.size());
+  j["hold_tick_median"] = median(hold);
+  j["episodes"] = out.size();
+  j["seconds"] = run.seconds;
+  return j;
+}
+
+nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig& config) {
+  nlohmann::json j;
+  j["latent_am"] = summariseMethod(r.latent_am, config);
+  j["input_am"] = summariseMethod(r.input_am, config);
+  j["stance_prototype"] = summariseMethod(r.stance_prototype, config);
+  std::vector<int> active;
+  for (std::size_t u = 0; u < r.posterior_variance.size(); ++u)
+    if (r.posterior_variance[u] < 0.5) active.push_back(int(u));
+  j["latent_variance"] = {{"active_units", active},
+                          {"posterior_variance", r.posterior_variance},
+                          {"latent_am_mean_abs_motion", r.latent_motion},
+                          {"latent_am_motion_fraction_in_active_units", r.motion_fraction_in_active_units}};
+  j["kernel_pca"] = {{"landmarks", r.map.landmarks.rows()},
+                     {"bandwidth", r.map.bandwidth},
+                     {"eigenvalues", {r.map.eigenvalues[0], r.map.eigenvalues[1]}}};
+  j["paper"] = {{"latent_am", {{"success_by_margin", {{"0", 0.946}, {"7", 0.938}, {"13", 0.932}, {"19", 0.929}, {"25", 0.927}, {"31", 0.926}}},
+                               {"dyn_feasible_12", 1.0}, {"success_and_feasible", 0.946}}},
+                {"input_am", {{"success_by_margin", {{"0", 0.626}, {"7", 0.598}, {"13", 0.584}, {"19", 0.564}, {"25", 0.548}, {"31", 0.520}}},
+                              {"dyn_feasible_12", 0.593}, {"success_and_feasible", 0.259}}}};
+  return j;
+}
+
+std::string tableOneMarkdown(const nlohmann::json& r) {
+  auto cell = [](const nlohmann::json& w) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1f (%.1f, %.1f)", 100 * w["p"].get<double>(), 100 * w["lo"].get<double>(),
+                  100 * w["hi"].get<double>());
+    return std::string(buf);
+  };
+  auto paper = [](double p) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.1f", 100 * p);
+    return std::string(buf);
+  };
+  std::ostringstream s;
+  s << "# Table I: successful trajectories (%), 95 % Wilson intervals\n\n";
+  s << "Episodes: " << r["latent_am"]["episodes"] << " unstable test configurations, " << r["steps"] << " ticks at 200 Hz. "
+    << "Success: the CoM of the final decoded pose, projected along its gravity, inside the support polygon of the "
+       "contact feet at x0 shrunk to (1 - margin) of its area.\n\n";
+  s << "| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper) | input-AM (paper) |\n";
+  s << "|---|---|---|---|---|---|\n";
+  for (const char* m : kSuccessMarginNames) {
+    s << "| " << m << " | " << cell(r["latent_am"]["success_by_margin"][m]) << " | " << cell(r["input_am"]["success_by_margin"][m])
+      << " | " << cell(r["stance_prototype"]["success_by_margin"][m]) << " | "
+      << paper(r["paper"]["latent_am"]["success_by_margin"][m]) << " | " << paper(r["paper"]["input_am"]["success_by_margin"][m])
+      << " |\n";
+  }
+  auto row = [&](const char* label, const char* key, const std::string& paper_latent, const std::string& paper_input) {
+    s << "| " << label << " | " << cell(r["latent_am"][key]) << " | " << cell(r["input_am"][key]) << " | "
+      << cell(r["stance_prototype"][key]) << " | " << paper_latent << " | " << paper_input << " |\n";
+  };
+  s << "\n| figure | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper) | input-AM (paper) |\n";
+  s << "|---|---|---|---|---|---|\n";
+  row("success by the full LP", "success_lp", "-", "-");
+  row("success, model's own contact set", "success_predicted_contacts", "-", "-");
+  row("kinematically feasible", "kin_feasible", "-", "-");
+  row("dynamically feasible (12 rad/s)", "dyn_feasible_12", "100.0", "59.3");
+  row("dynamically feasible (7.5 rad/s)", "dyn_feasible_7_5", "-", "-");
+  row("successful and feasible", "success_and_feasible", "94.6", "25.9");
+  char buf[256];
+  s << "\n| median | latent-AM | input-AM | stance prototype |\n|---|---|---|---|\n";
+  for (auto [label, key] : {std::pair{"max joint velocity (rad/s)", "max_joint_velocity_median"},
+                            std::pair{"max joint acceleration (rad/s^2)", "max_joint_acceleration_median"},
+                            std::pair{"joint change from x0 (rad, 2-norm)", "joint_change_median"},
+                            std::pair{"CoM shift relative to the feet (m)", "com_shift_median"},
+                            std::pair{"stance-foot drift (m)", "stance_foot_drift_median"}}) {
+    std::snprintf(buf, sizeof buf, "| %s | %.4g | %.4g | %.4g |\n", label, r["latent_am"][key].get<double>(),
+                  r["input_am"][key].get<double>(), r["stance_prototype"][key].get<double>());
+    s << buf;
+  }
+  return s.str();
+}
+
+}  // namespace lw
