@@ -11,6 +11,8 @@
 #include "commands.h"
 #include "inverse_kinematics.h"
 #include "kinematics.h"
+#include "model_setup.h"
+#include "stability_predictor.h"
 #include "robot_setup.h"
 #include "sampling.h"
 #include "stability_lp.h"
@@ -21,6 +23,7 @@ namespace {
 
 struct BenchOptions {
   RobotOptions robot;
+  ModelOptions model;
   int repeats = 200;
   std::string json;
 };
@@ -90,6 +93,27 @@ void runBench(const BenchOptions& o) {
     p.torque_limit_nm = robot.config.torque_limit_nm;
     g_sink = g_sink + isStaticallyStable(p);
   }, "<= 50 us"));
+  {
+    // The same check on the configurations that need the solver (the min-norm forces break a
+    // constraint): mostly the unstable ones.
+    std::vector<StabilityProblem> hard;
+    for (const Snapshot& s : snapshots) {
+      StabilityProblem p;
+      forwardKinematics(model, s.q, p.feet_in_base, &p.jacobians_in_base);
+      p.contact = s.contact;
+      p.com_in_base = s.com_in_base;
+      p.gravity_force_in_base = s.gravity_force_in_base;
+      p.ground_normal_in_base = -s.gravity_force_in_base.normalized();
+      p.friction_coefficient = robot.config.friction_coefficient;
+      p.torque_limit_nm = robot.config.torque_limit_nm;
+      StabilityLpPath path;
+      isStaticallyStable(p, &path);
+      if (path == StabilityLpPath::Solver) hard.push_back(p);
+    }
+    if (!hard.empty())
+      timings.push_back(timeIt("stability LP, Clp-solved cases (" + std::to_string(hard.size()) + "/256)", o.repeats, 50,
+                               [&](int i) { g_sink = g_sink + isStaticallyStable(hard[std::size_t(i) % hard.size()]); }, ""));
+  }
   timings.push_back(timeIt("self-collision (Bullet)", o.repeats, 50, [&](int i) {
     BodyPoses poses;
     bodyPoses(model, pick(i).q, poses);
@@ -104,14 +128,35 @@ void runBench(const BenchOptions& o) {
       }
   }, "88,000 in <= 60 s on 2 threads"));
 
-  std::printf("%-40s %12s %12s   %s\n", "benchmark (one thread)", "median us", "p90 us", "target");
+  // The paper's timing claim (IV-C): the learned predictor against the analytical check.
+  const TrainedModel trained = loadModel(o.model, robot.config.hash);
+  const StabilityPredictor predictor(trained);
+  Eigen::MatrixXd batch(kFeatureDim, 1000);
+  for (int c = 0; c < 1000; ++c) batch.col(c) = features(pick(c));
+  timings.push_back(timeIt("predictor: encode + stability, 1 sample", o.repeats, 1000,
+                           [&](int i) { g_sink = g_sink + predictor.probability(features(pick(i))); }, "<= 10 us"));
+  timings.push_back(timeIt("predictor: batch of 1000, 1 thread", std::max(20, o.repeats / 4), 1,
+                           [&](int) { g_sink = g_sink + predictor.probabilities(batch, 1)[0]; }, ""));
+  timings.push_back(timeIt("predictor: batch of 1000, 2 threads", std::max(20, o.repeats / 4), 1,
+                           [&](int) { g_sink = g_sink + predictor.probabilities(batch, 2)[0]; }, "<= 2000 us"));
+  const double lp_us = timings[4].median_us, predictor_us = timings[timings.size() - 3].median_us;
+
+  std::printf("%-40s %12s %12s   %s\n", "benchmark (one thread unless stated)", "median us", "p90 us", "target");
   nlohmann::json out = nlohmann::json::array();
   for (const Timing& t : timings) {
     std::printf("%-40s %12.3f %12.3f   %s\n", t.name.c_str(), t.median_us, t.p90_us, t.target.c_str());
     out.push_back({{"name", t.name}, {"median_us", t.median_us}, {"p90_us", t.p90_us}, {"target", t.target}});
   }
-  if (!o.json.empty())
-    writeFileAtomically(o.json, [&](std::ostream& s) { s << out.dump(2) << '\n'; }, false);
+  const double batch_us = timings.back().median_us;
+  std::printf("\nStability check, one configuration: predictor %.2f us vs LP %.2f us, ratio %.1fx "
+              "(paper: 0.72 ms network on a laptop GPU vs 6.56 ms feasible region, 9.1x)\n",
+              predictor_us, lp_us, lp_us / predictor_us);
+  std::printf("Batch of 1000: %.0f us (%.2f us per configuration)\n", batch_us, batch_us / 1000);
+  if (!o.json.empty()) {
+    nlohmann::json j{{"predictor_us", predictor_us}, {"predictor_batch1000_us", batch_us}, {"lp_us", lp_us},
+                     {"ratio", lp_us / predictor_us}, {"benchmarks", out}};
+    writeFileAtomically(o.json, [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
+  }
 }
 
 }  // namespace
@@ -120,8 +165,9 @@ void addBenchCommand(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Measure the speed of kinematics, statics, the stability LP and sampling");
   cmd->add_option("--repeats", options->repeats, "Timed batches per benchmark")->capture_default_str()->check(CLI::Range(5, 100000));
-  cmd->add_option("--json", options->json, "Also write the figures as JSON");
+  cmd->add_option("--json", options->json, "Also write the figures as JSON (predictor_us, predictor_batch1000_us, lp_us, ratio)");
   options->robot.addFlags(*cmd);
+  options->model.addFlags(*cmd);
   cmd->callback([options] { runBench(*options); });
 }
 

@@ -31,7 +31,7 @@ struct EvaluateOptions {
   std::string optimiser = "normalised";
   double step = 0.01;
   double input_step = 0.01;
-  double stop = 0.99;
+  double stop = 0.999;
   int ramp = 100;
   bool figures = true;
 };

@@ -8,5 +8,8 @@ void addGenerateCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addTrainCommand(CLI::App& app);
 void addEvaluateCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
+void addWalkCommand(CLI::App& app);
+void addSimulateCommand(CLI::App& app);
 
 }  // namespace lw::app

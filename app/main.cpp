@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   lw::app::addGenerateCommand(app);
   lw::app::addTrainCommand(app);
   lw::app::addEvaluateCommand(app);
+  lw::app::addWalkCommand(app);
+  lw::app::addRenderCommand(app);
+  lw::app::addSimulateCommand(app);
   lw::app::addBenchCommand(app);
   lw::app::installInterruptHandler();
   try {

@@ -10,6 +10,7 @@ add_library(latentwalk_planner STATIC
   src/kernel_pca.cpp
   src/kinematics.cpp
   src/model_file.cpp
+  src/physics_simulation.cpp
   src/rigid_fit.cpp
   src/robot_config.cpp
   src/robot_model.cpp
@@ -23,6 +24,8 @@ add_library(latentwalk_planner STATIC
   src/statics.cpp
   src/support_polygon.cpp
   src/training.cpp
+  src/walk_evaluation.cpp
+  src/walk_planner.cpp
   src/trajectory_io.cpp
 )
 target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

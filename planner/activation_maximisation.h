@@ -16,7 +16,7 @@ enum class AmOptimiser { NormalisedGd, PlainGd, Adam };
 struct AmOptions {
   AmOptimiser optimiser = AmOptimiser::NormalisedGd;  // METHOD.md: z -= step * g / |g|
   double step = 0.01;                                 // per tick
-  double stop_probability = 0.99;  // hold the code once p_stable exceeds it (<= 0: never); docs/experiments.md
+  double stop_probability = 0.999;  // hold the code once p_stable exceeds it (<= 0: never); docs/experiments.md
   int ticks = 300;                                    // 1.5 s at 200 Hz
   double tick_hz = 200.0;
   // Latent-AM only: the command starts at the real x0 and the offset x0 - decode(z0) ramps

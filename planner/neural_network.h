@@ -76,7 +76,9 @@ void applyActivation(Activation act, const Matrix<S>& pre, Matrix<S>& post) {
     post = pre;
     return;
   }
-  post = pre.unaryExpr([](S v) { return v > S(0) ? v : std::expm1(v); });
+  // ELU as max(v, 0) + exp(min(v, 0)) - 1: every operation vectorises (a select() or expm1
+  // falls back to scalar code, 13x slower); the error near zero is one ulp of 1.
+  post = (pre.array().max(S(0)) + pre.array().min(S(0)).exp() - S(1)).matrix();
 }
 
 template <typename S>
@@ -130,7 +132,7 @@ void backward(const Mlp<S>& net, const MlpWorkspace<S>& ws, const std::type_iden
   for (std::size_t l = net.layers.size(); l-- > 0;) {
     const Dense<S>& d = net.layers[l];
     if (d.activation == Activation::Elu)
-      delta.array() *= ws.pre[l].array().unaryExpr([](S v) { return v > S(0) ? S(1) : std::exp(v); });
+      delta.array() *= ws.pre[l].array().min(S(0)).exp();  // ELU'(v) = exp(min(v, 0))
     if (grad) {
       grad->weight[l].noalias() += delta * ws.inputs[l].transpose();
       grad->bias[l] += delta.rowwise().sum();

@@ -78,6 +78,8 @@ struct RobotModel {
   std::array<LegIkGeometry, kLegs> ik;
   std::array<double, kBodies> body_mass{};
   std::array<Eigen::Vector3d, kBodies> body_com;  // in the body frame
+  // Rotational inertia of each merged body about its CoM, in the body frame (kg m^2).
+  std::array<Eigen::Matrix3d, kBodies> body_inertia;
   double total_mass = 0;
   std::vector<CollisionPrimitive> collisions;
   std::vector<VisualMesh> visuals;

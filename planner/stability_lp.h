@@ -17,7 +17,11 @@ struct StabilityProblem {
   double torque_limit_nm = 80.0;
 };
 
+// Which way a call was decided (for benchmarks): the minimum-norm forces already satisfy
+// every constraint, or Clp solved the LP.
+enum class StabilityLpPath { MinimumNormFeasible, Solver };
+
 // True iff the LP is feasible. Thread-safe (each call builds its own Clp model).
-bool isStaticallyStable(const StabilityProblem& problem);
+bool isStaticallyStable(const StabilityProblem& problem, StabilityLpPath* path = nullptr);
 
 }  // namespace lw

@@ -15,6 +15,8 @@ StanceBits stanceBits(int stance);
 // The leg in the air in an odd stance (LH, LF, RH, RF for 1, 3, 5, 7); -1 in four-feet stances.
 int swingLeg(int stance);
 ContactSet stanceContacts(int stance);
+// The odd stance in which `leg` is in the air (LH 1, LF 3, RH 5, RF 7).
+int swingStanceOfLeg(int leg);
 // Nominal longitudinal offset of each foot from the feet's centre, in step lengths. In a
 // four-feet stance the foot that stepped last is the most forward; a swing foot is halfway.
 std::array<double, kLegs> nominalFootOffsetSteps(int stance);

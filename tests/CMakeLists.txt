@@ -14,6 +14,15 @@ set(LATENTWALK_TEST_SOURCES
   test_statics.cpp
   test_support_polygon.cpp
   test_training.cpp
+  test_wilson.cpp
+  test_am_evaluation.cpp
+  test_activation_maximisation.cpp
+  test_kernel_pca.cpp
+  test_disturbance_rejection.cpp
+  test_trajectory_io.cpp
+  test_rigid_fit.cpp
+  test_stability_predictor.cpp
+  test_physics_simulation.cpp
 )
 add_executable(latentwalk_tests ${LATENTWALK_TEST_SOURCES} test_support.cpp)
 # urdfdom: test_com.cpp parses the URDF on its own to check the model's mass sum.

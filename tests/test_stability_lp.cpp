@@ -80,7 +80,7 @@ TEST(StabilityLp, TorqueLimitBinds) {
 
 TEST(StabilityLp, AgreesWithSupportPolygonOnSamples) {
   GenerationOptions options;
-  options.samples = 500;
+  options.samples = 2000;
   options.seed = 5;
   options.threads = 2;
   const Dataset data = generateDataset(test::robotModel(), test::robotConfig(), options);
@@ -90,7 +90,9 @@ TEST(StabilityLp, AgreesWithSupportPolygonOnSamples) {
     agree += comInSupportPolygon(s.feet_in_base, s.contact, s.com_in_base, s.gravity_force_in_base, 0.0) == s.stable;
     unstable += !s.stable;
   }
-  EXPECT_GE(agree, 485) << agree << " of 500 agree";  // >= 97 %
-  EXPECT_GE(unstable, 25);  // the comparison is not trivial
+  // METHOD.md: with these ranges friction and torques never bind, so the labels coincide.
+  // (An earlier LP with the wrench balance as Clp equality rows disagreed on 1 %.)
+  EXPECT_GE(agree, 1996) << agree << " of 2000 agree";
+  EXPECT_GE(unstable, 100);  // the comparison is not trivial
 }
 }  // namespace lw

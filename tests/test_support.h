@@ -1,9 +1,15 @@
-// Shared fixtures for the tests: the real ANYmal C model, loaded once.
+// Shared fixtures for the tests: the real ANYmal C model, loaded once; a small generated
+// dataset and a small model trained on it in a few epochs (for the AM and experiment tests).
 #pragma once
 #include "robot_config.h"
 #include "robot_model.h"
+#include "training.h"
 
 namespace lw::test {
 const RobotConfig& robotConfig();
 const RobotModel& robotModel();
+// 2000 samples (seed 17), 20 % test split; generated once per process.
+const Dataset& smallDataset();
+// Trained on smallDataset() for 3 epochs (seed 4, batch 128); once per process.
+const TrainedModel& smallModel();
 }  // namespace lw::test

@@ -9,6 +9,7 @@
 #include "rigid_fit.h"
 #include "stability_lp.h"
 #include "support_polygon.h"
+#include "walk_evaluation.h"
 
 namespace lw {
 namespace {
@@ -30,27 +31,16 @@ Eigen::Vector2d comRelativeToFeet(const FootPositions& feet, const ContactSet& c
   return projectAlongGravity(com, gravity) - projectAlongGravity(centroid, gravity);
 }
 
-// Drops predicted contact feet that are not on the ground: more than the tolerance off the
-// plane of the other contact feet, measured along gravity.
+// Drops a predicted contact foot that is not on the ground: with four predicted feet, the
+// highest goes if it is more than the tolerance above the ground of the other three.
 ContactSet groundedContacts(const ContactSet& predicted, const FootPositions& feet, const Eigen::Vector3d& gravity) {
   ContactSet out = predicted;
-  const Eigen::Vector3d down = gravity.normalized();
   int n = 0;
   for (bool c : predicted) n += c;
   if (n < 4) return out;  // three points always define their own plane
-  for (int leg = 0; leg < kLegs; ++leg) {
-    std::array<int, 3> others{};
-    int k = 0;
-    for (int o = 0; o < kLegs; ++o)
-      if (o != leg) others[k++] = o;
-    const Eigen::Vector3d a = feet.col(others[0]), b = feet.col(others[1]), c = feet.col(others[2]);
-    const Eigen::Vector3d normal = (b - a).cross(c - a);
-    const double along = normal.dot(down);
-    if (std::abs(along) < 1e-9) continue;
-    // Distance from the foot to the plane, travelling along gravity.
-    const double t = normal.dot(a - feet.col(leg)) / along;
-    if (std::abs(t) > kPredictedContactTolerance) out[leg] = false;
-  }
+  const auto heights = footHeightsAboveGround(feet, gravity);
+  const auto highest = std::max_element(heights.begin(), heights.end());
+  if (*highest > kPredictedContactTolerance) out[std::size_t(highest - heights.begin())] = false;
   return out;
 }
 
@@ -77,8 +67,9 @@ WilsonInterval wilsonInterval(int successes, int n, double z) {
   const double centre = (p + z2 / (2 * n)) / denom;
   const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / denom;
   w.p = p;
-  w.lo = std::max(0.0, centre - half);
-  w.hi = std::min(1.0, centre + half);
+  // Clamped so that lo <= p <= hi holds exactly, also where rounding would break it at 0 and 1.
+  w.lo = successes == 0 ? 0.0 : std::min(p, std::max(0.0, centre - half));
+  w.hi = successes == n ? 1.0 : std::max(p, std::min(1.0, centre + half));
   return w;
 }
 

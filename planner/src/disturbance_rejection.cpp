@@ -237,6 +237,8 @@ nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) 
 
 nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig& config) {
   nlohmann::json j;
+  j["episodes"] = r.episode_rows.size();
+  j["steps"] = r.latent_am.trajectories.empty() ? 0 : r.latent_am.trajectories.front().size() - 1;
   j["latent_am"] = summariseMethod(r.latent_am, config);
   j["input_am"] = summariseMethod(r.input_am, config);
   j["stance_prototype"] = summariseMethod(r.stance_prototype, config);

@@ -67,6 +67,7 @@ RobotModel loadRobotModel(const std::string& urdf_path, const std::string& packa
   model.body_names[0] = "base";
   model.body_mass.fill(0);
   for (auto& c : model.body_com) c.setZero();
+  for (auto& inertia : model.body_inertia) inertia.setZero();
   const std::string urdf_dir = std::filesystem::path(urdf_path).parent_path().string();
 
   struct LinkPlace {
@@ -74,6 +75,15 @@ RobotModel loadRobotModel(const std::string& urdf_path, const std::string& packa
     Eigen::Isometry3d body_to_link;
   };
   std::map<std::string, LinkPlace> places;
+  // Each link's inertia about its own CoM, already rotated into its body's frame; shifted to
+  // the merged CoM once all links of the body are known.
+  struct LinkInertia {
+    int body;
+    double mass;
+    Eigen::Vector3d com_in_body;
+    Eigen::Matrix3d inertia_in_body;
+  };
+  std::vector<LinkInertia> link_inertias;
   std::array<bool, kJoints> seen{};
   std::vector<std::pair<urdf::LinkConstSharedPtr, LinkPlace>> stack{{root, {0, Eigen::Isometry3d::Identity()}}};
   while (!stack.empty()) {
@@ -81,9 +91,15 @@ RobotModel loadRobotModel(const std::string& urdf_path, const std::string& packa
     stack.pop_back();
     places[link->name] = place;
     if (link->inertial && link->inertial->mass > 0) {
-      Eigen::Vector3d com = place.body_to_link * toIsometry(link->inertial->origin).translation();
+      const Eigen::Isometry3d body_to_inertial = place.body_to_link * toIsometry(link->inertial->origin);
+      const Eigen::Vector3d com = body_to_inertial.translation();
       model.body_mass[place.body] += link->inertial->mass;
       model.body_com[place.body] += link->inertial->mass * com;
+      const urdf::Inertial& in = *link->inertial;
+      Eigen::Matrix3d inertia;
+      inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const Eigen::Matrix3d& r = body_to_inertial.linear();
+      link_inertias.push_back({place.body, in.mass, com, r * inertia * r.transpose()});
     }
     for (const auto& col : link->collision_array) {
       if (!col || !col->geometry) continue;
@@ -165,6 +181,11 @@ RobotModel loadRobotModel(const std::string& urdf_path, const std::string& packa
     model.total_mass += model.body_mass[b];
   }
   if (!(model.total_mass > 1.0)) throw RobotModelError("URDF '" + urdf_path + "' has no usable inertials");
+  for (const LinkInertia& link : link_inertias) {  // parallel-axis theorem
+    const Eigen::Vector3d d = link.com_in_body - model.body_com[link.body];
+    model.body_inertia[link.body] +=
+        link.inertia_in_body + link.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
 
   for (int leg = 0; leg < kLegs; ++leg) {
     const std::string foot = std::string(kLegNames[leg]) + "_FOOT";

@@ -3,53 +3,95 @@
 #include <ClpSimplex.hpp>
 #include <CoinPackedMatrix.hpp>
 
+#include <Eigen/SVD>
 #include <vector>
 
 namespace lw {
 
-bool isStaticallyStable(const StabilityProblem& p) {
+namespace {
+struct InequalityRows {
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8 * kLegs, 3 * kLegs> a;  // rows on the forces
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8 * kLegs, 1> lo, hi;
+};
+
+// Per contact foot: unilateral contact n.f >= 0, four pyramid faces +-t.f <= mu n.f, and
+// |(-J^T f)_k| <= torque limit for its three joints.
+InequalityRows inequalityRows(const StabilityProblem& p, const std::array<int, kLegs>& legs, int n) {
+  const Eigen::Vector3d normal = p.ground_normal_in_base.normalized();
+  const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+  const double mu = p.friction_coefficient, inf = COIN_DBL_MAX;
+  InequalityRows rows;
+  rows.a.setZero(8 * n, 3 * n);
+  rows.lo.resize(8 * n);
+  rows.hi.resize(8 * n);
+  const Eigen::Vector3d tangents[4] = {t1, -t1, t2, -t2};
+  for (int i = 0; i < n; ++i) {
+    const int r0 = 8 * i;
+    rows.a.block<1, 3>(r0, 3 * i) = normal.transpose();
+    rows.lo[r0] = 0.0;
+    rows.hi[r0] = inf;
+    for (int k = 0; k < 4; ++k) {
+      rows.a.block<1, 3>(r0 + 1 + k, 3 * i) = (tangents[k] - mu * normal).transpose();
+      rows.lo[r0 + 1 + k] = -inf;
+      rows.hi[r0 + 1 + k] = 0.0;
+    }
+    rows.a.block<3, 3>(r0 + 5, 3 * i) = -p.jacobians_in_base[legs[i]].transpose();
+    rows.lo.segment<3>(r0 + 5).setConstant(-p.torque_limit_nm);
+    rows.hi.segment<3>(r0 + 5).setConstant(p.torque_limit_nm);
+  }
+  return rows;
+}
+}  // namespace
+
+bool isStaticallyStable(const StabilityProblem& p, StabilityLpPath* path) {
   std::array<int, kLegs> legs{};
   int n = 0;
   for (int leg = 0; leg < kLegs; ++leg)
     if (p.contact[leg]) legs[n++] = leg;
+  if (path) *path = StabilityLpPath::Solver;
   if (n == 0) return false;
 
-  const Eigen::Vector3d normal = p.ground_normal_in_base.normalized();
-  Eigen::Vector3d t1 = normal.unitOrthogonal();
-  Eigen::Vector3d t2 = normal.cross(t1);
-  const double mu = p.friction_coefficient;
-
-  // Rows: 6 wrench equalities, then per foot 5 friction rows and 3 torque rows.
-  const int cols = 3 * n, rows = 6 + 8 * n;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, cols);
-  std::vector<double> row_lo(rows), row_hi(rows);
-  const Eigen::Vector3d gravity = p.gravity_force_in_base;
+  // Wrench balance G f = w. Its solutions are f0 + N alpha with f0 the minimum-norm solution
+  // and N a basis of the null space of G, so the LP runs on alpha (3n - rank(G) unknowns)
+  // with inequality rows only.
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kLegs> grasp(6, 3 * n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d r = p.feet_in_base.col(legs[i]) - p.com_in_base;
-    a.block<3, 3>(0, 3 * i).setIdentity();
+    grasp.block<3, 3>(0, 3 * i).setIdentity();
     Eigen::Matrix3d skew;
     skew << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
-    a.block<3, 3>(3, 3 * i) = skew;
+    grasp.block<3, 3>(3, 3 * i) = skew;
   }
-  for (int k = 0; k < 3; ++k) row_lo[k] = row_hi[k] = -gravity[k];
-  for (int k = 3; k < 6; ++k) row_lo[k] = row_hi[k] = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const int r0 = 6 + 8 * i;
-    a.block<1, 3>(r0, 3 * i) = normal.transpose();  // unilateral contact
-    row_lo[r0] = 0.0;
-    row_hi[r0] = COIN_DBL_MAX;
-    const Eigen::Vector3d tangents[4] = {t1, -t1, t2, -t2};
-    for (int k = 0; k < 4; ++k) {  // +-t.f <= mu n.f
-      a.block<1, 3>(r0 + 1 + k, 3 * i) = (tangents[k] - mu * normal).transpose();
-      row_lo[r0 + 1 + k] = -COIN_DBL_MAX;
-      row_hi[r0 + 1 + k] = 0.0;
-    }
-    const Eigen::Matrix3d torque_map = -p.jacobians_in_base[legs[i]].transpose();
-    a.block<3, 3>(r0 + 5, 3 * i) = torque_map;
-    for (int k = 0; k < 3; ++k) {
-      row_lo[r0 + 5 + k] = -p.torque_limit_nm;
-      row_hi[r0 + 5 + k] = p.torque_limit_nm;
-    }
+  Eigen::Matrix<double, 6, 1> wrench;
+  wrench << -p.gravity_force_in_base, Eigen::Vector3d::Zero();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(grasp.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  const double tol = 1e-10 * std::max(1.0, sv[0]);
+  int rank = 0;
+  while (rank < sv.size() && sv[rank] > tol) ++rank;
+  // grasp^T = U S V^T, so grasp = V S U^T: its row space is U's first `rank` columns.
+  const Eigen::MatrixXd u = svd.matrixU();
+  Eigen::VectorXd f0 = Eigen::VectorXd::Zero(3 * n);
+  const Eigen::VectorXd vtw = svd.matrixV().transpose() * wrench;
+  for (int k = 0; k < rank; ++k) f0 += u.col(k) * (vtw[k] / sv[k]);
+  if ((grasp * f0 - wrench).norm() > 1e-6 * std::max(1.0, wrench.norm())) return false;  // gravity cannot be balanced
+  const Eigen::MatrixXd null_space = u.rightCols(3 * n - rank);
+
+  const InequalityRows ineq = inequalityRows(p, legs, n);
+  const Eigen::VectorXd base = ineq.a * f0;
+  // Fast path: the minimum-norm distribution itself satisfies every inequality.
+  constexpr double kSlack = 1e-9;
+  if (((base.array() >= ineq.lo.array() - kSlack) && (base.array() <= ineq.hi.array() + kSlack)).all()) {
+    if (path) *path = StabilityLpPath::MinimumNormFeasible;
+    return true;
+  }
+  const int cols = int(null_space.cols()), rows = int(ineq.a.rows());
+  if (cols == 0) return false;
+  const Eigen::MatrixXd a = ineq.a * null_space;
+  std::vector<double> row_lo(rows), row_hi(rows);
+  for (int r = 0; r < rows; ++r) {
+    row_lo[r] = ineq.lo[r] <= -COIN_DBL_MAX ? -COIN_DBL_MAX : ineq.lo[r] - base[r];
+    row_hi[r] = ineq.hi[r] >= COIN_DBL_MAX ? COIN_DBL_MAX : ineq.hi[r] - base[r];
   }
   std::vector<int> starts(cols + 1), indices;
   std::vector<double> values;

@@ -20,8 +20,24 @@ StabilityPredictor::StabilityPredictor(const TrainedModel& model) {
 }
 
 Eigen::VectorXf StabilityPredictor::logits(const Eigen::MatrixXf& xs) const {
-  nn::MlpWorkspace<float> ws;
-  return nn::forward(net_, xs, ws).row(0).transpose();
+  // Inference only: blocks of 128 samples keep every activation in cache, and bias and ELU
+  // are applied in place instead of through the training workspace.
+  constexpr int kBlock = 128;
+  const int n = int(xs.cols());
+  Eigen::VectorXf out(n);
+  Eigen::MatrixXf a, b;
+  for (int begin = 0; begin < n; begin += kBlock) {
+    const int cols = std::min(kBlock, n - begin);
+    a = xs.middleCols(begin, cols);
+    for (const auto& layer : net_.layers) {
+      b.noalias() = layer.weight * a;
+      b.colwise() += layer.bias;
+      if (layer.activation == nn::Activation::Elu) b = (b.array().max(0.f) + b.array().min(0.f).exp() - 1.f).matrix();
+      a.swap(b);
+    }
+    out.segment(begin, cols) = a.row(0).transpose();
+  }
+  return out;
 }
 
 float StabilityPredictor::probability(const FeatureVector& x) const {
@@ -29,7 +45,7 @@ float StabilityPredictor::probability(const FeatureVector& x) const {
   for (const auto& layer : net_.layers) {
     Eigen::VectorXf a = layer.bias;
     a.noalias() += layer.weight * h;
-    if (layer.activation == nn::Activation::Elu) a = a.unaryExpr([](float v) { return v > 0.f ? v : std::expm1(v); });
+    if (layer.activation == nn::Activation::Elu) a = (a.array().max(0.f) + a.array().min(0.f).exp() - 1.f).matrix();
     h.swap(a);
   }
   return nn::sigmoid(h[0]);

@@ -16,6 +16,12 @@ StanceBits stanceBits(int stance) {
 
 int swingLeg(int stance) { return stance % 2 == 1 ? kSwingOrder[stance / 2] : -1; }
 
+int swingStanceOfLeg(int leg) {
+  for (int k = 0; k < 4; ++k)
+    if (kSwingOrder[std::size_t(k)] == leg) return 2 * k + 1;
+  return -1;
+}
+
 ContactSet stanceContacts(int stance) {
   ContactSet c{true, true, true, true};
   if (int leg = swingLeg(stance); leg >= 0) c[leg] = false;

@@ -1,0 +1,162 @@
+// `latentwalk render`: an AM episode or a walk (trajectory CSV) drawn off-screen with OSMesa
+// to a PNG sequence and an MP4; `--frame N` draws one frame; no trajectory: the nominal stance.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "kinematics.h"
+#include "offscreen_context.h"
+#include "progress_bar.h"
+#include "renderer.h"
+#include "robot_setup.h"
+#include "sampling.h"
+#include "trajectory_io.h"
+#include "video_export.h"
+
+namespace lw::app {
+namespace {
+
+struct RenderOptions {
+  RobotOptions robot;
+  std::string trajectory;
+  std::string out = "out/render";
+  int width = 1280, height = 720;
+  double fps = 30;
+  std::string camera = "three-quarter";
+  int frame = -1;
+  std::string codec = "auto";
+  bool png = true;
+  bool follow = true;
+  bool primitives = false;
+  double margin = 0.0;
+};
+
+void drawCaption(cv::Mat& img, const std::string& text, int line, cv::Scalar colour = cv::Scalar(40, 40, 40)) {
+  cv::putText(img, text, {16, 30 + 26 * line}, cv::FONT_HERSHEY_SIMPLEX, 0.62, colour, 1, cv::LINE_AA);
+}
+
+void runRender(const RenderOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  LoadedRobot robot = loadRobot(o.robot);
+  render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
+  Trajectory traj;
+  if (!o.trajectory.empty()) {
+    traj = readTrajectoryCsv(o.trajectory);
+    if (o.frame >= int(traj.ticks.size()))
+      throw std::invalid_argument("--frame " + std::to_string(o.frame) + " is beyond the " + std::to_string(traj.ticks.size()) +
+                                  " ticks of '" + o.trajectory + "'");
+  } else {
+    SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
+    SamplingContext ctx{robot.model, robot.config, collisions};
+    auto nominal = nominalSnapshot(ctx);
+    if (!nominal) throw std::runtime_error("the nominal stance is not reachable with this robot config");
+    traj.ticks.push_back({0, 0.0, 1.0, -1, *nominal});
+  }
+  ensureDirectory(o.out);
+  render::OffscreenContext context(o.width, o.height);
+  const auto t_load = std::chrono::steady_clock::now();
+  const render::RobotGeometry geometry = o.primitives ? render::primitiveGeometry(robot.model) : render::loadRobotGeometry(robot.model);
+  const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+  if (geometry.fallback && !o.primitives) std::fprintf(stderr, "latentwalk: notice: %s\n", geometry.notice.c_str());
+  render::Renderer renderer(geometry, render::primitiveGeometry(robot.model), render::defaultShaderDirectory());
+  std::printf("Robot: %zu visuals, %zu triangles, %zu textures, loaded in %.2f s%s\n", geometry.visuals.size(),
+              geometry.triangleCount(), geometry.textures.size(), load_seconds, geometry.fallback ? " (primitive fallback)" : "");
+
+  render::SceneOptions scene_options;
+  scene_options.margin = o.margin;
+  const Eigen::Vector3d start = traj.ticks.front().state.base_position_in_world;
+  std::vector<Eigen::Vector3d> trail;
+  auto drawTick = [&](std::size_t i) {
+    const TrajectoryTick& tick = traj.ticks[i];
+    render::Scene scene = render::sceneFromSnapshot(robot.model, tick.state, scene_options);
+    trail.push_back(Eigen::Vector3d(scene.overlays.com.x(), scene.overlays.com.y(), 0.004));
+    scene.overlays.trail = trail;
+    if (o.follow) camera.target = Eigen::Vector3d(tick.state.base_position_in_world.x(), tick.state.base_position_in_world.y(), 0.3);
+    else camera.target = Eigen::Vector3d(start.x(), start.y(), 0.3);
+    renderer.draw(scene, camera, 0, 0, o.width, o.height);
+    cv::Mat img = context.readBgr();
+    if (!o.trajectory.empty()) {
+      char caption[160];
+      std::snprintf(caption, sizeof caption, "tick %d   t = %.3f s   p_stable %.3f   LP: %s", tick.tick, tick.time, tick.p_stable,
+                    tick.state.stable ? "stable" : "unstable");
+      drawCaption(img, caption, 0);
+    } else {
+      drawCaption(img, "ANYmal C, nominal stance", 0);
+    }
+    if (geometry.fallback) drawCaption(img, "notice: " + geometry.notice, 1, cv::Scalar(0, 0, 190));
+    return img;
+  };
+
+  if (o.frame >= 0 || o.trajectory.empty()) {
+    const std::size_t index = o.frame >= 0 ? std::size_t(o.frame) : 0;
+    for (std::size_t i = 0; i < index; ++i) {  // the trail up to the frame
+      const render::Scene s = render::sceneFromSnapshot(robot.model, traj.ticks[i].state, scene_options);
+      trail.push_back(Eigen::Vector3d(s.overlays.com.x(), s.overlays.com.y(), 0.004));
+    }
+    const std::string path = o.out + (o.trajectory.empty() ? "/nominal.png" : "/frame_" + std::to_string(index) + ".png");
+    render::writePng(path, drawTick(index));
+    std::printf("Wrote %s\n", path.c_str());
+    return;
+  }
+  // The trajectory plays in real time at the requested frame rate.
+  const double duration = traj.ticks.back().time - traj.ticks.front().time;
+  const int frames = std::max(1, int(std::floor(duration * o.fps)) + 1);
+  if (o.png) ensureDirectory(o.out + "/frames");
+  render::VideoExport video(o.out + "/render.mp4", o.fps, o.width, o.height, o.codec);
+  ProgressBar bar("render", frames, "frames");
+  std::size_t tick = 0;
+  const auto t_frames = std::chrono::steady_clock::now();
+  for (int f = 0; f < frames; ++f) {
+    const double t = traj.ticks.front().time + f / o.fps;
+    while (tick + 1 < traj.ticks.size() && traj.ticks[tick + 1].time <= t + 1e-9) {
+      ++tick;
+      if (tick + 1 < traj.ticks.size() && traj.ticks[tick + 1].time <= t + 1e-9) {
+        const render::Scene s = render::sceneFromSnapshot(robot.model, traj.ticks[tick].state, scene_options);
+        trail.push_back(Eigen::Vector3d(s.overlays.com.x(), s.overlays.com.y(), 0.004));
+      }
+    }
+    const cv::Mat img = drawTick(tick);
+    video.add(img);
+    if (o.png) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/frames/frame_%05d.png", f);
+      render::writePng(o.out + name, img);
+    }
+    bar.update(f + 1);
+  }
+  video.finish();
+  bar.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_frames).count();
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::printf("Wrote %s/render.mp4 (%d frames, %s)%s; %.1f frames/s, %.1f s in all\n", o.out.c_str(), frames,
+              video.codec().c_str(), o.png ? " and frames/frame_*.png" : "", frames / seconds, total);
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Draw a trajectory (or the nominal stance) off-screen to PNG frames and an MP4");
+  cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV from `evaluate --save-trajectories` or `walk`");
+  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
+  cmd->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "Frames per second of the video (the trajectory plays in real time)")
+      ->capture_default_str()->check(CLI::Range(1.0, 240.0));
+  cmd->add_option("--camera", o->camera, "Camera preset: three-quarter, front, side or top")->capture_default_str();
+  cmd->add_option("--frame", o->frame, "Draw only tick N to frame_N.png")->check(CLI::Range(0, 100000000));
+  cmd->add_option("--codec", o->codec, "Four-character video codec, or auto (avc1, then mp4v)")->capture_default_str();
+  cmd->add_option("--margin", o->margin, "Also draw the support polygon shrunk by this area margin (0.31 = 31 %)")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.99));
+  cmd->add_flag("!--no-png", o->png, "Write only the MP4, not the PNG frames");
+  cmd->add_flag("!--fixed-camera", o->follow, "Keep the camera on the start instead of following the base");
+  cmd->add_flag("--primitives", o->primitives, "Draw the URDF collision primitives instead of the meshes");
+  o->robot.addFlags(*cmd);
+  cmd->callback([o] { runRender(*o); });
+}
+
+}  // namespace lw::app

@@ -1,0 +1,126 @@
+// `latentwalk walk`: a walk planned as whole latent trajectories, window after window
+// (paper III-D, IV-D), judged by its decoded geometry; trajectory.csv and metrics.json.
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "model_setup.h"
+#include "progress_bar.h"
+#include "robot_setup.h"
+#include "sampling.h"
+#include "trajectory_io.h"
+#include "walk_evaluation.h"
+#include "walk_planner.h"
+
+namespace lw::app {
+namespace {
+
+struct WalkCliOptions {
+  RobotOptions robot;
+  ModelOptions model;
+  std::string out = "out/walk";
+  WalkOptions walk;
+  std::string optimiser = "normalised";
+  bool plain = false;
+};
+
+int likeliestStance(const std::array<double, kStanceOutputs>& prob) {
+  int best = 0;
+  double best_log = -1e300;
+  for (int stance = 0; stance < kStances; ++stance) {
+    const StanceBits bits = stanceBits(stance);
+    double l = 0;
+    for (int k = 0; k < kStanceOutputs; ++k) l += std::log(std::clamp(bits[std::size_t(k)] > 0.5 ? prob[std::size_t(k)] : 1 - prob[std::size_t(k)], 1e-12, 1.0));
+    if (l > best_log) best_log = l, best = stance;
+  }
+  return best;
+}
+
+void runWalk(WalkCliOptions& o) {
+  LoadedRobot robot = loadRobot(o.robot);
+  const TrainedModel model = loadModel(o.model, robot.config.hash);
+  o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
+  if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = 0;
+  ensureDirectory(o.out);
+  SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
+  SamplingContext ctx{robot.model, robot.config, collisions};
+  const auto nominal = nominalSnapshot(ctx);
+  if (!nominal) throw std::runtime_error("the nominal stance is not reachable with this robot config");
+  std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
+              o.walk.iterations, o.model.resolved().c_str());
+  std::fflush(stdout);
+  ProgressBar bar("walk", long(o.walk.windows) * o.walk.iterations, "iterations");
+  const WalkPlan plan = planWalk(model, robot.model, features(*nominal), o.walk,
+                                 [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); });
+  bar.finish();
+  std::vector<FeatureVector> states;
+  for (const auto& t : plan.ticks) states.push_back(t.x);
+  const WalkGeometry g = judgeWalk(robot.model, robot.config, states, o.walk.tick_hz);
+
+  Trajectory traj;
+  traj.has_stance_pred = true;
+  for (std::size_t t = 0; t < plan.ticks.size(); ++t) {
+    TrajectoryTick tick;
+    tick.tick = int(t);
+    tick.time = double(t) / o.walk.tick_hz;
+    tick.p_stable = plan.ticks[t].p_stable;
+    tick.stance_pred = likeliestStance(plan.ticks[t].stance_probability);
+    tick.state = snapshotFromFeatures(robot.model, robot.config, states[t], g.contact[t], g.stance_per_tick[t], g.base_in_world[t]);
+    traj.ticks.push_back(std::move(tick));
+  }
+  writeTrajectoryCsv(o.out + "/trajectory.csv", traj);
+  nlohmann::json m;
+  m["stances_visited"] = g.stances_visited;
+  m["stances_in_order"] = g.stances_in_order;
+  m["stable_fraction_lp"] = g.stable_fraction_lp;
+  m["max_joint_velocity"] = g.max_joint_velocity;
+  m["max_joint_acceleration"] = g.max_joint_acceleration;
+  m["distance_m"] = g.distance;
+  m["slip_median_m"] = g.slip_median;
+  m["slip_max_m"] = g.slip_max;
+  m["swing_clearance_m"] = g.swing_clearance;
+  m["plan_seconds"] = plan.seconds;
+  m["iterations"] = plan.iterations_per_window;
+  m["loss_per_window"] = plan.loss_per_window;
+  m["windows"] = o.walk.windows;
+  m["ticks"] = plan.ticks.size();
+  m["model"] = o.model.resolved();
+  writeFileAtomically(o.out + "/metrics.json", [&](std::ostream& s) { s << m.dump(2) << '\n'; }, false);
+  std::printf("Stances visited (decoded geometry): ");
+  for (int s : g.stances_visited) std::printf("%d ", s);
+  std::printf("%s\n", g.stances_in_order ? "(in order)" : "(NOT in order)");
+  std::printf("  walked %.3f m; stable by LP %.1f %% of ticks; max joint velocity %.2f rad/s; slip median %.1f mm, max %.1f mm\n",
+              g.distance, 100 * g.stable_fraction_lp, g.max_joint_velocity, 1e3 * g.slip_median, 1e3 * g.slip_max);
+  std::printf("  planned in %.2f s; wrote %s/trajectory.csv and metrics.json\n", plan.seconds, o.out.c_str());
+}
+
+}  // namespace
+
+void addWalkCommand(CLI::App& app) {
+  auto o = std::make_shared<WalkCliOptions>();
+  CLI::App* cmd = app.add_subcommand("walk", "Plan a walk as a whole trajectory in latent space (Eqs. 5-9)");
+  o->model.addFlags(*cmd);
+  cmd->add_option("--windows", o->walk.windows, "Windows of 400 ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_option("--iterations", o->walk.iterations, "Optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")
+      ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));
+  cmd->add_option("--step", o->walk.step, "Step size (normalised: the first step per tick)")->capture_default_str()->check(CLI::Range(1e-9, 10.0));
+  cmd->add_option("--velocity-weight", o->walk.velocity_weight, "Weight on per-tick joint differences")->capture_default_str();
+  cmd->add_option("--acceleration-weight", o->walk.acceleration_weight, "Weight on per-tick second differences")->capture_default_str();
+  cmd->add_option("--stability-weight", o->walk.stability_weight, "lambda0, stability BCE")->capture_default_str();
+  cmd->add_option("--stance-weight", o->walk.stance_weight, "lambda1, stance BCE")->capture_default_str();
+  cmd->add_option("--ground-weight", o->walk.ground_weight, "Contact feet on one plane")->capture_default_str();
+  cmd->add_option("--slip-weight", o->walk.slip_weight, "Anchored slip of the contact feet")->capture_default_str();
+  cmd->add_option("--clearance-weight", o->walk.clearance_weight, "Swing-foot clearance")->capture_default_str();
+  cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m")->capture_default_str();
+  cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
+  cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip or clearance terms)");
+  o->robot.addFlags(*cmd);
+  cmd->callback([o] { runWalk(*o); });
+}
+
+}  // namespace lw::app

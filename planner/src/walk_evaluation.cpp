@@ -1,0 +1,114 @@
+#include "walk_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinematics.h"
+#include "rigid_fit.h"
+#include "stance.h"
+#include "trajectory_io.h"
+
+namespace lw {
+
+std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity) {
+  const Eigen::Vector3d up = -gravity.normalized();
+  std::array<double, kLegs> h{};
+  for (int leg = 0; leg < kLegs; ++leg) h[std::size_t(leg)] = up.dot(feet.col(leg));
+  std::array<double, kLegs> sorted = h;
+  std::sort(sorted.begin(), sorted.end());
+  const double ground = (sorted[0] + sorted[1] + sorted[2]) / 3.0;
+  for (double& v : h) v -= ground;
+  return h;
+}
+
+WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
+                       double tick_hz, const ContactHysteresis& hyst) {
+  WalkGeometry g;
+  const int n = int(states.size());
+  if (n == 0) return g;
+  const double dt = 1.0 / tick_hz;
+  ContactSet contact{true, true, true, true};
+  int stance = 0;
+  g.stances_visited.push_back(0);
+  std::vector<FootPositions> feet(static_cast<std::size_t>(n));
+  for (int t = 0; t < n; ++t) {
+    forwardKinematics(model, states[std::size_t(t)].head<kJoints>(), feet[std::size_t(t)]);
+    const Eigen::Vector3d gravity = states[std::size_t(t)].segment<3>(kGroupGravity);
+    const auto h = footHeightsAboveGround(feet[std::size_t(t)], gravity);
+    g.foot_height.push_back(*std::max_element(h.begin(), h.end()));
+    for (int leg = 0; leg < kLegs; ++leg) {
+      if (contact[leg] && h[std::size_t(leg)] > hyst.lift_height) {
+        contact[leg] = false;
+        stance = swingStanceOfLeg(leg);
+        g.stances_visited.push_back(stance);
+        g.swing_clearance.push_back(h[std::size_t(leg)]);
+      } else if (!contact[leg] && h[std::size_t(leg)] < hyst.touchdown_height) {
+        contact[leg] = true;
+        stance = (stance + 1) % kStances;
+        g.stances_visited.push_back(stance);
+      } else if (!contact[leg] && !g.swing_clearance.empty()) {
+        g.swing_clearance.back() = std::max(g.swing_clearance.back(), h[std::size_t(leg)]);
+      }
+    }
+    g.contact.push_back(contact);
+    g.stance_per_tick.push_back(stance);
+  }
+  // The expected order: 0 1 2 3 4 5 6 7 0 1 ...
+  g.stances_in_order = g.stances_visited.size() > 1;
+  for (std::size_t i = 0; i < g.stances_visited.size(); ++i)
+    if (g.stances_visited[i] != int(i % kStances)) g.stances_in_order = false;
+
+  // World motion: level the first pose on the ground, then fit the base to anchored feet.
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  {
+    const Eigen::Vector3d gravity = states[0].segment<3>(kGroupGravity);
+    base.linear() = Eigen::Quaterniond::FromTwoVectors(gravity.normalized(), -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    double lowest = 0;
+    for (int leg = 0; leg < kLegs; ++leg) lowest += (base.linear() * feet[0].col(leg)).z() / kLegs;
+    base.translation() = Eigen::Vector3d(0, 0, config.foot_radius - lowest);
+  }
+  FootPositions anchors = base * feet[0].colwise().homogeneous();
+  ContactSet anchored{true, true, true, true};
+  std::vector<double> slips;
+  int stable = 0;
+  const Eigen::Vector3d start = base.translation();
+  for (int t = 0; t < n; ++t) {
+    ContactSet use = g.contact[std::size_t(t)];
+    for (int leg = 0; leg < kLegs; ++leg) use[leg] = use[leg] && anchored[leg];
+    int count = 0;
+    for (bool c : use) count += c;
+    if (count >= 3) base = fitRigidTransform(feet[std::size_t(t)], anchors, use).transform;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const Eigen::Vector3d world = base * feet[std::size_t(t)].col(leg);
+      if (g.contact[std::size_t(t)][leg] && !anchored[leg]) {
+        anchors.col(leg) = world;  // touch-down: the foot stays here
+        anchored[leg] = true;
+      } else if (!g.contact[std::size_t(t)][leg]) {
+        anchored[leg] = false;
+      } else {
+        slips.push_back((world - anchors.col(leg)).norm());
+      }
+    }
+    g.base_in_world.push_back(base);
+    const Snapshot s = snapshotFromFeatures(model, config, states[std::size_t(t)], g.contact[std::size_t(t)], g.stance_per_tick[std::size_t(t)], base);
+    g.stable_lp.push_back(s.stable);
+    stable += s.stable;
+  }
+  g.stable_fraction_lp = double(stable) / n;
+  g.distance = g.base_in_world.back().translation().x() - start.x();
+  if (!slips.empty()) {
+    std::sort(slips.begin(), slips.end());
+    g.slip_median = slips[slips.size() / 2];
+    g.slip_max = slips.back();
+  }
+  JointVector previous_velocity = JointVector::Zero();
+  for (int t = 1; t < n; ++t) {
+    const JointVector v = (states[std::size_t(t)].head<kJoints>() - states[std::size_t(t - 1)].head<kJoints>()) / dt;
+    g.max_joint_velocity = std::max(g.max_joint_velocity, v.cwiseAbs().maxCoeff());
+    if (t > 1) g.max_joint_acceleration = std::max(g.max_joint_acceleration, ((v - previous_velocity) / dt).cwiseAbs().maxCoeff());
+    previous_velocity = v;
+  }
+  return g;
+}
+
+}  // namespace lw

@@ -1,0 +1,41 @@
+// Judging a planned walk by its decoded geometry, never by the predicted stance (METHOD.md):
+// contact by hysteresis (a foot lifts above 20 mm over the ground of the others, touches down
+// below 5 mm), the stance sequence that follows from it, the world motion from a rigid fit of
+// the base to the feet in contact, LP stability per tick, joint speeds, slip and travel.
+#pragma once
+#include <vector>
+
+#include "robot_config.h"
+#include "snapshot.h"
+
+namespace lw {
+
+struct ContactHysteresis {
+  double lift_height = 0.020;       // m above the plane of the other feet
+  double touchdown_height = 0.005;  // m
+};
+
+struct WalkGeometry {
+  std::vector<ContactSet> contact;
+  std::vector<Eigen::Isometry3d> base_in_world;
+  std::vector<int> stances_visited;  // from the lift and touch-down events, starting at 0
+  std::vector<int> stance_per_tick;
+  std::vector<bool> stable_lp;
+  std::vector<double> foot_height;   // per tick, the highest foot above the others' plane
+  std::vector<double> swing_clearance;  // per swing: its peak height
+  double stable_fraction_lp = 0;
+  double max_joint_velocity = 0, max_joint_acceleration = 0;  // rad/s, rad/s^2
+  double distance = 0;                                        // base travel along world x, m
+  double slip_median = 0, slip_max = 0;                       // contact feet from their anchors, m
+  bool stances_in_order = false;
+};
+
+// The height of each foot along gravity above the ground the feet stand on, taken as the mean
+// height of the three lowest feet. (Heights above the plane through the other three cannot
+// tell which foot is up: with one foot lifted, two diagonal feet read the same height.)
+std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity);
+
+WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
+                       double tick_hz, const ContactHysteresis& hysteresis = {});
+
+}  // namespace lw

@@ -1,0 +1,68 @@
+// Walking as one optimisation of a whole latent trajectory (paper III-D, Eqs. 5-9; METHOD.md
+// "Locomotion"): Z (ticks x latent) starts as copies of z0 and is moved by gradient steps on a
+// sum of terms (joint velocity and acceleration of the decoded q, stability and stance BCE
+// against a stance target that holds and then ramps from stance to stance, and optional foot
+// terms: ground height, anchored slip and swing clearance). Windows are planned one after
+// another; the world motion comes from a rigid fit of the base to the feet in contact.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "robot_config.h"
+#include "training.h"
+
+namespace lw {
+
+struct WalkOptions {
+  int windows = 3;
+  int ticks_per_window = 400;  // 2 s at 200 Hz: four stance transitions
+  double tick_hz = 200.0;
+  int iterations = 200;        // per window
+  enum class Optimiser { NormalisedDecaying, PlainGd } optimiser = Optimiser::NormalisedDecaying;
+  double step = 2e-2;          // normalised: first step (decays linearly to 0); plain: step size
+  // Weights of the terms (METHOD.md's recommended set); a weight of 0 switches a term off.
+  double velocity_weight = 1e3;      // on per-tick differences of q, rad
+  double acceleration_weight = 1e3;  // on per-tick second differences of q, rad
+  double stability_weight = 100;     // lambda0
+  double stance_weight = 100;        // lambda1 (BCE summed over the 4 bits)
+  double ground_weight = 1e4;        // contact feet on one plane
+  double slip_weight = 1e4;          // pairwise contact-foot distances held from the phase start
+  double clearance_weight = 4e4;     // swing foot at least `clearance` above the contact plane
+  double clearance = 0.06;           // m, over the middle half of each swing
+  double hold_fraction = 0.4;        // of each transition spent holding the current stance
+  int start_ramp_ticks = 100;        // the offset from the real start to decode(z0) ramps out
+  int threads = 2;
+};
+
+struct WalkTick {
+  FeatureVector x;  // decoded state, SI units
+  double p_stable = 0;
+  std::array<double, kStanceOutputs> stance_probability{};
+  std::array<double, kStanceOutputs> stance_target{};
+  int planned_swing_leg = -1;
+};
+
+struct WalkPlan {
+  std::vector<WalkTick> ticks;  // windows * ticks_per_window
+  std::vector<int> iterations_per_window;
+  std::vector<double> loss_per_window;
+  double seconds = 0;
+};
+
+// The start pose: the mean stable training pose of stance 0.
+FeatureVector walkStartPose(const Dataset& data);
+
+WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& options,
+                  const std::function<void(int window, int iteration)>& progress = {});
+
+// The stance target of tick t within a window that starts in `first_stance`: hold the
+// current stance for hold_fraction of each transition, then ramp linearly to the next.
+std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int ticks_per_transition, double hold_fraction);
+
+// The loss of one window and its gradient with respect to Z (latent x ticks), for tests.
+double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const nn::Matrix<float>& z,
+                      const JointVector& q_before_1, const JointVector& q_before_2, int first_stance, const WalkOptions& options,
+                      nn::Matrix<float>* grad_z);
+
+}  // namespace lw

@@ -1,0 +1,34 @@
+// The one OpenGL 3.3 core renderer of LatentWalk, shared by the studio window and by
+// off-screen export: robot meshes placed by forward kinematics, a ground grid, a planar shadow
+// of the collision primitives, and the overlays of a Scene. Needs a current GL context.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "camera.h"
+#include "robot_geometry.h"
+#include "scene.h"
+
+namespace lw::render {
+
+class Renderer {
+ public:
+  // `robot` is drawn; `shadow_casters` (usually primitiveGeometry) casts the ground shadow.
+  Renderer(const RobotGeometry& robot, const RobotGeometry& shadow_casters, const std::string& shader_dir);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Draws into the current framebuffer's viewport (x, y, width, height in pixels).
+  void draw(const Scene& scene, const OrbitCamera& camera, int x, int y, int width, int height);
+  bool fallback() const;
+  const std::string& notice() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+std::string defaultShaderDirectory();  // assets/shaders
+
+}  // namespace lw::render

@@ -1,0 +1,56 @@
+// What the renderer draws of the robot, on the CPU side: the ANYmal C COLLADA meshes loaded
+// with assimp (each texture decoded once, at a quarter resolution), or, when a mesh cannot
+// be loaded, the URDF's collision primitives with a notice saying so.
+#pragma once
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "robot_model.h"
+
+namespace lw::render {
+
+struct MeshData {
+  std::vector<float> vertices;  // interleaved x y z, nx ny nz, u v
+  std::vector<std::uint32_t> indices;
+  int texture = -1;  // index into RobotGeometry::textures, -1 for a plain colour
+  Eigen::Vector3f colour{0.62f, 0.62f, 0.64f};
+  std::size_t vertexCount() const { return vertices.size() / 8; }
+};
+
+struct TextureData {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;  // rows bottom-up, as OpenGL expects
+  std::string source;
+};
+
+struct VisualInstance {
+  int mesh = 0;
+  int body = 0;
+  Eigen::Isometry3d body_to_visual = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+};
+
+struct RobotGeometry {
+  std::vector<MeshData> meshes;
+  std::vector<TextureData> textures;
+  std::vector<VisualInstance> visuals;
+  bool fallback = false;
+  std::string notice;  // why the fallback is shown (empty with the full meshes)
+  std::size_t vertexCount() const;
+  std::size_t triangleCount() const;
+};
+
+// Unit primitives centred at the origin: a box of edge 1, a cylinder of radius 1 and height 1
+// along z, a sphere of radius 1.
+MeshData boxMesh();
+MeshData cylinderMesh(int segments = 24);
+MeshData sphereMesh(int rings = 12, int segments = 24);
+
+// The URDF collision primitives as visuals (also the robot's shadow casters).
+RobotGeometry primitiveGeometry(const lw::RobotModel& model);
+// The full meshes; falls back to primitiveGeometry() with a notice when any mesh fails.
+RobotGeometry loadRobotGeometry(const lw::RobotModel& model, int threads = 2);
+
+}  // namespace lw::render

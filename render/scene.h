@@ -1,0 +1,46 @@
+// A frame's content as plain data: the robot's pose in the world and the overlays drawn with
+// it (support polygon and its shrunk copy, CoM and its ground projection, contact forces,
+// foot targets, a trail). Built from a Snapshot; drawn by Renderer.
+#pragma once
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "robot_model.h"
+#include "snapshot.h"
+
+namespace lw::render {
+
+struct SceneOverlays {
+  std::vector<Eigen::Vector3d> support_polygon;         // world, on the ground
+  std::vector<Eigen::Vector3d> support_polygon_margin;  // shrunk by the margin
+  bool show_com = false;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // world
+  bool com_inside = true;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> forces;  // origin, force (N), world
+  std::vector<Eigen::Vector3d> foot_targets;                        // world
+  std::vector<Eigen::Vector3d> trail;                               // world, oldest first
+};
+
+struct Scene {
+  Eigen::Isometry3d base_in_world = Eigen::Isometry3d::Identity();
+  lw::BodyPoses bodies_in_base;
+  Eigen::Vector3f tint{0.9f, 0.15f, 0.1f};
+  float tint_strength = 0.0f;  // 0: the meshes' own colours
+  SceneOverlays overlays;
+  bool grid = true;
+  bool shadow = true;
+};
+
+struct SceneOptions {
+  bool support_polygon = true;
+  double margin = 0.0;  // area margin of the shrunk polygon (0: none drawn)
+  bool com = true;
+  bool forces = true;
+  bool tint_unstable = true;
+};
+
+// The robot of a snapshot, placed at its base pose, with overlays computed from its geometry.
+Scene sceneFromSnapshot(const lw::RobotModel& model, const lw::Snapshot& snapshot, const SceneOptions& options = {});
+
+}  // namespace lw::render

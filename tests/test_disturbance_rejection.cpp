@@ -1,0 +1,147 @@
+// The disturbance-rejection experiment on a small model: determinism, result shape, Table I, errors.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "disturbance_rejection.h"
+#include "test_support.h"
+
+namespace lw {
+namespace {
+constexpr int kEpisodes = 30;
+constexpr int kTicks = 40;
+
+DisturbanceOptions smallOptions() {
+  DisturbanceOptions o;
+  o.episodes = kEpisodes;
+  o.seed = 7;
+  o.am.ticks = kTicks;
+  o.input_am.ticks = kTicks;
+  o.kpca_landmarks = 200;
+  return o;
+}
+
+const DisturbanceReport& report() {
+  static const DisturbanceReport r =
+      runDisturbanceRejection(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), smallOptions());
+  return r;
+}
+
+// The results without the wall-clock "seconds" of each method, the one field that may differ
+// between two identical runs.
+nlohmann::json withoutTimes(nlohmann::json j) {
+  for (const char* method : {"latent_am", "input_am", "stance_prototype"}) j[method].erase("seconds");
+  return j;
+}
+
+int unstableTestRows() {
+  const Dataset& d = test::smallDataset();
+  int n = 0;
+  for (int i = 0; i < d.rows; ++i) n += d.isTest(i) && !d.stable(i);
+  return n;
+}
+}  // namespace
+
+TEST(DisturbanceRejection, SameSeedSameResults) {
+  const nlohmann::json a = disturbanceResults(report(), test::robotConfig());
+  const DisturbanceReport again =
+      runDisturbanceRejection(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), smallOptions());
+  const nlohmann::json b = disturbanceResults(again, test::robotConfig());
+  EXPECT_EQ(withoutTimes(a).dump(), withoutTimes(b).dump());
+  EXPECT_EQ(report().episode_rows, again.episode_rows);
+  EXPECT_EQ(report().latent_am.trajectories, again.latent_am.trajectories);
+  EXPECT_EQ(report().input_am.trajectories, again.input_am.trajectories);
+  EXPECT_EQ(report().map.embedding, again.map.embedding);
+  EXPECT_EQ(report().map_test_points, again.map_test_points);
+}
+
+TEST(DisturbanceRejection, ResultsHaveTheRightShape) {
+  const nlohmann::json j = disturbanceResults(report(), test::robotConfig());
+  for (const char* method : {"latent_am", "input_am", "stance_prototype"}) {
+    SCOPED_TRACE(method);
+    EXPECT_EQ(j[method]["episodes"].get<int>(), kEpisodes);
+    ASSERT_EQ(j[method]["success_by_margin"].size(), kSuccessMargins.size());
+    auto check = [](const nlohmann::json& w) {
+      const double p = w["p"].get<double>(), lo = w["lo"].get<double>(), hi = w["hi"].get<double>();
+      EXPECT_GE(p, 0.0);
+      EXPECT_LE(p, 1.0);
+      // 1e-12 slack: at p = 0 or 1 wilsonInterval is off by an ulp (see Wilson.EndpointsContainP).
+      EXPECT_LE(lo, p + 1e-12);
+      EXPECT_LE(p, hi + 1e-12);
+      EXPECT_LT(hi - lo, 0.5);  // 30 episodes: the 95 % interval is narrower than that
+      EXPECT_GE(lo, 0.0);
+      EXPECT_LE(hi, 1.0);
+      EXPECT_EQ(w["n"].get<int>(), kEpisodes);
+    };
+    double previous = 2.0;
+    for (const char* m : kSuccessMarginNames) {
+      SCOPED_TRACE(m);
+      check(j[method]["success_by_margin"][m]);
+      // A larger margin is a smaller polygon: success can only fall.
+      const double p = j[method]["success_by_margin"][m]["p"].get<double>();
+      EXPECT_LE(p, previous);
+      previous = p;
+    }
+    for (const char* key : {"success_lp", "success_predicted_contacts", "kin_feasible", "within_joint_limits",
+                            "collision_free", "dyn_feasible_12", "dyn_feasible_7_5", "success_and_feasible"}) {
+      SCOPED_TRACE(key);
+      check(j[method][key]);
+    }
+  }
+  EXPECT_EQ(report().episode_rows.size(), std::size_t(kEpisodes));
+  for (int row : report().episode_rows) {
+    EXPECT_TRUE(test::smallDataset().isTest(row)) << row;
+    EXPECT_FALSE(test::smallDataset().stable(row)) << row;
+  }
+  EXPECT_EQ(report().latent_am.trajectories.size(), std::size_t(kEpisodes));
+  for (std::size_t e = 0; e < report().latent_am.trajectories.size(); ++e) {
+    ASSERT_EQ(report().latent_am.trajectories[e].size(), std::size_t(kTicks + 1));
+    EXPECT_EQ(report().latent_am.trajectories[e][0], test::smallDataset().features(report().episode_rows[e]));
+  }
+  EXPECT_EQ(j["kernel_pca"]["landmarks"].get<int>(), 200);
+  EXPECT_EQ(report().posterior_variance.size(), std::size_t(test::smallModel().latent.latent()));
+  EXPECT_GE(report().motion_fraction_in_active_units, 0.0);
+  EXPECT_LE(report().motion_fraction_in_active_units, 1.0);
+}
+
+TEST(DisturbanceRejection, MoreEpisodesThanUnstableRowsThrows) {
+  DisturbanceOptions o = smallOptions();
+  o.episodes = unstableTestRows() + 1;
+  EXPECT_THROW(runDisturbanceRejection(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), o),
+               std::invalid_argument);
+  o.episodes = 0;
+  EXPECT_THROW(runDisturbanceRejection(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), o),
+               std::invalid_argument);
+}
+
+TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
+  nlohmann::json j = disturbanceResults(report(), test::robotConfig());
+  j["steps"] = kTicks;  // as app/cmd_evaluate.cpp adds before writing table1.md
+  const std::string table = tableOneMarkdown(j);
+  EXPECT_NE(table.find("| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper) | "
+                       "input-AM (paper) |"),
+            std::string::npos);
+  for (const char* m : kSuccessMarginNames) {
+    const std::string prefix = std::string("\n| ") + m + " | ";
+    const auto at = table.find(prefix);
+    ASSERT_NE(at, std::string::npos) << "no row for margin " << m;
+    EXPECT_EQ(table.find(prefix, at + 1), std::string::npos) << "two rows for margin " << m;
+  }
+  // The paper's figures appear in the rows (94.6 at margin 0, 52.0 for input-AM at 31).
+  EXPECT_NE(table.find("| 94.6 | 62.6 |"), std::string::npos);
+  EXPECT_NE(table.find("| 92.6 | 52.0 |"), std::string::npos);
+  EXPECT_NE(table.find(std::to_string(kEpisodes) + " unstable test configurations, 40 ticks"), std::string::npos);
+}
+
+// DISABLED: disturbanceResults() (planner/src/disturbance_rejection.cpp) does not record the
+// number of ticks, but tableOneMarkdown() reads r["steps"] through the const operator[] of
+// nlohmann::json: for a missing key that is an assertion, and undefined behaviour with NDEBUG
+// (Release). Only app/cmd_evaluate.cpp, which adds "steps" itself, calls it safely. Either
+// disturbanceResults should store the step count or tableOneMarkdown should not require it.
+TEST(DisturbanceRejection, ResultsCanBePassedStraightToTableOne) {
+  const nlohmann::json j = disturbanceResults(report(), test::robotConfig());
+  ASSERT_TRUE(j.contains("steps"));  // checked first: calling tableOneMarkdown without it is UB
+  EXPECT_NE(tableOneMarkdown(j).find("40 ticks"), std::string::npos);
+}
+
+}  // namespace lw
