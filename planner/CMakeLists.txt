@@ -3,6 +3,8 @@ add_library(latentwalk_planner STATIC
   src/activation_maximisation.cpp
   src/am_terms.cpp
   src/am_evaluation.cpp
+  src/am_session.cpp
+  src/base_drag.cpp
   src/atomic_file.cpp
   src/dataset.cpp
   src/disturbance_rejection.cpp

@@ -298,8 +298,11 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
   glDepthMask(GL_FALSE);
   r.drawPolygonFill(o.support_polygon, Eigen::Vector4f(status.x(), status.y(), status.z(), 0.22f));
   glDepthMask(GL_TRUE);
+  // The polygon's edges stay visible through the robot standing on it.
+  glDisable(GL_DEPTH_TEST);
   r.drawLoop(o.support_polygon, 0.006, status);
   r.drawLoop(o.support_polygon_margin, 0.004, Eigen::Vector4f(0.9f, 0.6f, 0.0f, 1.0f));
+  glEnable(GL_DEPTH_TEST);
   if (o.show_com) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.translation() = o.com;

@@ -1,0 +1,89 @@
+// Headless screenshot tests of the renderer: named scenes drawn off-screen with OSMesa and
+// compared with the references in screenshots/ (see screenshot_compare.h for the tolerance).
+#include <gtest/gtest.h>
+
+#include "offscreen_context.h"
+#include "renderer.h"
+#include "sampling.h"
+#include "screenshot_compare.h"
+#include "test_support.h"
+
+namespace lw {
+namespace {
+constexpr int kWidth = 640, kHeight = 360;
+
+struct RenderFixture {
+  render::OffscreenContext context{kWidth, kHeight};
+  render::RobotGeometry meshes = render::loadRobotGeometry(test::robotModel());
+  render::RobotGeometry primitives = render::primitiveGeometry(test::robotModel());
+  render::Renderer full{meshes, primitives, render::defaultShaderDirectory()};
+  render::Renderer fallback{primitives, primitives, render::defaultShaderDirectory()};
+};
+
+RenderFixture& fixture() {
+  static RenderFixture f;
+  return f;
+}
+
+Snapshot snapshotFor(int stance, bool want_stable, std::uint64_t seed) {
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
+  Rng rng(seed);
+  for (int attempt = 0; attempt < 10000; ++attempt)
+    if (auto s = drawSnapshot(ctx, stance, rng); s && s->stable == want_stable) return *s;
+  throw std::runtime_error("no such snapshot");
+}
+
+Snapshot nominal() {
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
+  return *nominalSnapshot(ctx);
+}
+
+cv::Mat draw(render::Renderer& renderer, const Snapshot& s, const std::string& camera, double margin = 0) {
+  render::SceneOptions options;
+  options.margin = margin;
+  const render::Scene scene = render::sceneFromSnapshot(test::robotModel(), s, options);
+  render::OrbitCamera cam = render::cameraPreset(camera, Eigen::Vector3d(s.base_position_in_world.x(), s.base_position_in_world.y(), 0.3));
+  renderer.draw(scene, cam, 0, 0, kWidth, kHeight);
+  return fixture().context.readBgr();
+}
+
+void expectMatches(const cv::Mat& img, const std::string& name) {
+  const test::ScreenshotResult r = test::compareWithReference(img, name);
+  EXPECT_TRUE(r.match) << r.message;
+}
+}  // namespace
+
+TEST(RenderScreenshot, NominalStance) {
+  ASSERT_FALSE(fixture().meshes.fallback) << fixture().meshes.notice;
+  expectMatches(draw(fixture().full, nominal(), "three-quarter"), "render-nominal.png");
+}
+
+TEST(RenderScreenshot, UnstablePoseWithSupportPolygonAndCom) {
+  const Snapshot s = snapshotFor(3, false, 11);  // LF in the air, CoM outside the triangle
+  const render::Scene scene = render::sceneFromSnapshot(test::robotModel(), s);
+  EXPECT_FALSE(scene.overlays.com_inside);
+  EXPECT_GT(scene.tint_strength, 0.0f);  // drawn in red
+  EXPECT_EQ(scene.overlays.support_polygon.size(), 3u);
+  expectMatches(draw(fixture().full, s, "front", 0.31), "render-unstable.png");
+}
+
+TEST(RenderScreenshot, WalkFrameThreeQuarter) {
+  const Snapshot s = snapshotFor(5, true, 5);  // RH swinging, stable
+  expectMatches(draw(fixture().full, s, "three-quarter"), "render-walk-frame.png");
+}
+
+TEST(RenderScreenshot, PrimitiveFallback) {
+  expectMatches(draw(fixture().fallback, nominal(), "side"), "render-fallback.png");
+}
+
+TEST(RenderScreenshot, ImageIsNotBlank) {
+  // A guard against a reference that was itself captured blank.
+  const cv::Mat img = draw(fixture().full, nominal(), "front");
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(img, mean, stddev);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 20.0);
+}
+
+}  // namespace lw
