@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LATENTWALK_WERROR "Treat warnings as errors (CI)" OFF)
 option(LATENTWALK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LATENTWALK_FUZZ "Build the libFuzzer targets (clang; checksums are skipped in this build)" OFF)
 
 add_library(latentwalk_warnings INTERFACE)
 # GCC 12 at -O3 reports false stringop/restrict/array-bounds warnings inside libstdc++
@@ -20,6 +21,11 @@ add_library(latentwalk_warnings INTERFACE)
 # AVX-512 intrinsics Eigen uses: those stay warnings only.
 target_compile_options(latentwalk_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
   $<$<BOOL:${LATENTWALK_WERROR}>:-Werror -Wno-error=stringop-overflow -Wno-error=restrict -Wno-error=array-bounds -Wno-error=maybe-uninitialized>)
+if(LATENTWALK_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(LATENTWALK_FUZZING)
+endif()
 if(LATENTWALK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,6 +52,8 @@ add_subdirectory(widgets)
 add_subdirectory(app)
 
 include(CTest)
-if(BUILD_TESTING)
+if(LATENTWALK_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

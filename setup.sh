@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # LatentWalk set-up on Debian 12: installs the missing Debian packages, configures and builds,
 # then runs the main job (default) or the test suite (`./setup.sh test`).
-#   ./setup.sh          build, then generate the dataset (out/dataset.lwds) and print its summary
+#   ./setup.sh          build, then the whole tool on the default model (assets/models/default.lwmodel):
+#                       generate the dataset, the disturbance-rejection experiment (Table I and
+#                       figures), a planned walk, its Bullet check, a rendered video, and the studio
+#                       (a window when $DISPLAY is set, otherwise its headless demo); outputs in out/
 #   ./setup.sh test     build (warnings as errors), then run every test with ctest
 set -euo pipefail
 cd "$(dirname "$0")"
 mode="${1:-main}"
 
 packages=(build-essential cmake pkg-config libeigen3-dev liburdfdom-dev coinor-libclp-dev libbullet-dev
-          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev)
+          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libspectra-dev libassimp-dev
+          libosmesa6-dev libopencv-dev libglfw3-dev libimgui-dev libstb-dev xvfb xauth)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -26,7 +30,19 @@ case "$mode" in
   main)
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
     cmake --build build -j "$jobs"
-    ./build/latentwalk generate --threads "$jobs" --out out/dataset.lwds
+    lw=./build/latentwalk
+    echo "== 1/6 dataset (paper IV-A)"
+    $lw generate --threads "$jobs" --out out/dataset.lwds
+    echo "== 2/6 disturbance rejection with the default model assets/models/default.lwmodel (paper IV-C)"
+    $lw evaluate --data out/dataset.lwds --out out/evaluate --save-trajectories 3 --threads "$jobs"
+    echo "== 3/6 walk planned in latent space (paper IV-D)"
+    $lw walk --out out/walk --threads "$jobs"
+    echo "== 4/6 the walk tracked in Bullet"
+    $lw simulate --trajectory out/walk/trajectory.csv --out out/simulate
+    echo "== 5/6 video of the walk"
+    $lw render --trajectory out/walk/trajectory.csv --out out/render --no-png
+    echo "== 6/6 studio"
+    if $lw studio --help > /dev/null 2>&1; then $lw studio --data out/dataset.lwds --out out/demo; fi
     ;;
   test)
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLATENTWALK_WERROR=ON > /dev/null

@@ -11,5 +11,6 @@ void addEvaluateCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addWalkCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
+void addStudioCommand(CLI::App& app);  // studio window, or headless replay and demo
 
 }  // namespace lw::app

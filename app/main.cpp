@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   lw::app::addRenderCommand(app);
   lw::app::addSimulateCommand(app);
   lw::app::addBenchCommand(app);
+  lw::app::addStudioCommand(app);
   lw::app::installInterruptHandler();
   try {
     app.parse(argc, argv);

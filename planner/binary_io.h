@@ -49,8 +49,10 @@ class BinaryReader {
     std::uint64_t stored;
     std::memcpy(&stored, data_.data() + data_.size() - 8, 8);
     end_ = data_.size() - 8;
+#ifndef LATENTWALK_FUZZING  // fuzzers skip the checksum so that mutations reach the parser
     if (fnv1a64(data_.data(), end_) != stored)
       throw BinaryFormatError("'" + origin_ + "' is corrupt or truncated (checksum mismatch)");
+#endif
   }
   void bytes(void* p, std::size_t n) {
     if (n > remaining()) throw BinaryFormatError("'" + origin_ + "' is truncated");

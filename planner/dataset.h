@@ -73,6 +73,8 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
 
 void writeDataset(const std::string& path, const Dataset& data);
 Dataset readDataset(const std::string& path);
+// The same from the bytes of a file (`origin` names it in messages).
+Dataset parseDataset(const std::string& bytes, const std::string& origin);
 void writeDatasetCsv(const std::string& path, const Dataset& data);
 
 }  // namespace lw

@@ -18,6 +18,7 @@ void writeModel(const std::string& path, const TrainedModel& model);
 // Throws ModelFileError for a corrupt, truncated or other-version file, and for a model made
 // for another robot config (unless expected_config_hash is 0).
 TrainedModel readModel(const std::string& path, std::uint64_t expected_config_hash);
+TrainedModel parseModel(const std::string& bytes, const std::string& origin, std::uint64_t expected_config_hash);
 // assets/models/default.lwmodel
 std::string defaultModelPath();
 

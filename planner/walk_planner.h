@@ -4,6 +4,8 @@
 // against a stance target that holds and then ramps from stance to stance, and optional foot
 // terms: ground height, anchored slip and swing clearance). Windows are planned one after
 // another; the world motion comes from a rigid fit of the base to the feet in contact.
+// The foot terms hold the decoded gravity direction and the slip anchors fixed within one
+// gradient evaluation (a stop-gradient): their gradients flow through the joint angles only.
 #pragma once
 #include <functional>
 #include <string>
@@ -31,7 +33,8 @@ struct WalkOptions {
   double clearance_weight = 4e4;     // swing foot at least `clearance` above the contact plane
   double clearance = 0.06;           // m, over the middle half of each swing
   double hold_fraction = 0.4;        // of each transition spent holding the current stance
-  int start_ramp_ticks = 100;        // the offset from the real start to decode(z0) ramps out
+  int start_ramp_ticks = 100;
+  int contact_ramp_ticks = 30;       // contact terms fade in after touch-down and out before lift-off        // the offset from the real start to decode(z0) ramps out
   int threads = 2;
 };
 

@@ -14,6 +14,7 @@ set(LATENTWALK_TEST_SOURCES
   test_statics.cpp
   test_support_polygon.cpp
   test_training.cpp
+  test_walk.cpp
   test_wilson.cpp
   test_am_evaluation.cpp
   test_activation_maximisation.cpp

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+
+#include <fstream>
 #include <sstream>
 
 #include "robot_config.h"
@@ -63,5 +66,17 @@ TEST(RobotConfig, HashFollowsValuesOnly) {
   EXPECT_NE(parseRobotConfig(replaced(text, "\"friction_coefficient\": {\"value\": 0.5", "\"friction_coefficient\": {\"value\": 0.6"), "f").hash, h);
   // A comment ("source") changes nothing the robot does.
   EXPECT_EQ(parseRobotConfig(replaced(text, "standard gravity", "gravity"), "s").hash, h);
+}
+}  // namespace lw
+
+namespace lw {
+// Regression (found by fuzz_robot_config): a number too large for a double made nlohmann-json
+// throw out_of_range, which escaped as an uncaught exception.
+TEST(RobotConfig, HugeNumberIsAnErrorNotACrash) {
+  std::ifstream in(std::string(LATENTWALK_SOURCE_DIR) + "/tests/regression/robot_config_huge_number.json", std::ios::binary);
+  ASSERT_TRUE(in);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THROW(parseRobotConfig(text, "regression"), RobotConfigError);
+  EXPECT_THROW(parseRobotConfig("1e999999", "regression"), RobotConfigError);
 }
 }  // namespace lw

@@ -179,6 +179,10 @@ Dataset readDataset(const std::string& path) {
   } catch (const std::exception& e) {
     throw DatasetError(e.what());
   }
+  return parseDataset(bytes, path);
+}
+
+Dataset parseDataset(const std::string& bytes, const std::string& path) {
   try {
     BinaryReader r(bytes, path);
     r.verifyChecksum();

@@ -92,6 +92,10 @@ TrainedModel readModel(const std::string& path, std::uint64_t expected_config_ha
   } catch (const std::exception& e) {
     throw ModelFileError(e.what());
   }
+  return parseModel(bytes, path, expected_config_hash);
+}
+
+TrainedModel parseModel(const std::string& bytes, const std::string& path, std::uint64_t expected_config_hash) {
   try {
     BinaryReader r(bytes, path);
     char magic[8];

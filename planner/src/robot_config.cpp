@@ -42,7 +42,7 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for huge numbers
     throw RobotConfigError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!root.is_object()) throw RobotConfigError(origin + ": top level must be an object");

@@ -109,6 +109,23 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
       forwardKinematics(robot, q[std::size_t(t)], feet[std::size_t(t)], &jac[std::size_t(t)]);
       swing[std::size_t(t)] = plannedSwingLeg(first_stance, t, per_transition, o.hold_fraction);
     }
+    // Contact terms of a foot fade in over contact_ramp_ticks after it touches down and out
+    // before it lifts (a one-tick switch gave 12-14 rad/s spikes, METHOD.md).
+    std::vector<std::array<double, kLegs>> contact_weight(static_cast<std::size_t>(n));
+    for (int leg = 0; leg < kLegs; ++leg) {
+      int last_change = -1000000;
+      for (int t = 0; t < n; ++t) {
+        if (t > 0 && (swing[std::size_t(t)] == leg) != (swing[std::size_t(t - 1)] == leg)) last_change = t;
+        contact_weight[std::size_t(t)][std::size_t(leg)] = double(t - last_change);
+      }
+      int next_change = 1000000;
+      for (int t = n - 1; t >= 0; --t) {
+        if (t + 1 < n && (swing[std::size_t(t)] == leg) != (swing[std::size_t(t + 1)] == leg)) next_change = t + 1;
+        double& w = contact_weight[std::size_t(t)][std::size_t(leg)];
+        w = swing[std::size_t(t)] == leg ? 0.0
+                                         : std::clamp(std::min(w, double(next_change - t)) / std::max(1, o.contact_ramp_ticks), 0.0, 1.0);
+      }
+    }
     int phase_start = 0;
     for (int t = 0; t < n; ++t) {
       if (t > 0 && swing[std::size_t(t)] != swing[std::size_t(t - 1)]) phase_start = t;
@@ -123,11 +140,12 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
         if (leg != swing[std::size_t(t)]) contact.push_back(leg);
       double mean_h = 0;
       for (int leg : contact) mean_h += up.dot(p.col(leg)) / double(contact.size());
+      const auto& cw = contact_weight[std::size_t(t)];
       if (o.ground_weight > 0)
         for (int leg : contact) {
-          const double d = up.dot(p.col(leg)) - mean_h;
-          loss += o.ground_weight * d * d;
-          dp[std::size_t(leg)] += 2 * o.ground_weight * d * up;
+          const double d = up.dot(p.col(leg)) - mean_h, w = o.ground_weight * cw[std::size_t(leg)];
+          loss += w * d * d;
+          dp[std::size_t(leg)] += 2 * w * d * up;
         }
       if (o.clearance_weight > 0 && swing[std::size_t(t)] >= 0) {
         // Middle half of this swing: the swing lasts one transition's worth of ticks.
@@ -150,10 +168,10 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
             const Eigen::Vector3d d = p.col(a) - p.col(b);
             const double len = d.norm(), ref = (anchor.col(a) - anchor.col(b)).norm();
             if (len < 1e-9) continue;
-            const double e = len - ref;
-            loss += o.slip_weight * e * e;
-            dp[std::size_t(a)] += 2 * o.slip_weight * e * d / len;
-            dp[std::size_t(b)] -= 2 * o.slip_weight * e * d / len;
+            const double e = len - ref, w = o.slip_weight * std::min(cw[std::size_t(a)], cw[std::size_t(b)]);
+            loss += w * e * e;
+            dp[std::size_t(a)] += 2 * w * e * d / len;
+            dp[std::size_t(b)] -= 2 * w * e * d / len;
           }
       }
       for (int leg = 0; leg < kLegs; ++leg)

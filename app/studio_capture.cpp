@@ -1,0 +1,84 @@
+#include "studio_capture.h"
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/core.hpp>
+
+#include "atomic_file.h"
+#include "gl.h"
+#include "random.h"
+#include "studio_session.h"
+
+namespace lw::app {
+
+cv::Mat readWindowBgr(int width, int height) {
+  cv::Mat img(height, width, CV_8UC3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_BGR, GL_UNSIGNED_BYTE, img.data);
+  cv::flip(img, img, 0);
+  return img;
+}
+
+void stopRecording(StudioState& s) {
+  s.recording = false;
+  if (!s.video) return;
+  try {
+    s.video->finish();
+    showToast(s, "Recorded " + std::to_string(s.video->frames()) + " frames to " + s.video_path);
+    std::printf("Wrote %s (%d frames)\n", s.video_path.c_str(), s.video->frames());
+  } catch (const std::exception& e) {
+    showToast(s, std::string("Video not written: ") + e.what(), 6.0);
+  }
+  s.video.reset();
+}
+
+void serviceCapture(StudioState& s, int width, int height, const std::string& out_dir, double fps) {
+  if (s.screenshot_requested) {
+    s.screenshot_requested = false;
+    const std::string path = out_dir + "/screenshot-" + std::to_string(++s.screenshots_taken) + ".png";
+    try {
+      std::filesystem::create_directories(out_dir);
+      render::writePng(path, readWindowBgr(width, height));
+      showToast(s, "Screenshot: " + path);
+      std::printf("Wrote %s\n", path.c_str());
+    } catch (const std::exception& e) {
+      showToast(s, std::string("Screenshot not written: ") + e.what(), 6.0);
+    }
+  }
+  if (s.recording && !s.video) {
+    s.video_path = out_dir + "/session-" + std::to_string(++s.recordings) + ".mp4";
+    try {
+      std::error_code ec;
+      std::filesystem::create_directories(out_dir, ec);
+      s.video = std::make_unique<render::VideoExport>(s.video_path, fps, width & ~1, height & ~1);
+      showToast(s, "Recording to " + s.video_path);
+    } catch (const std::exception& e) {
+      s.recording = false;
+      showToast(s, std::string("Cannot record: ") + e.what(), 6.0);
+    }
+  }
+  if (s.recording && s.video) {
+    try {
+      cv::Mat img = readWindowBgr(width, height);
+      s.video->add(img(cv::Rect(0, 0, width & ~1, height & ~1)).clone());
+    } catch (const std::exception& e) {
+      s.video.reset();
+      s.recording = false;
+      showToast(s, std::string("Recording stopped: ") + e.what(), 6.0);
+    }
+  }
+  if (!s.recording && s.video) stopRecording(s);
+}
+
+void autoPerturb(StudioState& s, std::uint64_t seed) {
+  Rng rng(seed);
+  const double a = rng.uniform(0, 2 * M_PI), r = rng.uniform(0.12, 0.3);
+  resetToNominal(s);
+  const Eigen::Vector3d anchor = s.current.base_position_in_world;
+  beginDrag(s, anchor);
+  updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));
+  endDrag(s);
+  if (!s.am) startAm(s);
+}
+
+}  // namespace lw::app

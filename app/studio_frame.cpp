@@ -1,0 +1,337 @@
+#include "studio_frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "help_overlay.h"
+#include "kinematics.h"
+#include "latent_map.h"
+#include "live_plots.h"
+#include "scene.h"
+#include "stance_picker.h"
+#include "status_bar.h"
+#include "studio_session.h"
+#include "timeline.h"
+#include "widget_style.h"
+
+namespace lw::app {
+namespace {
+
+constexpr float kStatusBarHeight = 26.0f;
+constexpr float kPanelWidthFraction = 0.34f;
+constexpr float kPanelMinWidth = 380.0f;
+constexpr float kBodyPickRadiusFraction = 0.16f;  // of the viewport height, around the base
+constexpr double kOrbitRadPerPixel = 0.008;
+
+Eigen::Matrix4d viewProjection(const StudioState& s, const StudioLayout& l) {
+  const double aspect = double(l.viewport_w) / std::max(1.0, double(l.viewport_h));
+  return (s.camera.projection(aspect) * s.camera.view()).cast<double>();
+}
+
+// The ray under a window pixel hits the horizontal plane z = height at the returned point.
+std::optional<Eigen::Vector3d> pickOnPlane(const StudioState& s, const StudioLayout& l, float mx, float my, double height) {
+  const Eigen::Matrix4d inv = viewProjection(s, l).inverse();
+  const double nx = 2.0 * mx / l.viewport_w - 1.0, ny = 1.0 - 2.0 * my / l.viewport_h;
+  Eigen::Vector4d a = inv * Eigen::Vector4d(nx, ny, -1, 1), b = inv * Eigen::Vector4d(nx, ny, 1, 1);
+  const Eigen::Vector3d p0 = a.head<3>() / a.w(), p1 = b.head<3>() / b.w();
+  const Eigen::Vector3d d = p1 - p0;
+  if (std::abs(d.z()) < 1e-9) return std::nullopt;
+  const double t = (height - p0.z()) / d.z();
+  if (t < 0 || !std::isfinite(t)) return std::nullopt;
+  return p0 + t * d;
+}
+
+const std::vector<widgets::Shortcut>& shortcuts() {
+  static const std::vector<widgets::Shortcut> list{
+      {"Left drag on body", "drag-perturb: move the base, feet stay"},
+      {"Release", "latent-AM recovers at 200 Hz (if unstable)"},
+      {"Left drag elsewhere", "orbit the camera"},
+      {"Right drag / wheel", "pan / zoom"},
+      {"Space", "run AM from the current pose"},
+      {"I", "switch latent-AM / input-AM"},
+      {"C", "map colours: stance / stable"},
+      {"R", "reset to the nominal stance"},
+      {"T", "play / pause the walk plan"},
+      {"F9", "start / stop recording (MP4)"},
+      {"F12 or P", "screenshot (PNG)"},
+      {"H or F1", "this help"},
+      {"Esc", "quit"},
+  };
+  return list;
+}
+
+void handleKeys(StudioState& s, const StudioInput& in) {
+  for (int k : in.keys_pressed) {
+    switch (k) {
+      case kKeyHelp: s.show_help = !s.show_help; break;
+      case kKeyScreenshot: s.screenshot_requested = true; break;
+      case kKeyRecord: s.recording = !s.recording; break;
+      case kKeyReset: resetToNominal(s); break;
+      case kKeyAmSpace:
+        s.am_space = s.am_space == AmSpace::Latent ? AmSpace::Input : AmSpace::Latent;
+        showToast(s, s.am_space == AmSpace::Latent ? "Latent-AM" : "Input-AM");
+        break;
+      case kKeyColouring: s.colour_by_stance = !s.colour_by_stance; break;
+      case kKeyPlay:
+        if (s.walk) s.show_walk = true, s.walk_playing = !s.walk_playing;
+        break;
+      case kKeyQuit: s.quit = true; break;
+      default: break;
+    }
+  }
+}
+
+void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayout& l) {
+  const bool inside = in.mouse_x >= 0 && in.mouse_y >= 0 && in.mouse_x < l.viewport_w && in.mouse_y < l.viewport_h;
+  const bool over_ui = ImGui::GetIO().WantCaptureMouse;
+  const double base_h = s.current.base_position_in_world.z();
+  const bool pressed = in.mouse_down[0] && !s.dragging && !s.orbiting;
+  if (pressed && inside && !over_ui && !s.show_walk && !s.last_down_left) {
+    const ImVec2 b = worldToWindow(s, s.current.base_position_in_world, int(l.panel_x + l.panel_w), int(l.viewport_h + l.status_h));
+    const float dx = in.mouse_x - b.x, dy = in.mouse_y - b.y;
+    const float r = kBodyPickRadiusFraction * l.viewport_h;
+    auto hit = pickOnPlane(s, l, in.mouse_x, in.mouse_y, base_h);
+    if (dx * dx + dy * dy < r * r && hit) beginDrag(s, *hit);
+    else s.orbiting = true;
+  }
+  if (s.dragging) {
+    if (in.mouse_down[0]) {
+      if (auto p = pickOnPlane(s, l, in.mouse_x, in.mouse_y, s.drag_start.base_position_in_world.z())) updateDrag(s, *p);
+    } else {
+      endDrag(s);
+    }
+  }
+  if (s.orbiting) {
+    if (in.mouse_down[0]) s.camera.orbit(-(in.mouse_x - s.last_mouse_x) * kOrbitRadPerPixel, (in.mouse_y - s.last_mouse_y) * kOrbitRadPerPixel);
+    else s.orbiting = false;
+  }
+  if (in.mouse_down[1] && s.last_down_right && inside && !over_ui)
+    s.camera.pan(-(in.mouse_x - s.last_mouse_x) / l.viewport_h, (in.mouse_y - s.last_mouse_y) / l.viewport_h);
+  if (in.wheel != 0 && inside && !over_ui) s.camera.zoom(std::pow(0.9, double(in.wheel)));
+  s.last_mouse_x = in.mouse_x, s.last_mouse_y = in.mouse_y;
+  s.last_down_left = in.mouse_down[0];
+  s.last_down_right = in.mouse_down[1];
+}
+
+void drawViewport(StudioState& s, const StudioLayout& l, render::Renderer& renderer) {
+  const Snapshot& pose = s.show_walk && s.walk ? s.walk->ticks[std::size_t(s.walk_tick)].state : s.current;
+  render::SceneOptions options;
+  options.tint_unstable = false;
+  render::Scene scene = render::sceneFromSnapshot(s.robot.model, pose, options);
+  if (!pose.stable) {
+    scene.tint = Eigen::Vector3f(0.95f, 0.12f, 0.08f);
+    scene.tint_strength = 0.55f;
+  }
+  scene.overlays.trail = s.com_trail;
+  s.camera.target.head<2>() = 0.9 * s.camera.target.head<2>() + 0.1 * pose.base_position_in_world.head<2>();
+  if (s.camera_snap) s.camera.target.head<2>() = pose.base_position_in_world.head<2>(), s.camera_snap = false;
+  renderer.draw(scene, s.camera, 0, int(l.status_h), int(l.viewport_w), int(l.viewport_h));
+}
+
+void viewportOverlay(StudioState& s, const StudioLayout& l) {
+  ImGui::SetNextWindowPos(ImVec2(12, 12));
+  ImGui::SetNextWindowBgAlpha(0.82f);
+  ImGui::Begin("##indicator", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+  const bool showing_walk = s.show_walk && s.walk;
+  const Snapshot& pose = showing_walk ? s.walk->ticks[std::size_t(s.walk_tick)].state : s.current;
+  const double p = showing_walk ? s.walk->ticks[std::size_t(s.walk_tick)].p_stable : s.p_stable;
+  const bool stable_pred = p >= 0.5;
+  ImGui::TextDisabled("STABILITY");
+  ImGui::PushStyleColor(ImGuiCol_PlotHistogram, widgets::toVec4(widgets::stableColour(stable_pred)));
+  char label[48];
+  std::snprintf(label, sizeof label, "p_stable %.3f", p);
+  ImGui::ProgressBar(float(p), ImVec2(220, 18), s.model ? label : "no model");
+  ImGui::PopStyleColor();
+  ImGui::TextColored(widgets::toVec4(widgets::stableColour(pose.stable)), "LP verdict: %s", pose.stable ? "STABLE" : "UNSTABLE");
+  if (s.dragging) ImGui::TextColored(ImVec4(1, 0.8f, 0.4f, 1), s.drag_clamped ? "dragging (clamped: out of reach)" : "dragging");
+  else if (s.am)
+    ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "%s running  t = %.3f s", s.am_space == AmSpace::Latent ? "latent-AM" : "input-AM",
+                       s.am_tick / kStudioTickHz);
+  else if (s.am_done && s.recovered_tick >= 0)
+    ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.6f, 1), "recovered in %.3f s (max %.1f rad/s)", s.recovered_tick / kStudioTickHz,
+                       s.max_velocity_episode);
+  else if (s.am_done)
+    ImGui::TextColored(ImVec4(1, 0.55f, 0.45f, 1), "AM stopped without an LP-stable pose");
+  else if (showing_walk)
+    ImGui::TextDisabled("walk plan, tick %d", s.walk_tick);
+  else
+    ImGui::TextDisabled("drag the body to perturb");
+  if (!s.model_message.empty()) {
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(320);
+    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "%s", s.model_message.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  ImGui::End();
+  if (!s.toast.empty() && s.clock < s.toast_until) {
+    ImGui::SetNextWindowPos(ImVec2(l.viewport_w * 0.5f, l.viewport_h - 16), ImGuiCond_Always, ImVec2(0.5f, 1.0f));
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    ImGui::Begin("##toast", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+    ImGui::TextUnformatted(s.toast.c_str());
+    ImGui::End();
+  }
+  if (s.recording) {
+    ImGui::GetForegroundDrawList()->AddCircleFilled(ImVec2(l.viewport_w - 22, 22), 8, IM_COL32(230, 40, 40, 255));
+    ImGui::GetForegroundDrawList()->AddText(ImVec2(l.viewport_w - 62, 14), IM_COL32(230, 40, 40, 255), "REC");
+  }
+}
+
+void sectionHeader(const char* text) {
+  ImGui::Spacing();
+  ImGui::TextColored(ImVec4(0.55f, 0.75f, 0.95f, 1), "%s", text);
+  ImGui::Separator();
+}
+
+void rightPanel(StudioState& s, const StudioLayout& l) {
+  ImGui::SetNextWindowPos(ImVec2(l.panel_x, 0));
+  ImGui::SetNextWindowSize(ImVec2(l.panel_w, l.viewport_h));
+  ImGui::Begin("##panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                                       ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const float w = ImGui::GetContentRegionAvail().x;
+  ImGui::Text("LatentWalk Studio");
+  ImGui::SameLine(w - 150);
+  ImGui::TextDisabled("ANYmal C  |  200 Hz AM");
+  sectionHeader("Latent space (kernel PCA of test poses)");
+  widgets::LatentMapView view;
+  view.points = &s.map_points;
+  view.colour_by_stance = s.colour_by_stance;
+  view.has_current = s.has_z && !s.map_points.empty();
+  view.current = s.z_now;
+  view.trail = &s.z_trail;
+  view.message = s.map_message;
+  const float map_h = std::clamp(l.viewport_h * 0.30f, 120.0f, 300.0f);
+  const widgets::LatentMapEvents map_events = widgets::latentMap("map", view, ImVec2(w, map_h));
+  if (map_events.picked >= 0) loadMapPoint(s, map_events.picked);
+  if (ImGui::RadioButton("by stance", s.colour_by_stance)) s.colour_by_stance = true;
+  ImGui::SameLine();
+  if (ImGui::RadioButton("stable / unstable", !s.colour_by_stance)) s.colour_by_stance = false;
+  ImGui::SameLine(w - 86);
+  ImGui::TextDisabled("%zu poses", s.map_points.size());
+
+  sectionHeader("Activation maximisation");
+  int space = s.am_space == AmSpace::Latent ? 0 : 1;
+  ImGui::RadioButton("latent-AM", &space, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("input-AM", &space, 1);
+  s.am_space = space == 0 ? AmSpace::Latent : AmSpace::Input;
+  ImGui::SameLine(w - 196);
+  if (ImGui::Button("Recover", ImVec2(64, 0))) startAm(s);
+  ImGui::SameLine();
+  if (ImGui::Button("Reset", ImVec2(56, 0))) resetToNominal(s);
+  ImGui::SameLine();
+  ImGui::PushStyleColor(ImGuiCol_Button, s.recording ? ImVec4(0.75f, 0.18f, 0.16f, 1) : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+  if (ImGui::Button(s.recording ? "Stop" : "Record", ImVec2(58, 0))) s.recording = !s.recording;
+  ImGui::PopStyleColor();
+
+  sectionHeader("Stance goal (adds a stance term to the AM loss)");
+  widgets::StancePickerView sv;
+  sv.goal = s.goal_stance;
+  sv.predicted = s.predicted_stance;
+  const int picked = widgets::stancePicker("stances", sv, (w - 18) / 4.0f);
+  if (picked >= 0) setGoalStance(s, picked);
+
+  sectionHeader("Live plots (robot time, last 3 s)");
+  const float plot_h = std::clamp((l.viewport_h - ImGui::GetCursorPosY() - (s.walk ? 70 : 16)) / 3.0f - 5, 40.0f, 110.0f);
+  widgets::PlotView pp;
+  pp.title = "p_stable";
+  pp.series = {{"", &s.hist_p_stable, IM_COL32(90, 200, 140, 255)}};
+  pp.limit = 0.5f;
+  pp.limit_label = "0.5";
+  pp.capacity = kPlotCapacity;
+  widgets::linePlot("p", pp, ImVec2(w, plot_h));
+  widgets::PlotView pv;
+  pv.title = "max joint velocity (rad/s)";
+  pv.series = {{"", &s.hist_velocity, IM_COL32(120, 170, 250, 255)}};
+  pv.y_max = 1;
+  pv.auto_max = true;
+  pv.limit = float(kJointVelocityLimit);
+  pv.limit_label = "limit 12 rad/s";
+  pv.capacity = kPlotCapacity;
+  widgets::linePlot("v", pv, ImVec2(w, plot_h));
+  widgets::PlotView pl;
+  pl.title = "loss terms";
+  pl.series = {{"stability", &s.hist_loss_stability, IM_COL32(240, 170, 80, 255)},
+               {"stance", &s.hist_loss_stance, IM_COL32(200, 120, 230, 255)}};
+  pl.y_max = 0.5f;
+  pl.auto_max = true;
+  pl.capacity = kPlotCapacity;
+  widgets::linePlot("l", pl, ImVec2(w, plot_h));
+
+  if (s.walk) {
+    sectionHeader("Walk plan (out/walk/trajectory.csv)");
+    if (ImGui::Checkbox("show", &s.show_walk)) s.camera_snap = true;
+    ImGui::SameLine();
+    const auto& tick = s.walk->ticks[std::size_t(s.walk_tick)];
+    const widgets::TimelineEvents te =
+        widgets::timeline("walk", s.walk_tick, int(s.walk->ticks.size()), tick.time - s.walk->ticks.front().time, s.walk_playing);
+    if (te.toggle_play) {
+      s.show_walk = true;
+      s.walk_playing = !s.walk_playing;
+      if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_tick = 0;
+      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
+    }
+    if (te.scrubbed_to >= 0) {
+      s.show_walk = true;
+      s.walk_tick = te.scrubbed_to;
+      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
+    }
+  }
+  ImGui::End();
+}
+
+}  // namespace
+
+StudioLayout studioLayout(int width, int height) {
+  StudioLayout l;
+  l.status_h = kStatusBarHeight;
+  l.panel_w = std::min(float(width) * 0.6f, std::max(kPanelMinWidth, float(width) * kPanelWidthFraction));
+  l.panel_x = float(width) - l.panel_w;
+  l.viewport_w = l.panel_x;
+  l.viewport_h = std::max(1.0f, float(height) - l.status_h);
+  return l;
+}
+
+ImVec2 worldToWindow(const StudioState& s, const Eigen::Vector3d& p, int width, int height) {
+  const StudioLayout l = studioLayout(width, height);
+  const Eigen::Vector4d c = viewProjection(s, l) * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  if (c.w() <= 0) return ImVec2(-1, -1);
+  return ImVec2(float((c.x() / c.w() + 1) * 0.5 * l.viewport_w), float((1 - c.y() / c.w()) * 0.5 * l.viewport_h));
+}
+
+void studioFrame(StudioState& s, const StudioInput& input, int width, int height, render::Renderer& renderer) {
+  const StudioLayout l = studioLayout(width, height);
+  handleKeys(s, input);
+  handleViewportMouse(s, input, l);
+  advanceStudio(s, input.dt);
+  drawViewport(s, l, renderer);
+  viewportOverlay(s, l);
+  rightPanel(s, l);
+  widgets::StatusBarView sb;
+  char left[256];
+  if (s.dragging)
+    std::snprintf(left, sizeof left, "Dragging: base offset %.0f mm", 1000 * (s.current.base_position_in_world - s.drag_start.base_position_in_world).head<2>().norm());
+  else if (s.am)
+    std::snprintf(left, sizeof left, "%s: tick %d, p_stable %.3f", s.am_space == AmSpace::Latent ? "Latent-AM" : "Input-AM", s.am_tick, s.p_stable);
+  else if (s.am_done)
+    std::snprintf(left, sizeof left, "Last AM: p_stable %.3f -> %.3f, LP %s -> %s, %s", s.p_before, s.p_after,
+                  s.lp_before ? "stable" : "unstable", s.lp_after ? "stable" : "unstable",
+                  s.recovered_tick >= 0 ? ("stable after " + std::to_string(s.recovered_tick * 5) + " ms").c_str() : "not recovered");
+  else
+    std::snprintf(left, sizeof left, "Ready. Drag the robot's body to perturb it.");
+  sb.left = left;
+  char right[160];
+  std::snprintf(right, sizeof right, "%s  |  %s  |  %.1f fps", s.am_space == AmSpace::Latent ? "latent-AM" : "input-AM",
+                s.geometry_notice.empty() ? "meshes" : "primitives", s.fps);
+  sb.right = right;
+  if (!s.map_message.empty() && s.model) sb.warning = "no latent map";
+  if (!s.model_message.empty()) sb.warning = "no model";
+  if (widgets::statusBar(sb, ImVec2(0, l.viewport_h), ImVec2(float(width), l.status_h))) s.show_help = !s.show_help;
+  if (s.show_help) s.show_help = widgets::helpOverlay(shortcuts(), ImVec2(float(width), float(height)));
+}
+
+}  // namespace lw::app

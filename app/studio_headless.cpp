@@ -1,0 +1,317 @@
+#include "studio_headless.h"
+
+#include <imgui.h>
+
+#include <backends/imgui_impl_opengl3.h>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "gl.h"
+#include "offscreen_context.h"
+#include "robot_geometry.h"
+#include "studio_capture.h"
+#include "studio_frame.h"
+#include "studio_session.h"
+#include "widget_style.h"
+
+namespace lw::app {
+namespace {
+
+constexpr double kHeadlessFps = 30.0;  // simulated wall clock: one frame is 1/30 s
+
+// The built-in demo: settle, drag the body sideways until it tips, release, let AM recover.
+const char* kDemoScript = R"(# built-in demo of `latentwalk studio` without a display
+pose 1
+wait 8
+screenshot frame-1-start.png
+record start
+wait 10
+drag-body-m 0.10 -0.12 24
+wait 6
+screenshot frame-2-dragged.png
+up
+wait 12
+screenshot frame-3-recovering.png
+wait-am 120
+wait 20
+screenshot frame-4-recovered.png
+record stop
+)";
+
+int keyCode(const std::string& name) {
+  if (name == "H" || name == "F1") return kKeyHelp;
+  if (name == "F12" || name == "P") return kKeyScreenshot;
+  if (name == "F9") return kKeyRecord;
+  if (name == "R") return kKeyReset;
+  if (name == "I") return kKeyAmSpace;
+  if (name == "C") return kKeyColouring;
+  if (name == "T") return kKeyPlay;
+  if (name == "Esc") return kKeyQuit;
+  throw std::invalid_argument("unknown key '" + name + "' (H F1 F12 P F9 R I C T Esc)");
+}
+
+struct CompareResult {
+  double fraction = 0;
+  bool ok = true;
+};
+
+CompareResult compareImages(const cv::Mat& actual, const cv::Mat& reference, double tolerance, double max_fraction, cv::Mat* diff_out) {
+  CompareResult r;
+  if (actual.size() != reference.size() || actual.type() != reference.type()) {
+    r.ok = false;
+    r.fraction = 1;
+    return r;
+  }
+  cv::Mat diff;
+  cv::absdiff(actual, reference, diff);
+  std::vector<cv::Mat> ch;
+  cv::split(diff, ch);
+  cv::Mat m = cv::max(cv::max(ch[0], ch[1]), ch[2]);
+  const cv::Mat bad = m > tolerance;
+  r.fraction = double(cv::countNonZero(bad)) / double(m.total());
+  r.ok = r.fraction <= max_fraction;
+  if (diff_out) {
+    cv::Mat grey;
+    cv::cvtColor(reference, grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(grey / 3, *diff_out, cv::COLOR_GRAY2BGR);
+    diff_out->setTo(cv::Scalar(0, 0, 255), bad);
+  }
+  return r;
+}
+
+class HeadlessStudio {
+ public:
+  explicit HeadlessStudio(StudioOptions o) : context_(o.width, o.height) {
+    state_.options = std::move(o);
+    loadStudio(state_);
+    const render::RobotGeometry geometry =
+        state_.options.primitives ? render::primitiveGeometry(state_.robot.model) : render::loadRobotGeometry(state_.robot.model);
+    if (geometry.fallback) state_.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
+    renderer_ = std::make_unique<render::Renderer>(geometry, render::primitiveGeometry(state_.robot.model), render::defaultShaderDirectory());
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    widgets::applyStudioStyle();
+    if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("the ImGui OpenGL3 backend did not start");
+  }
+  ~HeadlessStudio() {
+    stopRecording(state_);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui::DestroyContext();
+  }
+
+  void frame() {
+    const int w = state_.options.width, h = state_.options.height;
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(float(w), float(h));
+    io.DeltaTime = float(1.0 / kHeadlessFps);
+    io.MousePos = ImVec2(input_.mouse_x, input_.mouse_y);
+    for (int b = 0; b < 3; ++b) io.MouseDown[b] = input_.mouse_down[b];
+    io.MouseWheel = input_.wheel;
+    input_.dt = 1.0 / kHeadlessFps;
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui::NewFrame();
+    state_.fps = kHeadlessFps;
+    studioFrame(state_, input_, w, h, *renderer_);
+    ImGui::Render();
+    glViewport(0, 0, w, h);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    glFinish();
+    serviceCapture(state_, w, h, out_dir_, kHeadlessFps);
+    input_.keys_pressed.clear();
+    input_.wheel = 0;
+    ++frames_;
+  }
+
+  int run(const std::string& script, const std::string& origin, const std::string& out_dir) {
+    out_dir_ = out_dir;
+    std::filesystem::create_directories(out_dir);
+    std::istringstream in(script);
+    std::string line;
+    int line_no = 0, failures = 0;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+      std::istringstream ls(line);
+      std::string cmd;
+      if (!(ls >> cmd)) continue;
+      auto bad = [&](const std::string& why) {
+        return std::invalid_argument(origin + ":" + std::to_string(line_no) + ": " + why);
+      };
+      if (state_.options.frames > 0 && frames_ >= state_.options.frames) break;
+      if (cmd == "wait") {
+        int n = 1;
+        ls >> n;
+        for (int i = 0; i < n; ++i) frame();
+      } else if (cmd == "move") {
+        if (!(ls >> input_.mouse_x >> input_.mouse_y)) throw bad("move X Y");
+        frame();
+      } else if (cmd == "down" || cmd == "up") {
+        int b = 0;
+        ls >> b;
+        if (b < 0 || b > 2) throw bad("button 0, 1 or 2");
+        input_.mouse_down[b] = cmd == "down";
+        frame();
+      } else if (cmd == "click") {
+        if (!(ls >> input_.mouse_x >> input_.mouse_y)) throw bad("click X Y");
+        frame();
+        input_.mouse_down[0] = true;
+        frame();
+        input_.mouse_down[0] = false;
+        frame();
+      } else if (cmd == "wheel") {
+        if (!(ls >> input_.wheel)) throw bad("wheel STEPS");
+        frame();
+      } else if (cmd == "drag" || cmd == "drag-body-m") {
+        float x0, y0, x1, y1;
+        int n = 10;
+        if (cmd == "drag") {
+          if (!(ls >> x0 >> y0 >> x1 >> y1)) throw bad("drag X0 Y0 X1 Y1 [FRAMES]");
+          ls >> n;
+        } else {
+          double dx, dy;
+          if (!(ls >> dx >> dy)) throw bad("drag-body-m DX DY [FRAMES] (metres, world)");
+          ls >> n;
+          const Eigen::Vector3d b = state_.current.base_position_in_world;
+          const ImVec2 p0 = worldToWindow(state_, b, state_.options.width, state_.options.height);
+          const ImVec2 p1 = worldToWindow(state_, b + Eigen::Vector3d(dx, dy, 0), state_.options.width, state_.options.height);
+          x0 = p0.x, y0 = p0.y, x1 = p1.x, y1 = p1.y;
+        }
+        input_.mouse_x = x0, input_.mouse_y = y0;
+        frame();
+        input_.mouse_down[0] = true;
+        frame();
+        for (int i = 1; i <= std::max(1, n); ++i) {
+          const float t = float(i) / float(std::max(1, n));
+          input_.mouse_x = x0 + t * (x1 - x0), input_.mouse_y = y0 + t * (y1 - y0);
+          frame();
+        }  // the button stays down: `up` releases it
+      } else if (cmd == "key") {
+        std::string name;
+        if (!(ls >> name)) throw bad("key NAME");
+        input_.keys_pressed.push_back(keyCode(name));
+        frame();
+      } else if (cmd == "wait-am") {
+        int n = 600;
+        ls >> n;
+        for (int i = 0; i < n && state_.am; ++i) frame();
+      } else if (cmd == "record") {
+        std::string what;
+        ls >> what;
+        state_.recording = what == "start";
+        if (what == "stop") {
+          frame();
+          stopRecording(state_);
+        }
+      } else if (cmd == "pose") {
+        int stance = 0, nth = 0;
+        if (!(ls >> stance)) throw bad("pose STANCE [N]: the Nth stable test pose of a stance");
+        ls >> nth;
+        const int i = stablePoseOfStance(state_, stance, nth);
+        if (i >= 0) resetToPose(state_, state_.map_snapshots[std::size_t(i)]);
+        frame();
+      } else if (cmd == "screenshot") {
+        std::string name;
+        if (!(ls >> name)) throw bad("screenshot NAME.png");
+        failures += screenshot(name) ? 0 : 1;
+      } else {
+        throw bad("unknown command '" + cmd + "' (wait move down up click wheel drag drag-body-m key wait-am record screenshot)");
+      }
+    }
+    return failures;
+  }
+
+  bool screenshot(const std::string& name) {
+    const int w = state_.options.width, h = state_.options.height;
+    const cv::Mat img = readWindowBgr(w, h);
+    const std::string& refs = state_.options.reference_dir;
+    const std::string actual = out_dir_ + "/" + name;
+    render::writePng(actual, img);
+    written_.push_back(actual);
+    if (refs.empty()) return true;
+    const std::string ref_path = refs + "/" + name;
+    if (state_.options.update_references) {
+      render::writePng(ref_path, img);
+      std::printf("Updated %s\n", ref_path.c_str());
+      return true;
+    }
+    const cv::Mat ref = cv::imread(ref_path, cv::IMREAD_COLOR);
+    if (ref.empty()) {
+      std::printf("FAIL %s: no reference %s (refresh with --update-references)\n", name.c_str(), ref_path.c_str());
+      return false;
+    }
+    cv::Mat diff;
+    const CompareResult r = compareImages(img, ref, state_.options.tolerance, state_.options.max_fraction, &diff);
+    if (!r.ok) {
+      const std::string stem = out_dir_ + "/" + std::filesystem::path(name).stem().string();
+      render::writePng(stem + "-diff.png", diff);
+      std::printf("FAIL %s: %.2f %% of pixels differ by more than %.0f (allowed %.2f %%); actual %s, diff %s-diff.png\n", name.c_str(),
+                  100 * r.fraction, state_.options.tolerance, 100 * state_.options.max_fraction, actual.c_str(), stem.c_str());
+      return false;
+    }
+    std::printf("ok   %s: %.2f %% of pixels differ\n", name.c_str(), 100 * r.fraction);
+    return true;
+  }
+
+  StudioState& state() { return state_; }
+  const std::vector<std::string>& written() const { return written_; }
+  int frames() const { return frames_; }
+
+ private:
+  render::OffscreenContext context_;
+  StudioState state_;
+  std::unique_ptr<render::Renderer> renderer_;
+  StudioInput input_;
+  std::string out_dir_;
+  std::vector<std::string> written_;
+  int frames_ = 0;
+};
+
+}  // namespace
+
+int runHeadlessStudio(StudioOptions o) {
+  const bool demo = o.script.empty();
+  std::string script = kDemoScript, origin = "demo";
+  if (!demo) {
+    std::ifstream f(o.script);
+    if (!f) throw std::runtime_error("cannot read the script '" + o.script + "'");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    script = ss.str();
+    origin = o.script;
+  }
+  const std::string out = o.out.empty() ? (demo ? "out/demo" : "out/studio") : o.out;
+  const auto t0 = std::chrono::steady_clock::now();
+  HeadlessStudio studio(o);
+  const int failures = studio.run(script, origin, out);
+  StudioState& s = studio.state();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (demo) {
+    std::string video = out + "/demo.mp4";
+    std::error_code ec;
+    if (!s.video_path.empty() && std::filesystem::exists(s.video_path)) std::filesystem::rename(s.video_path, video, ec);
+    if (ec || s.video_path.empty()) video = "(no video: " + (s.video_path.empty() ? std::string("not recorded") : ec.message()) + ")";
+    std::printf("\nHeadless studio demo (no display): drag-perturb and %s recovery\n",
+                s.am_space == AmSpace::Latent ? "latent-AM" : "input-AM");
+    if (!s.model) std::printf("  %s\n", s.model_message.c_str());
+    std::printf("  p_stable before %.3f (LP: %s), after %.3f (LP: %s)\n", s.p_before, s.lp_before ? "stable" : "unstable", s.p_after,
+                s.lp_after ? "stable" : "unstable");
+    if (s.recovered_tick >= 0) std::printf("  time to recover: %.3f s of robot time (%d ticks at 200 Hz)\n", s.recovered_tick / kStudioTickHz, s.recovered_tick);
+    else std::printf("  not recovered\n");
+    std::printf("  max joint velocity %.2f rad/s (limit %.0f)\n", s.max_velocity_episode, kJointVelocityLimit);
+    std::printf("  files: %s\n", video.c_str());
+    for (const auto& f : studio.written()) std::printf("         %s\n", f.c_str());
+    std::printf("  %d frames in %.1f s\n", studio.frames(), seconds);
+  } else {
+    std::printf("Script %s: %d frames in %.1f s, %zu screenshots in %s%s\n", origin.c_str(), studio.frames(), seconds,
+                studio.written().size(), out.c_str(), failures ? ", differences found" : "");
+  }
+  return failures ? 1 : 0;
+}
+
+}  // namespace lw::app

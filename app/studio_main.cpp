@@ -1,0 +1,137 @@
+// latentwalk-studio: the studio in a GLFW window (libGL), with Dear ImGui's GLFW platform
+// backend from libimgui.a and our compiled OpenGL3 renderer backend. `--frames N` closes it
+// after N frames and prints the frame rate (used by the Xvfb test and the fps figure).
+#include <imgui.h>
+
+#include "gl.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+
+#include "studio_capture.h"
+#include "studio_frame.h"
+#include "studio_options.h"
+#include "studio_session.h"
+#include "widget_style.h"
+
+namespace {
+
+constexpr double kAutoPerturbPeriodS = 2.0;
+constexpr double kRecordFps = 30.0;
+
+struct KeyBinding {
+  int glfw_key;
+  int studio_key;
+};
+constexpr KeyBinding kKeys[] = {{GLFW_KEY_H, lw::app::kKeyHelp},       {GLFW_KEY_F1, lw::app::kKeyHelp},
+                                {GLFW_KEY_F12, lw::app::kKeyScreenshot}, {GLFW_KEY_P, lw::app::kKeyScreenshot},
+                                {GLFW_KEY_F9, lw::app::kKeyRecord},      {GLFW_KEY_R, lw::app::kKeyReset},
+                                {GLFW_KEY_I, lw::app::kKeyAmSpace},      {GLFW_KEY_C, lw::app::kKeyColouring},
+                                {GLFW_KEY_T, lw::app::kKeyPlay},         {GLFW_KEY_ESCAPE, lw::app::kKeyQuit}};
+
+int runWindow(lw::app::StudioOptions o) {
+  using namespace lw::app;
+  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "latentwalk-studio: GLFW error %d: %s\n", code, text); });
+  if (!glfwInit()) throw std::runtime_error("GLFW could not start (is $DISPLAY set? try `latentwalk studio --headless`)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "LatentWalk Studio", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    throw std::runtime_error("no OpenGL 3.3 core window could be created");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(0);
+  StudioState s;
+  s.options = o;
+  loadStudio(s);
+  const lw::render::RobotGeometry geometry =
+      o.primitives ? lw::render::primitiveGeometry(s.robot.model) : lw::render::loadRobotGeometry(s.robot.model);
+  if (geometry.fallback) s.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
+  lw::render::Renderer renderer(geometry, lw::render::primitiveGeometry(s.robot.model), lw::render::defaultShaderDirectory());
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  lw::widgets::applyStudioStyle();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  const std::string out = o.out.empty() ? "out/studio" : o.out;
+  bool key_was_down[sizeof kKeys / sizeof kKeys[0]] = {};
+  auto last = std::chrono::steady_clock::now();
+  const auto start = last;
+  auto fps_window_start = last;
+  int frames = 0, fps_window_frames = 0, perturbs = 0;
+  double next_perturb = 0.5;
+  while (!glfwWindowShouldClose(window) && !s.quit && (o.frames == 0 || frames < o.frames)) {
+    glfwPollEvents();
+    const auto now = std::chrono::steady_clock::now();
+    StudioInput input;
+    input.dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    double mx, my;
+    glfwGetCursorPos(window, &mx, &my);
+    input.mouse_x = float(mx), input.mouse_y = float(my);
+    for (int b = 0; b < 3; ++b) input.mouse_down[b] = glfwGetMouseButton(window, b) == GLFW_PRESS;
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    input.wheel = ImGui::GetIO().MouseWheel;
+    if (!ImGui::GetIO().WantTextInput)
+      for (std::size_t k = 0; k < sizeof kKeys / sizeof kKeys[0]; ++k) {
+        const bool down = glfwGetKey(window, kKeys[k].glfw_key) == GLFW_PRESS;
+        if (down && !key_was_down[k]) input.keys_pressed.push_back(kKeys[k].studio_key);
+        key_was_down[k] = down;
+      }
+    if (o.auto_perturb && s.clock >= next_perturb && !s.dragging) {
+      autoPerturb(s, std::uint64_t(++perturbs));
+      next_perturb = s.clock + kAutoPerturbPeriodS;
+    }
+    int fb_w, fb_h;
+    glfwGetFramebufferSize(window, &fb_w, &fb_h);
+    studioFrame(s, input, fb_w, fb_h, renderer);
+    ImGui::Render();
+    glViewport(0, 0, fb_w, fb_h);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    serviceCapture(s, fb_w, fb_h, out, kRecordFps);
+    glfwSwapBuffers(window);
+    ++frames, ++fps_window_frames;
+    const double window_s = std::chrono::duration<double>(now - fps_window_start).count();
+    if (window_s >= 1.0) {
+      s.fps = fps_window_frames / window_s;
+      fps_window_frames = 0;
+      fps_window_start = now;
+    }
+  }
+  stopRecording(s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("latentwalk-studio: %d frames in %.2f s: %.1f fps (%s, %s, %d AM ticks in the last episode)\n", frames, seconds,
+              frames / seconds, geometry.fallback ? "primitives" : "meshes", o.auto_perturb ? "AM live" : "interactive", s.am_tick);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"LatentWalk Studio: explore the latent space, drag-perturb ANYmal C, watch latent-AM live", "latentwalk-studio"};
+  lw::app::StudioOptions o;
+  lw::app::addStudioFlags(app, o);
+  try {
+    app.parse(argc, argv);
+    return runWindow(o);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "latentwalk-studio: error: %s\n", e.what());
+    return 1;
+  }
+}

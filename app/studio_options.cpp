@@ -1,0 +1,25 @@
+#include "studio_options.h"
+
+namespace lw::app {
+
+void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
+  cmd.add_option("--model", o.model_path, "Model file (default: assets/models/default.lwmodel)");
+  cmd.add_option("--data", o.data, "Dataset for the latent map")->capture_default_str();
+  cmd.add_option("--walk", o.walk, "Walk plan shown on the timeline when the file exists")->capture_default_str();
+  cmd.add_option("--script", o.script, "Replay file of mouse/key events (headless): see tests/studio_scripts/");
+  cmd.add_option("--out", o.out, "Output directory (default: out/studio, or out/demo for the headless demo)");
+  cmd.add_option("--width", o.width, "Window width in pixels")->capture_default_str()->check(CLI::Range(320, 4096));
+  cmd.add_option("--height", o.height, "Window height in pixels")->capture_default_str()->check(CLI::Range(240, 4096));
+  cmd.add_option("--frames", o.frames, "Stop after N frames (0: until closed or the script ends)")->check(CLI::Range(0, 100000000));
+  cmd.add_flag("--headless", o.headless, "Draw off-screen (OSMesa) even when a display is present");
+  cmd.add_flag("--primitives", o.primitives, "Draw the URDF collision primitives instead of the meshes");
+  cmd.add_flag("--auto-perturb", o.auto_perturb, "Apply a random drag every 2 s (AM runs live; for measuring fps)");
+  cmd.add_option("--drag-trials", o.drag_trials, "Measure AM recovery over N seeded random drags and exit")->check(CLI::Range(0, 100000));
+  cmd.add_option("--reference-dir", o.reference_dir, "Compare the script's screenshots with the images here");
+  cmd.add_flag("--update-references", o.update_references, "Write the script's screenshots into --reference-dir instead");
+  cmd.add_option("--tolerance", o.tolerance, "Per-pixel max channel difference allowed")->capture_default_str();
+  cmd.add_option("--max-fraction", o.max_fraction, "Fraction of pixels allowed beyond the tolerance")->capture_default_str();
+  o.robot.addFlags(cmd);
+}
+
+}  // namespace lw::app

@@ -1,0 +1,327 @@
+#include "studio_session.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "am_evaluation.h"
+#include "base_drag.h"
+#include "dataset.h"
+#include "kinematics.h"
+#include "model_setup.h"
+#include "random.h"
+#include "rigid_fit.h"
+#include "sampling.h"
+
+namespace lw::app {
+namespace {
+
+int stanceOfProbabilities(const std::array<double, kStanceOutputs>& p) {
+  int best = 0;
+  double best_d = 1e9;
+  for (int st = 0; st < kStances; ++st) {
+    const StanceBits b = stanceBits(st);
+    double d = 0;
+    for (int k = 0; k < kStanceOutputs; ++k) d += std::abs(b[std::size_t(k)] - p[std::size_t(k)]);
+    if (d < best_d) best_d = d, best = st;
+  }
+  return best;
+}
+
+void pushCapped(std::vector<float>& v, float x) {
+  v.push_back(x);
+  if (v.size() > std::size_t(4 * kPlotCapacity)) v.erase(v.begin(), v.begin() + kPlotCapacity);
+}
+
+void updateZ(StudioState& s, const Eigen::VectorXd& z, bool trail) {
+  if (s.map_points.empty()) return;
+  const Eigen::Vector2d p = projectKernelPca(s.map, z);
+  s.z_now = ImVec2(float(p.x()), float(p.y()));
+  s.has_z = true;
+  if (trail) s.z_trail.push_back(s.z_now);
+}
+
+void recordCom(StudioState& s) {
+  const Eigen::Vector3d com = s.current.base_position_in_world + s.current.base_orientation_in_world * s.current.com_in_base;
+  s.com_trail.push_back(Eigen::Vector3d(com.x(), com.y(), 0.004));
+}
+
+std::vector<AmTerm> amTerms(const StudioState& s) {
+  std::vector<AmTerm> terms{stabilityTerm()};
+  if (s.goal_stance >= 0) terms.push_back(stanceTerm(s.goal_stance));
+  return terms;
+}
+}  // namespace
+
+void showToast(StudioState& s, const std::string& message, double seconds) {
+  s.toast = message;
+  s.toast_until = s.clock + seconds;
+}
+
+void setPose(StudioState& s, const Snapshot& pose, bool reset_trails) {
+  s.current = pose;
+  s.feet_world = feetInWorld(s.robot.model, pose);
+  s.last_q = pose.q;
+  s.p_stable = s.model ? latentStableProbability(*s.model, features(pose)) : 0.0;
+  s.predicted_stance = pose.stance;
+  if (reset_trails) {
+    s.z_trail.clear();
+    s.com_trail.clear();
+  }
+  if (s.model) updateZ(s, latentCodes(*s.model, {features(pose)}).row(0).transpose(), false);
+}
+
+void resetToNominal(StudioState& s) { resetToPose(s, s.nominal); }
+
+int stablePoseOfStance(const StudioState& s, int stance, int nth) {
+  for (std::size_t i = 0; i < s.map_snapshots.size(); ++i)
+    if (s.map_snapshots[i].stable && (stance < 0 || s.map_snapshots[i].stance == stance) && nth-- <= 0) return int(i);
+  return -1;
+}
+
+void resetToPose(StudioState& s, Snapshot pose) {
+  pose.base_position_in_world.head<2>() = s.nominal.base_position_in_world.head<2>();
+  s.am.reset();
+  s.goal_stance = -1;
+  s.am_done = false;
+  s.recovered_tick = -1;
+  s.hist_p_stable.clear(), s.hist_velocity.clear(), s.hist_loss_stability.clear(), s.hist_loss_stance.clear();
+  setPose(s, pose, true);
+}
+
+void loadStudio(StudioState& s) {
+  s.robot = loadRobot(s.options.robot);
+  SelfCollisionChecker collisions(s.robot.model, s.robot.config.self_collision_excluded_pairs);
+  SamplingContext ctx{s.robot.model, s.robot.config, collisions};
+  auto nominal = nominalSnapshot(ctx);
+  if (!nominal) throw std::runtime_error("the nominal stance is not reachable with this robot config");
+  s.nominal = *nominal;
+  try {
+    ModelOptions mo;
+    mo.path = s.options.model_path;
+    s.model = loadModel(mo, s.robot.config.hash);
+  } catch (const std::exception& e) {
+    s.model_message = std::string("No model: ") + e.what() + ". Train one with `latentwalk train` and pass --model FILE.";
+  }
+  if (s.model) {
+    if (!std::filesystem::exists(s.options.data)) {
+      s.map_message = "No dataset at '" + s.options.data + "': the latent map needs one (latentwalk generate, or --data FILE).";
+    } else {
+      try {
+        const Dataset data = readDataset(s.options.data);
+        std::vector<FeatureVector> xs;
+        for (int i = 0; i < data.rows && int(xs.size()) < kMapPoints; ++i) {
+          if (!data.isTest(i)) continue;
+          xs.push_back(data.features(i));
+          s.map_snapshots.push_back(loadSnapshot(data.row(i)));
+        }
+        if (xs.empty()) throw DatasetError("the dataset has no test rows");
+        const Eigen::MatrixXd z = latentCodes(*s.model, xs);
+        s.map = fitKernelPca(z, kMapLandmarks, 1);
+        const Eigen::MatrixXd p = projectKernelPca(s.map, z);
+        for (std::size_t i = 0; i < xs.size(); ++i)
+          s.map_points.push_back({float(p(Eigen::Index(i), 0)), float(p(Eigen::Index(i), 1)), s.map_snapshots[i].stance,
+                                  s.map_snapshots[i].stable});
+      } catch (const std::exception& e) {
+        s.map_message = std::string("Cannot read the dataset: ") + e.what();
+        s.map_snapshots.clear();
+      }
+    }
+  } else {
+    s.map_message = "The latent map needs a model.";
+  }
+  if (std::filesystem::exists(s.options.walk)) {
+    try {
+      s.walk = readTrajectoryCsv(s.options.walk);
+      if (s.walk->ticks.empty()) s.walk.reset();
+    } catch (const std::exception& e) {
+      s.walk_message = e.what();
+    }
+  }
+  s.camera = render::cameraPreset("three-quarter");
+  s.camera.distance = 2.0;
+  resetToNominal(s);
+}
+
+void loadMapPoint(StudioState& s, int index) {
+  if (index < 0 || index >= int(s.map_snapshots.size())) return;
+  Snapshot pose = s.map_snapshots[std::size_t(index)];
+  // Put it where the robot stands now, so the camera stays on it.
+  pose.base_position_in_world.head<2>() = s.current.base_position_in_world.head<2>();
+  s.am.reset();
+  s.am_done = false;
+  setPose(s, pose, true);
+  showToast(s, "Loaded test pose " + std::to_string(index) + (pose.stable ? " (stable)" : " (unstable): release AM with Space"));
+}
+
+void beginDrag(StudioState& s, const Eigen::Vector3d& anchor_world) {
+  s.am.reset();
+  s.goal_stance = -1;
+  s.dragging = true;
+  s.drag_start = s.current;
+  s.drag_anchor = anchor_world;
+  s.com_trail.clear();
+  s.z_trail.clear();
+}
+
+void updateDrag(StudioState& s, const Eigen::Vector3d& point_world) {
+  if (!s.dragging) return;
+  const Eigen::Vector2d offset = (point_world - s.drag_anchor).head<2>();
+  const BaseDragResult r = dragBase(s.robot.model, s.robot.config, s.drag_start, offset);
+  s.drag_clamped = r.clamped;
+  s.current = r.snapshot;
+  s.p_stable = s.model ? latentStableProbability(*s.model, features(s.current)) : 0.0;
+  if (s.model) updateZ(s, latentCodes(*s.model, {features(s.current)}).row(0).transpose(), false);
+  pushCapped(s.hist_p_stable, float(s.p_stable));
+  pushCapped(s.hist_velocity, 0.0f);
+}
+
+void endDrag(StudioState& s) {
+  if (!s.dragging) return;
+  s.dragging = false;
+  s.feet_world = feetInWorld(s.robot.model, s.current);
+  if (!s.current.stable || s.p_stable < 0.5) startAm(s);
+}
+
+void startAm(StudioState& s) {
+  if (!s.model) {
+    showToast(s, "AM needs a model: " + s.model_message);
+    return;
+  }
+  AmOptions o;
+  o.ticks = kStudioAmMaxTicks;
+  o.stop_probability = 0;  // the studio stops on the LP verdict instead (amTick), not on the prediction alone
+  s.am = std::make_unique<AmSession>(*s.model, s.am_space, features(s.current), o);
+  s.feet_world = feetInWorld(s.robot.model, s.current);
+  s.am_accumulator = 0;
+  s.am_tick = 0;
+  s.recovered_tick = -1;
+  s.am_done = false;
+  s.p_before = s.p_stable;
+  s.lp_before = s.current.stable;
+  s.max_velocity_episode = 0;
+  s.z_trail.clear();
+  s.com_trail.clear();
+  s.last_q = s.current.q;
+}
+
+void setGoalStance(StudioState& s, int stance) {
+  s.goal_stance = stance;
+  if (stance >= 0) {
+    startAm(s);
+    showToast(s, "Stance goal " + std::to_string(stance) + ": stance term added to the AM loss");
+  }
+}
+
+void amTick(StudioState& s) {
+  if (!s.am) return;
+  const auto t_am = std::chrono::steady_clock::now();
+  const AmTickResult r = s.am->tick(amTerms(s));
+  s.last_am_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
+  const ContactSet contact = s.goal_stance >= 0 ? predictedContacts(r.stance_probability) : s.current.contact;
+  const int stance = s.goal_stance >= 0 ? stanceOfProbabilities(r.stance_probability) : s.current.stance;
+  // The base is placed so that the commanded feet in contact best match where they stand.
+  FootPositions feet_base;
+  JointVector q = r.commanded.segment<kJoints>(kGroupQ);
+  if (!q.allFinite()) q = s.current.q;
+  FeatureVector x = r.commanded;
+  x.segment<kJoints>(kGroupQ) = q;
+  forwardKinematics(s.robot.model, q, feet_base);
+  ContactSet fit_on = s.current.contact;
+  for (int leg = 0; leg < kLegs; ++leg) fit_on[std::size_t(leg)] = fit_on[std::size_t(leg)] && contact[std::size_t(leg)];
+  const Eigen::Isometry3d base = fitRigidTransform(feet_base, s.feet_world, fit_on).transform;
+  Snapshot snap = snapshotFromFeatures(s.robot.model, s.robot.config, x, contact, stance, base);
+  const double velocity = (q - s.last_q).cwiseAbs().maxCoeff() * kStudioTickHz;
+  s.last_q = q;
+  s.current = snap;
+  s.p_stable = r.p_stable;
+  s.predicted_stance = stanceOfProbabilities(r.stance_probability);
+  s.max_velocity_episode = std::max(s.max_velocity_episode, velocity);
+  pushCapped(s.hist_p_stable, float(r.p_stable));
+  pushCapped(s.hist_velocity, float(velocity));
+  pushCapped(s.hist_loss_stability, r.term_values.empty() ? 0.f : float(r.term_values[0]));
+  pushCapped(s.hist_loss_stance, r.term_values.size() > 1 ? float(r.term_values[1]) : 0.f);
+  updateZ(s, s.am->latentCode(), true);
+  recordCom(s);
+  ++s.am_tick;
+  bool goal_reached = true;
+  if (s.goal_stance >= 0) {
+    const StanceBits b = stanceBits(s.goal_stance);
+    for (int k = 0; k < kStanceOutputs; ++k)
+      goal_reached = goal_reached && std::abs(b[std::size_t(k)] - r.stance_probability[std::size_t(k)]) < 1 - kStanceReachedProbability;
+  }
+  if (s.recovered_tick < 0 && snap.stable && goal_reached && s.am_tick > 1) s.recovered_tick = s.am_tick - 1;
+  const bool finished = (s.goal_stance < 0 && snap.stable && r.p_stable > kStudioDoneProbability) ||
+                        (s.goal_stance >= 0 && goal_reached && snap.stable && r.p_stable > 0.95) || s.am_tick > kStudioAmMaxTicks;
+  if (finished) {
+    s.p_after = r.p_stable;
+    s.lp_after = snap.stable;
+    s.am_done = true;
+    s.feet_world = feetInWorld(s.robot.model, s.current);
+    s.am.reset();
+  }
+}
+
+void advanceStudio(StudioState& s, double dt) {
+  s.clock += dt;
+  if (s.am) {
+    s.am_accumulator += dt * kStudioTickHz;
+    int ticks = int(s.am_accumulator);
+    s.am_accumulator -= ticks;
+    ticks = std::min(ticks, 40);  // a stalled frame does not burst more than 0.2 s of AM
+    for (int i = 0; i < ticks && s.am; ++i) amTick(s);
+  }
+  if (s.walk && s.show_walk && s.walk_playing) {
+    s.walk_clock += dt;
+    const double t0 = s.walk->ticks.front().time;
+    while (s.walk_tick + 1 < int(s.walk->ticks.size()) && s.walk->ticks[std::size_t(s.walk_tick + 1)].time - t0 <= s.walk_clock)
+      ++s.walk_tick;
+    if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_playing = false;
+  }
+}
+
+DragTrialStats runDragTrials(StudioState& s, int trials, std::uint64_t seed, double limit_s) {
+  DragTrialStats st;
+  Rng rng(seed);
+  double sum_recovery = 0, sum_tick = 0, sum_am = 0;
+  std::vector<double> recovery_times;
+  for (int t = 0; t < trials; ++t) {
+    // Start from a stable test pose (any stance) when the map is loaded, else the nominal one.
+    const int n = int(s.map_snapshots.size());
+    const int pick = n ? stablePoseOfStance(s, -1, int(rng.uniform(0, n / 2))) : -1;
+    if (pick >= 0) resetToPose(s, s.map_snapshots[std::size_t(pick)]);
+    else resetToNominal(s);
+    const double a = rng.uniform(0, 2 * M_PI), r = rng.uniform(0.05, 0.35);
+    const Eigen::Vector3d anchor = s.current.base_position_in_world;
+    beginDrag(s, anchor);
+    updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));
+    ++st.trials;
+    const bool unstable = !s.current.stable;
+    endDrag(s);
+    if (!unstable) continue;
+    ++st.unstable;
+    if (!s.am) startAm(s);
+    while (s.am) {
+      const auto t0 = std::chrono::steady_clock::now();
+      amTick(s);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      sum_tick += ms, st.max_tick_ms = std::max(st.max_tick_ms, ms), ++st.ticks;
+      sum_am += s.last_am_tick_ms, st.max_am_ms = std::max(st.max_am_ms, s.last_am_tick_ms);
+    }
+    if (s.recovered_tick >= 0) {
+      const double seconds = s.recovered_tick / kStudioTickHz;
+      if (seconds <= limit_s) ++st.recovered;
+      sum_recovery += seconds;
+      recovery_times.push_back(seconds);
+      st.max_recovery_s = std::max(st.max_recovery_s, seconds);
+    }
+  }
+  int reached = 0;
+  for (double v : recovery_times) reached += v >= 0;
+  st.mean_recovery_s = reached ? sum_recovery / reached : 0;
+  st.mean_tick_ms = st.ticks ? sum_tick / double(st.ticks) : 0;
+  st.mean_am_ms = st.ticks ? sum_am / double(st.ticks) : 0;
+  return st;
+}
+
+}  // namespace lw::app

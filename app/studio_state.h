@@ -1,0 +1,122 @@
+// The studio's state, owned by the app and shared by both backends (window and headless):
+// robot, model, latent map, the pose being dragged or recovered by AM, histories for the
+// plots, the walk timeline and UI flags. Widgets only ever see parts of it.
+#pragma once
+#include <Eigen/Geometry>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "am_session.h"
+#include "camera.h"
+#include "kernel_pca.h"
+#include "latent_map.h"
+#include "robot_setup.h"
+#include "trajectory_io.h"
+#include "video_export.h"
+
+namespace lw::app {
+
+inline constexpr double kStudioTickHz = 200.0;          // AM control rate (paper IV)
+inline constexpr double kJointVelocityLimit = 12.0;      // rad/s, ANYmal C actuators (Fig. 4 line)
+inline constexpr int kPlotCapacity = 600;                // 3 s of ticks in the plots
+inline constexpr int kStudioAmMaxTicks = 600;            // AM gives up after 3 s of robot time
+inline constexpr double kStanceReachedProbability = 0.8;  // each stance bit within 0.2 of the goal
+inline constexpr double kStudioDoneProbability = 0.99;  // AM stops: LP stable and p_stable above this
+inline constexpr int kMapLandmarks = 600;                // kernel-PCA landmarks of the studio map
+inline constexpr int kMapPoints = 2500;                  // test poses drawn on the map
+
+struct StudioOptions {
+  RobotOptions robot;
+  std::string model_path;  // empty: default model
+  std::string data = "out/dataset.lwds";
+  std::string walk = "out/walk/trajectory.csv";
+  std::string script;
+  std::string out;  // empty: out/studio (window) or out/demo (headless demo)
+  int width = 1280, height = 720;
+  int frames = 0;  // 0: until closed / script end
+  bool headless = false;
+  bool primitives = false;
+  bool auto_perturb = false;  // a random drag every 2 s, for measuring fps with AM live
+  int drag_trials = 0;        // measure recovery over N random drags and exit
+  std::string reference_dir;  // compare `screenshot` lines of the script with these images
+  bool update_references = false;
+  double tolerance = 40, max_fraction = 0.02;
+};
+
+struct StudioInput {
+  float mouse_x = -1, mouse_y = -1;
+  bool mouse_down[3] = {false, false, false};
+  float wheel = 0;
+  std::vector<int> keys_pressed;  // StudioKey values
+  double dt = 1.0 / 30.0;         // s of wall time since the last frame
+};
+
+enum StudioKey : int { kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit };
+
+struct StudioState {
+  StudioOptions options;
+  LoadedRobot robot;
+  std::optional<TrainedModel> model;
+  std::string model_message, map_message, walk_message;
+  // Latent map.
+  KernelPcaMap map;
+  std::vector<widgets::LatentMapPoint> map_points;
+  std::vector<Snapshot> map_snapshots;  // the pose of each map point
+  bool colour_by_stance = true;
+  // The robot.
+  Snapshot nominal, current;
+  FootPositions feet_world = FootPositions::Zero();
+  double p_stable = 0;
+  int predicted_stance = 0;
+  // Drag.
+  bool dragging = false, orbiting = false;
+  Snapshot drag_start;
+  Eigen::Vector3d drag_anchor = Eigen::Vector3d::Zero();
+  float last_mouse_x = 0, last_mouse_y = 0;
+  bool last_down_left = false, last_down_right = false;
+  bool camera_snap = true;
+  bool drag_clamped = false;
+  // AM.
+  AmSpace am_space = AmSpace::Latent;
+  std::unique_ptr<AmSession> am;
+  int goal_stance = -1;
+  double am_accumulator = 0;
+  int am_tick = 0, recovered_tick = -1;
+  double p_before = 0, p_after = 0;
+  bool lp_before = true, lp_after = true;
+  bool am_done = false;
+  double last_am_tick_ms = 0;
+  // Histories (one sample per AM tick, or per frame while dragging).
+  std::vector<float> hist_p_stable, hist_velocity, hist_loss_stability, hist_loss_stance;
+  std::vector<ImVec2> z_trail;
+  std::vector<Eigen::Vector3d> com_trail;
+  bool has_z = false;
+  ImVec2 z_now{0, 0};
+  JointVector last_q = JointVector::Zero();
+  double max_velocity_episode = 0;
+  // Walk timeline.
+  std::optional<Trajectory> walk;
+  bool show_walk = false, walk_playing = false;
+  int walk_tick = 0;
+  double walk_clock = 0;
+  // View and UI.
+  render::OrbitCamera camera;
+  bool show_help = false;
+  bool quit = false;
+  std::string toast;
+  double toast_until = 0;
+  double clock = 0;  // s of wall (or simulated) time since start
+  double fps = 0;
+  std::string geometry_notice;
+  // Recording and screenshots (serviced by the backend after the frame is drawn).
+  bool recording = false;
+  std::unique_ptr<render::VideoExport> video;
+  std::string video_path;
+  int screenshots_taken = 0, recordings = 0;
+  bool screenshot_requested = false;
+};
+
+}  // namespace lw::app

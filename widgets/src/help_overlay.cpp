@@ -1,0 +1,28 @@
+#include "help_overlay.h"
+
+namespace lw::widgets {
+
+bool helpOverlay(const std::vector<Shortcut>& shortcuts, ImVec2 display) {
+  bool open = true;
+  ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(460, 0));
+  ImGui::SetNextWindowBgAlpha(0.96f);
+  ImGui::Begin("Shortcuts", &open, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize);
+  if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_RowBg)) {
+    ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, 150);
+    for (const Shortcut& s : shortcuts) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      ImGui::TextColored(ImVec4(0.55f, 0.80f, 1.0f, 1.0f), "%s", s.keys.c_str());
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextUnformatted(s.action.c_str());
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Spacing();
+  if (ImGui::Button("Close (H)")) open = false;
+  ImGui::End();
+  return open;
+}
+
+}  // namespace lw::widgets
