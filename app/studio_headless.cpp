@@ -24,14 +24,15 @@ namespace {
 
 constexpr double kHeadlessFps = 30.0;  // simulated wall clock: one frame is 1/30 s
 
-// The built-in demo: settle, drag the body sideways until it tips, release, let AM recover.
+// The built-in demo: LH in the air; drag the body towards it (back and left) until the CoM
+// leaves the support triangle, release, let latent-AM recover.
 const char* kDemoScript = R"(# built-in demo of `latentwalk studio` without a display
 pose 1
 wait 8
 screenshot frame-1-start.png
 record start
 wait 10
-drag-body-m 0.10 -0.12 24
+drag-body-m -0.07 0.07 24
 wait 6
 screenshot frame-2-dragged.png
 up

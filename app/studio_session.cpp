@@ -191,7 +191,7 @@ void startAm(StudioState& s) {
   AmOptions o;
   o.ticks = kStudioAmMaxTicks;
   o.stop_probability = 0;  // the studio stops on the LP verdict instead (amTick), not on the prediction alone
-  s.am = std::make_unique<AmSession>(*s.model, s.am_space, features(s.current), o);
+  s.am = std::make_unique<AmSession>(*s.model, s.am_space, std::vector<FeatureVector>{features(s.current)}, o);
   s.feet_world = feetInWorld(s.robot.model, s.current);
   s.am_accumulator = 0;
   s.am_tick = 0;
@@ -216,7 +216,7 @@ void setGoalStance(StudioState& s, int stance) {
 void amTick(StudioState& s) {
   if (!s.am) return;
   const auto t_am = std::chrono::steady_clock::now();
-  const AmTickResult r = s.am->tick(amTerms(s));
+  const AmTickResult r = s.am->tick(amTerms(s)).front();
   s.last_am_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
   const ContactSet contact = s.goal_stance >= 0 ? predictedContacts(r.stance_probability) : s.current.contact;
   const int stance = s.goal_stance >= 0 ? stanceOfProbabilities(r.stance_probability) : s.current.stance;

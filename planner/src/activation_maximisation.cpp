@@ -1,132 +1,37 @@
 #include "activation_maximisation.h"
 
-#include <cmath>
 #include <thread>
+
+#include "am_session.h"
 
 namespace lw {
 namespace {
-using MatF = nn::Matrix<float>;
 
-struct PredictorPass {
-  MatF stability, stance;  // logits: 1 x n and 4 x n
-  nn::MlpWorkspace<float> ws_stability, ws_stance, ws_classifier;
-};
-
-// Predictor outputs at the current variable (z or standardised x), kept for the backward pass.
-void predict(const TrainedModel& m, AmSpace space, const MatF& v, PredictorPass& p) {
-  if (space == AmSpace::Latent) {
-    p.stability = nn::forward(m.latent.stability, v, p.ws_stability);
-    p.stance = nn::forward(m.latent.stance, v, p.ws_stance);
-  } else {
-    const MatF& out = nn::forward(m.classifier, v, p.ws_classifier);
-    p.stability = out.topRows(1);
-    p.stance = out.bottomRows(kStanceOutputs);
-  }
-}
-
-MatF backpropagate(const TrainedModel& m, AmSpace space, PredictorPass& p, const MatF& d_stability, const MatF& d_stance) {
-  MatF grad;
-  if (space == AmSpace::Latent) {
-    MatF g_stance;
-    nn::backward(m.latent.stability, p.ws_stability, d_stability, nullptr, &grad);
-    nn::backward(m.latent.stance, p.ws_stance, d_stance, nullptr, &g_stance);
-    grad += g_stance;
-  } else {
-    MatF d_out(1 + kStanceOutputs, d_stability.cols());
-    d_out.topRows(1) = d_stability;
-    d_out.bottomRows(kStanceOutputs) = d_stance;
-    nn::backward(m.classifier, p.ws_classifier, d_out, nullptr, &grad);
-  }
-  return grad;
-}
-
+// One block of episodes on one thread: an AmSession over its columns, every tick recorded.
 void runBlock(const TrainedModel& m, AmSpace space, const std::vector<FeatureVector>& x0, const std::vector<AmTerm>& terms,
               const AmOptions& o, int begin, int end, std::vector<AmEpisode>& out) {
-  const int n = end - begin;
-  if (n <= 0) return;
-  const Standardizer& st = m.standardizer;
-  MatF x0_std(kFeatureDim, n);
-  for (int c = 0; c < n; ++c) x0_std.col(c) = st.apply(x0[std::size_t(begin + c)]).cast<float>();
-  MatF v, offset;
-  if (space == AmSpace::Latent) {
-    v = encodeMean(m.latent, x0_std);
-    offset = x0_std - decode(m.latent, v);
-  } else {
-    v = x0_std;
-  }
-  const int dim = int(v.rows());
-  MatF adam_m = MatF::Zero(dim, n), adam_v = MatF::Zero(dim, n);
-  std::vector<int> adam_t(n, 0);
-  std::vector<bool> held(n, false);
-  for (int c = 0; c < n; ++c) {
+  if (end <= begin) return;
+  const std::vector<FeatureVector> block(x0.begin() + begin, x0.begin() + end);
+  AmSession session(m, space, block, o);
+  for (int c = 0; c < end - begin; ++c) {
     AmEpisode& e = out[std::size_t(begin + c)];
     e.commanded.reserve(std::size_t(o.ticks) + 1);
-    if (space == AmSpace::Latent) e.z0 = v.col(c).cast<double>();
+    if (space == AmSpace::Latent) e.z0 = session.latentCode(c);
   }
-  PredictorPass pass;
   for (int t = 0; t <= o.ticks; ++t) {
-    // The state commanded at this tick.
-    MatF state_std;
-    if (space == AmSpace::Latent) {
-      const float ramp = o.offset_ramp_ticks > 0 ? std::max(0.f, 1.f - float(t) / float(o.offset_ramp_ticks)) : 0.f;
-      state_std = decode(m.latent, v) + ramp * offset;
-    } else {
-      state_std = v;
-    }
-    predict(m, space, v, pass);
-    MatF d_stability = MatF::Zero(1, n), d_stance = MatF::Zero(kStanceOutputs, n);
-    for (int c = 0; c < n; ++c) {
+    const std::vector<AmTickResult> results = session.tick(terms, t < o.ticks);
+    for (int c = 0; c < end - begin; ++c) {
+      const AmTickResult& r = results[std::size_t(c)];
       AmEpisode& e = out[std::size_t(begin + c)];
-      e.commanded.push_back(t == 0 ? x0[std::size_t(begin + c)] : st.invert(state_std.col(c).cast<double>()));
-      PredictorOutputs outputs;
-      outputs.stability_logit = pass.stability(0, c);
-      std::array<double, kStanceOutputs> probs{};
-      for (int k = 0; k < kStanceOutputs; ++k) {
-        outputs.stance_logits[k] = pass.stance(k, c);
-        probs[k] = nn::sigmoid(outputs.stance_logits[k]);
-      }
-      const double p = nn::sigmoid(outputs.stability_logit);
-      e.p_stable.push_back(p);
-      e.stance_probability.push_back(probs);
-      PredictorOutputs grad;
-      std::vector<double> values;
-      evaluateTerms(terms, outputs, grad, &values);
-      e.term_values.push_back(values);
-      if (!held[c] && o.stop_probability > 0 && p > o.stop_probability) {
-        held[c] = true;
-        e.hold_tick = t;
-      }
-      if (held[c] || t == o.ticks) continue;
-      d_stability(0, c) = float(grad.stability_logit);
-      for (int k = 0; k < kStanceOutputs; ++k) d_stance(k, c) = float(grad.stance_logits[k]);
-    }
-    if (t == o.ticks) break;
-    const MatF g = backpropagate(m, space, pass, d_stability, d_stance);
-    for (int c = 0; c < n; ++c) {
-      if (held[c]) continue;
-      const auto gc = g.col(c);
-      switch (o.optimiser) {
-        case AmOptimiser::NormalisedGd: {
-          const float norm = gc.norm();
-          if (norm > 0) v.col(c) -= float(o.step) * gc / norm;
-          break;
-        }
-        case AmOptimiser::PlainGd:
-          v.col(c) -= float(o.step) * gc;
-          break;
-        case AmOptimiser::Adam: {
-          const int k = ++adam_t[c];
-          adam_m.col(c) = 0.9f * adam_m.col(c) + 0.1f * gc;
-          adam_v.col(c) = 0.999f * adam_v.col(c) + 0.001f * gc.cwiseProduct(gc);
-          const float c1 = 1.f / (1.f - std::pow(0.9f, float(k))), c2 = 1.f / (1.f - std::pow(0.999f, float(k)));
-          v.col(c).array() -= float(o.step) * (adam_m.col(c).array() * c1) / ((adam_v.col(c).array() * c2).sqrt() + 1e-8f);
-          break;
-        }
-      }
+      e.commanded.push_back(r.commanded);
+      e.p_stable.push_back(r.p_stable);
+      e.stance_probability.push_back(r.stance_probability);
+      e.term_values.push_back(r.term_values);
+      if (r.held && e.hold_tick < 0) e.hold_tick = t;
     }
   }
   if (space == AmSpace::Latent)
-    for (int c = 0; c < n; ++c) out[std::size_t(begin + c)].z_final = v.col(c).cast<double>();
+    for (int c = 0; c < end - begin; ++c) out[std::size_t(begin + c)].z_final = session.latentCode(c);
 }
 }  // namespace
 
