@@ -5,6 +5,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -124,6 +125,10 @@ class HeadlessStudio {
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     glFinish();
     serviceCapture(state_, w, h, out_dir_, kHeadlessFps);
+    // Whatever the user did, the robot's state stays finite (the monkey test relies on it).
+    const Snapshot& c = state_.current;
+    if (!c.q.allFinite() || !c.base_position_in_world.allFinite() || !c.com_in_base.allFinite() || !std::isfinite(state_.p_stable))
+      throw std::runtime_error("internal error: NaN or infinity in the studio state at frame " + std::to_string(frames_));
     input_.keys_pressed.clear();
     input_.wheel = 0;
     ++frames_;

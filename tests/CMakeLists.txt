@@ -67,3 +67,17 @@ if(XVFB_RUN)
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds)
   set_tests_properties(StudioWindowUnderXvfb PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300)
 endif()
+
+# Command-line level checks of determinism and of Ctrl-C (issue "Reliability").
+add_test(NAME Determinism.SameSeedSameBytes
+  COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-determinism -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(Determinism.SameSeedSameBytes PROPERTIES TIMEOUT 600)
+add_test(NAME Interrupt.GenerateLeavesPreviousOutput
+  COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-interrupt -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+set_tests_properties(Interrupt.GenerateLeavesPreviousOutput PROPERTIES TIMEOUT 120)
+# Monkey test of the studio: 3000 random clicks, drags, wheel turns and keys in the headless
+# studio; it fails on a crash or on any NaN in the robot's state (checked every frame).
+add_test(NAME StudioMonkey
+  COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/monkey.txt
+          --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --out ${CMAKE_BINARY_DIR}/test-studio/monkey --width 1280 --height 720)
+set_tests_properties(StudioMonkey PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 900)
