@@ -61,6 +61,18 @@ void runBench(const BenchOptions& o) {
     if (auto s = drawSnapshot(ctx, rng.index(kStances), rng)) snapshots.push_back(*s);
   const auto pick = [&](int i) -> const Snapshot& { return snapshots[std::size_t(i) % snapshots.size()]; };
 
+  // The LP of a snapshot, as the dataset labels it (the FK is part of the timed work).
+  const auto problemOf = [&](const Snapshot& s) {
+    StabilityProblem p;
+    forwardKinematics(model, s.q, p.feet_in_base, &p.jacobians_in_base);
+    p.contact = s.contact;
+    p.com_in_base = s.com_in_base;
+    p.gravity_force_in_base = s.gravity_force_in_base;
+    p.ground_normal_in_base = -s.gravity_force_in_base.normalized();
+    p.friction_coefficient = robot.config.friction_coefficient;
+    p.torque_limit_nm = robot.config.torque_limit_nm;
+    return p;
+  };
   std::vector<Timing> timings;
   timings.push_back(timeIt("FK + Jacobians, 4 legs", o.repeats, 1000, [&](int i) {
     FootPositions feet;
@@ -82,30 +94,14 @@ void runBench(const BenchOptions& o) {
     g_sink = g_sink + staticJointTorques(jac, f)[0];
   }, ""));
   timings.push_back(timeIt("stability LP (Clp)", o.repeats, 50, [&](int i) {
-    const Snapshot& s = pick(i);
-    StabilityProblem p;
-    forwardKinematics(model, s.q, p.feet_in_base, &p.jacobians_in_base);
-    p.contact = s.contact;
-    p.com_in_base = s.com_in_base;
-    p.gravity_force_in_base = s.gravity_force_in_base;
-    p.ground_normal_in_base = -s.gravity_force_in_base.normalized();
-    p.friction_coefficient = robot.config.friction_coefficient;
-    p.torque_limit_nm = robot.config.torque_limit_nm;
-    g_sink = g_sink + isStaticallyStable(p);
+    g_sink = g_sink + isStaticallyStable(problemOf(pick(i)));
   }, "<= 50 us"));
   {
     // The same check on the configurations that need the solver (the min-norm forces break a
     // constraint): mostly the unstable ones.
     std::vector<StabilityProblem> hard;
     for (const Snapshot& s : snapshots) {
-      StabilityProblem p;
-      forwardKinematics(model, s.q, p.feet_in_base, &p.jacobians_in_base);
-      p.contact = s.contact;
-      p.com_in_base = s.com_in_base;
-      p.gravity_force_in_base = s.gravity_force_in_base;
-      p.ground_normal_in_base = -s.gravity_force_in_base.normalized();
-      p.friction_coefficient = robot.config.friction_coefficient;
-      p.torque_limit_nm = robot.config.torque_limit_nm;
+      const StabilityProblem p = problemOf(s);
       StabilityLpPath path;
       isStaticallyStable(p, &path);
       if (path == StabilityLpPath::Solver) hard.push_back(p);

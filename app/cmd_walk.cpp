@@ -26,18 +26,6 @@ struct WalkCliOptions {
   bool plain = false;
 };
 
-int likeliestStance(const std::array<double, kStanceOutputs>& prob) {
-  int best = 0;
-  double best_log = -1e300;
-  for (int stance = 0; stance < kStances; ++stance) {
-    const StanceBits bits = stanceBits(stance);
-    double l = 0;
-    for (int k = 0; k < kStanceOutputs; ++k) l += std::log(std::clamp(bits[std::size_t(k)] > 0.5 ? prob[std::size_t(k)] : 1 - prob[std::size_t(k)], 1e-12, 1.0));
-    if (l > best_log) best_log = l, best = stance;
-  }
-  return best;
-}
-
 void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config.hash);

@@ -16,18 +16,6 @@
 namespace lw::app {
 namespace {
 
-int stanceOfProbabilities(const std::array<double, kStanceOutputs>& p) {
-  int best = 0;
-  double best_d = 1e9;
-  for (int st = 0; st < kStances; ++st) {
-    const StanceBits b = stanceBits(st);
-    double d = 0;
-    for (int k = 0; k < kStanceOutputs; ++k) d += std::abs(b[std::size_t(k)] - p[std::size_t(k)]);
-    if (d < best_d) best_d = d, best = st;
-  }
-  return best;
-}
-
 void pushCapped(std::vector<float>& v, float x) {
   v.push_back(x);
   if (v.size() > std::size_t(4 * kPlotCapacity)) v.erase(v.begin(), v.begin() + kPlotCapacity);
@@ -219,7 +207,7 @@ void amTick(StudioState& s) {
   const AmTickResult r = s.am->tick(amTerms(s)).front();
   s.last_am_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
   const ContactSet contact = s.goal_stance >= 0 ? predictedContacts(r.stance_probability) : s.current.contact;
-  const int stance = s.goal_stance >= 0 ? stanceOfProbabilities(r.stance_probability) : s.current.stance;
+  const int stance = s.goal_stance >= 0 ? likeliestStance(r.stance_probability) : s.current.stance;
   // The base is placed so that the commanded feet in contact best match where they stand.
   FootPositions feet_base;
   JointVector q = r.commanded.segment<kJoints>(kGroupQ);
@@ -235,7 +223,7 @@ void amTick(StudioState& s) {
   s.last_q = q;
   s.current = snap;
   s.p_stable = r.p_stable;
-  s.predicted_stance = stanceOfProbabilities(r.stance_probability);
+  s.predicted_stance = likeliestStance(r.stance_probability);
   s.max_velocity_episode = std::max(s.max_velocity_episode, velocity);
   pushCapped(s.hist_p_stable, float(r.p_stable));
   pushCapped(s.hist_velocity, float(velocity));

@@ -15,6 +15,9 @@ StanceBits stanceBits(int stance);
 // The leg in the air in an odd stance (LH, LF, RH, RF for 1, 3, 5, 7); -1 in four-feet stances.
 int swingLeg(int stance);
 ContactSet stanceContacts(int stance);
+// The stance whose bits are likeliest under four independent bit probabilities (the stance
+// predictor's sigmoid outputs).
+int likeliestStance(const std::array<double, 4>& bit_probability);
 // The odd stance in which `leg` is in the air (LH 1, LF 3, RH 5, RF 7).
 int swingStanceOfLeg(int leg);
 // Nominal longitudinal offset of each foot from the feet's centre, in step lengths. In a

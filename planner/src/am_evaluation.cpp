@@ -73,21 +73,7 @@ WilsonInterval wilsonInterval(int successes, int n, double z) {
   return w;
 }
 
-ContactSet predictedContacts(const std::array<double, kStanceOutputs>& prob) {
-  int best = 0;
-  double best_log = -1e300;
-  for (int stance = 0; stance < kStances; ++stance) {
-    const StanceBits bits = stanceBits(stance);
-    double log_likelihood = 0;
-    for (int k = 0; k < kStanceOutputs; ++k)
-      log_likelihood += std::log(std::clamp(bits[k] > 0.5 ? prob[k] : 1 - prob[k], 1e-12, 1.0));
-    if (log_likelihood > best_log) {
-      best_log = log_likelihood;
-      best = stance;
-    }
-  }
-  return stanceContacts(best);
-}
+ContactSet predictedContacts(const std::array<double, kStanceOutputs>& prob) { return stanceContacts(likeliestStance(prob)); }
 
 EpisodeOutcome evaluateTrajectory(EvaluationContext& ctx, const std::vector<FeatureVector>& commanded,
                                   const ContactSet& contact0, const std::optional<ContactSet>& predicted) {

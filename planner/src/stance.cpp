@@ -1,5 +1,8 @@
 #include "stance.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace lw {
 namespace {
 // The swing order and, for each four-feet stance, the feet from newest step to oldest.
@@ -15,6 +18,22 @@ StanceBits stanceBits(int stance) {
 }
 
 int swingLeg(int stance) { return stance % 2 == 1 ? kSwingOrder[stance / 2] : -1; }
+
+int likeliestStance(const std::array<double, 4>& prob) {
+  int best = 0;
+  double best_log = -1e300;
+  for (int stance = 0; stance < kStances; ++stance) {
+    const StanceBits bits = stanceBits(stance);
+    double log_likelihood = 0;
+    for (std::size_t k = 0; k < 4; ++k)
+      log_likelihood += std::log(std::clamp(bits[k] > 0.5 ? prob[k] : 1 - prob[k], 1e-12, 1.0));
+    if (log_likelihood > best_log) {
+      best_log = log_likelihood;
+      best = stance;
+    }
+  }
+  return best;
+}
 
 int swingStanceOfLeg(int leg) {
   for (int k = 0; k < 4; ++k)

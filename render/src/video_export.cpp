@@ -2,7 +2,11 @@
 
 #include <unistd.h>
 
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
@@ -18,8 +22,48 @@ void writePng(const std::string& path, const cv::Mat& bgr) {
   lw::writeFileAtomically(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); });
 }
 
+// Frames are encoded on a worker thread so that rendering the next frame overlaps encoding
+// this one; the queue is bounded so memory stays at a few frames.
 struct VideoExport::Impl {
   cv::VideoWriter writer;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<cv::Mat> queue;
+  bool closing = false;
+  std::thread worker;
+  static constexpr std::size_t kMaxQueued = 4;
+
+  void start() {
+    worker = std::thread([this] {
+      for (;;) {
+        cv::Mat frame;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          changed.wait(lock, [this] { return closing || !queue.empty(); });
+          if (queue.empty()) return;
+          frame = std::move(queue.front());
+          queue.pop_front();
+        }
+        changed.notify_all();
+        writer.write(frame);
+      }
+    });
+  }
+  void push(const cv::Mat& frame) {
+    std::unique_lock<std::mutex> lock(mutex);
+    changed.wait(lock, [this] { return queue.size() < kMaxQueued; });
+    queue.push_back(frame.clone());
+    changed.notify_all();
+  }
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      closing = true;
+    }
+    changed.notify_all();
+    if (worker.joinable()) worker.join();
+    writer.release();
+  }
 };
 
 VideoExport::VideoExport(const std::string& mp4_path, double fps, int width, int height, const std::string& codec)
@@ -32,6 +76,7 @@ VideoExport::VideoExport(const std::string& mp4_path, double fps, int width, int
     impl_->writer.open(temp_path_, cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]), fps, cv::Size(width, height), true);
     if (impl_->writer.isOpened()) {
       codec_ = c;
+      impl_->start();
       return;
     }
   }
@@ -42,19 +87,19 @@ VideoExport::VideoExport(const std::string& mp4_path, double fps, int width, int
 
 VideoExport::~VideoExport() {
   if (!finished_) {
-    impl_->writer.release();
+    impl_->stop();
     std::error_code ec;
     std::filesystem::remove(temp_path_, ec);
   }
 }
 
 void VideoExport::add(const cv::Mat& bgr) {
-  impl_->writer.write(bgr);
+  impl_->push(bgr);
   ++frames_;
 }
 
 void VideoExport::finish() {
-  impl_->writer.release();
+  impl_->stop();
   std::error_code ec;
   std::filesystem::rename(temp_path_, path_, ec);
   if (ec) {
