@@ -65,7 +65,11 @@ if(XVFB_RUN)
   add_test(NAME StudioWindowUnderXvfb
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:latentwalk-studio> --frames 60 --auto-perturb
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds)
-  set_tests_properties(StudioWindowUnderXvfb PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300)
+  # Under the sanitizers, Mesa's DRI driver (dlopen'ed by libGL, unloaded before exit) leaves
+  # 240 bytes that LeakSanitizer reports from an "<unknown module>", which no suppression can
+  # name; leak checking is off for this one test, the other sanitizer checks stay on.
+  set_tests_properties(StudioWindowUnderXvfb PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
 # Command-line level checks of determinism and of Ctrl-C (issue "Reliability").
