@@ -327,8 +327,13 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
     t.translation() = target;
     r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.035, 0.035, 0.003)), Eigen::Vector4f(0.8f, 0.47f, 0.65f, 0.85f));
   }
-  for (std::size_t i = 1; i < o.trail.size(); ++i)
-    r.drawFlat(r.unit_cylinder, segmentMatrix(o.trail[i - 1], o.trail[i], 0.004), Eigen::Vector4f(0.1f, 0.1f, 0.1f, 0.8f));
+  // At most ~120 segments: every draw call costs tens of microseconds on a software
+  // rasteriser, and a 6 s trail at 200 Hz would otherwise be 1,200 of them per frame.
+  const std::size_t stride = std::max<std::size_t>(1, o.trail.size() / 120);
+  for (std::size_t i = stride; i < o.trail.size() + stride - 1; i += stride) {
+    const std::size_t j = std::min(i, o.trail.size() - 1);
+    r.drawFlat(r.unit_cylinder, segmentMatrix(o.trail[i - stride], o.trail[j], 0.004), Eigen::Vector4f(0.1f, 0.1f, 0.1f, 0.8f));
+  }
   glDisable(GL_BLEND);
   glBindVertexArray(0);
 }
