@@ -23,20 +23,7 @@ std::pair<double, Eigen::Vector3d> urdfCenterOfMass(const urdf::ModelInterface& 
   Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
   for (const auto& [name, link] : urdf.links_) {
     if (!link->inertial) continue;
-    Eigen::Isometry3d base_to_link = Eigen::Isometry3d::Identity();
-    for (urdf::LinkConstSharedPtr l = link; l->getParent(); l = l->getParent()) {
-      const urdf::Joint& joint = *l->parent_joint;
-      Eigen::Isometry3d step = toIsometry(joint.parent_to_joint_origin_transform);
-      if (joint.type == urdf::Joint::REVOLUTE) {
-        int index = -1;
-        for (int j = 0; j < kJoints; ++j)
-          if (jointName(j) == joint.name) index = j;
-        EXPECT_GE(index, 0) << joint.name;
-        const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
-        step.rotate(Eigen::AngleAxisd(q[index], axis.normalized()));
-      }
-      base_to_link = step * base_to_link;
-    }
+    const Eigen::Isometry3d base_to_link = test::urdfLinkPose(name, q);
     EXPECT_EQ(urdf.getRoot()->name, "base");
     mass += link->inertial->mass;
     weighted += link->inertial->mass * (base_to_link * toIsometry(link->inertial->origin).translation());

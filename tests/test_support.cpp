@@ -1,5 +1,10 @@
 #include "test_support.h"
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <stdexcept>
+
 #include "robot_path.h"
 
 namespace lw::test {
@@ -34,5 +39,34 @@ const TrainedModel& smallModel() {
     return trainModels(smallDataset(), robotConfig().hash, o);
   }();
   return model;
+}
+Eigen::Isometry3d urdfLinkPose(const std::string& link_name, const JointVector& q) {
+  static const urdf::ModelInterfaceSharedPtr urdf = [] {
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+    return urdf::parseURDFFile(robotModel().urdf_path);
+  }();
+  if (!urdf) throw std::runtime_error("cannot parse the URDF");
+  auto toIsometry = [](const urdf::Pose& p) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+    t.translation() << p.position.x, p.position.y, p.position.z;
+    return t;
+  };
+  const urdf::LinkConstSharedPtr link = urdf->getLink(link_name);
+  if (!link) throw std::runtime_error("no URDF link " + link_name);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (urdf::LinkConstSharedPtr l = link; l->getParent(); l = l->getParent()) {
+    const urdf::Joint& joint = *l->parent_joint;
+    Eigen::Isometry3d step = toIsometry(joint.parent_to_joint_origin_transform);
+    if (joint.type == urdf::Joint::REVOLUTE) {
+      int index = -1;
+      for (int j = 0; j < kJoints; ++j)
+        if (jointName(j) == joint.name) index = j;
+      if (index < 0) throw std::runtime_error("unknown revolute joint " + joint.name);
+      step.rotate(Eigen::AngleAxisd(q[index], Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z).normalized()));
+    }
+    pose = step * pose;
+  }
+  return pose;
 }
 }  // namespace lw::test

@@ -12,4 +12,7 @@ const RobotModel& robotModel();
 const Dataset& smallDataset();
 // Trained on smallDataset() for 3 epochs (seed 4, batch 128); once per process.
 const TrainedModel& smallModel();
+// A link's pose in the base frame for joint angles q, by walking the URDF (parsed here with
+// urdfdom, independently of RobotModel) from the link up to the base.
+Eigen::Isometry3d urdfLinkPose(const std::string& link, const JointVector& q);
 }  // namespace lw::test

@@ -11,16 +11,7 @@
 
 namespace lw {
 namespace {
-const Dataset& smallDataset() {
-  static const Dataset data = [] {
-    GenerationOptions g;
-    g.samples = 2000;
-    g.seed = 17;
-    g.threads = 2;
-    return generateDataset(test::robotModel(), test::robotConfig(), g);
-  }();
-  return data;
-}
+using test::smallDataset;
 
 TrainOptions smallOptions(int threads) {
   TrainOptions o;

@@ -21,22 +21,6 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   return t;
 }
 
-Eigen::Isometry3d linkPose(const urdf::LinkConstSharedPtr& link, const JointVector& q) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  for (urdf::LinkConstSharedPtr l = link; l->getParent(); l = l->getParent()) {
-    const urdf::Joint& joint = *l->parent_joint;
-    Eigen::Isometry3d step = toIsometry(joint.parent_to_joint_origin_transform);
-    if (joint.type == urdf::Joint::REVOLUTE) {
-      int index = -1;
-      for (int j = 0; j < kJoints; ++j)
-        if (jointName(j) == joint.name) index = j;
-      step.rotate(Eigen::AngleAxisd(q[index], Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z).normalized()));
-    }
-    pose = step * pose;
-  }
-  return pose;
-}
-
 std::string makePackageCopy(const std::string& name, bool corrupt_meshes) {
   const auto dir = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(dir);
@@ -82,7 +66,7 @@ TEST(RobotGeometry, EveryVisualSitsWhereTheUrdfPutsIt) {
     ASSERT_TRUE(link) << v.link;
     bool found = false;
     for (const auto& vis : link->visual_array) {
-      const Eigen::Isometry3d expected = linkPose(link, q) * toIsometry(vis->origin);
+      const Eigen::Isometry3d expected = test::urdfLinkPose(v.link, q) * toIsometry(vis->origin);
       const Eigen::Isometry3d actual = poses[std::size_t(v.body)] * v.body_to_visual;
       if ((expected.matrix() - actual.matrix()).norm() < 1e-9) found = true;
     }
