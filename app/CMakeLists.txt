@@ -23,6 +23,10 @@ set_target_properties(latentwalk PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 # Debian sources with the custom loader (RENDERING_NOTES.md) as an object library, so its
 # objects come before libimgui.a on every link line and the archive's libGL loader is unused.
 set(LATENTWALK_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+if(NOT EXISTS ${LATENTWALK_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+  message(FATAL_ERROR "${LATENTWALK_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp is missing: install libimgui-dev "
+                      "(and keep /usr/share/doc, which some minimal images exclude in /etc/dpkg/dpkg.cfg.d)")
+endif()
 add_library(latentwalk_imgui_gl3 OBJECT ${LATENTWALK_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_compile_definitions(latentwalk_imgui_gl3 PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM GL_GLEXT_PROTOTYPES)
 target_compile_options(latentwalk_imgui_gl3 PRIVATE -w -include ${CMAKE_SOURCE_DIR}/render/gl.h)
