@@ -93,37 +93,31 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
   const std::vector<AmTerm> terms{stabilityTerm()};
   const int threads = o.am.threads;
 
-  say("latent-AM");
+  // Latent-AM and input-AM: the same episodes, the same judge, the model's own final contacts.
+  std::vector<Eigen::VectorXd> z0, zf;  // latent codes at the start and the end (latent-AM)
+  auto runMethod = [&](const char* name, AmSpace space, const AmOptions& am, MethodRun& run) {
+    say(space == AmSpace::Latent ? "latent-AM" : "input-AM");
+    const auto start = Clock::now();
+    std::vector<AmEpisode> episodes = runActivationMaximisation(model, space, x0, terms, am);
+    std::vector<std::optional<ContactSet>> predicted;
+    std::vector<int> hold;
+    for (const auto& e : episodes) {
+      predicted.push_back(predictedContacts(e.stance_probability.back()));
+      hold.push_back(e.hold_tick);
+      if (space == AmSpace::Latent) {
+        z0.push_back(e.z0);
+        zf.push_back(e.z_final);
+      }
+    }
+    run = fromEpisodes(name, episodes);
+    evaluateRun(run, robot, config, contact0, predicted, threads, am.tick_hz);
+    for (std::size_t i = 0; i < hold.size(); ++i) run.outcomes[i].hold_tick = hold[i];
+    run.seconds = seconds(start);
+  };
+  runMethod("latent_am", AmSpace::Latent, o.am, report.latent_am);
+  runMethod("input_am", AmSpace::Input, o.input_am, report.input_am);
+
   auto t0 = Clock::now();
-  std::vector<AmEpisode> latent = runActivationMaximisation(model, AmSpace::Latent, x0, terms, o.am);
-  std::vector<std::optional<ContactSet>> latent_predicted;
-  std::vector<Eigen::VectorXd> z0, zf;
-  for (const auto& e : latent) {
-    latent_predicted.push_back(predictedContacts(e.stance_probability.back()));
-    z0.push_back(e.z0);
-    zf.push_back(e.z_final);
-  }
-  std::vector<int> hold_latent;
-  for (const auto& e : latent) hold_latent.push_back(e.hold_tick);
-  report.latent_am = fromEpisodes("latent_am", latent);
-  evaluateRun(report.latent_am, robot, config, contact0, latent_predicted, threads, o.am.tick_hz);
-  for (std::size_t i = 0; i < hold_latent.size(); ++i) report.latent_am.outcomes[i].hold_tick = hold_latent[i];
-  report.latent_am.seconds = seconds(t0);
-
-  say("input-AM");
-  t0 = Clock::now();
-  std::vector<AmEpisode> input = runActivationMaximisation(model, AmSpace::Input, x0, terms, o.input_am);
-  std::vector<std::optional<ContactSet>> input_predicted;
-  std::vector<int> hold_input;
-  for (const auto& e : input) {
-    input_predicted.push_back(predictedContacts(e.stance_probability.back()));
-    hold_input.push_back(e.hold_tick);
-  }
-  report.input_am = fromEpisodes("input_am", input);
-  evaluateRun(report.input_am, robot, config, contact0, input_predicted, threads, o.input_am.tick_hz);
-  for (std::size_t i = 0; i < hold_input.size(); ++i) report.input_am.outcomes[i].hold_tick = hold_input[i];
-  report.input_am.seconds = seconds(t0);
-
   say("stance prototype");
   t0 = Clock::now();
   const auto prototypes = stancePrototypes(data);
