@@ -18,6 +18,7 @@
 #include "studio_capture.h"
 #include "studio_frame.h"
 #include "studio_session.h"
+#include "image_compare.h"
 #include "widget_style.h"
 
 namespace lw::app {
@@ -55,35 +56,6 @@ int keyCode(const std::string& name) {
   if (name == "T") return kKeyPlay;
   if (name == "Esc") return kKeyQuit;
   throw std::invalid_argument("unknown key '" + name + "' (H F1 F12 P F9 R I C T Esc)");
-}
-
-struct CompareResult {
-  double fraction = 0;
-  bool ok = true;
-};
-
-CompareResult compareImages(const cv::Mat& actual, const cv::Mat& reference, double tolerance, double max_fraction, cv::Mat* diff_out) {
-  CompareResult r;
-  if (actual.size() != reference.size() || actual.type() != reference.type()) {
-    r.ok = false;
-    r.fraction = 1;
-    return r;
-  }
-  cv::Mat diff;
-  cv::absdiff(actual, reference, diff);
-  std::vector<cv::Mat> ch;
-  cv::split(diff, ch);
-  cv::Mat m = cv::max(cv::max(ch[0], ch[1]), ch[2]);
-  const cv::Mat bad = m > tolerance;
-  r.fraction = double(cv::countNonZero(bad)) / double(m.total());
-  r.ok = r.fraction <= max_fraction;
-  if (diff_out) {
-    cv::Mat grey;
-    cv::cvtColor(reference, grey, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(grey / 3, *diff_out, cv::COLOR_GRAY2BGR);
-    diff_out->setTo(cv::Scalar(0, 0, 255), bad);
-  }
-  return r;
 }
 
 class HeadlessStudio {
@@ -252,15 +224,15 @@ class HeadlessStudio {
       return false;
     }
     cv::Mat diff;
-    const CompareResult r = compareImages(img, ref, state_.options.tolerance, state_.options.max_fraction, &diff);
-    if (!r.ok) {
+    const render::ImageComparison r = render::compareImages(img, ref, int(state_.options.tolerance), state_.options.max_fraction, &diff);
+    if (!r.match) {
       const std::string stem = out_dir_ + "/" + std::filesystem::path(name).stem().string();
       render::writePng(stem + "-diff.png", diff);
       std::printf("FAIL %s: %.2f %% of pixels differ by more than %.0f (allowed %.2f %%); actual %s, diff %s-diff.png\n", name.c_str(),
-                  100 * r.fraction, state_.options.tolerance, 100 * state_.options.max_fraction, actual.c_str(), stem.c_str());
+                  100 * r.fraction_differing, state_.options.tolerance, 100 * state_.options.max_fraction, actual.c_str(), stem.c_str());
       return false;
     }
-    std::printf("ok   %s: %.2f %% of pixels differ\n", name.c_str(), 100 * r.fraction);
+    std::printf("ok   %s: %.2f %% of pixels differ\n", name.c_str(), 100 * r.fraction_differing);
     return true;
   }
 

@@ -7,6 +7,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 add_library(latentwalk_render STATIC
   src/camera.cpp
+  src/image_compare.cpp
   src/plot.cpp
   src/renderer.cpp
   src/robot_geometry.cpp

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "image_compare.h"
 #include "video_export.h"
 
 namespace lw::test {
@@ -35,19 +36,13 @@ ScreenshotResult compareWithReference(const cv::Mat& actual, const std::string& 
     r.message = "size differs from " + reference_path + " (actual written to " + actual_path + ")";
     return r;
   }
-  cv::Mat diff;
-  cv::absdiff(actual, reference, diff);
-  std::vector<cv::Mat> channels;
-  cv::split(diff, channels);
-  cv::Mat worst = cv::max(cv::max(channels[0], channels[1]), channels[2]);
-  const cv::Mat over = worst > tol.channel_tolerance;
-  r.fraction_differing = double(cv::countNonZero(over)) / double(over.total());
-  r.match = r.fraction_differing <= tol.max_fraction;
+  cv::Mat difference;
+  const render::ImageComparison c = render::compareImages(actual, reference, tol.channel_tolerance, tol.max_fraction, &difference);
+  r.fraction_differing = c.fraction_differing;
+  r.match = c.match;
   if (!r.match) {
     render::writePng(actual_path, actual);
-    cv::Mat heat;
-    cv::applyColorMap(worst * 4, heat, cv::COLORMAP_INFERNO);
-    render::writePng(diff_path, heat);
+    render::writePng(diff_path, difference);
     r.message = std::to_string(100 * r.fraction_differing) + " % of pixels differ from " + reference_path +
                 " (actual " + actual_path + ", difference " + diff_path + ")";
   }
