@@ -30,12 +30,14 @@ void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config.hash);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
-  if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = 0;
+  if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = o.walk.footprint_weight = 0;
+  o.walk.step_length = robot.config.step_length;
+  o.walk.nominal_foot_x = robot.config.nominal_foot_x;
   ensureDirectory(o.out);
   SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
   SamplingContext ctx{robot.model, robot.config, collisions};
-  const auto nominal = nominalSnapshot(ctx);
-  if (!nominal) throw std::runtime_error("the nominal stance is not reachable with this robot config");
+  const auto nominal = stanceSnapshot(ctx, 0);
+  if (!nominal) throw std::runtime_error("the standing pose of stance 0 is not reachable with this robot config");
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
               o.walk.iterations, o.model.resolved().c_str());
   std::fflush(stdout);
@@ -69,6 +71,7 @@ void runWalk(WalkCliOptions& o) {
   m["slip_median_m"] = g.slip_median;
   m["slip_max_m"] = g.slip_max;
   m["swing_clearance_m"] = g.swing_clearance;
+  m["step_lengths_m"] = g.step_lengths;
   m["plan_seconds"] = plan.seconds;
   m["iterations"] = plan.iterations_per_window;
   m["loss_per_window"] = plan.loss_per_window;
@@ -96,6 +99,7 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));
   cmd->add_option("--step", o->walk.step, "Step size (normalised: the first step per tick)")->capture_default_str()->check(CLI::Range(1e-9, 10.0));
+  cmd->add_option("--momentum", o->walk.momentum, "Heavy-ball momentum of the normalised optimiser (0 = none)")->capture_default_str()->check(CLI::Range(0.0, 0.99));
   cmd->add_option("--velocity-weight", o->walk.velocity_weight, "Weight on per-tick joint differences")->capture_default_str();
   cmd->add_option("--acceleration-weight", o->walk.acceleration_weight, "Weight on per-tick second differences")->capture_default_str();
   cmd->add_option("--stability-weight", o->walk.stability_weight, "lambda0, stability BCE")->capture_default_str();
@@ -103,8 +107,11 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--ground-weight", o->walk.ground_weight, "Contact feet on one plane")->capture_default_str();
   cmd->add_option("--slip-weight", o->walk.slip_weight, "Anchored slip of the contact feet")->capture_default_str();
   cmd->add_option("--clearance-weight", o->walk.clearance_weight, "Swing-foot clearance")->capture_default_str();
+  cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
+  cmd->add_option("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid")->capture_default_str();
   cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m")->capture_default_str();
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
+  cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip or clearance terms)");
   o->robot.addFlags(*cmd);

@@ -27,7 +27,12 @@ void labelSnapshot(const RobotModel& model, const RobotConfig& config, const Joi
 // One draw for `stance`; nullopt (and the reason) when the draw is rejected.
 std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng, Rejection* why = nullptr);
 
-// The nominal standing pose (stance 0 feet, mid height, level), used by tests and the studio.
+// The nominal standing pose (feet at their nominal positions, CoM over their centroid, mid
+// height, level), used by tests and the studio.
 std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx);
+
+// The same, with the feet where a four-feet stance (0, 2, 4, 6) of the walk puts them
+// (nominalFootOffsetSteps): where a walk starts.
+std::optional<Snapshot> stanceSnapshot(SamplingContext& ctx, int stance);
 
 }  // namespace lw

@@ -23,16 +23,30 @@ struct WalkOptions {
   int iterations = 200;        // per window
   enum class Optimiser { NormalisedDecaying, PlainGd } optimiser = Optimiser::NormalisedDecaying;
   double step = 2e-2;          // normalised: first step (decays linearly to 0); plain: step size
+  double momentum = 0.7;       // normalised: heavy-ball momentum on the normalised directions
   // Weights of the terms (METHOD.md's recommended set); a weight of 0 switches a term off.
   double velocity_weight = 1e3;      // on per-tick differences of q, rad
   double acceleration_weight = 1e3;  // on per-tick second differences of q, rad
   double stability_weight = 100;     // lambda0
   double stance_weight = 100;        // lambda1 (BCE summed over the 4 bits)
   double ground_weight = 1e4;        // contact feet on one plane
-  double slip_weight = 1e4;          // pairwise contact-foot distances held from the phase start
+  double slip_weight = 1e4;          // pairwise contact-foot distances held from an anchor tick
+  // Where a pair's distance is anchored: at the start of each contact phase (METHOD.md), or
+  // where the later of the two feet touched down (so drift cannot build up over phases).
+  bool slip_from_touchdown = true;
   double clearance_weight = 4e4;     // swing foot at least `clearance` above the contact plane
   double clearance = 0.06;           // m, over the middle half of each swing
+  // The footprint of each stance as the dataset defines it (METHOD.md "Stances"): the feet's
+  // fore-aft positions relative to their centroid, sx * nominal_foot_x + offset * step_length,
+  // ramped from stance to stance like the stance target. It leaves the body free to sway
+  // over the feet for stability.
+  double footprint_weight = 3e4;
+  double step_length = 0.14;         // m per foot per gait cycle (robot_config.json)
+  double nominal_foot_x = 0.36;      // m (robot_config.json)
   double hold_fraction = 0.4;        // of each transition spent holding the current stance
+  // The last transition of the walk finishes its ramp this much early and holds: the last
+  // foot touches down inside the plan (otherwise it lands in the next window's hold).
+  double end_hold_fraction = 0.2;
   int start_ramp_ticks = 100;
   int contact_ramp_ticks = 30;       // contact terms fade in after touch-down and out before lift-off        // the offset from the real start to decode(z0) ramps out
   int threads = 2;
@@ -60,12 +74,19 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
                   const std::function<void(int window, int iteration)>& progress = {});
 
 // The stance target of tick t within a window that starts in `first_stance`: hold the
-// current stance for hold_fraction of each transition, then ramp linearly to the next.
-std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int ticks_per_transition, double hold_fraction);
+// current stance for hold_fraction of each transition, then ramp linearly to the next (in the
+// window's last transition, end_hold_fraction earlier, then hold).
+std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int ticks_per_transition, double hold_fraction,
+                                                double end_hold_fraction = 0);
+
+// The footprint target of tick t (same hold and ramp): each foot's fore-aft position relative
+// to the centroid of the four feet, m.
+std::array<double, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& options,
+                                          double end_hold_fraction = 0);
 
 // The loss of one window and its gradient with respect to Z (latent x ticks), for tests.
 double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const nn::Matrix<float>& z,
                       const JointVector& q_before_1, const JointVector& q_before_2, int first_stance, const WalkOptions& options,
-                      nn::Matrix<float>* grad_z);
+                      nn::Matrix<float>* grad_z, bool last_window = false);
 
 }  // namespace lw

@@ -16,6 +16,32 @@ FeatureVector nominalFeatures() {
   SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
   return features(*nominalSnapshot(ctx));
 }
+
+// The analytic gradient of one 16-tick window's loss (small model, z near the nominal pose)
+// against central differences along random directions.
+void expectWindowGradientMatches(const WalkOptions& o, std::uint64_t seed) {
+  const TrainedModel& model = test::smallModel();
+  Rng rng(seed);
+  const FeatureVector start = nominalFeatures();
+  nn::Matrix<float> z = encodeMean(model.latent, nn::Matrix<float>(model.standardizer.apply(start).cast<float>())).replicate(1, o.ticks_per_window);
+  for (int c = 0; c < z.cols(); ++c)
+    for (int r = 0; r < z.rows(); ++r) z(r, c) += float(0.1 * rng.normal());
+  const JointVector q = start.head<kJoints>();
+  nn::Matrix<float> grad;
+  const double loss = walkWindowLoss(model, test::robotModel(), z, q, q, 0, o, &grad);
+  ASSERT_GT(loss, 0.0);
+  ASSERT_TRUE(grad.allFinite());
+  for (int trial = 0; trial < 5; ++trial) {
+    nn::Matrix<float> d(z.rows(), z.cols());
+    for (int c = 0; c < d.cols(); ++c)
+      for (int r = 0; r < d.rows(); ++r) d(r, c) = float(rng.normal());
+    const float h = 1e-3f;
+    const double up = walkWindowLoss(model, test::robotModel(), z + h * d, q, q, 0, o, nullptr);
+    const double down = walkWindowLoss(model, test::robotModel(), z - h * d, q, q, 0, o, nullptr);
+    const double numeric = (up - down) / (2 * h), analytic = (grad.array() * d.array()).cast<double>().sum();
+    EXPECT_NEAR(analytic, numeric, 0.03 * std::abs(numeric) + 1e-3) << "trial " << trial;
+  }
+}
 }  // namespace
 
 TEST(Walk, StanceTargetHoldsThenRampsToTheNextStance) {
@@ -33,32 +59,13 @@ TEST(Walk, StanceTargetHoldsThenRampsToTheNextStance) {
 }
 
 TEST(Walk, LocomotionLossGradientMatchesFiniteDifferences) {
-  const TrainedModel& model = test::smallModel();
   // The paper's terms (Eq. 8). The foot terms treat the decoded gravity direction and the
   // slip anchors as constants (a deliberate stop-gradient), so they are left out here.
   WalkOptions o;
   o.ticks_per_window = 16;
   o.threads = 1;
-  o.ground_weight = o.slip_weight = o.clearance_weight = 0;
-  Rng rng(3);
-  const FeatureVector start = nominalFeatures();
-  nn::Matrix<float> z = encodeMean(model.latent, nn::Matrix<float>(model.standardizer.apply(start).cast<float>())).replicate(1, 16);
-  for (int c = 0; c < z.cols(); ++c)
-    for (int r = 0; r < z.rows(); ++r) z(r, c) += float(0.1 * rng.normal());
-  const JointVector q = start.head<kJoints>();
-  nn::Matrix<float> grad;
-  walkWindowLoss(model, test::robotModel(), z, q, q, 0, o, &grad);
-  ASSERT_TRUE(grad.allFinite());
-  for (int trial = 0; trial < 5; ++trial) {
-    nn::Matrix<float> d(z.rows(), z.cols());
-    for (int c = 0; c < d.cols(); ++c)
-      for (int r = 0; r < d.rows(); ++r) d(r, c) = float(rng.normal());
-    const float h = 1e-3f;
-    const double up = walkWindowLoss(model, test::robotModel(), z + h * d, q, q, 0, o, nullptr);
-    const double down = walkWindowLoss(model, test::robotModel(), z - h * d, q, q, 0, o, nullptr);
-    const double numeric = (up - down) / (2 * h), analytic = (grad.array() * d.array()).cast<double>().sum();
-    EXPECT_NEAR(analytic, numeric, 0.03 * std::abs(numeric) + 1e-3) << "trial " << trial;
-  }
+  o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = 0;
+  expectWindowGradientMatches(o, 3);
 }
 
 TEST(Walk, SamePlanTwice) {
@@ -93,6 +100,74 @@ TEST(Walk, JudgeSeesALiftedFootAndKeepsTheBaseStill) {
   EXPECT_NEAR(g.distance, 0.0, 1e-9);
   EXPECT_LT(g.slip_max, 1e-9);
   EXPECT_NEAR(g.swing_clearance.at(0), 0.06, 1e-6);
+  ASSERT_EQ(g.step_lengths.size(), 1u);
+  EXPECT_NEAR(g.step_lengths[0], 0.0, 1e-9);
+}
+
+TEST(Walk, JudgeMeasuresAStepForward) {
+  // LF lifted by 60 mm, moved 50 mm forward in the air and put down: a 50 mm step, no travel yet
+  // (three feet still hold the base where it was).
+  const RobotModel& m = test::robotModel();
+  const FeatureVector x = nominalFeatures();
+  std::vector<FeatureVector> states(30, x);
+  FootPositions feet;
+  forwardKinematics(m, x.head<kJoints>(), feet);
+  for (int t = 10; t < 30; ++t) {
+    FootPositions moved = feet;
+    moved(0, LF) += t < 15 ? 0.0 : 0.05;  // straight up, then forward in the air, then down
+    moved(2, LF) += t < 20 ? 0.06 : 0.0;
+    states[std::size_t(t)].head<kJoints>() = *inverseKinematics(m, moved);
+  }
+  const WalkGeometry g = judgeWalk(m, test::robotConfig(), states, 200.0);
+  ASSERT_EQ(g.step_lengths.size(), 1u);
+  EXPECT_NEAR(g.step_lengths[0], 0.05, 1e-6);
+  EXPECT_NEAR(g.distance, 0.0, 1e-6);
+}
+
+TEST(Walk, FootprintTargetFollowsTheStances) {
+  WalkOptions o;
+  o.hold_fraction = 0.4;
+  const double nx = o.nominal_foot_x, step = o.step_length;
+  // Stance 0 held: RF stepped last (+3/8 of a step), LH is next (-3/8).
+  const auto at0 = footprintTarget(0, 0, 100, o);
+  EXPECT_NEAR(at0[RF], nx + 3.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[RH], -nx + 1.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[LF], nx - 1.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[LH], -nx - 3.0 / 8 * step, 1e-12);
+  // Stance 2 reached (after two transitions): LH has stepped a whole step relative to the
+  // other three, which keep their spacing.
+  const auto at2 = footprintTarget(0, 200, 100, o);
+  EXPECT_NEAR(at2[LH], -nx + 3.0 / 8 * step, 1e-12);
+  EXPECT_NEAR((at2[LH] - at2[RH]) - (at0[LH] - at0[RH]), step, 1e-12);
+  EXPECT_NEAR(at2[LF] - at2[RF], at0[LF] - at0[RF], 1e-12);
+  // The window's last transition (3 -> 4) with an end hold of 0.2 arrives 20 ticks early.
+  const auto early = footprintTarget(0, 380, 100, o, 0.2), late = footprintTarget(0, 380, 100, o, 0.0);
+  const auto at4 = footprintTarget(4, 0, 100, o);
+  for (int leg = 0; leg < kLegs; ++leg) EXPECT_NEAR(early[std::size_t(leg)], at4[std::size_t(leg)], 1e-12);
+  EXPECT_GT(std::abs(late[LF] - at4[LF]), 1e-3);
+}
+
+TEST(Walk, FootprintTermGradientMatchesFiniteDifferences) {
+  WalkOptions o;
+  o.ticks_per_window = 16;
+  o.threads = 1;
+  o.velocity_weight = o.acceleration_weight = o.stability_weight = o.stance_weight = 0;
+  o.ground_weight = o.slip_weight = o.clearance_weight = 0;
+  o.footprint_weight = 1e4;
+  expectWindowGradientMatches(o, 5);
+}
+
+TEST(Walk, StanceSnapshotPutsTheFeetWhereTheStanceDoes) {
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
+  const auto s0 = stanceSnapshot(ctx, 0), s2 = stanceSnapshot(ctx, 2);
+  ASSERT_TRUE(s0 && s2);
+  const double step = test::robotConfig().step_length;
+  // Stance 0: LH is 3/8 + 1/8 of a step behind RH; in stance 2 it is 3/8 + 1/8 ahead.
+  EXPECT_NEAR(s0->feet_in_base(0, LH) - s0->feet_in_base(0, RH), -0.5 * step, 1e-3);
+  EXPECT_NEAR(s2->feet_in_base(0, LH) - s2->feet_in_base(0, RH), 0.5 * step, 1e-3);
+  EXPECT_TRUE(s0->stable);
+  EXPECT_THROW(stanceSnapshot(ctx, 1), std::invalid_argument);
 }
 
 }  // namespace lw

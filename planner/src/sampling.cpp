@@ -118,20 +118,29 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
   return s;
 }
 
-std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx) {
+namespace {
+std::optional<Snapshot> standingSnapshot(SamplingContext& ctx, int stance, const std::array<double, kLegs>& offsets) {
   const RobotConfig& c = ctx.config;
   PoseTargets t;
   for (int leg = 0; leg < kLegs; ++leg) {
-    t.feet_in_world(0, leg) = (isFrontLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_x;
+    t.feet_in_world(0, leg) = (isFrontLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_x + offsets[std::size_t(leg)] * c.step_length;
     t.feet_in_world(1, leg) = (isLeftLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_y;
     t.feet_in_world(2, leg) = c.foot_radius;
   }
   t.com_xy.setZero();
   t.height = 0.5 * (c.body_height_range[0] + c.body_height_range[1]);
   t.attitude.setIdentity();
-  auto s = solvePose(ctx, t, stanceContacts(0), nullptr);
-  if (s) s->stance = 0;
+  auto s = solvePose(ctx, t, stanceContacts(stance), nullptr);
+  if (s) s->stance = stance;
   return s;
+}
+}  // namespace
+
+std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx) { return standingSnapshot(ctx, 0, {}); }
+
+std::optional<Snapshot> stanceSnapshot(SamplingContext& ctx, int stance) {
+  if (stance < 0 || stance >= kStances || stance % 2 == 1) throw std::invalid_argument("stanceSnapshot needs a four-feet stance (0, 2, 4, 6)");
+  return standingSnapshot(ctx, stance, nominalFootOffsetSteps(stance));
 }
 
 }  // namespace lw

@@ -81,9 +81,11 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
     for (int leg = 0; leg < kLegs; ++leg) {
       const Eigen::Vector3d world = base * feet[std::size_t(t)].col(leg);
       if (g.contact[std::size_t(t)][leg] && !anchored[leg]) {
+        g.step_lengths.push_back(world.x() - anchors(0, leg));
         anchors.col(leg) = world;  // touch-down: the foot stays here
         anchored[leg] = true;
       } else if (!g.contact[std::size_t(t)][leg]) {
+        if (anchored[leg]) anchors.col(leg) = world;  // lift-off: remembered for the step length
         anchored[leg] = false;
       } else {
         slips.push_back((world - anchors.col(leg)).norm());

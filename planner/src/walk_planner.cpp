@@ -14,8 +14,8 @@ constexpr int kTransitionsPerWindow = 4;
 
 // The swing leg planned at tick t: the odd stance of the current transition pair once its
 // target weight passes one half.
-int plannedSwingLeg(int first_stance, int tick, int ticks_per_transition, double hold) {
-  const auto target = stanceTarget(first_stance, tick, ticks_per_transition, hold);
+int plannedSwingLeg(int first_stance, int tick, int ticks_per_transition, double hold, double end_hold) {
+  const auto target = stanceTarget(first_stance, tick, ticks_per_transition, hold, end_hold);
   for (int stance = 1; stance < kStances; stance += 2) {
     const StanceBits bits = stanceBits(stance);
     // An odd stance's two bits are both above one half only while it dominates.
@@ -29,10 +29,32 @@ int plannedSwingLeg(int first_stance, int tick, int ticks_per_transition, double
 
 }  // namespace
 
-std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int ticks_per_transition, double hold) {
-  const int k = tick / ticks_per_transition;
+namespace {
+// The ramp weight of tick t towards the next stance (0 while holding).
+// The ramp weight of tick t towards the next stance: 0 while holding (the first `hold` of each
+// transition), then linear to 1; the window's last transition, when `end_hold` > 0, finishes
+// its ramp that much earlier, so that the walk ends standing on four feet.
+double rampWeight(int tick, int ticks_per_transition, double hold, double end_hold) {
   const double tau = double(tick % ticks_per_transition) / ticks_per_transition;
-  const double w = std::clamp((tau - hold) / std::max(1e-9, 1.0 - hold), 0.0, 1.0);
+  const double ramp = tick / ticks_per_transition == kTransitionsPerWindow - 1 ? 1.0 - hold - end_hold : 1.0 - hold;
+  return std::clamp((tau - hold) / std::max(1e-9, ramp), 0.0, 1.0);
+}
+}  // namespace
+
+std::array<double, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& o, double end_hold) {
+  const int k = tick / ticks_per_transition;
+  const double w = rampWeight(tick, ticks_per_transition, o.hold_fraction, end_hold);
+  const auto a = nominalFootOffsetSteps((first_stance + k) % kStances), b = nominalFootOffsetSteps((first_stance + k + 1) % kStances);
+  std::array<double, kLegs> out{};
+  for (int leg = 0; leg < kLegs; ++leg)
+    out[std::size_t(leg)] = (isFrontLeg(leg) ? 1.0 : -1.0) * o.nominal_foot_x +
+                            ((1 - w) * a[std::size_t(leg)] + w * b[std::size_t(leg)]) * o.step_length;
+  return out;
+}
+
+std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int ticks_per_transition, double hold, double end_hold) {
+  const int k = tick / ticks_per_transition;
+  const double w = rampWeight(tick, ticks_per_transition, hold, end_hold);
   const StanceBits a = stanceBits((first_stance + k) % kStances), b = stanceBits((first_stance + k + 1) % kStances);
   std::array<double, kStanceOutputs> out{};
   for (int i = 0; i < kStanceOutputs; ++i) out[std::size_t(i)] = (1 - w) * a[std::size_t(i)] + w * b[std::size_t(i)];
@@ -52,8 +74,9 @@ FeatureVector walkStartPose(const Dataset& data) {
 }
 
 double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const MatF& z, const JointVector& q_before_1,
-                      const JointVector& q_before_2, int first_stance, const WalkOptions& o, MatF* grad_z) {
+                      const JointVector& q_before_2, int first_stance, const WalkOptions& o, MatF* grad_z, bool last_window) {
   const int n = int(z.cols());
+  const double end_hold = last_window ? o.end_hold_fraction : 0.0;
   const int per_transition = std::max(1, n / kTransitionsPerWindow);
   const Standardizer& st = model.standardizer;
   // Forward passes (decoder and predictors), column blocks in parallel.
@@ -93,21 +116,21 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
     if (t >= 2) dq[std::size_t(t - 2)] += 2 * o.acceleration_weight * a;
     loss += o.stability_weight * nn::bceWithLogit(double(stab(0, t)), 1.0);
     d_stab(0, t) = float(o.stability_weight * (nn::sigmoid(double(stab(0, t))) - 1.0));
-    const auto target = stanceTarget(first_stance, t, per_transition, o.hold_fraction);
+    const auto target = stanceTarget(first_stance, t, per_transition, o.hold_fraction, end_hold);
     for (int k = 0; k < kStanceOutputs; ++k) {
       loss += o.stance_weight * nn::bceWithLogit(double(stance(k, t)), target[std::size_t(k)]);
       d_stance(k, t) = float(o.stance_weight * (nn::sigmoid(double(stance(k, t))) - target[std::size_t(k)]));
     }
   }
   // Foot terms on the feet of the decoded joint angles (forward kinematics and Jacobians).
-  const bool feet_terms = o.ground_weight > 0 || o.slip_weight > 0 || o.clearance_weight > 0;
+  const bool feet_terms = o.ground_weight > 0 || o.slip_weight > 0 || o.clearance_weight > 0 || o.footprint_weight > 0;
   if (feet_terms) {
     std::vector<FootPositions> feet(static_cast<std::size_t>(n));
     std::vector<LegJacobians> jac(static_cast<std::size_t>(n));
     std::vector<int> swing(static_cast<std::size_t>(n));
     for (int t = 0; t < n; ++t) {
       forwardKinematics(robot, q[std::size_t(t)], feet[std::size_t(t)], &jac[std::size_t(t)]);
-      swing[std::size_t(t)] = plannedSwingLeg(first_stance, t, per_transition, o.hold_fraction);
+      swing[std::size_t(t)] = plannedSwingLeg(first_stance, t, per_transition, o.hold_fraction, end_hold);
     }
     // Contact terms of a foot fade in over contact_ramp_ticks after it touches down and out
     // before it lifts (a one-tick switch gave 12-14 rad/s spikes, METHOD.md).
@@ -124,6 +147,15 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
         double& w = contact_weight[std::size_t(t)][std::size_t(leg)];
         w = swing[std::size_t(t)] == leg ? 0.0
                                          : std::clamp(std::min(w, double(next_change - t)) / std::max(1, o.contact_ramp_ticks), 0.0, 1.0);
+      }
+    }
+    // The tick at which each foot last landed (its contact terms fully on), or the window start.
+    std::vector<std::array<int, kLegs>> landed(static_cast<std::size_t>(n));
+    for (int leg = 0; leg < kLegs; ++leg) {
+      int since = 0;
+      for (int t = 0; t < n; ++t) {
+        if (t > 0 && swing[std::size_t(t - 1)] == leg && swing[std::size_t(t)] != leg) since = t + o.contact_ramp_ticks;
+        landed[std::size_t(t)][std::size_t(leg)] = since;
       }
     }
     int phase_start = 0;
@@ -160,11 +192,13 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
           }
         }
       }
-      if (o.slip_weight > 0 && t > phase_start) {
-        const FootPositions& anchor = feet[std::size_t(phase_start)];
+      if (o.slip_weight > 0) {
         for (std::size_t i = 0; i < contact.size(); ++i)
           for (std::size_t j = i + 1; j < contact.size(); ++j) {
             const int a = contact[i], b = contact[j];
+            const int r = o.slip_from_touchdown ? std::max(landed[std::size_t(t)][std::size_t(a)], landed[std::size_t(t)][std::size_t(b)]) : phase_start;
+            if (r >= t) continue;
+            const FootPositions& anchor = feet[std::size_t(r)];
             const Eigen::Vector3d d = p.col(a) - p.col(b);
             const double len = d.norm(), ref = (anchor.col(a) - anchor.col(b)).norm();
             if (len < 1e-9) continue;
@@ -173,6 +207,16 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
             dp[std::size_t(a)] += 2 * w * e * d / len;
             dp[std::size_t(b)] -= 2 * w * e * d / len;
           }
+      }
+      if (o.footprint_weight > 0) {
+        // Offsets from the centroid sum to zero on both sides, so each foot's gradient is its own error.
+        const auto target = footprintTarget(first_stance, t, per_transition, o, end_hold);
+        const double centroid = p.row(0).mean();
+        for (int leg = 0; leg < kLegs; ++leg) {
+          const double e = p(0, leg) - centroid - target[std::size_t(leg)];
+          loss += o.footprint_weight * e * e;
+          dp[std::size_t(leg)].x() += 2 * o.footprint_weight * e;
+        }
       }
       for (int leg = 0; leg < kLegs; ++leg)
         dq[std::size_t(t)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t)][std::size_t(leg)].transpose() * dp[std::size_t(leg)];
@@ -212,22 +256,25 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
   const int per_transition = o.ticks_per_window / kTransitionsPerWindow;
   for (int w = 0; w < o.windows; ++w) {
     const int first_stance = (kTransitionsPerWindow * w) % kStances;
+    const bool last_window = w + 1 == o.windows;
+    const double end_hold = last_window ? o.end_hold_fraction : 0.0;
     MatF z = z_last.replicate(1, o.ticks_per_window);
-    MatF grad;
+    MatF grad, velocity = MatF::Zero(z.rows(), z.cols());
     double loss = 0;
     for (int it = 0; it < o.iterations; ++it) {
-      loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad);
+      loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window);
       if (o.optimiser == WalkOptions::Optimiser::PlainGd) {
         z -= float(o.step) * grad;
       } else {
         const float norm = grad.norm();
         const double step = o.step * (1.0 - double(it) / o.iterations);
-        if (norm > 0) z -= float(step * std::sqrt(double(z.cols()))) * grad / norm;
+        if (norm > 0) velocity = float(o.momentum) * velocity + grad / norm;
+        z -= float(step * std::sqrt(double(z.cols()))) * velocity;
       }
       if (!z.allFinite()) throw std::runtime_error("the walk optimisation diverged in window " + std::to_string(w + 1) + "; lower --step");
       if (progress) progress(w, it + 1);
     }
-    plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr));
+    plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr, last_window));
     plan.iterations_per_window.push_back(o.iterations);
     (void)loss;
     const MatF x = decode(model.latent, z);
@@ -240,8 +287,8 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
         tick.x += start_offset * (1.0 - double(global_tick) / o.start_ramp_ticks);
       tick.p_stable = nn::sigmoid(double(stab(0, t)));
       for (int k = 0; k < kStanceOutputs; ++k) tick.stance_probability[std::size_t(k)] = nn::sigmoid(double(stance(k, t)));
-      tick.stance_target = stanceTarget(first_stance, t, per_transition, o.hold_fraction);
-      tick.planned_swing_leg = plannedSwingLeg(first_stance, t, per_transition, o.hold_fraction);
+      tick.stance_target = stanceTarget(first_stance, t, per_transition, o.hold_fraction, end_hold);
+      tick.planned_swing_leg = plannedSwingLeg(first_stance, t, per_transition, o.hold_fraction, end_hold);
       plan.ticks.push_back(tick);
     }
     z_last = z.col(o.ticks_per_window - 1);
