@@ -1,5 +1,6 @@
 // `latentwalk walk`: a walk planned as whole latent trajectories, window after window
 // (paper III-D, IV-D), judged by its decoded geometry; trajectory.csv and metrics.json.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -30,7 +31,7 @@ void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config.hash);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
-  if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = o.walk.footprint_weight = 0;
+  if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = o.walk.footprint_weight = o.walk.sway_weight = 0;
   o.walk.step_length = robot.config.step_length;
   o.walk.nominal_foot_x = robot.config.nominal_foot_x;
   ensureDirectory(o.out);
@@ -72,6 +73,11 @@ void runWalk(WalkCliOptions& o) {
   m["slip_max_m"] = g.slip_max;
   m["swing_clearance_m"] = g.swing_clearance;
   m["step_lengths_m"] = g.step_lengths;
+  m["contact_spread_median_m"] = [&] {
+    std::vector<double> v = g.contact_spread;
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  }();
   m["plan_seconds"] = plan.seconds;
   m["iterations"] = plan.iterations_per_window;
   m["loss_per_window"] = plan.loss_per_window;
@@ -108,12 +114,13 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--slip-weight", o->walk.slip_weight, "Anchored slip of the contact feet")->capture_default_str();
   cmd->add_option("--clearance-weight", o->walk.clearance_weight, "Swing-foot clearance")->capture_default_str();
   cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
+  cmd->add_option("--sway-weight", o->walk.sway_weight, "Weight on the base's acceleration over the ground")->capture_default_str();
   cmd->add_option("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid")->capture_default_str();
   cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m")->capture_default_str();
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
-  cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip or clearance terms)");
+  cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip, clearance, footprint or sway terms)");
   o->robot.addFlags(*cmd);
   cmd->callback([o] { runWalk(*o); });
 }

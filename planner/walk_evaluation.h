@@ -22,6 +22,7 @@ struct WalkGeometry {
   std::vector<int> stance_per_tick;
   std::vector<bool> stable_lp;
   std::vector<double> foot_height;   // per tick, the highest foot above the others' plane
+  std::vector<double> contact_spread;  // per tick, highest minus lowest foot in contact (0 = on one plane), m
   std::vector<double> swing_clearance;  // per swing: its peak height
   std::vector<double> step_lengths;     // per completed swing: the foot's world x from lift-off to touch-down, m
   double stable_fraction_lp = 0;

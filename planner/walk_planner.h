@@ -41,6 +41,7 @@ struct WalkOptions {
   // ramped from stance to stance like the stance target. It leaves the body free to sway
   // over the feet for stability.
   double footprint_weight = 3e4;
+  double sway_weight = 3e4;          // on the base's acceleration over the ground (contact feet, m per tick^2)
   double step_length = 0.14;         // m per foot per gait cycle (robot_config.json)
   double nominal_foot_x = 0.36;      // m (robot_config.json)
   double hold_fraction = 0.4;        // of each transition spent holding the current stance

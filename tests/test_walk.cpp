@@ -64,7 +64,7 @@ TEST(Walk, LocomotionLossGradientMatchesFiniteDifferences) {
   WalkOptions o;
   o.ticks_per_window = 16;
   o.threads = 1;
-  o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = 0;
+  o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = 0;
   expectWindowGradientMatches(o, 3);
 }
 
@@ -147,13 +147,14 @@ TEST(Walk, FootprintTargetFollowsTheStances) {
   EXPECT_GT(std::abs(late[LF] - at4[LF]), 1e-3);
 }
 
-TEST(Walk, FootprintTermGradientMatchesFiniteDifferences) {
+TEST(Walk, FootprintAndSwayGradientsMatchFiniteDifferences) {
   WalkOptions o;
   o.ticks_per_window = 16;
   o.threads = 1;
   o.velocity_weight = o.acceleration_weight = o.stability_weight = o.stance_weight = 0;
   o.ground_weight = o.slip_weight = o.clearance_weight = 0;
   o.footprint_weight = 1e4;
+  o.sway_weight = 1e7;
   expectWindowGradientMatches(o, 5);
 }
 

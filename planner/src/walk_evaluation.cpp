@@ -50,6 +50,10 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
         g.swing_clearance.back() = std::max(g.swing_clearance.back(), h[std::size_t(leg)]);
       }
     }
+    double lo = 1e9, hi = -1e9;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (contact[leg]) lo = std::min(lo, h[std::size_t(leg)]), hi = std::max(hi, h[std::size_t(leg)]);
+    g.contact_spread.push_back(hi >= lo ? hi - lo : 0.0);
     g.contact.push_back(contact);
     g.stance_per_tick.push_back(stance);
   }

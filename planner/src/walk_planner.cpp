@@ -123,7 +123,7 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
     }
   }
   // Foot terms on the feet of the decoded joint angles (forward kinematics and Jacobians).
-  const bool feet_terms = o.ground_weight > 0 || o.slip_weight > 0 || o.clearance_weight > 0 || o.footprint_weight > 0;
+  const bool feet_terms = o.ground_weight > 0 || o.slip_weight > 0 || o.clearance_weight > 0 || o.footprint_weight > 0 || o.sway_weight > 0;
   if (feet_terms) {
     std::vector<FootPositions> feet(static_cast<std::size_t>(n));
     std::vector<LegJacobians> jac(static_cast<std::size_t>(n));
@@ -216,6 +216,19 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
           const double e = p(0, leg) - centroid - target[std::size_t(leg)];
           loss += o.footprint_weight * e * e;
           dp[std::size_t(leg)].x() += 2 * o.footprint_weight * e;
+        }
+      }
+      if (o.sway_weight > 0 && t >= 2) {
+        // The base's acceleration over the ground: the second difference of the contact feet's
+        // centroid in the base frame (the feet stand still in the world).
+        Eigen::Vector3d a = Eigen::Vector3d::Zero();
+        for (int leg : contact) a += (p.col(leg) - 2 * feet[std::size_t(t - 1)].col(leg) + feet[std::size_t(t - 2)].col(leg)) / double(contact.size());
+        loss += o.sway_weight * a.squaredNorm();
+        for (int leg : contact) {
+          const Eigen::Vector3d g = 2 * o.sway_weight * a / double(contact.size());
+          dp[std::size_t(leg)] += g;
+          dq[std::size_t(t - 1)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t - 1)][std::size_t(leg)].transpose() * (-2 * g);
+          dq[std::size_t(t - 2)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t - 2)][std::size_t(leg)].transpose() * g;
         }
       }
       for (int leg = 0; leg < kLegs; ++leg)
