@@ -36,6 +36,10 @@ void runDragTrialsCommand(const StudioOptions& o) {
   std::printf("Time to recover: mean %.3f s, max %.3f s of robot time\n", st.mean_recovery_s, st.max_recovery_s);
   std::printf("Per tick over %ld ticks: AmSession::tick mean %.4f ms (max %.3f); studio tick incl. base fit and LP mean %.4f ms (max %.3f)\n",
               st.ticks, st.mean_am_ms, st.max_am_ms, st.mean_tick_ms, st.max_tick_ms);
+  const double fraction = st.unstable ? double(st.recovered) / st.unstable : 1.0;
+  if (fraction < o.require_recovered)
+    throw std::runtime_error("only " + std::to_string(st.recovered) + " of " + std::to_string(st.unstable) +
+                             " unstable drags recovered within 1.5 s (required: " + std::to_string(int(100 * o.require_recovered)) + " %)");
 }
 
 void runStudio(const StudioOptions& o, const std::vector<std::string>& raw_args) {

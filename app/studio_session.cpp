@@ -12,6 +12,8 @@
 #include "random.h"
 #include "rigid_fit.h"
 #include "sampling.h"
+#include "stance.h"
+#include "walk_evaluation.h"
 
 namespace lw::app {
 namespace {
@@ -201,13 +203,21 @@ void setGoalStance(StudioState& s, int stance) {
   }
 }
 
+namespace {
+// The stance a contact set shows: the swing stance of the one lifted foot, else (four feet
+// down) the current stance, or the one after it when a foot has just touched down.
+int stanceOfContacts(const ContactSet& contact, int current) {
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (!contact[std::size_t(leg)]) return swingStanceOfLeg(leg);
+  return current % 2 == 0 ? current : (current + 1) % kStances;
+}
+}  // namespace
+
 void amTick(StudioState& s) {
   if (!s.am) return;
   const auto t_am = std::chrono::steady_clock::now();
   const AmTickResult r = s.am->tick(amTerms(s)).front();
   s.last_am_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
-  const ContactSet contact = s.goal_stance >= 0 ? predictedContacts(r.stance_probability) : s.current.contact;
-  const int stance = s.goal_stance >= 0 ? likeliestStance(r.stance_probability) : s.current.stance;
   // The base is placed so that the commanded feet in contact best match where they stand.
   FootPositions feet_base;
   JointVector q = r.commanded.segment<kJoints>(kGroupQ);
@@ -215,9 +225,35 @@ void amTick(StudioState& s) {
   FeatureVector x = r.commanded;
   x.segment<kJoints>(kGroupQ) = q;
   forwardKinematics(s.robot.model, q, feet_base);
-  ContactSet fit_on = s.current.contact;
-  for (int leg = 0; leg < kLegs; ++leg) fit_on[std::size_t(leg)] = fit_on[std::size_t(leg)] && contact[std::size_t(leg)];
-  const Eigen::Isometry3d base = fitRigidTransform(feet_base, s.feet_world, fit_on).transform;
+  // What the user sees decides contact and stability: the base placed so that the commanded
+  // feet that stood on the ground best match where they stand; a foot is on the ground when it
+  // is within kPredictedContactTolerance of it in the world (so a lifted foot that AM puts down
+  // counts, and one it lifts does not); gravity in the base frame follows from that base pose.
+  Eigen::Isometry3d base = fitRigidTransform(feet_base, s.feet_world, s.current.contact).transform;
+  ContactSet contact{};
+  int kept = 0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    contact[std::size_t(leg)] = (base * feet_base.col(leg)).z() - s.robot.config.foot_radius < kPredictedContactTolerance;
+    kept += contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
+  }
+  if (s.goal_stance >= 0) {  // the feet a stance goal lifts count as lifted (the conservative LP)
+    const ContactSet predicted = predictedContacts(r.stance_probability);
+    kept = 0;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      contact[std::size_t(leg)] = contact[std::size_t(leg)] && predicted[std::size_t(leg)];
+      kept += contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
+    }
+  }
+  if (kept >= 3 && kept < 4) {  // a standing foot lifted: the base follows the feet that stay
+    ContactSet stay{};
+    for (int leg = 0; leg < kLegs; ++leg) stay[std::size_t(leg)] = contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
+    base = fitRigidTransform(feet_base, s.feet_world, stay).transform;
+  }
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (contact[std::size_t(leg)] && !s.current.contact[std::size_t(leg)]) s.feet_world.col(leg) = base * feet_base.col(leg);  // touch-down
+  const double g_norm = x.segment<3>(kGroupGravity).norm();
+  x.segment<3>(kGroupGravity) = base.linear().transpose() * Eigen::Vector3d(0, 0, -(std::isfinite(g_norm) && g_norm > 0 ? g_norm : 1.0));
+  const int stance = s.goal_stance >= 0 ? likeliestStance(r.stance_probability) : stanceOfContacts(contact, s.current.stance);
   Snapshot snap = snapshotFromFeatures(s.robot.model, s.robot.config, x, contact, stance, base);
   const double velocity = (q - s.last_q).cwiseAbs().maxCoeff() * kStudioTickHz;
   s.last_q = q;
@@ -238,7 +274,7 @@ void amTick(StudioState& s) {
     for (int k = 0; k < kStanceOutputs; ++k)
       goal_reached = goal_reached && std::abs(b[std::size_t(k)] - r.stance_probability[std::size_t(k)]) < 1 - kStanceReachedProbability;
   }
-  if (s.recovered_tick < 0 && snap.stable && goal_reached && s.am_tick > 1) s.recovered_tick = s.am_tick - 1;
+  if (s.recovered_tick < 0 && snap.stable && goal_reached) s.recovered_tick = s.am_tick;  // ticks of robot time
   const bool finished = (s.goal_stance < 0 && snap.stable && r.p_stable > kStudioDoneProbability) ||
                         (s.goal_stance >= 0 && goal_reached && snap.stable && r.p_stable > 0.95) || s.am_tick > kStudioAmMaxTicks;
   if (finished) {

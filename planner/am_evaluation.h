@@ -47,6 +47,9 @@ struct EvaluationContext {
 
 // The contact set a stance prediction stands for: the stance whose bits are likeliest.
 ContactSet predictedContacts(const std::array<double, kStanceOutputs>& stance_probability);
+// Drops a predicted contact foot that is not on the ground: with four predicted feet, the
+// highest goes if it is more than kPredictedContactTolerance above the ground of the other three.
+ContactSet groundedContacts(const ContactSet& predicted, const FootPositions& feet, const Eigen::Vector3d& gravity);
 // Judges one trajectory of commanded states; contact0 is the real contact set at x0.
 EpisodeOutcome evaluateTrajectory(EvaluationContext& ctx, const std::vector<FeatureVector>& commanded,
                                   const ContactSet& contact0, const std::optional<ContactSet>& predicted);

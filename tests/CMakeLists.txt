@@ -59,6 +59,11 @@ foreach(script start dragged recovered stance_goal)
             --out ${CMAKE_BINARY_DIR}/test-studio/${script})
   set_tests_properties(StudioScreenshot.${script} PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300)
 endforeach()
+# Drag-perturb recovery (issue "The studio"): of seeded random drags of 5-35 cm that make the
+# robot unstable by the LP, at least 90 % must be stable again within 1.5 s of robot time.
+add_test(NAME StudioDragRecovery
+  COMMAND latentwalk studio --drag-trials 300 --require-recovered 0.9 --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds)
+set_tests_properties(StudioDragRecovery PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300)
 # The real window under Xvfb: opens, runs 60 frames with latent-AM live, exits 0.
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)

@@ -31,18 +31,6 @@ Eigen::Vector2d comRelativeToFeet(const FootPositions& feet, const ContactSet& c
   return projectAlongGravity(com, gravity) - projectAlongGravity(centroid, gravity);
 }
 
-// Drops a predicted contact foot that is not on the ground: with four predicted feet, the
-// highest goes if it is more than the tolerance above the ground of the other three.
-ContactSet groundedContacts(const ContactSet& predicted, const FootPositions& feet, const Eigen::Vector3d& gravity) {
-  ContactSet out = predicted;
-  int n = 0;
-  for (bool c : predicted) n += c;
-  if (n < 4) return out;  // three points always define their own plane
-  const auto heights = footHeightsAboveGround(feet, gravity);
-  const auto highest = std::max_element(heights.begin(), heights.end());
-  if (*highest > kPredictedContactTolerance) out[std::size_t(highest - heights.begin())] = false;
-  return out;
-}
 
 bool stableByLp(const EvaluationContext& ctx, const JointVector& q, const Eigen::Vector3d& gravity, const ContactSet& contact) {
   StabilityProblem p;
@@ -56,6 +44,17 @@ bool stableByLp(const EvaluationContext& ctx, const JointVector& q, const Eigen:
   return isStaticallyStable(p);
 }
 }  // namespace
+
+ContactSet groundedContacts(const ContactSet& predicted, const FootPositions& feet, const Eigen::Vector3d& gravity) {
+  ContactSet out = predicted;
+  int n = 0;
+  for (bool c : predicted) n += c;
+  if (n < 4) return out;  // three points always define their own plane
+  const auto heights = footHeightsAboveGround(feet, gravity);
+  const auto highest = std::max_element(heights.begin(), heights.end());
+  if (*highest > kPredictedContactTolerance) out[std::size_t(highest - heights.begin())] = false;
+  return out;
+}
 
 WilsonInterval wilsonInterval(int successes, int n, double z) {
   WilsonInterval w;
