@@ -31,8 +31,14 @@ add_library(latentwalk_imgui_gl3 OBJECT ${LATENTWALK_IMGUI_BACKENDS}/imgui_impl_
 target_compile_definitions(latentwalk_imgui_gl3 PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM GL_GLEXT_PROTOTYPES)
 target_compile_options(latentwalk_imgui_gl3 PRIVATE -w -include ${CMAKE_SOURCE_DIR}/render/gl.h)
 target_include_directories(latentwalk_imgui_gl3 PRIVATE /usr/include/imgui /usr/include/imgui/backends)
+# The replay-script parser alone: no GL, no ImGui, no planner library (only the header-only
+# stance count), so the fuzz target and the unit tests link just this.
+add_library(latentwalk_studio_script STATIC studio_script.cpp)
+target_include_directories(latentwalk_studio_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/planner)
+target_link_libraries(latentwalk_studio_script PRIVATE Eigen3::Eigen latentwalk_warnings)
 add_library(latentwalk_studio_core STATIC studio_capture.cpp studio_frame.cpp studio_headless.cpp studio_options.cpp studio_session.cpp)
-target_link_libraries(latentwalk_studio_core PUBLIC latentwalk_widgets latentwalk_render latentwalk_planner CLI11::CLI11 PRIVATE latentwalk_warnings)
+target_link_libraries(latentwalk_studio_core PUBLIC latentwalk_widgets latentwalk_render latentwalk_planner CLI11::CLI11
+  PRIVATE latentwalk_studio_script latentwalk_warnings)
 target_sources(latentwalk PRIVATE cmd_studio.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
 target_link_libraries(latentwalk PRIVATE latentwalk_studio_core latentwalk_widgets)
 

@@ -11,12 +11,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <variant>
 
 #include "gl.h"
 #include "offscreen_context.h"
 #include "robot_geometry.h"
 #include "studio_capture.h"
 #include "studio_frame.h"
+#include "studio_script.h"
 #include "studio_session.h"
 #include "image_compare.h"
 #include "widget_style.h"
@@ -26,36 +28,18 @@ namespace {
 
 constexpr double kHeadlessFps = 30.0;  // simulated wall clock: one frame is 1/30 s
 
-// The built-in demo: LH in the air; drag the body towards it (back and left) until the CoM
-// leaves the support triangle, release, let latent-AM recover.
-const char* kDemoScript = R"(# built-in demo of `latentwalk studio` without a display
-pose 1
-wait 8
-screenshot frame-1-start.png
-record start
-wait 10
-drag-body-m -0.07 0.07 24
-wait 6
-screenshot frame-2-dragged.png
-up
-wait 12
-screenshot frame-3-recovering.png
-wait-am 120
-wait 20
-screenshot frame-4-recovered.png
-record stop
-)";
-
-int keyCode(const std::string& name) {
-  if (name == "H" || name == "F1") return kKeyHelp;
-  if (name == "F12" || name == "P") return kKeyScreenshot;
-  if (name == "F9") return kKeyRecord;
-  if (name == "R") return kKeyReset;
-  if (name == "I") return kKeyAmSpace;
-  if (name == "C") return kKeyColouring;
-  if (name == "T") return kKeyPlay;
-  if (name == "Esc") return kKeyQuit;
-  throw std::invalid_argument("unknown key '" + name + "' (H F1 F12 P F9 R I C T Esc)");
+int studioKey(ScriptKey key) {
+  switch (key) {
+    case ScriptKey::Help: return kKeyHelp;
+    case ScriptKey::Screenshot: return kKeyScreenshot;
+    case ScriptKey::Record: return kKeyRecord;
+    case ScriptKey::Reset: return kKeyReset;
+    case ScriptKey::AmSpace: return kKeyAmSpace;
+    case ScriptKey::Colouring: return kKeyColouring;
+    case ScriptKey::Play: return kKeyPlay;
+    case ScriptKey::Quit: return kKeyQuit;
+  }
+  return 0;
 }
 
 class HeadlessStudio {
@@ -106,104 +90,85 @@ class HeadlessStudio {
     ++frames_;
   }
 
-  int run(const std::string& script, const std::string& origin, const std::string& out_dir) {
+  // Returns the number of screenshots that differ from their references.
+  int run(const std::vector<ScriptEvent>& events, const std::string& out_dir) {
     out_dir_ = out_dir;
     std::filesystem::create_directories(out_dir);
-    std::istringstream in(script);
-    std::string line;
-    int line_no = 0, failures = 0;
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-      std::istringstream ls(line);
-      std::string cmd;
-      if (!(ls >> cmd)) continue;
-      auto bad = [&](const std::string& why) {
-        return std::invalid_argument(origin + ":" + std::to_string(line_no) + ": " + why);
-      };
+    failures_ = 0;
+    for (const ScriptEvent& event : events) {
       if (state_.options.frames > 0 && frames_ >= state_.options.frames) break;
-      if (cmd == "wait") {
-        int n = 1;
-        ls >> n;
-        for (int i = 0; i < n; ++i) frame();
-      } else if (cmd == "move") {
-        if (!(ls >> input_.mouse_x >> input_.mouse_y)) throw bad("move X Y");
-        frame();
-      } else if (cmd == "down" || cmd == "up") {
-        int b = 0;
-        ls >> b;
-        if (b < 0 || b > 2) throw bad("button 0, 1 or 2");
-        input_.mouse_down[b] = cmd == "down";
-        frame();
-      } else if (cmd == "click") {
-        if (!(ls >> input_.mouse_x >> input_.mouse_y)) throw bad("click X Y");
-        frame();
-        input_.mouse_down[0] = true;
-        frame();
-        input_.mouse_down[0] = false;
-        frame();
-      } else if (cmd == "wheel") {
-        if (!(ls >> input_.wheel)) throw bad("wheel STEPS");
-        frame();
-      } else if (cmd == "drag" || cmd == "drag-body-m") {
-        float x0, y0, x1, y1;
-        int n = 10;
-        if (cmd == "drag") {
-          if (!(ls >> x0 >> y0 >> x1 >> y1)) throw bad("drag X0 Y0 X1 Y1 [FRAMES]");
-          ls >> n;
-        } else {
-          double dx, dy;
-          if (!(ls >> dx >> dy)) throw bad("drag-body-m DX DY [FRAMES] (metres, world)");
-          ls >> n;
-          const Eigen::Vector3d b = state_.current.base_position_in_world;
-          const ImVec2 p0 = worldToWindow(state_, b, state_.options.width, state_.options.height);
-          const ImVec2 p1 = worldToWindow(state_, b + Eigen::Vector3d(dx, dy, 0), state_.options.width, state_.options.height);
-          x0 = p0.x, y0 = p0.y, x1 = p1.x, y1 = p1.y;
-        }
-        input_.mouse_x = x0, input_.mouse_y = y0;
-        frame();
-        input_.mouse_down[0] = true;
-        frame();
-        for (int i = 1; i <= std::max(1, n); ++i) {
-          const float t = float(i) / float(std::max(1, n));
-          input_.mouse_x = x0 + t * (x1 - x0), input_.mouse_y = y0 + t * (y1 - y0);
-          frame();
-        }  // the button stays down: `up` releases it
-      } else if (cmd == "key") {
-        std::string name;
-        if (!(ls >> name)) throw bad("key NAME");
-        input_.keys_pressed.push_back(keyCode(name));
-        frame();
-      } else if (cmd == "wait-am") {
-        int n = 600;
-        ls >> n;
-        for (int i = 0; i < n && state_.am; ++i) frame();
-      } else if (cmd == "record") {
-        std::string what;
-        ls >> what;
-        state_.recording = what == "start";
-        if (what == "stop") {
-          frame();
-          stopRecording(state_);
-        }
-      } else if (cmd == "pose") {
-        int stance = 0, nth = 0;
-        if (!(ls >> stance)) throw bad("pose STANCE [N]: the Nth stable test pose of a stance");
-        ls >> nth;
-        const int i = stablePoseOfStance(state_, stance, nth);
-        if (i >= 0) resetToPose(state_, state_.map_snapshots[std::size_t(i)]);
-        frame();
-      } else if (cmd == "screenshot") {
-        std::string name;
-        if (!(ls >> name)) throw bad("screenshot NAME.png");
-        failures += screenshot(name) ? 0 : 1;
-      } else {
-        throw bad("unknown command '" + cmd + "' (wait move down up click wheel drag drag-body-m key wait-am record screenshot)");
-      }
+      std::visit([this](const auto& action) { play(action); }, event.action);
     }
-    return failures;
+    return failures_;
   }
 
+ private:
+  // One overload per script command (studio_script.h), each drawing the frames it takes.
+  void play(const script::Wait& a) {
+    for (int i = 0; i < a.frames; ++i) frame();
+  }
+  void play(const script::Move& a) {
+    input_.mouse_x = float(a.x_px), input_.mouse_y = float(a.y_px);
+    frame();
+  }
+  void play(const script::Button& a) {
+    input_.mouse_down[a.button] = a.down;
+    frame();
+  }
+  void play(const script::Click& a) {
+    input_.mouse_x = float(a.x_px), input_.mouse_y = float(a.y_px);
+    frame();
+    input_.mouse_down[0] = true;
+    frame();
+    input_.mouse_down[0] = false;
+    frame();
+  }
+  void play(const script::Wheel& a) {
+    input_.wheel = float(a.steps);
+    frame();
+  }
+  void play(const script::Drag& a) { drag(float(a.x0_px), float(a.y0_px), float(a.x1_px), float(a.y1_px), a.frames); }
+  void play(const script::DragBody& a) {
+    const Eigen::Vector3d b = state_.current.base_position_in_world;
+    const ImVec2 p0 = worldToWindow(state_, b, state_.options.width, state_.options.height);
+    const ImVec2 p1 = worldToWindow(state_, b + Eigen::Vector3d(a.dx_m, a.dy_m, 0), state_.options.width, state_.options.height);
+    drag(p0.x, p0.y, p1.x, p1.y, a.frames);
+  }
+  void play(const script::Key& a) {
+    input_.keys_pressed.push_back(studioKey(a.key));
+    frame();
+  }
+  void play(const script::WaitAm& a) {
+    for (int i = 0; i < a.max_frames && state_.am; ++i) frame();
+  }
+  void play(const script::Record& a) {
+    state_.recording = a.start;
+    if (!a.start) {
+      frame();
+      stopRecording(state_);
+    }
+  }
+  void play(const script::Pose& a) {
+    const int i = stablePoseOfStance(state_, a.stance, a.nth);
+    if (i >= 0) resetToPose(state_, state_.map_snapshots[std::size_t(i)]);
+    frame();
+  }
+  void play(const script::Screenshot& a) { failures_ += screenshot(a.file_name) ? 0 : 1; }
+
+  // Press at (x0, y0) and move to (x1, y1) in `frames` frames; the button stays down: `up` releases it.
+  void drag(float x0, float y0, float x1, float y1, int frames) {
+    input_.mouse_x = x0, input_.mouse_y = y0;
+    frame();
+    input_.mouse_down[0] = true;
+    frame();
+    for (int i = 1; i <= frames; ++i) {
+      const float t = float(i) / float(frames);
+      input_.mouse_x = x0 + t * (x1 - x0), input_.mouse_y = y0 + t * (y1 - y0);
+      frame();
+    }
+  }
+
+ public:
   bool screenshot(const std::string& name) {
     const int w = state_.options.width, h = state_.options.height;
     const cv::Mat img = readWindowBgr(w, h);
@@ -248,13 +213,14 @@ class HeadlessStudio {
   std::string out_dir_;
   std::vector<std::string> written_;
   int frames_ = 0;
+  int failures_ = 0;
 };
 
 }  // namespace
 
 int runHeadlessStudio(StudioOptions o) {
   const bool demo = o.script.empty();
-  std::string script = kDemoScript, origin = "demo";
+  std::string script = demoReplayScript(), origin = "demo";
   if (!demo) {
     std::ifstream f(o.script);
     if (!f) throw std::runtime_error("cannot read the script '" + o.script + "'");
@@ -264,9 +230,10 @@ int runHeadlessStudio(StudioOptions o) {
     origin = o.script;
   }
   const std::string out = o.out.empty() ? (demo ? "out/demo" : "out/studio") : o.out;
+  const std::vector<ScriptEvent> events = parseReplayScript(script, origin);  // every line checked before the studio starts
   const auto t0 = std::chrono::steady_clock::now();
   HeadlessStudio studio(o);
-  const int failures = studio.run(script, origin, out);
+  const int failures = studio.run(events, out);
   StudioState& s = studio.state();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (demo) {

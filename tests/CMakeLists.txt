@@ -24,10 +24,13 @@ set(LATENTWALK_TEST_SOURCES
   test_rigid_fit.cpp
   test_stability_predictor.cpp
   test_physics_simulation.cpp
+  test_studio_script.cpp
 )
 add_executable(latentwalk_tests ${LATENTWALK_TEST_SOURCES} test_support.cpp)
 # urdfdom: test_com.cpp parses the URDF on its own to check the model's mass sum.
-target_link_libraries(latentwalk_tests PRIVATE latentwalk_planner latentwalk_warnings PkgConfig::URDFDOM GTest::gtest_main)
+# latentwalk_studio_script: the studio's replay-script parser, GL-free like everything here.
+target_link_libraries(latentwalk_tests PRIVATE latentwalk_planner latentwalk_studio_script latentwalk_warnings PkgConfig::URDFDOM
+  GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(latentwalk_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LATENTWALK_SOURCE=${LATENTWALK_SOURCE_DIR}")
 
