@@ -72,11 +72,16 @@ void serviceCapture(StudioState& s, int width, int height, const std::string& ou
 
 void autoPerturb(StudioState& s, std::uint64_t seed) {
   Rng rng(seed);
-  const double a = rng.uniform(0, 2 * M_PI), r = rng.uniform(0.12, 0.3);
-  resetToNominal(s);
-  const Eigen::Vector3d anchor = s.current.base_position_in_world;
-  beginDrag(s, anchor);
-  updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));
+  // A drag that makes the robot unstable by the LP (a few tries), so that AM has work to do.
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const double a = rng.uniform(0, 2 * M_PI), r = rng.uniform(0.12, 0.3);
+    resetToNominal(s);
+    const Eigen::Vector3d anchor = s.current.base_position_in_world;
+    beginDrag(s, anchor);
+    updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));
+    if (!s.current.stable || attempt == 19) break;
+    s.dragging = false;  // stable: let go without AM and try another drag
+  }
   endDrag(s);
   if (!s.am) startAm(s);
 }

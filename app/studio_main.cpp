@@ -20,7 +20,7 @@
 
 namespace {
 
-constexpr double kAutoPerturbPeriodS = 2.0;
+constexpr double kAutoPerturbPauseS = 0.0;  // after AM has recovered, before the next drag
 constexpr double kRecordFps = 30.0;
 
 struct KeyBinding {
@@ -65,7 +65,7 @@ int runWindow(lw::app::StudioOptions o) {
   auto last = std::chrono::steady_clock::now();
   const auto start = last;
   auto fps_window_start = last;
-  int frames = 0, fps_window_frames = 0, perturbs = 0;
+  int frames = 0, fps_window_frames = 0, perturbs = 0, am_frames = 0;
   double next_perturb = 0.5;
   while (!glfwWindowShouldClose(window) && !s.quit && (o.frames == 0 || frames < o.frames)) {
     glfwPollEvents();
@@ -87,10 +87,14 @@ int runWindow(lw::app::StudioOptions o) {
         if (down && !key_was_down[k]) input.keys_pressed.push_back(kKeys[k].studio_key);
         key_was_down[k] = down;
       }
-    if (o.auto_perturb && s.clock >= next_perturb && !s.dragging) {
-      autoPerturb(s, std::uint64_t(++perturbs));
-      next_perturb = s.clock + kAutoPerturbPeriodS;
+    if (o.auto_perturb && !s.dragging) {
+      if (s.am) next_perturb = s.clock + kAutoPerturbPauseS;
+      else if (s.clock >= next_perturb) {
+        autoPerturb(s, std::uint64_t(++perturbs));
+        next_perturb = s.clock + kAutoPerturbPauseS;
+      }
     }
+    am_frames += s.am != nullptr;
     int fb_w, fb_h;
     glfwGetFramebufferSize(window, &fb_w, &fb_h);
     studioFrame(s, input, fb_w, fb_h, renderer);
@@ -109,8 +113,9 @@ int runWindow(lw::app::StudioOptions o) {
   }
   stopRecording(s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("latentwalk-studio: %d frames in %.2f s: %.1f fps (%s, %s, %d AM ticks in the last episode)\n", frames, seconds,
-              frames / seconds, geometry.fallback ? "primitives" : "meshes", o.auto_perturb ? "AM live" : "interactive", s.am_tick);
+  std::printf("latentwalk-studio: %d frames in %.2f s: %.1f fps (%s, %s; AM running in %.0f %% of frames, %d drags)\n", frames, seconds,
+              frames / seconds, geometry.fallback || o.primitives ? "primitives" : "meshes", o.auto_perturb ? "auto-perturb" : "interactive",
+              frames ? 100.0 * am_frames / frames : 0.0, perturbs);
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();

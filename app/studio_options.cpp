@@ -13,7 +13,7 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_option("--frames", o.frames, "Stop after N frames (0: until closed or the script ends)")->check(CLI::Range(0, 100000000));
   cmd.add_flag("--headless", o.headless, "Draw off-screen (OSMesa) even when a display is present");
   cmd.add_flag("--primitives", o.primitives, "Draw the URDF collision primitives instead of the meshes");
-  cmd.add_flag("--auto-perturb", o.auto_perturb, "Apply a random drag every 2 s (AM runs live; for measuring fps)");
+  cmd.add_flag("--auto-perturb", o.auto_perturb, "Drag the robot unstable again whenever AM has recovered (AM runs nearly all the time; for measuring fps)");
   cmd.add_option("--drag-trials", o.drag_trials, "Measure AM recovery over N seeded random drags and exit")->check(CLI::Range(0, 100000));
   cmd.add_option("--require-recovered", o.require_recovered, "With --drag-trials: exit 1 unless at least this fraction of the unstable drags recovered within 1.5 s")
       ->check(CLI::Range(0.0, 1.0));
