@@ -50,17 +50,7 @@ void runWalk(WalkCliOptions& o) {
   for (const auto& t : plan.ticks) states.push_back(t.x);
   const WalkGeometry g = judgeWalk(robot.model, robot.config, states, o.walk.tick_hz);
 
-  Trajectory traj;
-  traj.has_stance_pred = true;
-  for (std::size_t t = 0; t < plan.ticks.size(); ++t) {
-    TrajectoryTick tick;
-    tick.tick = int(t);
-    tick.time = double(t) / o.walk.tick_hz;
-    tick.p_stable = plan.ticks[t].p_stable;
-    tick.stance_pred = likeliestStance(plan.ticks[t].stance_probability);
-    tick.state = snapshotFromFeatures(robot.model, robot.config, states[t], g.contact[t], g.stance_per_tick[t], g.base_in_world[t]);
-    traj.ticks.push_back(std::move(tick));
-  }
+  const Trajectory traj = walkTrajectory(robot.model, robot.config, plan, g, o.walk.tick_hz);
   writeTrajectoryCsv(o.out + "/trajectory.csv", traj);
   nlohmann::json m;
   m["stances_visited"] = g.stances_visited;
@@ -70,6 +60,7 @@ void runWalk(WalkCliOptions& o) {
   m["max_joint_acceleration"] = g.max_joint_acceleration;
   m["distance_m"] = g.distance;
   m["slip_median_m"] = g.slip_median;
+  m["slip_p95_m"] = g.slip_p95;
   m["slip_max_m"] = g.slip_max;
   m["swing_clearance_m"] = g.swing_clearance;
   m["step_lengths_m"] = g.step_lengths;
@@ -88,8 +79,8 @@ void runWalk(WalkCliOptions& o) {
   std::printf("Stances visited (decoded geometry): ");
   for (int s : g.stances_visited) std::printf("%d ", s);
   std::printf("%s\n", g.stances_in_order ? "(in order)" : "(NOT in order)");
-  std::printf("  walked %.3f m; stable by LP %.1f %% of ticks; max joint velocity %.2f rad/s; slip median %.1f mm, max %.1f mm\n",
-              g.distance, 100 * g.stable_fraction_lp, g.max_joint_velocity, 1e3 * g.slip_median, 1e3 * g.slip_max);
+  std::printf("  walked %.3f m; stable by LP %.1f %% of ticks; max joint velocity %.2f rad/s; slip median %.1f mm (95 %% %.1f, max %.1f)\n",
+              g.distance, 100 * g.stable_fraction_lp, g.max_joint_velocity, 1e3 * g.slip_median, 1e3 * g.slip_p95, 1e3 * g.slip_max);
   std::printf("  planned in %.2f s; wrote %s/trajectory.csv and metrics.json\n", plan.seconds, o.out.c_str());
 }
 

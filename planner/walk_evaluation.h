@@ -7,6 +7,8 @@
 
 #include "robot_config.h"
 #include "snapshot.h"
+#include "trajectory_io.h"
+#include "walk_planner.h"
 
 namespace lw {
 
@@ -28,7 +30,7 @@ struct WalkGeometry {
   double stable_fraction_lp = 0;
   double max_joint_velocity = 0, max_joint_acceleration = 0;  // rad/s, rad/s^2
   double distance = 0;                                        // base travel along world x, m
-  double slip_median = 0, slip_max = 0;                       // contact feet from their anchors, m
+  double slip_median = 0, slip_p95 = 0, slip_max = 0;         // contact feet from their anchors, m
   bool stances_in_order = false;
 };
 
@@ -39,5 +41,10 @@ std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, cons
 
 WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
                        double tick_hz, const ContactHysteresis& hysteresis = {});
+
+// The plan as a trajectory file's ticks (the layout of `latentwalk walk`'s trajectory.csv): the
+// decoded states with the judged contact set, stance and fitted base pose.
+Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, const WalkGeometry& geometry,
+                          double tick_hz);
 
 }  // namespace lw

@@ -105,6 +105,7 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
   if (!slips.empty()) {
     std::sort(slips.begin(), slips.end());
     g.slip_median = slips[slips.size() / 2];
+    g.slip_p95 = slips[std::min(slips.size() - 1, slips.size() * 95 / 100)];
     g.slip_max = slips.back();
   }
   JointVector previous_velocity = JointVector::Zero();
@@ -115,6 +116,22 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
     previous_velocity = v;
   }
   return g;
+}
+
+Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, const WalkGeometry& g,
+                          double tick_hz) {
+  Trajectory traj;
+  traj.has_stance_pred = true;
+  for (std::size_t t = 0; t < plan.ticks.size(); ++t) {
+    TrajectoryTick tick;
+    tick.tick = int(t);
+    tick.time = double(t) / tick_hz;
+    tick.p_stable = plan.ticks[t].p_stable;
+    tick.stance_pred = likeliestStance(plan.ticks[t].stance_probability);
+    tick.state = snapshotFromFeatures(model, config, plan.ticks[t].x, g.contact[t], g.stance_per_tick[t], g.base_in_world[t]);
+    traj.ticks.push_back(std::move(tick));
+  }
+  return traj;
 }
 
 }  // namespace lw
