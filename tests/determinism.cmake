@@ -1,6 +1,7 @@
-# Same seed, same bytes: runs generate, train and walk twice from the command line and
-# compares the files byte for byte (results.json differs only in its wall-clock "seconds",
-# which tests/test_disturbance_rejection.cpp checks without them).
+# Same seed, same bytes: runs generate, train, evaluate and walk twice from the command line
+# and compares the files byte for byte; results.json is compared after removing each method's
+# wall-clock "seconds" (issue "Disturbance rejection" asks for them) and the two input paths
+# (a/ and b/), everything else exactly.
 # Usage: cmake -DLATENTWALK=<exe> -DOUT=<dir> -P determinism.cmake
 file(REMOVE_RECURSE ${OUT})
 foreach(run a b)
@@ -13,6 +14,19 @@ foreach(run a b)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "train failed (${rc})")
   endif()
+  execute_process(COMMAND ${LATENTWALK} evaluate --model ${OUT}/${run}/model.lwmodel --data ${OUT}/${run}/dataset.lwds --episodes 20
+                          --steps 40 --seed 2 --out ${OUT}/${run}/evaluate RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "evaluate failed (${rc})")
+  endif()
+  file(READ ${OUT}/${run}/evaluate/results.json results)
+  foreach(method latent_am input_am stance_prototype)
+    string(JSON results ERROR_VARIABLE missing REMOVE "${results}" ${method} seconds)
+  endforeach()
+  # The input paths differ by design (a/ and b/).
+  string(JSON results REMOVE "${results}" dataset)
+  string(JSON results REMOVE "${results}" model)
+  set(results_${run} "${results}")
   execute_process(COMMAND ${LATENTWALK} walk --model ${OUT}/${run}/model.lwmodel --windows 1 --iterations 20 --out ${OUT}/${run}/walk
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
   if(NOT rc EQUAL 0)
@@ -25,4 +39,13 @@ foreach(file dataset.lwds model.lwmodel walk/trajectory.csv)
     message(FATAL_ERROR "${file} differs between two runs with the same seed")
   endif()
 endforeach()
-message(STATUS "dataset, model and walk trajectory are byte-identical across two runs")
+if(NOT results_a STREQUAL results_b)
+  message(FATAL_ERROR "results.json differs between two runs with the same seed (beyond the wall-clock seconds)")
+endif()
+foreach(file evaluate/table1.md evaluate/episodes.csv)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/a/${file} ${OUT}/b/${file} RESULT_VARIABLE same)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "${file} differs between two runs with the same seed")
+  endif()
+endforeach()
+message(STATUS "dataset, model, results.json (but its seconds), table1.md, episodes.csv and walk trajectory are identical across two runs")
