@@ -3,11 +3,13 @@
 #include <imgui.h>
 
 #include <backends/imgui_impl_opengl3.h>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -24,6 +26,18 @@
 #include "widget_style.h"
 
 namespace lw::app {
+namespace {
+constexpr int kMemorySampleFrames = 100;
+
+// This process's resident set size in MB (Linux /proc; 0 where it cannot be read).
+double residentMegabytes() {
+  std::ifstream statm("/proc/self/statm");
+  long pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0;
+  return double(pages_resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+}  // namespace
+
 namespace {
 
 constexpr double kHeadlessFps = 30.0;  // simulated wall clock: one frame is 1/30 s
@@ -88,7 +102,11 @@ class HeadlessStudio {
     input_.keys_pressed.clear();
     input_.wheel = 0;
     ++frames_;
+    if (frames_ % kMemorySampleFrames == 0) rss_samples_mb_.push_back(residentMegabytes());
   }
+
+  // Resident memory sampled every kMemorySampleFrames frames, MB.
+  const std::vector<double>& rssSamplesMb() const { return rss_samples_mb_; }
 
   // Returns the number of screenshots that differ from their references.
   int run(const std::vector<ScriptEvent>& events, const std::string& out_dir) {
@@ -214,6 +232,7 @@ class HeadlessStudio {
   std::vector<std::string> written_;
   int frames_ = 0;
   int failures_ = 0;
+  std::vector<double> rss_samples_mb_;
 };
 
 }  // namespace
@@ -255,6 +274,20 @@ int runHeadlessStudio(StudioOptions o) {
   } else {
     std::printf("Script %s: %d frames in %.1f s, %zu screenshots in %s%s\n", origin.c_str(), studio.frames(), seconds,
                 studio.written().size(), out.c_str(), failures ? ", differences found" : "");
+    // Bounded memory: what the second half of a long script adds on top of the first half's
+    // peak (the first half loads meshes, GL state, the video encoder and fills every capped
+    // history and trail).
+    const auto& rss = studio.rssSamplesMb();
+    if (rss.size() >= 4) {
+      const auto half = rss.begin() + std::ptrdiff_t(rss.size() / 2);
+      const double first = *std::max_element(rss.begin(), half), second = *std::max_element(half, rss.end());
+      const double growth = std::max(0.0, second - first);
+      std::printf("Resident memory: %.0f MB at frame %d, %.0f MB at most in the first half, %.0f MB in the second (growth %.0f MB)\n",
+                  rss.front(), kMemorySampleFrames, first, second, growth);
+      if (o.max_memory_growth_mb > 0 && growth > o.max_memory_growth_mb)
+        throw std::runtime_error("resident memory grew by " + std::to_string(int(growth)) + " MB in the second half of the script (allowed: " +
+                                 std::to_string(int(o.max_memory_growth_mb)) + " MB)");
+    }
   }
   return failures ? 1 : 0;
 }

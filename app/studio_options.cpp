@@ -17,6 +17,8 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_option("--drag-trials", o.drag_trials, "Measure AM recovery over N seeded random drags and exit")->check(CLI::Range(0, 100000));
   cmd.add_option("--require-recovered", o.require_recovered, "With --drag-trials: exit 1 unless at least this fraction of the unstable drags recovered within 1.5 s")
       ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--max-memory-growth-mb", o.max_memory_growth_mb, "Headless script: exit 1 if resident memory in the second half of the script exceeds the first half's peak by more than this")
+      ->check(CLI::Range(0.0, 1e6));
   cmd.add_option("--reference-dir", o.reference_dir, "Compare the script's screenshots with the images here");
   cmd.add_flag("--update-references", o.update_references, "Write the script's screenshots into --reference-dir instead");
   cmd.add_option("--tolerance", o.tolerance, "Per-pixel max channel difference allowed")->capture_default_str();

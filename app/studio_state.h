@@ -42,6 +42,7 @@ struct StudioOptions {
   bool auto_perturb = false;  // a random drag every 2 s, for measuring fps with AM live
   int drag_trials = 0;        // measure recovery over N random drags and exit
   double require_recovered = 0;  // with drag_trials: the fraction below which the run fails
+  double max_memory_growth_mb = 0;  // headless script: fail when the second half adds more (0: report only)
   std::string reference_dir;  // compare `screenshot` lines of the script with these images
   bool update_references = false;
   double tolerance = 40, max_fraction = 0.02;

@@ -89,8 +89,10 @@ add_test(NAME Interrupt.GenerateLeavesPreviousOutput
   COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-interrupt -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
 set_tests_properties(Interrupt.GenerateLeavesPreviousOutput PROPERTIES TIMEOUT 120)
 # Monkey test of the studio: 3000 random clicks, drags, wheel turns and keys in the headless
-# studio; it fails on a crash or on any NaN in the robot's state (checked every frame).
+# studio; it fails on a crash, on any NaN in the robot's state (checked every frame) or when
+# resident memory in the second half of the run exceeds the first half's peak by over 50 MB.
 add_test(NAME StudioMonkey
   COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/monkey.txt
-          --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --out ${CMAKE_BINARY_DIR}/test-studio/monkey --width 1280 --height 720)
+          --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --out ${CMAKE_BINARY_DIR}/test-studio/monkey --width 1280 --height 720
+          --max-memory-growth-mb 50)
 set_tests_properties(StudioMonkey PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 900)
