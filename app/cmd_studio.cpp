@@ -36,6 +36,8 @@ void runDragTrialsCommand(const StudioOptions& o) {
   std::printf("Time to recover: mean %.3f s, max %.3f s of robot time\n", st.mean_recovery_s, st.max_recovery_s);
   std::printf("Per tick over %ld ticks: AmSession::tick mean %.4f ms (max %.3f); studio tick incl. base fit and LP mean %.4f ms (max %.3f)\n",
               st.ticks, st.mean_am_ms, st.max_am_ms, st.mean_tick_ms, st.max_tick_ms);
+  if (o.require_recovered > 0 && st.unstable < 10)
+    throw std::runtime_error("only " + std::to_string(st.unstable) + " drags made the robot unstable: too few to judge recovery; use more --drag-trials");
   const double fraction = st.unstable ? double(st.recovered) / st.unstable : 1.0;
   if (fraction < o.require_recovered)
     throw std::runtime_error("only " + std::to_string(st.recovered) + " of " + std::to_string(st.unstable) +

@@ -278,7 +278,10 @@ int runHeadlessStudio(StudioOptions o) {
     // peak (the first half loads meshes, GL state, the video encoder and fills every capped
     // history and trail).
     const auto& rss = studio.rssSamplesMb();
-    if (rss.size() >= 4) {
+    const bool measured = rss.size() >= 4 && rss.front() > 0;
+    if (o.max_memory_growth_mb > 0 && !measured)
+      std::printf("Memory check skipped: %s\n", rss.size() < 4 ? "the script is shorter than 400 frames" : "/proc/self/statm is not readable");
+    if (measured) {
       const auto half = rss.begin() + std::ptrdiff_t(rss.size() / 2);
       const double first = *std::max_element(rss.begin(), half), second = *std::max_element(half, rss.end());
       const double growth = std::max(0.0, second - first);

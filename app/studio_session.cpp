@@ -1,5 +1,6 @@
 #include "studio_session.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -229,28 +230,33 @@ void amTick(StudioState& s) {
   // feet that stood on the ground best match where they stand; a foot is on the ground when it
   // is within kPredictedContactTolerance of it in the world (so a lifted foot that AM puts down
   // counts, and one it lifts does not); gravity in the base frame follows from that base pose.
-  Eigen::Isometry3d base = fitRigidTransform(feet_base, s.feet_world, s.current.contact).transform;
-  ContactSet contact{};
-  int kept = 0;
-  for (int leg = 0; leg < kLegs; ++leg) {
-    contact[std::size_t(leg)] = (base * feet_base.col(leg)).z() - s.robot.config.foot_radius < kPredictedContactTolerance;
-    kept += contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
-  }
-  if (s.goal_stance >= 0) {  // the feet a stance goal lifts count as lifted (the conservative LP)
-    const ContactSet predicted = predictedContacts(r.stance_probability);
-    kept = 0;
+  Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+  previous.linear() = s.current.base_orientation_in_world.normalized().toRotationMatrix();
+  previous.translation() = s.current.base_position_in_world;
+  auto count = [](const ContactSet& c) { return int(std::count(c.begin(), c.end(), true)); };
+  auto fitOn = [&](const ContactSet& use) { return count(use) >= 3 ? fitRigidTransform(feet_base, s.feet_world, use).transform : previous; };
+  const ContactSet predicted = predictedContacts(r.stance_probability);
+  auto onGround = [&](const Eigen::Isometry3d& b) {
+    ContactSet c{};
     for (int leg = 0; leg < kLegs; ++leg) {
-      contact[std::size_t(leg)] = contact[std::size_t(leg)] && predicted[std::size_t(leg)];
-      kept += contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
+      c[std::size_t(leg)] = (b * feet_base.col(leg)).z() - s.robot.config.foot_radius < kPredictedContactTolerance;
+      if (s.goal_stance >= 0) c[std::size_t(leg)] = c[std::size_t(leg)] && predicted[std::size_t(leg)];  // a goal's lifted feet count as lifted (the conservative LP)
     }
-  }
-  if (kept >= 3 && kept < 4) {  // a standing foot lifted: the base follows the feet that stay
-    ContactSet stay{};
-    for (int leg = 0; leg < kLegs; ++leg) stay[std::size_t(leg)] = contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
-    base = fitRigidTransform(feet_base, s.feet_world, stay).transform;
+    return c;
+  };
+  Eigen::Isometry3d base = fitOn(s.current.contact);
+  ContactSet contact = onGround(base);
+  ContactSet stay{};
+  for (int leg = 0; leg < kLegs; ++leg) stay[std::size_t(leg)] = contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
+  if (count(stay) >= 3 && count(stay) < count(s.current.contact)) {  // a standing foot lifted: the base follows the feet that stay
+    base = fitOn(stay);
+    contact = onGround(base);
   }
   for (int leg = 0; leg < kLegs; ++leg)
-    if (contact[std::size_t(leg)] && !s.current.contact[std::size_t(leg)]) s.feet_world.col(leg) = base * feet_base.col(leg);  // touch-down
+    if (contact[std::size_t(leg)] && !s.current.contact[std::size_t(leg)]) {  // touch-down: the foot stands here, on the ground
+      s.feet_world.col(leg) = base * feet_base.col(leg);
+      s.feet_world(2, leg) = s.robot.config.foot_radius;
+    }
   const double g_norm = x.segment<3>(kGroupGravity).norm();
   x.segment<3>(kGroupGravity) = base.linear().transpose() * Eigen::Vector3d(0, 0, -(std::isfinite(g_norm) && g_norm > 0 ? g_norm : 1.0));
   const int stance = s.goal_stance >= 0 ? likeliestStance(r.stance_probability) : stanceOfContacts(contact, s.current.stance);

@@ -39,7 +39,7 @@ struct StudioOptions {
   int frames = 0;  // 0: until closed / script end
   bool headless = false;
   bool primitives = false;
-  bool auto_perturb = false;  // a random drag every 2 s, for measuring fps with AM live
+  bool auto_perturb = false;  // drag the robot unstable whenever AM is done, for measuring fps with AM live
   int drag_trials = 0;        // measure recovery over N random drags and exit
   double require_recovered = 0;  // with drag_trials: the fraction below which the run fails
   double max_memory_growth_mb = 0;  // headless script: fail when the second half adds more (0: report only)

@@ -2,8 +2,9 @@
 // "Locomotion"): Z (ticks x latent) starts as copies of z0 and is moved by gradient steps on a
 // sum of terms (joint velocity and acceleration of the decoded q, stability and stance BCE
 // against a stance target that holds and then ramps from stance to stance, and optional foot
-// terms: ground height, anchored slip and swing clearance). Windows are planned one after
-// another; the world motion comes from a rigid fit of the base to the feet in contact.
+// terms: ground height, anchored slip, swing clearance, the stance's footprint and the base's
+// sway), with normalised, decaying steps and heavy-ball momentum. Windows are planned one
+// after another; the world motion comes from a rigid fit of the base to the feet in contact.
 // The foot terms hold the decoded gravity direction and the slip anchors fixed within one
 // gradient evaluation (a stop-gradient): their gradients flow through the joint angles only.
 #pragma once
@@ -23,7 +24,9 @@ struct WalkOptions {
   int iterations = 200;        // per window
   enum class Optimiser { NormalisedDecaying, PlainGd } optimiser = Optimiser::NormalisedDecaying;
   double step = 2e-2;          // normalised: first step (decays linearly to 0); plain: step size
-  double momentum = 0.7;       // normalised: heavy-ball momentum on the normalised directions
+  // Normalised: heavy-ball momentum on the normalised directions (a steady direction moves up
+  // to 1 / (1 - momentum) = 3.3 steps per iteration).
+  double momentum = 0.7;
   // Weights of the terms (METHOD.md's recommended set); a weight of 0 switches a term off.
   double velocity_weight = 1e3;      // on per-tick differences of q, rad
   double acceleration_weight = 1e3;  // on per-tick second differences of q, rad
@@ -32,7 +35,8 @@ struct WalkOptions {
   double ground_weight = 1e4;        // contact feet on one plane
   double slip_weight = 1e4;          // pairwise contact-foot distances held from an anchor tick
   // Where a pair's distance is anchored: at the start of each contact phase (METHOD.md), or
-  // where the later of the two feet touched down (so drift cannot build up over phases).
+  // where the later of the two feet landed, i.e. touch-down plus contact_ramp_ticks (so drift
+  // cannot build up over phases).
   bool slip_from_touchdown = true;
   double clearance_weight = 4e4;     // swing foot at least `clearance` above the contact plane
   double clearance = 0.06;           // m, over the middle half of each swing
@@ -48,8 +52,8 @@ struct WalkOptions {
   // The last transition of the walk finishes its ramp this much early and holds: the last
   // foot touches down inside the plan (otherwise it lands in the next window's hold).
   double end_hold_fraction = 0.2;
-  int start_ramp_ticks = 100;
-  int contact_ramp_ticks = 30;       // contact terms fade in after touch-down and out before lift-off        // the offset from the real start to decode(z0) ramps out
+  int start_ramp_ticks = 100;        // the offset from the real start to decode(z0) ramps out
+  int contact_ramp_ticks = 30;       // contact terms fade in after touch-down and out before lift-off
   int threads = 2;
 };
 

@@ -21,7 +21,7 @@ foreach(run a b)
   endif()
   file(READ ${OUT}/${run}/evaluate/results.json results)
   foreach(method latent_am input_am stance_prototype)
-    string(JSON results ERROR_VARIABLE missing REMOVE "${results}" ${method} seconds)
+    string(JSON results REMOVE "${results}" ${method} seconds)
   endforeach()
   # The input paths differ by design (a/ and b/).
   string(JSON results REMOVE "${results}" dataset)

@@ -34,6 +34,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   EXPECT_TRUE(g.stances_in_order);
   EXPECT_EQ(g.stances_visited.size(), 13u);
   EXPECT_EQ(g.step_lengths.size(), 6u);
+  for (double step : g.step_lengths) EXPECT_GT(step, 0.05) << "every step goes forward (the stance geometry: 0.14 m)";
   EXPECT_GE(g.stable_fraction_lp, 0.95);
   EXPECT_LE(g.max_joint_velocity, 12.0);
   EXPECT_LE(g.slip_median, 0.005);

@@ -105,7 +105,7 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
   if (!slips.empty()) {
     std::sort(slips.begin(), slips.end());
     g.slip_median = slips[slips.size() / 2];
-    g.slip_p95 = slips[std::min(slips.size() - 1, slips.size() * 95 / 100)];
+    g.slip_p95 = slips[(slips.size() * 95 + 99) / 100 - 1];  // nearest rank: ceil(0.95 n) - 1
     g.slip_max = slips.back();
   }
   JointVector previous_velocity = JointVector::Zero();

@@ -30,7 +30,6 @@ int plannedSwingLeg(int first_stance, int tick, int ticks_per_transition, double
 }  // namespace
 
 namespace {
-// The ramp weight of tick t towards the next stance (0 while holding).
 // The ramp weight of tick t towards the next stance: 0 while holding (the first `hold` of each
 // transition), then linear to 1; the window's last transition, when `end_hold` > 0, finishes
 // its ramp that much earlier, so that the walk ends standing on four feet.
@@ -220,15 +219,26 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
       }
       if (o.sway_weight > 0 && t >= 2) {
         // The base's acceleration over the ground: the second difference of the contact feet's
-        // centroid in the base frame (the feet stand still in the world).
+        // centroid in the base frame (the feet stand still in the world), each foot weighted by
+        // its contact ramp over the three ticks, so a landing foot fades in.
         Eigen::Vector3d a = Eigen::Vector3d::Zero();
-        for (int leg : contact) a += (p.col(leg) - 2 * feet[std::size_t(t - 1)].col(leg) + feet[std::size_t(t - 2)].col(leg)) / double(contact.size());
-        loss += o.sway_weight * a.squaredNorm();
+        std::array<double, kLegs> w{};
+        double total = 0;
         for (int leg : contact) {
-          const Eigen::Vector3d g = 2 * o.sway_weight * a / double(contact.size());
-          dp[std::size_t(leg)] += g;
-          dq[std::size_t(t - 1)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t - 1)][std::size_t(leg)].transpose() * (-2 * g);
-          dq[std::size_t(t - 2)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t - 2)][std::size_t(leg)].transpose() * g;
+          w[std::size_t(leg)] = std::min({cw[std::size_t(leg)], contact_weight[std::size_t(t - 1)][std::size_t(leg)],
+                                          contact_weight[std::size_t(t - 2)][std::size_t(leg)]});
+          total += w[std::size_t(leg)];
+        }
+        if (total > 1e-9) {
+          for (int leg : contact)
+            a += w[std::size_t(leg)] / total * (p.col(leg) - 2 * feet[std::size_t(t - 1)].col(leg) + feet[std::size_t(t - 2)].col(leg));
+          loss += o.sway_weight * a.squaredNorm();
+          for (int leg : contact) {
+            const Eigen::Vector3d g = 2 * o.sway_weight * a * (w[std::size_t(leg)] / total);
+            dp[std::size_t(leg)] += g;
+            dq[std::size_t(t - 1)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t - 1)][std::size_t(leg)].transpose() * (-2 * g);
+            dq[std::size_t(t - 2)].segment<3>(kJointsPerLeg * leg) += jac[std::size_t(t - 2)][std::size_t(leg)].transpose() * g;
+          }
         }
       }
       for (int leg = 0; leg < kLegs; ++leg)
@@ -255,6 +265,8 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
                   const std::function<void(int, int)>& progress) {
   if (o.windows < 1 || o.windows > 100) throw std::invalid_argument("the number of windows must be 1..100");
   if (o.ticks_per_window < 8) throw std::invalid_argument("a window needs at least 8 ticks");
+  if (o.hold_fraction < 0 || o.end_hold_fraction < 0 || o.hold_fraction + o.end_hold_fraction > 0.9)
+    throw std::invalid_argument("the hold and the end hold must be non-negative and add up to at most 0.9 of a transition");
   const auto t0 = std::chrono::steady_clock::now();
   WalkPlan plan;
   const Standardizer& st = model.standardizer;
