@@ -97,16 +97,20 @@ void addWalkCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));
   cmd->add_option("--step", o->walk.step, "Step size (normalised: the first step per tick)")->capture_default_str()->check(CLI::Range(1e-9, 10.0));
   cmd->add_option("--momentum", o->walk.momentum, "Heavy-ball momentum of the normalised optimiser (0 = none)")->capture_default_str()->check(CLI::Range(0.0, 0.99));
-  cmd->add_option("--velocity-weight", o->walk.velocity_weight, "Weight on per-tick joint differences")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--acceleration-weight", o->walk.acceleration_weight, "Weight on per-tick second differences")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--stability-weight", o->walk.stability_weight, "lambda0, stability BCE")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--stance-weight", o->walk.stance_weight, "lambda1, stance BCE")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--ground-weight", o->walk.ground_weight, "Contact feet on one plane")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--slip-weight", o->walk.slip_weight, "Anchored slip of the contact feet")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--clearance-weight", o->walk.clearance_weight, "Swing-foot clearance")->capture_default_str()->check(CLI::Range(0.0, 1e9));
+  // Loss-term weights: non-negative, 0 switches a term off.
+  auto addWeight = [cmd](const char* flag, double& weight, const char* help) {
+    cmd->add_option(flag, weight, help)->capture_default_str()->check(CLI::Range(0.0, 1e9));
+  };
+  addWeight("--velocity-weight", o->walk.velocity_weight, "Weight on per-tick joint differences");
+  addWeight("--acceleration-weight", o->walk.acceleration_weight, "Weight on per-tick second differences");
+  addWeight("--stability-weight", o->walk.stability_weight, "lambda0, stability BCE");
+  addWeight("--stance-weight", o->walk.stance_weight, "lambda1, stance BCE");
+  addWeight("--ground-weight", o->walk.ground_weight, "Contact feet on one plane");
+  addWeight("--slip-weight", o->walk.slip_weight, "Anchored slip of the contact feet");
+  addWeight("--clearance-weight", o->walk.clearance_weight, "Swing-foot clearance");
   cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
-  cmd->add_option("--sway-weight", o->walk.sway_weight, "Weight on the base's acceleration over the ground")->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid")->capture_default_str()->check(CLI::Range(0.0, 1e9));
+  addWeight("--sway-weight", o->walk.sway_weight, "Weight on the base's acceleration over the ground");
+  addWeight("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid");
   cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
