@@ -34,6 +34,7 @@ struct EvaluateOptions {
   double stop = 0.999;
   int ramp = 100;
   bool figures = true;
+  bool timings = true;
 };
 
 AmOptimiser parseOptimiser(const std::string& name) {
@@ -121,6 +122,10 @@ void runEvaluate(const EvaluateOptions& o) {
   results["seed"] = o.seed;
   results["optimiser"] = {{"name", o.optimiser}, {"step", o.step}, {"input_step", o.input_step}, {"stop_probability", o.stop},
                           {"offset_ramp_ticks", o.ramp}};
+  // Wall-clock seconds are the one figure a seed cannot fix; without them the file is the same
+  // byte for byte on every run with the same inputs.
+  if (!o.timings)
+    for (const char* method : {"latent_am", "input_am", "stance_prototype"}) results[method].erase("seconds");
   writeFileAtomically(o.out + "/results.json", [&](std::ostream& s) { s << results.dump(2) << '\n'; }, false);
   writeFileAtomically(o.out + "/table1.md", [&](std::ostream& s) { s << tableOneMarkdown(results); }, false);
   writeFileAtomically(o.out + "/episodes.csv", [&](std::ostream& s) { s << episodesCsv(report, data); }, false);
@@ -165,6 +170,8 @@ void addEvaluateCommand(CLI::App& app) {
   cmd->add_option("--stop", o->stop, "Hold the code once p_stable exceeds this (0: never)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--ramp", o->ramp, "Ticks over which the start offset x0 - decode(z0) ramps out")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_flag("!--no-figures", o->figures, "Skip the PNG figures");
+  cmd->add_flag("!--no-timings", o->timings,
+                "Leave each method's wall-clock \"seconds\" out of results.json, so that the same seed gives the same bytes");
   o->robot.addFlags(*cmd);
   cmd->callback([o] { runEvaluate(*o); });
 }
