@@ -28,6 +28,7 @@ add_library(latentwalk_planner STATIC
   src/training.cpp
   src/walk_evaluation.cpp
   src/walk_planner.cpp
+  src/worker_pool.cpp
   src/trajectory_io.cpp
 )
 target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "training.h"
+#include "worker_pool.h"
 
 namespace lw {
 
@@ -15,6 +16,9 @@ class StabilityPredictor {
   float probability(const FeatureVector& x) const;
   // p(stable) of every column of `xs` (51 x n), split over `threads` threads.
   Eigen::VectorXf probabilities(const Eigen::MatrixXd& xs, int threads = 1) const;
+  // The same on a pool's threads: callers that check batch after batch keep one pool, since
+  // starting threads per batch costs about a sixth of a 1,000-sample batch.
+  Eigen::VectorXf probabilities(const Eigen::MatrixXd& xs, WorkerPool& pool) const;
 
  private:
   Eigen::VectorXf logits(const Eigen::MatrixXf& xs) const;

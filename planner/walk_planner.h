@@ -14,6 +14,7 @@
 
 #include "robot_config.h"
 #include "training.h"
+#include "worker_pool.h"
 
 namespace lw {
 
@@ -89,9 +90,19 @@ std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int 
 std::array<double, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& options,
                                           double end_hold_fraction = 0);
 
-// The loss of one window and its gradient with respect to Z (latent x ticks), for tests.
+// What the window loss keeps from one gradient evaluation to the next: the worker threads and
+// the networks' buffers, one set per block of ticks.
+struct WalkWorkspace {
+  explicit WalkWorkspace(int threads)
+      : pool(threads), decoder(std::size_t(pool.threads())), stability(std::size_t(pool.threads())), stance(std::size_t(pool.threads())) {}
+  WorkerPool pool;
+  std::vector<nn::MlpWorkspace<float>> decoder, stability, stance;
+};
+
+// The loss of one window and its gradient with respect to Z (latent x ticks). Without a
+// workspace, one with options.threads threads is made for the call.
 double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const nn::Matrix<float>& z,
                       const JointVector& q_before_1, const JointVector& q_before_2, int first_stance, const WalkOptions& options,
-                      nn::Matrix<float>* grad_z, bool last_window = false);
+                      nn::Matrix<float>* grad_z, bool last_window = false, WalkWorkspace* workspace = nullptr);
 
 }  // namespace lw

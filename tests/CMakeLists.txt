@@ -26,6 +26,7 @@ set(LATENTWALK_TEST_SOURCES
   test_physics_simulation.cpp
   test_studio_script.cpp
   test_walk_targets.cpp
+  test_worker_pool.cpp
 )
 add_executable(latentwalk_tests ${LATENTWALK_TEST_SOURCES} test_support.cpp)
 # urdfdom: test_com.cpp parses the URDF on its own to check the model's mass sum.

@@ -57,6 +57,16 @@ TEST(StabilityPredictor, BatchEqualsSingleWhateverTheThreadCount) {
     EXPECT_LT((p - one.head(n)).cwiseAbs().maxCoeff(), 1e-6f) << n;
   }
   EXPECT_EQ(predictor.probabilities(Eigen::MatrixXd(kFeatureDim, 0), 2).size(), 0);
+  // A pool kept across batches gives the same numbers, batch after batch.
+  WorkerPool pool(2);
+  for (int n : {300, 1, 129, 300}) {
+    const Eigen::VectorXf p = predictor.probabilities(xs.leftCols(n), pool);
+    ASSERT_EQ(p.size(), n);
+    EXPECT_LT((p - one.head(n)).cwiseAbs().maxCoeff(), 1e-6f) << n;
+    if (n == 300) {
+      EXPECT_EQ(p, two);  // the same split as two threads
+    }
+  }
 }
 
 TEST(StabilityPredictor, AgreesWithTheLabelsMostOfTheTime) {

@@ -68,6 +68,34 @@ TEST(Walk, LocomotionLossGradientMatchesFiniteDifferences) {
   expectWindowGradientMatches(o, 3);
 }
 
+TEST(Walk, WindowLossIsTheSameOnOneAndTwoThreadsAndWithAReusedWorkspace) {
+  // The ticks are split into column blocks over the threads; every tick's numbers must not
+  // depend on the split, nor on buffers a workspace kept from an earlier call.
+  WalkOptions o;
+  o.ticks_per_window = 80;
+  const FeatureVector start = nominalFeatures();
+  const TrainedModel& model = test::smallModel();
+  Rng rng(11);
+  nn::Matrix<float> z = encodeMean(model.latent, nn::Matrix<float>(model.standardizer.apply(start).cast<float>())).replicate(1, 80);
+  for (int c = 0; c < z.cols(); ++c)
+    for (int r = 0; r < z.rows(); ++r) z(r, c) += float(0.1 * rng.normal());
+  const JointVector q = start.head<kJoints>();
+  nn::Matrix<float> one, two, reused, other;
+  o.threads = 1;
+  const double loss_one = walkWindowLoss(model, test::robotModel(), z, q, q, 0, o, &one);
+  o.threads = 2;
+  WalkWorkspace workspace(2);
+  // A different window first, so the workspace holds stale numbers of the same shape.
+  walkWindowLoss(model, test::robotModel(), nn::Matrix<float>(z * 0.5f), q, q, 2, o, &other, false, &workspace);
+  const double loss_two = walkWindowLoss(model, test::robotModel(), z, q, q, 0, o, &two);
+  const double loss_reused = walkWindowLoss(model, test::robotModel(), z, q, q, 0, o, &reused, false, &workspace);
+  EXPECT_EQ(loss_one, loss_two);
+  EXPECT_EQ(loss_two, loss_reused);
+  EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_EQ((two - reused).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_GT((other - two).cwiseAbs().maxCoeff(), 0.0f);
+}
+
 TEST(Walk, SamePlanTwice) {
   WalkOptions o;
   o.windows = 1;

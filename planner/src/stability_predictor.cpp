@@ -52,19 +52,20 @@ float StabilityPredictor::probability(const FeatureVector& x) const {
 }
 
 Eigen::VectorXf StabilityPredictor::probabilities(const Eigen::MatrixXd& xs, int threads) const {
+  WorkerPool pool(std::max(1, std::min(threads, int(xs.cols()) / 64 + 1)));
+  return probabilities(xs, pool);
+}
+
+Eigen::VectorXf StabilityPredictor::probabilities(const Eigen::MatrixXd& xs, WorkerPool& pool) const {
   const int n = int(xs.cols());
   Eigen::VectorXf out(n);
-  threads = std::max(1, std::min(threads, n / 64 + 1));
-  auto work = [&](int t) {
-    const int begin = n * t / threads, end = n * (t + 1) / threads;
-    if (end > begin)
+  const int parts = std::max(1, std::min(pool.threads(), n / 64 + 1));
+  pool.run([&](int t) {
+    const int begin = n * t / parts, end = n * (t + 1) / parts;
+    if (t < parts && end > begin)
       out.segment(begin, end - begin) = logits(xs.middleCols(begin, end - begin).cast<float>()).unaryExpr(
           [](float l) { return nn::sigmoid(l); });
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool) th.join();
+  });
   return out;
 }
 

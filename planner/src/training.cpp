@@ -5,7 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <thread>
+
+#include "worker_pool.h"
 
 namespace lw {
 namespace {
@@ -29,20 +30,13 @@ Batch gatherBatch(const Dataset& data, const Standardizer& st, const std::vector
   return b;
 }
 
+// fn(i) for i in [0, count), strided over the pool's threads (the same split every batch).
 template <typename Fn>
-void parallelFor(int count, int threads, Fn fn) {
-  threads = std::max(1, std::min(threads, count));
-  if (threads == 1) {
-    for (int i = 0; i < count; ++i) fn(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      for (int i = t; i < count; i += threads) fn(i);
-    });
-  for (int i = 0; i < count; i += threads) fn(i);
-  for (auto& th : pool) th.join();
+void parallelFor(WorkerPool& pool, int count, Fn fn) {
+  const int threads = pool.threads();
+  pool.run([&](int t) {
+    for (int i = t; i < count; i += threads) fn(i);
+  });
 }
 
 std::string trainingRecord(const TrainOptions& o, const Dataset& data, const HeldOutMetrics& m, int epochs_done) {
@@ -210,6 +204,7 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
   const int batches = int((train_rows.size() + o.batch - 1) / o.batch);
   HeldOutMetrics last;
   int epochs_done = 0;
+  WorkerPool pool(o.threads);
 
   for (int epoch = 1; epoch <= o.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
@@ -227,7 +222,7 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
       for (int c = 0; c < n; ++c)
         for (int r = 0; r < latent; ++r) eps(r, c) = float(noise_rng.normal());
       const int chunks = (n + kChunk - 1) / kChunk;
-      parallelFor(chunks, o.threads, [&](int c) {
+      parallelFor(pool, chunks, [&](int c) {
         const int c0 = c * kChunk, cn = std::min(kChunk, n - c0);
         chunk_grads[c].setZero();
         chunk_cls[c].setZero();

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <thread>
+#include <optional>
 
 #include "kinematics.h"
 
@@ -73,30 +73,31 @@ FeatureVector walkStartPose(const Dataset& data) {
 }
 
 double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const MatF& z, const JointVector& q_before_1,
-                      const JointVector& q_before_2, int first_stance, const WalkOptions& o, MatF* grad_z, bool last_window) {
+                      const JointVector& q_before_2, int first_stance, const WalkOptions& o, MatF* grad_z, bool last_window,
+                      WalkWorkspace* workspace) {
+  std::optional<WalkWorkspace> own;
+  WalkWorkspace& ws = workspace ? *workspace : own.emplace(o.threads);
   const int n = int(z.cols());
   const double end_hold = last_window ? o.end_hold_fraction : 0.0;
   const int per_transition = std::max(1, n / kTransitionsPerWindow);
   const Standardizer& st = model.standardizer;
   // Forward passes (decoder and predictors), column blocks in parallel.
-  const int blocks = std::max(1, std::min(o.threads, n / 32 + 1));
-  std::vector<nn::MlpWorkspace<float>> dec_ws(static_cast<std::size_t>(blocks)), stab_ws(static_cast<std::size_t>(blocks)), stance_ws(static_cast<std::size_t>(blocks));
+  const int blocks = std::max(1, std::min(ws.pool.threads(), n / 32 + 1));
   MatF x(kFeatureDim, n), stab(1, n), stance(kStanceOutputs, n);
   std::vector<std::pair<int, int>> ranges(static_cast<std::size_t>(blocks));
   for (int b = 0; b < blocks; ++b) ranges[std::size_t(b)] = {n * b / blocks, n * (b + 1) / blocks};
-  auto forEachBlock = [&](auto fn) {
-    std::vector<std::thread> pool;
-    for (int b = 1; b < blocks; ++b) pool.emplace_back(fn, b);
-    fn(0);
-    for (auto& th : pool) th.join();
+  auto forEachBlock = [&](const std::function<void(int, int, int)>& fn) {
+    ws.pool.run([&](int b) {
+      if (b >= blocks) return;
+      const auto [c0, c1] = ranges[std::size_t(b)];
+      if (c1 > c0) fn(b, c0, c1 - c0);
+    });
   };
-  forEachBlock([&](int b) {
-    const auto [c0, c1] = ranges[std::size_t(b)];
-    if (c1 <= c0) return;
-    const MatF zb = z.middleCols(c0, c1 - c0);
-    x.middleCols(c0, c1 - c0) = nn::forward(model.latent.decoder, zb, dec_ws[std::size_t(b)]);
-    stab.middleCols(c0, c1 - c0) = nn::forward(model.latent.stability, zb, stab_ws[std::size_t(b)]);
-    stance.middleCols(c0, c1 - c0) = nn::forward(model.latent.stance, zb, stance_ws[std::size_t(b)]);
+  forEachBlock([&](int b, int c0, int cols) {
+    const MatF zb = z.middleCols(c0, cols);
+    x.middleCols(c0, cols) = nn::forward(model.latent.decoder, zb, ws.decoder[std::size_t(b)]);
+    stab.middleCols(c0, cols) = nn::forward(model.latent.stability, zb, ws.stability[std::size_t(b)]);
+    stance.middleCols(c0, cols) = nn::forward(model.latent.stance, zb, ws.stance[std::size_t(b)]);
   });
 
   std::vector<JointVector> q(static_cast<std::size_t>(n));
@@ -249,14 +250,12 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
   MatF d_x = MatF::Zero(kFeatureDim, n);
   for (int t = 0; t < n; ++t) d_x.col(t).head<kJoints>() = dq[std::size_t(t)].cwiseProduct(st.std_dev.head<kJoints>()).cast<float>();
   grad_z->resize(z.rows(), n);
-  forEachBlock([&](int b) {
-    const auto [c0, c1] = ranges[std::size_t(b)];
-    if (c1 <= c0) return;
+  forEachBlock([&](int b, int c0, int cols) {
     MatF g_dec, g_stab, g_stance;
-    nn::backward(model.latent.decoder, dec_ws[std::size_t(b)], MatF(d_x.middleCols(c0, c1 - c0)), nullptr, &g_dec);
-    nn::backward(model.latent.stability, stab_ws[std::size_t(b)], MatF(d_stab.middleCols(c0, c1 - c0)), nullptr, &g_stab);
-    nn::backward(model.latent.stance, stance_ws[std::size_t(b)], MatF(d_stance.middleCols(c0, c1 - c0)), nullptr, &g_stance);
-    grad_z->middleCols(c0, c1 - c0) = g_dec + g_stab + g_stance;
+    nn::backward(model.latent.decoder, ws.decoder[std::size_t(b)], MatF(d_x.middleCols(c0, cols)), nullptr, &g_dec);
+    nn::backward(model.latent.stability, ws.stability[std::size_t(b)], MatF(d_stab.middleCols(c0, cols)), nullptr, &g_stab);
+    nn::backward(model.latent.stance, ws.stance[std::size_t(b)], MatF(d_stance.middleCols(c0, cols)), nullptr, &g_stance);
+    grad_z->middleCols(c0, cols) = g_dec + g_stab + g_stance;
   });
   return loss;
 }
@@ -279,6 +278,7 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
   const FeatureVector start_offset = start - decoded_start;
   JointVector q1 = decoded_start.head<kJoints>(), q2 = decoded_start.head<kJoints>();
   const int per_transition = o.ticks_per_window / kTransitionsPerWindow;
+  WalkWorkspace workspace(o.threads);
   for (int w = 0; w < o.windows; ++w) {
     const int first_stance = (kTransitionsPerWindow * w) % kStances;
     const bool last_window = w + 1 == o.windows;
@@ -287,7 +287,7 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
     MatF grad, velocity = MatF::Zero(z.rows(), z.cols());
     double loss = 0;
     for (int it = 0; it < o.iterations; ++it) {
-      loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window);
+      loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window, &workspace);
       if (o.optimiser == WalkOptions::Optimiser::PlainGd) {
         z -= float(o.step) * grad;
       } else {
@@ -299,7 +299,7 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
       if (!z.allFinite()) throw std::runtime_error("the walk optimisation diverged in window " + std::to_string(w + 1) + "; lower --step");
       if (progress) progress(w, it + 1);
     }
-    plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr, last_window));
+    plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr, last_window, &workspace));
     plan.iterations_per_window.push_back(o.iterations);
     (void)loss;
     const MatF x = decode(model.latent, z);
