@@ -1,6 +1,7 @@
 # app: the executables. main()s, flags and wiring; no algorithm lives here.
 add_executable(latentwalk
   main.cpp
+  allocator_tuning.cpp
   cmd_bench.cpp
   cmd_evaluate.cpp
   cmd_generate.cpp
@@ -44,7 +45,7 @@ target_link_libraries(latentwalk PRIVATE latentwalk_studio_core latentwalk_widge
 
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)
-add_executable(latentwalk-studio studio_main.cpp model_setup.cpp robot_setup.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
+add_executable(latentwalk-studio studio_main.cpp allocator_tuning.cpp model_setup.cpp robot_setup.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
 target_link_libraries(latentwalk-studio PRIVATE latentwalk_studio_core latentwalk_widgets latentwalk_render latentwalk_planner
   latentwalk_warnings CLI11::CLI11 PkgConfig::GLFW OpenGL::GL)
 set_target_properties(latentwalk-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

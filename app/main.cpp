@@ -3,10 +3,12 @@
 #include <cstdio>
 #include <exception>
 
+#include "allocator_tuning.h"
 #include "commands.h"
 #include "interrupt.h"
 
 int main(int argc, char** argv) {
+  lw::app::keepFreedMemoryForReuse();
   CLI::App app{"LatentWalk: latent-space control with semantic constraints for ANYmal C (Mitchell et al., IROS 2020)",
                "latentwalk"};
   app.require_subcommand(1);

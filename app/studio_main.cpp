@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "allocator_tuning.h"
 #include "studio_capture.h"
 #include "studio_frame.h"
 #include "studio_options.h"
@@ -127,6 +128,7 @@ int runWindow(lw::app::StudioOptions o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  lw::app::keepFreedMemoryForReuse();
   CLI::App app{"LatentWalk Studio: explore the latent space, drag-perturb ANYmal C, watch latent-AM live", "latentwalk-studio"};
   lw::app::StudioOptions o;
   lw::app::addStudioFlags(app, o);
