@@ -275,10 +275,16 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
   glActiveTexture(GL_TEXTURE0);
   const GLint model_loc = r.loc(r.mesh_program, "u_model"), normal_loc = r.loc(r.mesh_program, "u_normal_matrix");
   const GLint use_texture_loc = r.loc(r.mesh_program, "u_use_texture"), colour_loc = r.loc(r.mesh_program, "u_colour");
+  // The meshes are closed, so their back faces are never seen: culling them spares the
+  // software rasteriser about half the triangles. A mirrored visual (negative scale) turns
+  // its winding round.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   for (const auto& v : r.robot_visuals) {
     const GpuMesh& m = r.robot[std::size_t(v.mesh)];
     const Eigen::Matrix4f model = worldOf(v);
     const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose();
+    glFrontFace(model.block<3, 3>(0, 0).determinant() < 0 ? GL_CW : GL_CCW);
     glUniformMatrix4fv(model_loc, 1, GL_FALSE, model.data());
     glUniformMatrix3fv(normal_loc, 1, GL_FALSE, normal.data());
     glUniform1i(use_texture_loc, m.texture >= 0);
@@ -287,6 +293,8 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
     glBindVertexArray(m.vao);
     glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
   }
+  glFrontFace(GL_CCW);
+  glDisable(GL_CULL_FACE);
 
   // Overlays.
   const SceneOverlays& o = scene.overlays;
