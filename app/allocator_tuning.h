@@ -6,8 +6,8 @@ namespace lw::app {
 
 // By default glibc gives freed memory at the top of the heap back to the system above 128 kB
 // and serves blocks over 128 kB by mmap; Clp and the network buffers then fault fresh pages
-// in on every LP or batch. On a virtual machine (this project's 2-core CI machines) that
-// tripled the LP's time (docs/experiments.md, "The timing claim"). The process keeps up to
+// in on every LP or batch. On the 2-core virtual machine where it was measured, that made
+// the LP 4-6x slower (docs/experiments.md, "The timing claim"). The process keeps up to
 // 256 MB of freed memory instead and maps only blocks over 32 MB.
 void keepFreedMemoryForReuse();
 

@@ -23,6 +23,7 @@ class WorkerPool {
   int threads() const { return int(workers_.size()) + 1; }
   // Calls task(i) for i in [0, threads()): i = 0 on the calling thread, the others on the
   // workers; returns when all are done. The first exception thrown by a task is rethrown here.
+  // Not reentrant: a task must not call run() on its own pool.
   void run(const std::function<void(int)>& task);
 
  private:
