@@ -87,7 +87,7 @@ add_test(NAME Determinism.SameSeedSameBytes
   COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-determinism -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 set_tests_properties(Determinism.SameSeedSameBytes PROPERTIES TIMEOUT 600)
 add_test(NAME Interrupt.GenerateLeavesPreviousOutput
-  COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-interrupt -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-interrupt)
 set_tests_properties(Interrupt.GenerateLeavesPreviousOutput PROPERTIES TIMEOUT 120)
 # Monkey test of the studio: 3000 random clicks, drags, wheel turns and keys in the headless
 # studio; it fails on a crash, on any NaN in the robot's state (checked every frame) or when
