@@ -12,7 +12,7 @@ out=$2
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$out" && mkdir -p "$out" || fail "cannot create $out"
 printf 'previous output' > "$out/dataset.lwds"
-"$exe" generate --samples 5000000 --out "$out/dataset.lwds" > "$out/stdout.txt" 2> "$out/stderr.txt" &
+"$exe" generate --samples 1000000 --out "$out/dataset.lwds" > "$out/stdout.txt" 2> "$out/stderr.txt" &
 pid=$!
 for _ in $(seq 1200); do
   grep -q "Generating" "$out/stdout.txt" && break
