@@ -1,21 +1,25 @@
 # app: the executables. main()s, flags and wiring; no algorithm lives here.
+#   cli/     the command-line tool `latentwalk` and its subcommands
+#   studio/  the studio (its frame, session and capture code, and the window's main)
+#   common/  what both executables share: robot and model lookup, allocator tuning
+add_library(latentwalk_app_common STATIC common/allocator_tuning.cpp common/model_setup.cpp common/robot_setup.cpp)
+target_include_directories(latentwalk_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner PRIVATE latentwalk_warnings)
 add_executable(latentwalk
-  main.cpp
-  allocator_tuning.cpp
-  cmd_bench.cpp
-  cmd_evaluate.cpp
-  cmd_generate.cpp
-  cmd_render.cpp
-  cmd_simulate.cpp
-  cmd_train.cpp
-  cmd_walk.cpp
-  disturbance_figures.cpp
-  interrupt.cpp
-  model_setup.cpp
-  progress_bar.cpp
-  robot_setup.cpp
+  cli/main.cpp
+  cli/cmd_bench.cpp
+  cli/cmd_evaluate.cpp
+  cli/cmd_generate.cpp
+  cli/cmd_render.cpp
+  cli/cmd_simulate.cpp
+  cli/cmd_train.cpp
+  cli/cmd_walk.cpp
+  cli/disturbance_figures.cpp
+  cli/interrupt.cpp
+  cli/progress_bar.cpp
 )
-target_link_libraries(latentwalk PRIVATE latentwalk_render_offscreen latentwalk_render latentwalk_planner latentwalk_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(latentwalk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+target_link_libraries(latentwalk PRIVATE latentwalk_app_common latentwalk_render_offscreen latentwalk_render latentwalk_planner latentwalk_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(latentwalk PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The studio (issue 7). Its frame, session and capture code is GL-agnostic (plain GL
@@ -34,18 +38,20 @@ target_compile_options(latentwalk_imgui_gl3 PRIVATE -w -include ${CMAKE_SOURCE_D
 target_include_directories(latentwalk_imgui_gl3 PRIVATE /usr/include/imgui /usr/include/imgui/backends)
 # The replay-script parser alone: no GL, no ImGui, no planner library (only the header-only
 # stance count), so the fuzz target and the unit tests link just this.
-add_library(latentwalk_studio_script STATIC studio_script.cpp)
-target_include_directories(latentwalk_studio_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/planner)
+add_library(latentwalk_studio_script STATIC studio/studio_script.cpp)
+target_include_directories(latentwalk_studio_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio PRIVATE ${PROJECT_SOURCE_DIR}/planner/robot)
 target_link_libraries(latentwalk_studio_script PRIVATE Eigen3::Eigen latentwalk_warnings)
-add_library(latentwalk_studio_core STATIC studio_capture.cpp studio_frame.cpp studio_headless.cpp studio_options.cpp studio_session.cpp)
-target_link_libraries(latentwalk_studio_core PUBLIC latentwalk_widgets latentwalk_render latentwalk_planner CLI11::CLI11
+add_library(latentwalk_studio_core STATIC studio/studio_capture.cpp studio/studio_frame.cpp studio/studio_headless.cpp
+  studio/studio_options.cpp studio/studio_session.cpp)
+target_include_directories(latentwalk_studio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+target_link_libraries(latentwalk_studio_core PUBLIC latentwalk_app_common latentwalk_widgets latentwalk_render latentwalk_planner CLI11::CLI11
   PRIVATE latentwalk_studio_script latentwalk_warnings)
-target_sources(latentwalk PRIVATE cmd_studio.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
+target_sources(latentwalk PRIVATE cli/cmd_studio.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
 target_link_libraries(latentwalk PRIVATE latentwalk_studio_core latentwalk_widgets)
 
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)
-add_executable(latentwalk-studio studio_main.cpp allocator_tuning.cpp model_setup.cpp robot_setup.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
-target_link_libraries(latentwalk-studio PRIVATE latentwalk_studio_core latentwalk_widgets latentwalk_render latentwalk_planner
+add_executable(latentwalk-studio studio/studio_main.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)
+target_link_libraries(latentwalk-studio PRIVATE latentwalk_app_common latentwalk_studio_core latentwalk_widgets latentwalk_render latentwalk_planner
   latentwalk_warnings CLI11::CLI11 PkgConfig::GLFW OpenGL::GL)
 set_target_properties(latentwalk-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,37 +1,45 @@
-# planner: everything without graphics (robot model, kinematics, statics, LP, dataset, ...).
+# planner: everything without graphics, one library in rooms by concept. Dependencies point
+# one way (tests/planner_layering.sh checks it): util <- robot <- stability <- data <- learning <-
+# control and walk; physics uses robot, stability and data. Headers are included by name
+# ("walk_planner.h"), every room being on the include path.
 add_library(latentwalk_planner STATIC
-  src/activation_maximisation.cpp
-  src/am_terms.cpp
-  src/am_evaluation.cpp
-  src/am_session.cpp
-  src/base_drag.cpp
-  src/atomic_file.cpp
-  src/dataset.cpp
-  src/disturbance_rejection.cpp
-  src/inverse_kinematics.cpp
-  src/kernel_pca.cpp
-  src/kinematics.cpp
-  src/model_file.cpp
-  src/physics_simulation.cpp
-  src/rigid_fit.cpp
-  src/robot_config.cpp
-  src/robot_model.cpp
-  src/robot_path.cpp
-  src/sampling.cpp
-  src/self_collision.cpp
-  src/snapshot.cpp
-  src/stability_predictor.cpp
-  src/stability_lp.cpp
-  src/stance.cpp
-  src/statics.cpp
-  src/support_polygon.cpp
-  src/training.cpp
-  src/walk_evaluation.cpp
-  src/walk_planner.cpp
-  src/worker_pool.cpp
-  src/trajectory_io.cpp
+  util/atomic_file.cpp
+  util/worker_pool.cpp
+  robot/inverse_kinematics.cpp
+  robot/kinematics.cpp
+  robot/rigid_fit.cpp
+  robot/robot_config.cpp
+  robot/robot_model.cpp
+  robot/robot_path.cpp
+  robot/self_collision.cpp
+  robot/snapshot.cpp
+  robot/stance.cpp
+  stability/stability_lp.cpp
+  stability/statics.cpp
+  stability/support_polygon.cpp
+  data/dataset.cpp
+  data/sampling.cpp
+  data/trajectory_io.cpp
+  learning/kernel_pca.cpp
+  learning/model_file.cpp
+  learning/stability_predictor.cpp
+  learning/training.cpp
+  control/activation_maximisation.cpp
+  control/am_evaluation.cpp
+  control/am_session.cpp
+  control/am_terms.cpp
+  control/base_drag.cpp
+  control/disturbance_rejection.cpp
+  walk/walk_evaluation.cpp
+  walk/walk_planner.cpp
+  walk/walk_terms.cpp
+  walk/walk_window.cpp
+  physics/physics_simulation.cpp
 )
-target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics)
+foreach(room ${LATENTWALK_PLANNER_ROOMS})
+  target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${room})
+endforeach()
 target_compile_definitions(latentwalk_planner PUBLIC LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
 target_link_libraries(latentwalk_planner
   PUBLIC Eigen3::Eigen Threads::Threads

@@ -1,34 +1,42 @@
 # tests: GoogleTest unit and integration tests, run by ctest.
 find_package(GTest REQUIRED)
+# One folder per planner room (tests/<room>/ tests planner/<room>/), app/ for the executables'
+# GL-free parts and command-line checks, support/ for the shared fixtures.
 set(LATENTWALK_TEST_SOURCES
-  test_com.cpp
-  test_dataset.cpp
-  test_inverse_kinematics.cpp
-  test_kinematics.cpp
-  test_neural_network.cpp
-  test_robot_config.cpp
-  test_robot_model.cpp
-  test_self_collision.cpp
-  test_stability_lp.cpp
-  test_stance.cpp
-  test_statics.cpp
-  test_support_polygon.cpp
-  test_training.cpp
-  test_walk.cpp
-  test_wilson.cpp
-  test_am_evaluation.cpp
-  test_activation_maximisation.cpp
-  test_kernel_pca.cpp
-  test_disturbance_rejection.cpp
-  test_trajectory_io.cpp
-  test_rigid_fit.cpp
-  test_stability_predictor.cpp
-  test_physics_simulation.cpp
-  test_studio_script.cpp
-  test_walk_targets.cpp
-  test_worker_pool.cpp
+  robot/test_com.cpp
+  robot/test_inverse_kinematics.cpp
+  robot/test_kinematics.cpp
+  robot/test_rigid_fit.cpp
+  robot/test_robot_config.cpp
+  robot/test_robot_model.cpp
+  robot/test_self_collision.cpp
+  robot/test_stance.cpp
+  stability/test_stability_lp.cpp
+  stability/test_statics.cpp
+  stability/test_support_polygon.cpp
+  data/test_dataset.cpp
+  data/test_trajectory_io.cpp
+  learning/test_kernel_pca.cpp
+  learning/test_neural_network.cpp
+  learning/test_stability_predictor.cpp
+  learning/test_training.cpp
+  control/test_activation_maximisation.cpp
+  control/test_am_evaluation.cpp
+  control/test_disturbance_rejection.cpp
+  control/test_wilson.cpp
+  walk/test_walk.cpp
+  walk/test_walk_terms.cpp
+  walk/test_walk_targets.cpp
+  physics/test_physics_simulation.cpp
+  util/test_worker_pool.cpp
+  app/test_studio_script.cpp
 )
-add_executable(latentwalk_tests ${LATENTWALK_TEST_SOURCES} test_support.cpp)
+add_executable(latentwalk_tests ${LATENTWALK_TEST_SOURCES} support/test_support.cpp)
+target_include_directories(latentwalk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# Digests of whole outputs hold for the Release build's rounding only (-O3 -march=x86-64-v3).
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT LATENTWALK_SANITIZE)
+  target_compile_definitions(latentwalk_tests PRIVATE LATENTWALK_REFERENCE_BUILD)
+endif()
 # urdfdom: test_com.cpp parses the URDF on its own to check the model's mass sum.
 # latentwalk_studio_script: the studio's replay-script parser, GL-free like everything here.
 target_link_libraries(latentwalk_tests PRIVATE latentwalk_planner latentwalk_studio_script latentwalk_warnings PkgConfig::URDFDOM
@@ -44,8 +52,8 @@ add_executable(latentwalk_render_tests
   render/test_render_screenshots.cpp
   render/test_robot_geometry.cpp
   render/test_video_export.cpp
-  test_support.cpp)
-target_include_directories(latentwalk_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/render)
+  support/test_support.cpp)
+target_include_directories(latentwalk_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${CMAKE_CURRENT_SOURCE_DIR}/render)
 target_link_libraries(latentwalk_render_tests PRIVATE latentwalk_render_offscreen latentwalk_render latentwalk_planner
   latentwalk_warnings PkgConfig::URDFDOM GTest::gtest_main)
 gtest_discover_tests(latentwalk_render_tests DISCOVERY_TIMEOUT 120)
@@ -84,10 +92,10 @@ endif()
 
 # Command-line level checks of determinism and of Ctrl-C (issue "Reliability").
 add_test(NAME Determinism.SameSeedSameBytes
-  COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-determinism -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+  COMMAND ${CMAKE_COMMAND} -DLATENTWALK=$<TARGET_FILE:latentwalk> -DOUT=${CMAKE_BINARY_DIR}/test-determinism -P ${CMAKE_CURRENT_SOURCE_DIR}/app/determinism.cmake)
 set_tests_properties(Determinism.SameSeedSameBytes PROPERTIES TIMEOUT 600)
 add_test(NAME Interrupt.GenerateLeavesPreviousOutput
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-interrupt)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-interrupt)
 set_tests_properties(Interrupt.GenerateLeavesPreviousOutput PROPERTIES TIMEOUT 120)
 # Monkey test of the studio: 3000 random clicks, drags, wheel turns and keys in the headless
 # studio; it fails on a crash, on any NaN in the robot's state (checked every frame) or when
@@ -97,3 +105,5 @@ add_test(NAME StudioMonkey
           --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --out ${CMAKE_BINARY_DIR}/test-studio/monkey --width 1280 --height 720
           --max-memory-growth-mb 50)
 set_tests_properties(StudioMonkey PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 900)
+# The one-way arrows between planner's rooms (ARCHITECTURE.md), checked on the includes.
+add_test(NAME PlannerLayering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_layering.sh ${LATENTWALK_SOURCE_DIR})

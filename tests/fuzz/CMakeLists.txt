@@ -5,7 +5,7 @@
 #   ./build-fuzz/tests/fuzz/fuzz_dataset -max_total_time=600 /tmp/corpus/dataset
 # (the seed corpus in tests/fuzz/corpus/<loader>/ is committed; copy it so new inputs do not
 # land in the repository). Every crash found becomes a regression test in tests/.
-# fuzz_replay_script parses the headless studio's replay scripts (app/studio_script.h) and
+# fuzz_replay_script parses the headless studio's replay scripts (app/studio/studio_script.h) and
 # links only that GL-free parser.
 foreach(target dataset model trajectory robot_config replay_script)
   add_executable(fuzz_${target} fuzz_${target}.cpp)

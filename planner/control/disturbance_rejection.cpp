@@ -63,13 +63,9 @@ MethodRun fromEpisodes(const std::string& name, std::vector<AmEpisode>& episodes
 }
 }  // namespace
 
-DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
-                                          const Dataset& data, const DisturbanceOptions& o,
-                                          const std::function<void(const std::string&)>& stage) {
-  auto say = [&](const std::string& s) {
-    if (stage) stage(s);
-  };
-  DisturbanceReport report;
+namespace {
+// o.episodes unstable test configurations, drawn with the experiment's seed, in row order.
+std::vector<int> pickEpisodeRows(const Dataset& data, const DisturbanceOptions& o) {
   std::vector<int> unstable;
   for (int i = 0; i < data.rows; ++i)
     if (data.isTest(i) && !data.stable(i)) unstable.push_back(i);
@@ -80,66 +76,34 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
   for (int i = int(unstable.size()) - 1; i > 0; --i) std::swap(unstable[i], unstable[rng.index(i + 1)]);
   unstable.resize(std::size_t(o.episodes));
   std::sort(unstable.begin(), unstable.end());
-  report.episode_rows = unstable;
+  return unstable;
+}
 
-  std::vector<FeatureVector> x0;
-  std::vector<ContactSet> contact0;
-  for (int row : unstable) {
-    x0.push_back(data.features(row));
-    ContactSet c;
-    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
-    contact0.push_back(c);
-  }
-  const std::vector<AmTerm> terms{stabilityTerm()};
-  const int threads = o.am.threads;
-
-  // Latent-AM and input-AM: the same episodes, the same judge, the model's own final contacts.
-  std::vector<Eigen::VectorXd> z0, zf;  // latent codes at the start and the end (latent-AM)
-  auto runMethod = [&](const char* name, AmSpace space, const AmOptions& am, MethodRun& run) {
-    say(space == AmSpace::Latent ? "latent-AM" : "input-AM");
-    const auto start = Clock::now();
-    std::vector<AmEpisode> episodes = runActivationMaximisation(model, space, x0, terms, am);
-    std::vector<std::optional<ContactSet>> predicted;
-    std::vector<int> hold;
-    for (const auto& e : episodes) {
-      predicted.push_back(predictedContacts(e.stance_probability.back()));
-      hold.push_back(e.hold_tick);
-      if (space == AmSpace::Latent) {
-        z0.push_back(e.z0);
-        zf.push_back(e.z_final);
-      }
-    }
-    run = fromEpisodes(name, episodes);
-    evaluateRun(run, robot, config, contact0, predicted, threads, am.tick_hz);
-    for (std::size_t i = 0; i < hold.size(); ++i) run.outcomes[i].hold_tick = hold[i];
-    run.seconds = seconds(start);
-  };
-  runMethod("latent_am", AmSpace::Latent, o.am, report.latent_am);
-  runMethod("input_am", AmSpace::Input, o.input_am, report.input_am);
-
-  auto t0 = Clock::now();
-  say("stance prototype");
-  t0 = Clock::now();
+// The baseline: jump in one tick to the mean stable training pose of the episode's stance.
+void runStancePrototype(const Dataset& data, const std::vector<int>& rows, const std::vector<FeatureVector>& x0,
+                        const std::vector<ContactSet>& contact0, const RobotModel& robot, const RobotConfig& config,
+                        const DisturbanceOptions& o, MethodRun& proto) {
+  const auto t0 = Clock::now();
   const auto prototypes = stancePrototypes(data);
-  MethodRun& proto = report.stance_prototype;
   proto.name = "stance_prototype";
   std::vector<std::optional<ContactSet>> proto_predicted;
-  for (std::size_t i = 0; i < unstable.size(); ++i) {
-    const int stance = data.stance(unstable[i]);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int stance = data.stance(rows[i]);
     std::vector<FeatureVector> traj(std::size_t(o.am.ticks) + 1, prototypes[stance]);
     traj[0] = x0[i];
     proto.trajectories.push_back(std::move(traj));
     proto.p_stable.push_back({});
     proto_predicted.push_back(stanceContacts(stance));
   }
-  evaluateRun(proto, robot, config, contact0, proto_predicted, threads, o.am.tick_hz);
+  evaluateRun(proto, robot, config, contact0, proto_predicted, o.am.threads, o.am.tick_hz);
   proto.seconds = seconds(t0);
+}
 
-  say("latent variance and kernel-PCA map");
-  // Posterior variance per unit over the test split; motion of latent-AM per unit.
-  std::vector<int> test_rows;
-  for (int i = 0; i < data.rows; ++i)
-    if (data.isTest(i)) test_rows.push_back(i);
+// Posterior variance per unit over the test split and latent-AM's motion per unit (from z0 to
+// zf); returns the test split's latent means, for the map.
+Eigen::MatrixXd latentStatistics(const TrainedModel& model, const std::vector<int>& test_rows, const Dataset& data,
+                                 const std::vector<Eigen::VectorXd>& z0, const std::vector<Eigen::VectorXd>& zf,
+                                 DisturbanceReport& report) {
   const int latent_dim = model.latent.latent();
   Eigen::VectorXd variance_sum = Eigen::VectorXd::Zero(latent_dim);
   Eigen::MatrixXd test_means(test_rows.size(), latent_dim);
@@ -165,8 +129,12 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
     }
   }
   report.motion_fraction_in_active_units = motion_total > 0 ? motion_active / motion_total : 0;
+  return test_means;
+}
 
-  // The map: fitted on training latents, then the test split and a few AM trails projected.
+// The map: fitted on training latents, then the test split and a few AM trails projected.
+void fitLatentMap(const TrainedModel& model, const Dataset& data, const std::vector<int>& test_rows, const Eigen::MatrixXd& test_means,
+                  const DisturbanceOptions& o, DisturbanceReport& report) {
   std::vector<int> train_rows;
   for (int i = 0; i < data.rows; ++i)
     if (!data.isTest(i)) train_rows.push_back(i);
@@ -186,6 +154,60 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
     for (std::size_t t = 0; t < traj.size(); ++t) states.col(long(t)) = model.standardizer.apply(traj[t]).cast<float>();
     report.map_latent_trails.push_back(projectKernelPca(report.map, Eigen::MatrixXd(encodeMean(model.latent, states).transpose().cast<double>())));
   }
+}
+}  // namespace
+
+DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
+                                          const Dataset& data, const DisturbanceOptions& o,
+                                          const std::function<void(const std::string&)>& stage) {
+  auto say = [&](const std::string& s) {
+    if (stage) stage(s);
+  };
+  DisturbanceReport report;
+  const std::vector<int> unstable = pickEpisodeRows(data, o);
+  report.episode_rows = unstable;
+  std::vector<FeatureVector> x0;
+  std::vector<ContactSet> contact0;
+  for (int row : unstable) {
+    x0.push_back(data.features(row));
+    ContactSet c;
+    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
+    contact0.push_back(c);
+  }
+  const std::vector<AmTerm> terms{stabilityTerm()};
+
+  // Latent-AM and input-AM: the same episodes, the same judge, the model's own final contacts.
+  std::vector<Eigen::VectorXd> z0, zf;  // latent codes at the start and the end (latent-AM)
+  auto runMethod = [&](const char* name, AmSpace space, const AmOptions& am, MethodRun& run) {
+    say(space == AmSpace::Latent ? "latent-AM" : "input-AM");
+    const auto start = Clock::now();
+    std::vector<AmEpisode> episodes = runActivationMaximisation(model, space, x0, terms, am);
+    std::vector<std::optional<ContactSet>> predicted;
+    std::vector<int> hold;
+    for (const auto& e : episodes) {
+      predicted.push_back(predictedContacts(e.stance_probability.back()));
+      hold.push_back(e.hold_tick);
+      if (space == AmSpace::Latent) {
+        z0.push_back(e.z0);
+        zf.push_back(e.z_final);
+      }
+    }
+    run = fromEpisodes(name, episodes);
+    evaluateRun(run, robot, config, contact0, predicted, o.am.threads, am.tick_hz);
+    for (std::size_t i = 0; i < hold.size(); ++i) run.outcomes[i].hold_tick = hold[i];
+    run.seconds = seconds(start);
+  };
+  runMethod("latent_am", AmSpace::Latent, o.am, report.latent_am);
+  runMethod("input_am", AmSpace::Input, o.input_am, report.input_am);
+  say("stance prototype");
+  runStancePrototype(data, unstable, x0, contact0, robot, config, o, report.stance_prototype);
+
+  say("latent variance and kernel-PCA map");
+  std::vector<int> test_rows;
+  for (int i = 0; i < data.rows; ++i)
+    if (data.isTest(i)) test_rows.push_back(i);
+  const Eigen::MatrixXd test_means = latentStatistics(model, test_rows, data, z0, zf, report);
+  fitLatentMap(model, data, test_rows, test_means, o, report);
   return report;
 }
 

@@ -15,6 +15,7 @@
 #include "latent_map.h"
 #include "robot_setup.h"
 #include "trajectory_io.h"
+#include "walk_planner.h"
 #include "video_export.h"
 
 namespace lw::app {
@@ -101,6 +102,8 @@ struct StudioState {
   double max_velocity_episode = 0;
   // Walk timeline.
   std::optional<Trajectory> walk;
+  std::vector<WalkTermSeries> walk_loss_terms;  // metrics.json beside the trajectory, if any
+  int walk_ticks_per_window = 400;
   bool show_walk = false, walk_playing = false;
   int walk_tick = 0;
   double walk_clock = 0;

@@ -2,6 +2,14 @@
 // judged by its decoded geometry and tracked in Bullet, meets the targets. Behaviour
 // only (the 2 s planning budget is measured by `latentwalk walk`, not here).
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "hashing.h"
+#include "trajectory_io.h"
 
 #include "model_file.h"
 #include "physics_simulation.h"
@@ -39,6 +47,34 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   EXPECT_LE(g.max_joint_velocity, 12.0);
   EXPECT_LE(g.slip_median, 0.005);
   EXPECT_GE(g.distance, 0.15);
+
+  // The plan itself, byte for byte: trajectory.csv as `latentwalk walk` writes it, against the
+  // digest of the last intended change (the Shape issue's refactor into terms kept it). Only the
+  // Release build (-O3 -march=x86-64-v3) rounds like the reference; other builds skip this part.
+  const std::string csv = (std::filesystem::temp_directory_path() / ("latentwalk-walk-digest-" + std::to_string(getpid()) + ".csv")).string();
+  writeTrajectoryCsv(csv, walkTrajectory(robot, config, plan, g, o.tick_hz));
+  std::ifstream in(csv, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(csv);
+  ASSERT_GT(bytes.size(), 100000u);
+#ifdef LATENTWALK_REFERENCE_BUILD
+  EXPECT_EQ(fnv1a64(bytes), 0x096f6a04cf9611afull) << "the default walk's trajectory.csv changed: if intended, move the digest "
+                                                      "and say why in docs/experiments.md";
+  // The loss per window as before the terms were split out (their sum order moved the last digits).
+  const double loss_before[] = {13727.117208394897, 13346.941526664952, 12571.004887050698};
+  ASSERT_EQ(plan.loss_per_window.size(), 3u);
+  for (int w = 0; w < 3; ++w) EXPECT_NEAR(plan.loss_per_window[std::size_t(w)], loss_before[w], 1e-12 * loss_before[w]) << "window " << w;
+#endif
+  // The breakdown sums to the window loss, and every default term contributes.
+  ASSERT_EQ(plan.loss_terms_per_window.size(), 3u);
+  for (std::size_t w = 0; w < 3; ++w) {
+    double sum = 0;
+    for (const auto& term : plan.loss_terms_per_window[w]) {
+      EXPECT_GT(term.value, 0.0) << term.name << " in window " << w;
+      sum += term.value;
+    }
+    EXPECT_NEAR(sum, plan.loss_per_window[w], 1e-9 * sum);
+  }
 
   const SimulationResult sim = simulateTrajectory(robot, config, walkTrajectory(robot, config, plan, g, o.tick_hz), SimulationOptions{});
   EXPECT_FALSE(sim.fell);

@@ -125,6 +125,7 @@ void loadStudio(StudioState& s) {
     try {
       s.walk = readTrajectoryCsv(s.options.walk);
       if (s.walk->ticks.empty()) s.walk.reset();
+      s.walk_loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
     } catch (const std::exception& e) {
       s.walk_message = e.what();
     }

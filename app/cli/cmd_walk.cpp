@@ -72,6 +72,7 @@ void runWalk(WalkCliOptions& o) {
   m["plan_seconds"] = plan.seconds;
   m["iterations"] = plan.iterations_per_window;
   m["loss_per_window"] = plan.loss_per_window;
+  m["loss_terms"] = nlohmann::json::parse(lossTermsJson(plan));
   m["windows"] = o.walk.windows;
   m["ticks"] = plan.ticks.size();
   m["model"] = o.model.resolved();
@@ -117,6 +118,14 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip, clearance, footprint or sway terms)");
   o->robot.addFlags(*cmd);
+  std::string terms = "\nLoss terms of a window (summed; each --<term>-weight, 0 switches a term off; metrics.json\n"
+                      "loss_terms has each term's value per window):\n";
+  for (const WalkTerm& term : walkTerms(WalkOptions{})) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-13s %-9g %s\n", term.name.c_str(), term.weight, term.description.c_str());
+    terms += line;
+  }
+  cmd->footer(terms);
   cmd->callback([o] { runWalk(*o); });
 }
 

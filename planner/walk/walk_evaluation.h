@@ -34,11 +34,6 @@ struct WalkGeometry {
   bool stances_in_order = false;
 };
 
-// The height of each foot along gravity above the ground the feet stand on, taken as the mean
-// height of the three lowest feet. (Heights above the plane through the other three cannot
-// tell which foot is up: with one foot lifted, two diagonal feet read the same height.)
-std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity);
-
 WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
                        double tick_hz, const ContactHysteresis& hysteresis = {});
 

@@ -6,10 +6,10 @@
 
 #include "inverse_kinematics.h"
 #include "kinematics.h"
+#include "stance.h"
 #include "rigid_fit.h"
 #include "stability_lp.h"
 #include "support_polygon.h"
-#include "walk_evaluation.h"
 
 namespace lw {
 namespace {

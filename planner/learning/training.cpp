@@ -174,6 +174,31 @@ HeldOutMetrics evaluateHeldOut(const TrainedModel& model, const Dataset& data) {
   return m;
 }
 
+namespace {
+// to += w * from, term by term (w = 1 is exact: the sums are as if written out).
+void accumulateLoss(LatentLoss& to, const LatentLoss& from, double w) {
+  to.total += w * from.total;
+  to.mse += w * from.mse;
+  to.kl += w * from.kl;
+  to.bce_stability += w * from.bce_stability;
+  to.bce_stance += w * from.bce_stance;
+}
+void accumulateLoss(ClassifierLoss& to, const ClassifierLoss& from, double w) {
+  to.total += w * from.total;
+  to.bce_stability += w * from.bce_stability;
+  to.bce_stance += w * from.bce_stance;
+}
+
+// The VAE's epsilon for one batch, seeded by the training seed, the epoch and the batch.
+MatF reparameterisationNoise(std::uint64_t seed, int epoch, int batch, int latent, int n) {
+  Rng noise_rng(splitmix64(seed ^ (std::uint64_t(epoch) << 32) ^ std::uint64_t(batch)));
+  MatF eps(latent, n);
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < latent; ++r) eps(r, c) = float(noise_rng.normal());
+  return eps;
+}
+}  // namespace
+
 TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, const TrainOptions& o,
                          const std::function<void(const EpochReport&)>& on_epoch) {
   if (o.epochs < 1 || o.batch < 1) throw std::invalid_argument("epochs and batch must be at least 1");
@@ -217,10 +242,7 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
       const std::size_t begin = std::size_t(bi) * o.batch, end = std::min(train_rows.size(), begin + o.batch);
       Batch b = gatherBatch(data, model.standardizer, train_rows, begin, end);
       const int n = int(end - begin);
-      Rng noise_rng(splitmix64(o.seed ^ (std::uint64_t(epoch) << 32) ^ std::uint64_t(bi)));
-      MatF eps(latent, n);
-      for (int c = 0; c < n; ++c)
-        for (int r = 0; r < latent; ++r) eps(r, c) = float(noise_rng.normal());
+      const MatF eps = reparameterisationNoise(o.seed, epoch, bi, latent, n);
       const int chunks = (n + kChunk - 1) / kChunk;
       parallelFor(pool, chunks, [&](int c) {
         const int c0 = c * kChunk, cn = std::min(kChunk, n - c0);
@@ -238,14 +260,8 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
       for (int c = 0; c < chunks; ++c) {
         grad += chunk_grads[c];
         grad_cls += chunk_cls[c];
-        batch_loss.total += chunk_loss[c].total;
-        batch_loss.mse += chunk_loss[c].mse;
-        batch_loss.kl += chunk_loss[c].kl;
-        batch_loss.bce_stability += chunk_loss[c].bce_stability;
-        batch_loss.bce_stance += chunk_loss[c].bce_stance;
-        batch_cls.total += chunk_cls_loss[c].total;
-        batch_cls.bce_stability += chunk_cls_loss[c].bce_stability;
-        batch_cls.bce_stance += chunk_cls_loss[c].bce_stance;
+        accumulateLoss(batch_loss, chunk_loss[c], 1.0);
+        accumulateLoss(batch_cls, chunk_cls_loss[c], 1.0);
       }
       adam_enc.step(model.latent.encoder, grad.encoder);
       adam_dec.step(model.latent.decoder, grad.decoder);
@@ -253,14 +269,8 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
       adam_stance.step(model.latent.stance, grad.stance);
       adam_cls.step(model.classifier, grad_cls);
       const double w = double(n) / double(train_rows.size());
-      report.train.total += w * batch_loss.total;
-      report.train.mse += w * batch_loss.mse;
-      report.train.kl += w * batch_loss.kl;
-      report.train.bce_stability += w * batch_loss.bce_stability;
-      report.train.bce_stance += w * batch_loss.bce_stance;
-      report.train_classifier.total += w * batch_cls.total;
-      report.train_classifier.bce_stability += w * batch_cls.bce_stability;
-      report.train_classifier.bce_stance += w * batch_cls.bce_stance;
+      accumulateLoss(report.train, batch_loss, w);
+      accumulateLoss(report.train_classifier, batch_cls, w);
       if (!std::isfinite(batch_loss.total) || !std::isfinite(batch_cls.total))
         throw std::runtime_error("training diverged (loss is not finite) in epoch " + std::to_string(epoch) +
                                  "; lower --lr");

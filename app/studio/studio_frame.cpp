@@ -280,6 +280,14 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
       s.walk_tick = te.scrubbed_to;
       s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
     }
+    // The plan's loss per term (metrics.json loss_terms) for the window of the shown tick.
+    if (!s.walk_loss_terms.empty() && ImGui::TreeNode("walk loss terms")) {
+      const std::size_t window = std::size_t(s.walk_tick / std::max(1, s.walk_ticks_per_window));
+      for (const auto& term : s.walk_loss_terms)
+        if (window < term.per_window.size()) ImGui::Text("%-13s %10.1f", term.name.c_str(), term.per_window[window]);
+      ImGui::TextDisabled("window %zu", window + 1);
+      ImGui::TreePop();
+    }
   }
   ImGui::End();
 }

@@ -65,4 +65,15 @@ std::array<double, kLegs> nominalFootOffsetSteps(int stance) {
   return offsets;
 }
 
+std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity) {
+  const Eigen::Vector3d up = -gravity.normalized();
+  std::array<double, kLegs> h{};
+  for (int leg = 0; leg < kLegs; ++leg) h[std::size_t(leg)] = up.dot(feet.col(leg));
+  std::array<double, kLegs> sorted = h;
+  std::sort(sorted.begin(), sorted.end());
+  const double ground = (sorted[0] + sorted[1] + sorted[2]) / 3.0;
+  for (double& v : h) v -= ground;
+  return h;
+}
+
 }  // namespace lw

@@ -10,17 +10,6 @@
 
 namespace lw {
 
-std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity) {
-  const Eigen::Vector3d up = -gravity.normalized();
-  std::array<double, kLegs> h{};
-  for (int leg = 0; leg < kLegs; ++leg) h[std::size_t(leg)] = up.dot(feet.col(leg));
-  std::array<double, kLegs> sorted = h;
-  std::sort(sorted.begin(), sorted.end());
-  const double ground = (sorted[0] + sorted[1] + sorted[2]) / 3.0;
-  for (double& v : h) v -= ground;
-  return h;
-}
-
 WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
                        double tick_hz, const ContactHysteresis& hyst) {
   WalkGeometry g;

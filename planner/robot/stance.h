@@ -24,4 +24,9 @@ int swingStanceOfLeg(int leg);
 // four-feet stance the foot that stepped last is the most forward; a swing foot is halfway.
 std::array<double, kLegs> nominalFootOffsetSteps(int stance);
 
+// The height of each foot along gravity above the ground the feet stand on, taken as the mean
+// height of the three lowest feet. (Heights above the plane through the other three cannot
+// tell which foot is up: with one foot lifted, two diagonal feet read the same height.)
+std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity);
+
 }  // namespace lw

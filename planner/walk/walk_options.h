@@ -1,0 +1,47 @@
+// The options of a walk plan (walk_planner.h): its length, the optimiser, and the weights and
+// parameters of the loss terms (walk_terms.h), with METHOD.md's recommended values as defaults.
+#pragma once
+
+namespace lw {
+
+struct WalkOptions {
+  int windows = 3;
+  int ticks_per_window = 400;  // 2 s at 200 Hz: four stance transitions
+  double tick_hz = 200.0;
+  int iterations = 200;        // per window
+  enum class Optimiser { NormalisedDecaying, PlainGd } optimiser = Optimiser::NormalisedDecaying;
+  double step = 2e-2;          // normalised: first step (decays linearly to 0); plain: step size
+  // Normalised: heavy-ball momentum on the normalised directions (a steady direction moves up
+  // to 1 / (1 - momentum) = 3.3 steps per iteration).
+  double momentum = 0.7;
+  // Weights of the terms (METHOD.md's recommended set); a weight of 0 switches a term off.
+  double velocity_weight = 1e3;      // on per-tick differences of q, rad
+  double acceleration_weight = 1e3;  // on per-tick second differences of q, rad
+  double stability_weight = 100;     // lambda0
+  double stance_weight = 100;        // lambda1 (BCE summed over the 4 bits)
+  double ground_weight = 1e4;        // contact feet on one plane
+  double slip_weight = 1e4;          // pairwise contact-foot distances held from an anchor tick
+  // Where a pair's distance is anchored: at the start of each contact phase (METHOD.md), or
+  // where the later of the two feet landed, i.e. touch-down plus contact_ramp_ticks (so drift
+  // cannot build up over phases).
+  bool slip_from_touchdown = true;
+  double clearance_weight = 4e4;     // swing foot at least `clearance` above the contact plane
+  double clearance = 0.06;           // m, over the middle half of each swing
+  // The footprint of each stance as the dataset defines it (METHOD.md "Stances"): the feet's
+  // fore-aft positions relative to their centroid, sx * nominal_foot_x + offset * step_length,
+  // ramped from stance to stance like the stance target. It leaves the body free to sway
+  // over the feet for stability.
+  double footprint_weight = 3e4;
+  double sway_weight = 3e4;          // on the base's acceleration over the ground (contact feet, m per tick^2)
+  double step_length = 0.14;         // m per foot per gait cycle (robot_config.json)
+  double nominal_foot_x = 0.36;      // m (robot_config.json)
+  double hold_fraction = 0.4;        // of each transition spent holding the current stance
+  // The last transition of the walk finishes its ramp this much early and holds: the last
+  // foot touches down inside the plan (otherwise it lands in the next window's hold).
+  double end_hold_fraction = 0.2;
+  int start_ramp_ticks = 100;        // the offset from the real start to decode(z0) ramps out
+  int contact_ramp_ticks = 30;       // contact terms fade in after touch-down and out before lift-off
+  int threads = 2;
+};
+
+}  // namespace lw

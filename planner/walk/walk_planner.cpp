@@ -1,0 +1,221 @@
+#include "walk_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+
+namespace lw {
+namespace {
+using MatF = nn::Matrix<float>;
+}  // namespace
+
+std::vector<WalkTermSeries> lossTermSeries(const WalkPlan& plan) {
+  std::vector<WalkTermSeries> out;
+  for (const auto& window : plan.loss_terms_per_window)
+    for (std::size_t i = 0; i < window.size(); ++i) {
+      if (out.size() <= i) out.push_back({window[i].name, {}});
+      out[i].per_window.push_back(window[i].value);
+    }
+  return out;
+}
+
+std::string lossTermsJson(const WalkPlan& plan) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& series : lossTermSeries(plan)) j[series.name] = series.per_window;
+  return j.dump();
+}
+
+std::vector<WalkTermSeries> readLossTerms(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return {};
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("loss_terms") || !j["loss_terms"].is_object()) return {};
+  std::vector<WalkTermSeries> out;
+  for (const auto& [name, values] : j["loss_terms"].items()) {
+    if (!values.is_array()) continue;
+    WalkTermSeries series{name, {}};
+    for (const auto& v : values)
+      if (v.is_number()) series.per_window.push_back(v.get<double>());
+    out.push_back(std::move(series));
+  }
+  // In the order the terms are summed (metrics.json sorts its keys); unknown names after them.
+  std::vector<std::string> order;
+  for (const WalkTerm& term : walkTerms(WalkOptions{})) order.push_back(term.name);
+  auto rank = [&](const WalkTermSeries& s) { return std::size_t(std::find(order.begin(), order.end(), s.name) - order.begin()); };
+  std::stable_sort(out.begin(), out.end(), [&](const WalkTermSeries& a, const WalkTermSeries& b) { return rank(a) < rank(b); });
+  return out;
+}
+
+FeatureVector walkStartPose(const Dataset& data) {
+  FeatureVector sum = FeatureVector::Zero();
+  int n = 0;
+  for (int i = 0; i < data.rows; ++i)
+    if (!data.isTest(i) && data.stable(i) && data.stance(i) == 0) {
+      sum += data.features(i);
+      ++n;
+    }
+  if (n == 0) throw DatasetError("the dataset has no stable stance-0 training rows to start a walk from");
+  return sum / n;
+}
+
+namespace {
+// The decoder's and predictors' outputs for every tick of Z, column blocks in parallel.
+struct WindowForward {
+  MatF x, stability, stance;
+};
+
+using BlockFn = std::function<void(int block, int first_column, int columns)>;
+void forEachColumnBlock(WalkWorkspace& ws, int n, const BlockFn& fn) {
+  const int blocks = std::max(1, std::min(ws.pool.threads(), n / 32 + 1));
+  ws.pool.run([&](int b) {
+    if (b >= blocks) return;
+    const int c0 = n * b / blocks, c1 = n * (b + 1) / blocks;
+    if (c1 > c0) fn(b, c0, c1 - c0);
+  });
+}
+
+WindowForward forwardWindow(const TrainedModel& model, const MatF& z, WalkWorkspace& ws) {
+  const int n = int(z.cols());
+  WindowForward f{MatF(kFeatureDim, n), MatF(1, n), MatF(kStanceOutputs, n)};
+  forEachColumnBlock(ws, n, [&](int b, int c0, int cols) {
+    const MatF zb = z.middleCols(c0, cols);
+    f.x.middleCols(c0, cols) = nn::forward(model.latent.decoder, zb, ws.decoder[std::size_t(b)]);
+    f.stability.middleCols(c0, cols) = nn::forward(model.latent.stability, zb, ws.stability[std::size_t(b)]);
+    f.stance.middleCols(c0, cols) = nn::forward(model.latent.stance, zb, ws.stance[std::size_t(b)]);
+  });
+  return f;
+}
+
+// The window the terms read: q and the gravity direction in SI units, the predictors' logits.
+WalkWindowInputs windowInputs(const Standardizer& st, const WindowForward& f, const JointVector& q_before_1,
+                              const JointVector& q_before_2, const WalkSchedule& schedule) {
+  const int n = int(f.x.cols());
+  WalkWindowInputs in;
+  in.schedule = schedule;
+  in.q_before_1 = q_before_1;
+  in.q_before_2 = q_before_2;
+  in.q.resize(std::size_t(n));
+  in.up.resize(std::size_t(n));
+  in.stability_logit.resize(std::size_t(n));
+  in.stance_logits.resize(std::size_t(n));
+  for (int t = 0; t < n; ++t) {
+    in.q[std::size_t(t)] = f.x.col(t).head<kJoints>().cast<double>().cwiseProduct(st.std_dev.head<kJoints>()) + st.mean.head<kJoints>();
+    in.up[std::size_t(t)] = -(f.x.col(t).segment<3>(kGroupGravity).cast<double>().cwiseProduct(st.std_dev.segment<3>(kGroupGravity)) +
+                              st.mean.segment<3>(kGroupGravity))
+                                 .normalized();
+    in.stability_logit[std::size_t(t)] = double(f.stability(0, t));
+    for (int k = 0; k < kStanceOutputs; ++k) in.stance_logits[std::size_t(t)][std::size_t(k)] = double(f.stance(k, t));
+  }
+  return in;
+}
+
+// Back through the networks: the terms' gradient with respect to q and the logits onto Z.
+void backwardWindow(const TrainedModel& model, const Standardizer& st, const WalkGradient& g, WalkWorkspace& ws, MatF& grad_z, int latent) {
+  const int n = int(g.q.size());
+  MatF d_x = MatF::Zero(kFeatureDim, n), d_stab(1, n), d_stance(kStanceOutputs, n);
+  for (int t = 0; t < n; ++t) {
+    d_x.col(t).head<kJoints>() = g.q[std::size_t(t)].cwiseProduct(st.std_dev.head<kJoints>()).cast<float>();
+    d_stab(0, t) = float(g.stability_logit[std::size_t(t)]);
+    for (int k = 0; k < kStanceOutputs; ++k) d_stance(k, t) = float(g.stance_logits[std::size_t(t)][std::size_t(k)]);
+  }
+  grad_z.resize(latent, n);
+  forEachColumnBlock(ws, n, [&](int b, int c0, int cols) {
+    MatF g_dec, g_stab, g_stance;
+    nn::backward(model.latent.decoder, ws.decoder[std::size_t(b)], MatF(d_x.middleCols(c0, cols)), nullptr, &g_dec);
+    nn::backward(model.latent.stability, ws.stability[std::size_t(b)], MatF(d_stab.middleCols(c0, cols)), nullptr, &g_stab);
+    nn::backward(model.latent.stance, ws.stance[std::size_t(b)], MatF(d_stance.middleCols(c0, cols)), nullptr, &g_stance);
+    grad_z.middleCols(c0, cols) = g_dec + g_stab + g_stance;
+  });
+}
+}  // namespace
+
+double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const MatF& z, const JointVector& q_before_1,
+                      const JointVector& q_before_2, int first_stance, const WalkOptions& o, MatF* grad_z, bool last_window,
+                      WalkWorkspace* workspace, std::vector<WalkTermValue>* term_values) {
+  std::optional<WalkWorkspace> own;
+  WalkWorkspace& ws = workspace ? *workspace : own.emplace(o.threads);
+  const std::vector<WalkTerm> terms = walkTerms(o);
+  const bool with_feet = std::any_of(terms.begin(), terms.end(), [](const WalkTerm& t) { return t.needs_feet && t.weight > 0; });
+  const WindowForward forward = forwardWindow(model, z, ws);
+  const WalkSchedule schedule{int(z.cols()), first_stance, last_window};
+  const WalkWindow window =
+      makeWalkWindow(robot, windowInputs(model.standardizer, forward, q_before_1, q_before_2, schedule), o, with_feet);
+  WalkGradient gradient(window.ticks);
+  const double loss = sumWalkTerms(terms, window, gradient, term_values);
+  if (!grad_z) return loss;
+  gradient.applyFootGradients(window);
+  backwardWindow(model, model.standardizer, gradient, ws, *grad_z, int(z.rows()));
+  return loss;
+}
+
+WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& o,
+                  const std::function<void(int, int)>& progress) {
+  if (o.windows < 1 || o.windows > 100) throw std::invalid_argument("the number of windows must be 1..100");
+  if (o.ticks_per_window < 8) throw std::invalid_argument("a window needs at least 8 ticks");
+  if (o.hold_fraction < 0 || o.end_hold_fraction < 0 || o.hold_fraction + o.end_hold_fraction > 0.9)
+    throw std::invalid_argument("the hold and the end hold must be non-negative and add up to at most 0.9 of a transition");
+  const auto t0 = std::chrono::steady_clock::now();
+  WalkPlan plan;
+  const Standardizer& st = model.standardizer;
+  const MatF start_std = st.apply(start).cast<float>();
+  Eigen::VectorXf z_last = encodeMean(model.latent, start_std).col(0);
+  // The first window's derivatives start from the plan's own first pose, decode(z0); the
+  // offset to the real start is ramped out afterwards (as for latent-AM), so the optimiser
+  // does not bend the first ticks towards a pose the decoder cannot reach.
+  const FeatureVector decoded_start = st.invert(decode(model.latent, MatF(z_last)).col(0).cast<double>());
+  const FeatureVector start_offset = start - decoded_start;
+  JointVector q1 = decoded_start.head<kJoints>(), q2 = decoded_start.head<kJoints>();
+  const int per_transition = o.ticks_per_window / kTransitionsPerWindow;
+  WalkWorkspace workspace(o.threads);
+  for (int w = 0; w < o.windows; ++w) {
+    const int first_stance = (kTransitionsPerWindow * w) % kStances;
+    const bool last_window = w + 1 == o.windows;
+    const double end_hold = last_window ? o.end_hold_fraction : 0.0;
+    MatF z = z_last.replicate(1, o.ticks_per_window);
+    MatF grad, velocity = MatF::Zero(z.rows(), z.cols());
+    double loss = 0;
+    for (int it = 0; it < o.iterations; ++it) {
+      loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window, &workspace);
+      if (o.optimiser == WalkOptions::Optimiser::PlainGd) {
+        z -= float(o.step) * grad;
+      } else {
+        const float norm = grad.norm();
+        const double step = o.step * (1.0 - double(it) / o.iterations);
+        if (norm > 0) velocity = float(o.momentum) * velocity + grad / norm;
+        z -= float(step * std::sqrt(double(z.cols()))) * velocity;
+      }
+      if (!z.allFinite()) throw std::runtime_error("the walk optimisation diverged in window " + std::to_string(w + 1) + "; lower --step");
+      if (progress) progress(w, it + 1);
+    }
+    std::vector<WalkTermValue> term_values;
+    plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr, last_window, &workspace, &term_values));
+    plan.loss_terms_per_window.push_back(std::move(term_values));
+    plan.iterations_per_window.push_back(o.iterations);
+    (void)loss;
+    const MatF x = decode(model.latent, z);
+    const MatF stab = predictorLogits(model.latent.stability, z), stance = predictorLogits(model.latent.stance, z);
+    for (int t = 0; t < o.ticks_per_window; ++t) {
+      WalkTick tick;
+      tick.x = st.invert(x.col(t).cast<double>());
+      const int global_tick = w * o.ticks_per_window + t;
+      if (o.start_ramp_ticks > 0 && global_tick < o.start_ramp_ticks)
+        tick.x += start_offset * (1.0 - double(global_tick) / o.start_ramp_ticks);
+      tick.p_stable = nn::sigmoid(double(stab(0, t)));
+      for (int k = 0; k < kStanceOutputs; ++k) tick.stance_probability[std::size_t(k)] = nn::sigmoid(double(stance(k, t)));
+      tick.stance_target = stanceTarget(first_stance, t, per_transition, o.hold_fraction, end_hold);
+      tick.planned_swing_leg = plannedSwingLeg(WalkSchedule{o.ticks_per_window, first_stance, last_window}, t, o);
+      plan.ticks.push_back(tick);
+    }
+    z_last = z.col(o.ticks_per_window - 1);
+    q1 = st.invert(x.col(o.ticks_per_window - 1).cast<double>()).head<kJoints>();
+    q2 = st.invert(x.col(o.ticks_per_window - 2).cast<double>()).head<kJoints>();
+  }
+  plan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+}  // namespace lw

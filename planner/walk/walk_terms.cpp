@@ -1,0 +1,228 @@
+#include "walk_terms.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "neural_network.h"
+
+namespace lw {
+namespace {
+// Contact feet of tick t: the decoded feet and their heights along the decoded gravity.
+double heightOf(const WalkWindow& w, int t, int leg) { return w.up[std::size_t(t)].dot(w.feet[std::size_t(t)].col(leg)); }
+}  // namespace
+
+WalkTerm walkVelocityTerm() {
+  WalkTerm term{"velocity", "per-tick differences of the decoded joint angles (rad^2)", 0, false, {}};
+  term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const JointVector v = w.q[std::size_t(t)] - w.qAt(t - 1);
+      value += weight * v.squaredNorm();
+      g.q[std::size_t(t)] += 2 * weight * v;
+      if (t >= 1) g.q[std::size_t(t - 1)] -= 2 * weight * v;
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkAccelerationTerm() {
+  WalkTerm term{"acceleration", "per-tick second differences of the decoded joint angles (rad^2)", 0, false, {}};
+  term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const JointVector a = w.q[std::size_t(t)] - 2 * w.qAt(t - 1) + w.qAt(t - 2);
+      value += weight * a.squaredNorm();
+      g.q[std::size_t(t)] += 2 * weight * a;
+      if (t >= 1) g.q[std::size_t(t - 1)] -= 4 * weight * a;
+      if (t >= 2) g.q[std::size_t(t - 2)] += 2 * weight * a;
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkStabilityTerm() {
+  WalkTerm term{"stability", "lambda0: BCE of the latent stability predictor against 'stable'", 0, false, {}};
+  term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const double logit = w.stability_logit[std::size_t(t)];
+      value += weight * nn::bceWithLogit(logit, 1.0);
+      g.stability_logit[std::size_t(t)] += weight * (nn::sigmoid(logit) - 1.0);
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkStanceTerm() {
+  WalkTerm term{"stance", "lambda1: BCE of the four stance bits against the ramped stance target", 0, false, {}};
+  term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t)
+      for (int k = 0; k < kStanceOutputs; ++k) {
+        const double logit = w.stance_logits[std::size_t(t)][std::size_t(k)], target = w.stance_target[std::size_t(t)][std::size_t(k)];
+        value += weight * nn::bceWithLogit(logit, target);
+        g.stance_logits[std::size_t(t)][std::size_t(k)] += weight * (nn::sigmoid(logit) - target);
+      }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkGroundTerm() {
+  WalkTerm term{"ground", "contact feet on one plane: squared height from their mean, by contact weight (m^2)", 0, true, {}};
+  term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const double mean_h = w.meanContactHeight(t);
+      const Eigen::Vector3d& up = w.up[std::size_t(t)];
+      for (int leg : w.contact[std::size_t(t)]) {
+        const double d = heightOf(w, t, leg) - mean_h, wl = weight * w.contact_weight[std::size_t(t)][std::size_t(leg)];
+        value += wl * d * d;
+        g.feet[std::size_t(t)][std::size_t(leg)] += 2 * wl * d * up;
+      }
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkClearanceTerm(const WalkOptions& o) {
+  WalkTerm term{"clearance", "swing foot at least --clearance above the contact feet over the middle half of its swing (m^2)", 0, true,
+                {}};
+  const double clearance = o.clearance;
+  term.evaluate = [clearance](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const int s = w.swing[std::size_t(t)];
+      if (s < 0) continue;
+      // Middle half of this swing: the swing lasts one transition's worth of ticks.
+      const int into = t - w.phase_start[std::size_t(t)];
+      if (into < w.per_transition / 4 || into >= 3 * w.per_transition / 4) continue;
+      const auto& contact = w.contact[std::size_t(t)];
+      const Eigen::Vector3d& up = w.up[std::size_t(t)];
+      const double deficit = clearance - (heightOf(w, t, s) - w.meanContactHeight(t));
+      if (deficit <= 0) continue;
+      value += weight * deficit * deficit;
+      g.feet[std::size_t(t)][std::size_t(s)] += -2 * weight * deficit * up;
+      for (int leg : contact) g.feet[std::size_t(t)][std::size_t(leg)] += 2 * weight * deficit * up / double(contact.size());
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkSlipTerm(const WalkOptions& o) {
+  WalkTerm term{"slip", "pairwise distances of the contact feet held at their anchor tick (m^2)", 0, true, {}};
+  const bool from_touchdown = o.slip_from_touchdown;
+  term.evaluate = [from_touchdown](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const auto& contact = w.contact[std::size_t(t)];
+      const auto& cw = w.contact_weight[std::size_t(t)];
+      const FootPositions& p = w.feet[std::size_t(t)];
+      for (std::size_t i = 0; i < contact.size(); ++i)
+        for (std::size_t j = i + 1; j < contact.size(); ++j) {
+          const int a = contact[i], b = contact[j];
+          const auto& landed = w.landed[std::size_t(t)];
+          const int r = from_touchdown ? std::max(landed[std::size_t(a)], landed[std::size_t(b)]) : w.phase_start[std::size_t(t)];
+          if (r >= t) continue;
+          // The anchor's distance is held fixed (a stop-gradient): only tick t is moved.
+          const FootPositions& anchor = w.feet[std::size_t(r)];
+          const Eigen::Vector3d d = p.col(a) - p.col(b);
+          const double len = d.norm(), ref = (anchor.col(a) - anchor.col(b)).norm();
+          if (len < 1e-9) continue;
+          const double e = len - ref, wp = weight * std::min(cw[std::size_t(a)], cw[std::size_t(b)]);
+          value += wp * e * e;
+          g.feet[std::size_t(t)][std::size_t(a)] += 2 * wp * e * d / len;
+          g.feet[std::size_t(t)][std::size_t(b)] -= 2 * wp * e * d / len;
+        }
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkFootprintTerm(const WalkOptions& o) {
+  WalkTerm term{"footprint", "feet where each stance puts them fore and aft of their centroid (m^2)", 0, true, {}};
+  term.evaluate = [o](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      // Offsets from the centroid sum to zero on both sides, so each foot's gradient is its own error.
+      const auto target = footprintTarget(w.schedule.first_stance, t, w.per_transition, o, w.end_hold);
+      const FootPositions& p = w.feet[std::size_t(t)];
+      const double centroid = p.row(0).mean();
+      for (int leg = 0; leg < kLegs; ++leg) {
+        const double e = p(0, leg) - centroid - target[std::size_t(leg)];
+        value += weight * e * e;
+        g.feet[std::size_t(t)][std::size_t(leg)].x() += 2 * weight * e;
+      }
+    }
+    return value;
+  };
+  return term;
+}
+
+WalkTerm walkSwayTerm() {
+  WalkTerm term{"sway", "the base's acceleration over the ground: second difference of the contact feet's centroid (m^2 per tick^4)",
+                0, true, {}};
+  term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 2; t < w.ticks; ++t) {
+      // The feet stand still in the world, so their centroid's second difference in the base
+      // frame is the base's acceleration; each foot is weighted by its contact ramp over the
+      // three ticks, so a landing foot fades in.
+      const auto& contact = w.contact[std::size_t(t)];
+      std::array<double, kLegs> wl{};
+      double total = 0;
+      for (int leg : contact) {
+        wl[std::size_t(leg)] = std::min({w.contact_weight[std::size_t(t)][std::size_t(leg)], w.contact_weight[std::size_t(t - 1)][std::size_t(leg)],
+                                         w.contact_weight[std::size_t(t - 2)][std::size_t(leg)]});
+        total += wl[std::size_t(leg)];
+      }
+      if (total <= 1e-9) continue;
+      Eigen::Vector3d a = Eigen::Vector3d::Zero();
+      for (int leg : contact)
+        a += wl[std::size_t(leg)] / total *
+             (w.feet[std::size_t(t)].col(leg) - 2 * w.feet[std::size_t(t - 1)].col(leg) + w.feet[std::size_t(t - 2)].col(leg));
+      value += weight * a.squaredNorm();
+      for (int leg : contact) {
+        const Eigen::Vector3d d = 2 * weight * a * (wl[std::size_t(leg)] / total);
+        g.feet[std::size_t(t)][std::size_t(leg)] += d;
+        g.feet[std::size_t(t - 1)][std::size_t(leg)] += -2 * d;
+        g.feet[std::size_t(t - 2)][std::size_t(leg)] += d;
+      }
+    }
+    return value;
+  };
+  return term;
+}
+
+std::vector<WalkTerm> walkTerms(const WalkOptions& o) {
+  std::vector<WalkTerm> terms = {walkVelocityTerm(),       walkAccelerationTerm(), walkStabilityTerm(),
+                                 walkStanceTerm(),         walkGroundTerm(),       walkClearanceTerm(o),
+                                 walkSlipTerm(o),          walkFootprintTerm(o),   walkSwayTerm()};
+  const double weights[] = {o.velocity_weight, o.acceleration_weight, o.stability_weight, o.stance_weight, o.ground_weight,
+                            o.clearance_weight, o.slip_weight, o.footprint_weight, o.sway_weight};
+  for (std::size_t i = 0; i < terms.size(); ++i) terms[i].weight = weights[i];
+  return terms;
+}
+
+double sumWalkTerms(const std::vector<WalkTerm>& terms, const WalkWindow& window, WalkGradient& gradient,
+                    std::vector<WalkTermValue>* values) {
+  if (values) values->clear();
+  double loss = 0;
+  for (const WalkTerm& term : terms) {
+    if (term.weight > 0 && term.needs_feet && !window.has_feet)
+      throw std::logic_error("the walk term '" + term.name + "' needs the feet, and the window was built without them");
+    const double value = term.weight > 0 ? term.evaluate(window, term.weight, gradient) : 0.0;
+    loss += value;
+    if (values) values->push_back({term.name, value});
+  }
+  return loss;
+}
+
+}  // namespace lw

@@ -1,0 +1,51 @@
+// The walk's window loss as a sum of named terms (paper Eqs. 5-9 and METHOD.md's foot terms),
+// in the manner of Crocoddyl's cost-model sum: each term reads the shared view of one decoded
+// window (walk_window.h) and returns its weighted value, adding its weighted gradient with
+// respect to q, the feet or the predictors' logits. A user's own goal (a foot target, a base
+// height, an obstacle) is one more term in the list; nothing else changes.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "walk_options.h"
+#include "walk_window.h"
+
+namespace lw {
+
+struct WalkTerm {
+  std::string name;
+  std::string description;  // one line, for --help and the docs
+  double weight = 0;        // 0 switches the term off
+  bool needs_feet = false;  // reads window.feet / jacobians / up
+  // Returns the weighted value over the window and adds the weighted gradient into `gradient`.
+  std::function<double(const WalkWindow& window, double weight, WalkGradient& gradient)> evaluate;
+};
+
+struct WalkTermValue {
+  std::string name;
+  double value = 0;  // weighted; 0 for a term switched off
+};
+
+// The nine terms of the default walk with the weights (and parameters) of `options`, in the
+// order they are summed: velocity, acceleration, stability, stance, ground, clearance, slip,
+// footprint, sway.
+std::vector<WalkTerm> walkTerms(const WalkOptions& options);
+
+// The terms one by one (the weights are the caller's; parameters come from `options`).
+WalkTerm walkVelocityTerm();
+WalkTerm walkAccelerationTerm();
+WalkTerm walkStabilityTerm();
+WalkTerm walkStanceTerm();
+WalkTerm walkGroundTerm();
+WalkTerm walkClearanceTerm(const WalkOptions& options);
+WalkTerm walkSlipTerm(const WalkOptions& options);
+WalkTerm walkFootprintTerm(const WalkOptions& options);
+WalkTerm walkSwayTerm();
+
+// Sums the enabled terms (weight > 0) over one window; `values` gets one entry per term (0 for
+// the switched-off ones), in the order of `terms`.
+double sumWalkTerms(const std::vector<WalkTerm>& terms, const WalkWindow& window, WalkGradient& gradient,
+                    std::vector<WalkTermValue>* values = nullptr);
+
+}  // namespace lw

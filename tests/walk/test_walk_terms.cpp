@@ -1,0 +1,206 @@
+// The walk's loss terms one by one (walk_terms.h): each term's gradient against central
+// differences on a hand-made window (q near the nominal pose with a smooth random motion,
+// contact ramps short enough that the window holds ramps and full contacts), and the sum and
+// breakdown of the terms.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <set>
+
+#include "random.h"
+#include "sampling.h"
+#include "self_collision.h"
+#include "test_support.h"
+#include "walk_terms.h"
+
+namespace lw {
+namespace {
+constexpr int kTicks = 80;  // four transitions of 20 ticks
+
+WalkOptions termOptions() {
+  WalkOptions o;
+  o.ticks_per_window = kTicks;
+  o.contact_ramp_ticks = 5;
+  o.clearance = 0.2;  // above what the decoded-like motion reaches, so the clearance hinge is active
+  return o;
+}
+
+WalkWindowInputs randomInputs(std::uint64_t seed, bool last_window = false) {
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
+  const JointVector q0 = nominalSnapshot(ctx)->q;
+  Rng rng(seed);
+  // A smooth motion: a few random sinusoids per joint, amplitude about 0.1 rad.
+  JointVector amplitude, phase, frequency;
+  for (int j = 0; j < kJoints; ++j) amplitude[j] = 0.1 * rng.normal(), phase[j] = 6.28 * rng.uniform01(), frequency[j] = 1 + 3 * rng.uniform01();
+  WalkWindowInputs in;
+  in.schedule = WalkSchedule{kTicks, 2, last_window};
+  auto qOf = [&](int t) {
+    JointVector q = q0;
+    for (int j = 0; j < kJoints; ++j) q[j] += amplitude[j] * std::sin(frequency[j] * 6.28 * t / kTicks + phase[j]);
+    return q;
+  };
+  in.q_before_1 = qOf(-1);
+  in.q_before_2 = qOf(-2);
+  for (int t = 0; t < kTicks; ++t) {
+    in.q.push_back(qOf(t));
+    in.up.push_back(Eigen::Vector3d(0.05 * std::sin(0.1 * t), 0.03, 1.0).normalized());
+    in.stability_logit.push_back(rng.normal());
+    std::array<double, kStanceOutputs> s{};
+    for (double& v : s) v = 2 * rng.normal();
+    in.stance_logits.push_back(s);
+  }
+  return in;
+}
+
+// Ticks whose feet other ticks' terms read as constants (the slip anchors): moving q there
+// changes the loss through a path the gradient deliberately leaves out.
+std::set<int> anchorTicks(const WalkWindow& w) {
+  std::set<int> out;
+  for (int t = 0; t < w.ticks; ++t) {
+    out.insert(w.phase_start[std::size_t(t)]);
+    for (int leg = 0; leg < kLegs; ++leg) out.insert(w.landed[std::size_t(t)][std::size_t(leg)]);
+  }
+  return out;
+}
+
+double termValue(const WalkTerm& term, const WalkWindowInputs& in, const WalkOptions& o, WalkGradient* gradient = nullptr) {
+  const WalkWindow w = makeWalkWindow(test::robotModel(), in, o, term.needs_feet);
+  WalkGradient g(w.ticks);
+  const double value = term.evaluate(w, 1.0, g);
+  g.applyFootGradients(w);
+  if (gradient) *gradient = g;
+  return value;
+}
+
+// Central differences of one term along random directions in q (all ticks but `frozen`) and in
+// the logits, against the analytic directional derivative.
+void expectTermGradientMatches(const WalkTerm& term, std::uint64_t seed, const std::set<int>& frozen = {}, bool last_window = false) {
+  const WalkOptions o = termOptions();
+  const WalkWindowInputs in = randomInputs(seed, last_window);
+  WalkGradient g;
+  const double value = termValue(term, in, o, &g);
+  ASSERT_GT(value, 0.0) << term.name << " is zero on the test window: the test would check nothing";
+  Rng rng(seed + 100);
+  for (int trial = 0; trial < 4; ++trial) {
+    WalkWindowInputs up = in, down = in;
+    double analytic = 0;
+    const double h = 1e-6;
+    for (int t = 0; t < kTicks; ++t) {
+      const std::size_t i = std::size_t(t);
+      if (!frozen.count(t)) {
+        JointVector d;
+        for (int j = 0; j < kJoints; ++j) d[j] = rng.normal();
+        up.q[i] += h * d, down.q[i] -= h * d;
+        analytic += g.q[i].dot(d);
+      }
+      const double ds = rng.normal();
+      up.stability_logit[i] += h * ds, down.stability_logit[i] -= h * ds;
+      analytic += g.stability_logit[i] * ds;
+      for (int k = 0; k < kStanceOutputs; ++k) {
+        const double dk = rng.normal();
+        up.stance_logits[i][std::size_t(k)] += h * dk, down.stance_logits[i][std::size_t(k)] -= h * dk;
+        analytic += g.stance_logits[i][std::size_t(k)] * dk;
+      }
+    }
+    const double numeric = (termValue(term, up, o) - termValue(term, down, o)) / (2 * h);
+    EXPECT_NEAR(analytic, numeric, 1e-5 * std::abs(numeric) + 1e-9 * value) << term.name << ", trial " << trial;
+  }
+}
+}  // namespace
+
+TEST(WalkTerms, VelocityGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkVelocityTerm(), 1); }
+TEST(WalkTerms, AccelerationGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkAccelerationTerm(), 2); }
+TEST(WalkTerms, StabilityGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkStabilityTerm(), 3); }
+TEST(WalkTerms, StanceGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkStanceTerm(), 4); }
+TEST(WalkTerms, ClearanceGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkClearanceTerm(termOptions()), 6); }
+TEST(WalkTerms, FootprintGradientMatchesFiniteDifferences) {
+  expectTermGradientMatches(walkFootprintTerm(termOptions()), 8);
+  expectTermGradientMatches(walkFootprintTerm(termOptions()), 9, {}, true);  // the last window's end hold
+}
+TEST(WalkTerms, SwayGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkSwayTerm(), 10); }
+
+TEST(WalkTerms, SlipGradientMatchesFiniteDifferencesAwayFromItsAnchors) {
+  // The anchors are a stop-gradient by design: the ticks they are read from stay fixed.
+  for (bool from_touchdown : {true, false}) {
+    WalkOptions o = termOptions();
+    o.slip_from_touchdown = from_touchdown;
+    const WalkWindow w = makeWalkWindow(test::robotModel(), randomInputs(7), o, true);
+    const std::set<int> anchors = anchorTicks(w);
+    ASSERT_LT(anchors.size(), 20u);
+    expectTermGradientMatches(walkSlipTerm(o), 7, anchors);
+  }
+}
+
+TEST(WalkTerms, GroundGradientMatchesFiniteDifferencesWhereContactWeightsAreEqual) {
+  // Only ticks whose contact feet all carry the same contact weight move (see the Shape issue:
+  // the term's gradient drops the mean height's dependence on the other feet).
+  const WalkOptions o = termOptions();
+  const WalkWindow w = makeWalkWindow(test::robotModel(), randomInputs(5), o, true);
+  std::set<int> unequal;
+  for (int t = 0; t < w.ticks; ++t)
+    for (int leg : w.contact[std::size_t(t)])
+      if (w.contact_weight[std::size_t(t)][std::size_t(leg)] != w.contact_weight[std::size_t(t)][std::size_t(w.contact[std::size_t(t)][0])])
+        unequal.insert(t);
+  ASSERT_GT(unequal.size(), 5u) << "the window should hold contact ramps";
+  expectTermGradientMatches(walkGroundTerm(), 5, unequal);
+}
+
+TEST(WalkTerms, TheWindowHoldsSwingsRampsAndFullContacts) {
+  const WalkWindow w = makeWalkWindow(test::robotModel(), randomInputs(1), termOptions(), true);
+  int swings = 0, ramps = 0, full = 0;
+  for (int t = 0; t < w.ticks; ++t) {
+    swings += w.swing[std::size_t(t)] >= 0;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const double c = w.contact_weight[std::size_t(t)][std::size_t(leg)];
+      ramps += c > 0 && c < 1;
+      full += c == 1;
+    }
+  }
+  EXPECT_GT(swings, 10);
+  EXPECT_GT(ramps, 10);
+  EXPECT_GT(full, 100);
+}
+
+TEST(WalkTerms, TheDefaultTermsAreNineInOrderWithTheOptionsWeights) {
+  WalkOptions o;
+  o.sway_weight = 7;
+  const auto terms = walkTerms(o);
+  std::vector<std::string> names;
+  for (const auto& t : terms) names.push_back(t.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"velocity", "acceleration", "stability", "stance", "ground", "clearance", "slip",
+                                             "footprint", "sway"}));
+  EXPECT_EQ(terms[0].weight, o.velocity_weight);
+  EXPECT_EQ(terms[8].weight, 7.0);
+  for (const auto& t : terms) EXPECT_FALSE(t.description.empty()) << t.name;
+}
+
+TEST(WalkTerms, TheSumIsTheTermsAndASwitchedOffTermAddsNothing) {
+  WalkOptions o = termOptions();
+  const WalkWindowInputs in = randomInputs(12);
+  const WalkWindow w = makeWalkWindow(test::robotModel(), in, o, true);
+  auto terms = walkTerms(o);
+  WalkGradient all(w.ticks);
+  std::vector<WalkTermValue> values;
+  const double loss = sumWalkTerms(terms, w, all, &values);
+  ASSERT_EQ(values.size(), terms.size());
+  double sum = 0;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    EXPECT_GT(values[i].value, 0.0) << values[i].name;
+    EXPECT_NEAR(values[i].value, terms[i].evaluate(w, terms[i].weight, *std::make_unique<WalkGradient>(w.ticks)), 1e-9 * loss);
+    sum += values[i].value;
+  }
+  EXPECT_NEAR(loss, sum, 1e-12 * loss);
+  const double ground = values[4].value;
+  terms[4].weight = 0;  // ground off
+  WalkGradient without(w.ticks);
+  const double loss_without = sumWalkTerms(terms, w, without, &values);
+  EXPECT_EQ(values[4].value, 0.0);
+  EXPECT_NEAR(loss - loss_without, ground, 1e-9 * loss);
+  // A term that needs the feet on a window without them is a programming error, not a zero.
+  const WalkWindow no_feet = makeWalkWindow(test::robotModel(), in, o, false);
+  WalkGradient g(no_feet.ticks);
+  EXPECT_THROW(sumWalkTerms(walkTerms(o), no_feet, g), std::logic_error);
+}
+
+}  // namespace lw
