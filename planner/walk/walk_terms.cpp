@@ -79,11 +79,17 @@ WalkTerm walkGroundTerm() {
     for (int t = 0; t < w.ticks; ++t) {
       const double mean_h = w.meanContactHeight(t);
       const Eigen::Vector3d& up = w.up[std::size_t(t)];
-      for (int leg : w.contact[std::size_t(t)]) {
+      // d/dh_j of sum_l w_l (h_l - mean)^2 = 2 w_j d_j - (2 / n) sum_l w_l d_l: the second part
+      // vanishes only when the weights are equal (not during the contact ramps).
+      const auto& contact = w.contact[std::size_t(t)];
+      double weighted_sum = 0;
+      for (int leg : contact) {
         const double d = heightOf(w, t, leg) - mean_h, wl = weight * w.contact_weight[std::size_t(t)][std::size_t(leg)];
         value += wl * d * d;
+        weighted_sum += wl * d;
         g.feet[std::size_t(t)][std::size_t(leg)] += 2 * wl * d * up;
       }
+      for (int leg : contact) g.feet[std::size_t(t)][std::size_t(leg)] -= 2 * weighted_sum / double(contact.size()) * up;
     }
     return value;
   };

@@ -49,7 +49,8 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   EXPECT_GE(g.distance, 0.15);
 
   // The plan itself, byte for byte: trajectory.csv as `latentwalk walk` writes it, against the
-  // digest of the last intended change (the Shape issue's refactor into terms kept it). Only the
+  // digest of the last intended change (the ground term's gradient fixed for unequal contact weights,
+  // Shape issue; the refactor into terms before it kept the bytes). Only the
   // Release build (-O3 -march=x86-64-v3) rounds like the reference; other builds skip this part.
   const std::string csv = (std::filesystem::temp_directory_path() / ("latentwalk-walk-digest-" + std::to_string(getpid()) + ".csv")).string();
   writeTrajectoryCsv(csv, walkTrajectory(robot, config, plan, g, o.tick_hz));
@@ -58,10 +59,10 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   std::filesystem::remove(csv);
   ASSERT_GT(bytes.size(), 100000u);
 #ifdef LATENTWALK_REFERENCE_BUILD
-  EXPECT_EQ(fnv1a64(bytes), 0x096f6a04cf9611afull) << "the default walk's trajectory.csv changed: if intended, move the digest "
+  EXPECT_EQ(fnv1a64(bytes), 0x9183bfeb3dabeb5dull) << "the default walk's trajectory.csv changed: if intended, move the digest "
                                                       "and say why in docs/experiments.md";
-  // The loss per window as before the terms were split out (their sum order moved the last digits).
-  const double loss_before[] = {13727.117208394897, 13346.941526664952, 12571.004887050698};
+  // The loss per window of that plan.
+  const double loss_before[] = {13729.147273307932, 13350.78258298398, 12579.870001025925};
   ASSERT_EQ(plan.loss_per_window.size(), 3u);
   for (int w = 0; w < 3; ++w) EXPECT_NEAR(plan.loss_per_window[std::size_t(w)], loss_before[w], 1e-12 * loss_before[w]) << "window " << w;
 #endif

@@ -132,18 +132,16 @@ TEST(WalkTerms, SlipGradientMatchesFiniteDifferencesAwayFromItsAnchors) {
   }
 }
 
-TEST(WalkTerms, GroundGradientMatchesFiniteDifferencesWhereContactWeightsAreEqual) {
-  // Only ticks whose contact feet all carry the same contact weight move (see the Shape issue:
-  // the term's gradient drops the mean height's dependence on the other feet).
-  const WalkOptions o = termOptions();
-  const WalkWindow w = makeWalkWindow(test::robotModel(), randomInputs(5), o, true);
-  std::set<int> unequal;
+TEST(WalkTerms, GroundGradientMatchesFiniteDifferences) {
+  // Every tick, contact ramps included: there the feet's weights differ, and the mean height
+  // each foot is measured from depends on every other contact foot.
+  const WalkWindow w = makeWalkWindow(test::robotModel(), randomInputs(5), termOptions(), true);
+  int unequal = 0;
   for (int t = 0; t < w.ticks; ++t)
     for (int leg : w.contact[std::size_t(t)])
-      if (w.contact_weight[std::size_t(t)][std::size_t(leg)] != w.contact_weight[std::size_t(t)][std::size_t(w.contact[std::size_t(t)][0])])
-        unequal.insert(t);
-  ASSERT_GT(unequal.size(), 5u) << "the window should hold contact ramps";
-  expectTermGradientMatches(walkGroundTerm(), 5, unequal);
+      unequal += w.contact_weight[std::size_t(t)][std::size_t(leg)] != w.contact_weight[std::size_t(t)][std::size_t(w.contact[std::size_t(t)][0])];
+  ASSERT_GT(unequal, 5) << "the window should hold contact ramps";
+  expectTermGradientMatches(walkGroundTerm(), 5);
 }
 
 TEST(WalkTerms, TheWindowHoldsSwingsRampsAndFullContacts) {
