@@ -42,6 +42,13 @@ find_package(CLI11 REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# MuJoCo 2.2.2 (libmujoco-dev): its CMake package names /usr/include/libqhull_r/, which Debian
+# does not ship with it, so the library is found by hand.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(latentwalk_mujoco INTERFACE)
+target_include_directories(latentwalk_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(latentwalk_mujoco INTERFACE ${MUJOCO_LIBRARY})
 
 # Where the project's own data lives; the binaries look here for assets and the robot.
 set(LATENTWALK_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")

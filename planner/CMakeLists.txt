@@ -34,7 +34,11 @@ add_library(latentwalk_planner STATIC
   walk/walk_planner.cpp
   walk/walk_terms.cpp
   walk/walk_window.cpp
+  physics/bullet_engine.cpp
+  physics/mujoco_engine.cpp
+  physics/physics_engine.cpp
   physics/physics_simulation.cpp
+  physics/tracking_controller.cpp
 )
 set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics)
 foreach(room ${LATENTWALK_PLANNER_ROOMS})
@@ -43,4 +47,4 @@ endforeach()
 target_compile_definitions(latentwalk_planner PUBLIC LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
 target_link_libraries(latentwalk_planner
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE latentwalk_warnings nlohmann_json::nlohmann_json PkgConfig::URDFDOM PkgConfig::CLP PkgConfig::BULLET)
+  PRIVATE latentwalk_warnings nlohmann_json::nlohmann_json PkgConfig::URDFDOM PkgConfig::CLP PkgConfig::BULLET latentwalk_mujoco)

@@ -1,5 +1,6 @@
-// `latentwalk simulate`: a trajectory file (evaluate, walk) tracked by joint PD control on the
-// ANYmal C multibody in Bullet (METHOD.md "Locomotion", Validation); sim.csv and sim.json.
+// `latentwalk simulate`: a trajectory file (evaluate, walk) tracked in Bullet or MuJoCo by the
+// stance-aware controller or joint PD alone (METHOD.md "Locomotion", Validation; the Physics
+// issue); sim.csv and sim.json.
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,8 @@ struct SimulateCliOptions {
   std::string out = "out/simulate";
   SimulationOptions sim;
   bool feedforward = false;
+  std::string engine = "bullet";
+  std::string tracking = "stance";
 };
 
 std::string simCsv(const SimulationResult& r) {
@@ -31,6 +34,12 @@ std::string simCsv(const SimulationResult& r) {
   for (const char* axis : {"x", "y", "z"})
     for (const char* leg : kLegNames) s << ",foot_" << axis << '_' << leg;
   for (const char* leg : kLegNames) s << ",force_" << leg;
+  for (const char* leg : kLegNames) s << ",contact_" << leg;
+  for (const char* leg : kLegNames) s << ",slip_" << leg;
+  for (const char* leg : kLegNames) s << ",plan_standing_" << leg;
+  s << ",plan_base_x,plan_base_y,plan_base_z,plan_base_qw,plan_base_qx,plan_base_qy,plan_base_qz";
+  for (const char* axis : {"x", "y", "z"})
+    for (const char* leg : kLegNames) s << ",force_" << axis << '_' << leg;
   s << '\n';
   s.precision(9);
   for (const SimulationRow& row : r.rows) {
@@ -44,57 +53,97 @@ std::string simCsv(const SimulationResult& r) {
     for (int axis = 0; axis < 3; ++axis)
       for (int leg = 0; leg < kLegs; ++leg) s << ',' << m.feet_in_world(axis, leg);
     for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_normal_force_n[leg];
+    for (int leg = 0; leg < kLegs; ++leg) s << ',' << int(row.contact[std::size_t(leg)]);
+    for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.slip_m[leg];
+    for (int leg = 0; leg < kLegs; ++leg) s << ',' << int(row.plan_standing[std::size_t(leg)]);
+    const Eigen::Vector3d pp = row.plan_base_in_world.translation();
+    const Eigen::Quaterniond pq(row.plan_base_in_world.linear());
+    s << ',' << pp.x() << ',' << pp.y() << ',' << pp.z() << ',' << pq.w() << ',' << pq.x() << ',' << pq.y() << ',' << pq.z();
+    for (int axis = 0; axis < 3; ++axis)
+      for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_force_in_world(axis, leg);
     s << '\n';
   }
   return s.str();
+}
+
+nlohmann::json simJson(const SimulationResult& r, const SimulateCliOptions& o, const RobotConfig& config) {
+  nlohmann::json j;
+  j["engine"] = r.engine;
+  j["tracking"] = o.tracking;
+  j["trajectory"] = o.trajectory;
+  j["ticks"] = r.rows.size();
+  j["fell"] = r.fell;
+  j["distance_m"] = r.distance_m;
+  j["plan_distance_m"] = r.plan_distance_m;
+  j["tracking_rms_rad"] = r.tracking_rms_rad;
+  j["min_base_height_m"] = r.min_base_height_m;
+  j["max_roll_rad"] = r.max_roll_rad;
+  j["max_pitch_rad"] = r.max_pitch_rad;
+  j["attitude_error_max_rad"] = r.attitude_error_max_rad;
+  j["stance_phases"] = r.stance_phases.size();
+  j["slip_median_m"] = r.slip_median_m;
+  j["slip_p95_m"] = r.slip_p95_m;
+  j["slip_max_m"] = r.slip_max_m;
+  j["foot_slip_m"] = r.foot_slip_m;
+  nlohmann::json per_leg = nlohmann::json::object();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    nlohmann::json phases = nlohmann::json::array();
+    for (const StancePhase& p : r.stance_phases)
+      if (p.leg == leg) phases.push_back({{"first_tick", p.first_tick}, {"last_tick", p.last_tick}, {"slip_m", p.slip_m}});
+    per_leg[kLegNames[leg]] = phases;
+  }
+  j["stance_phases_per_leg"] = per_leg;
+  j["contact_breaks"] = r.contact_breaks;
+  j["heading_change_rad"] = r.heading_change_rad;
+  j["lateral_drift_m"] = r.lateral_drift_m;
+  j["force_rms_error_n"] = r.force_rms_error_n;
+  j["real_time_factor"] = r.realTimeFactor();
+  j["settle_drift_m"] = r.settle_drift_m;
+  j["kp"] = o.sim.tracking == TrackingMode::JointPd ? o.sim.gains.kp_nm_per_rad : o.sim.stance.joint.kp_nm_per_rad;
+  j["kd"] = o.sim.tracking == TrackingMode::JointPd ? o.sim.gains.kd_nm_s_per_rad : o.sim.stance.joint.kd_nm_s_per_rad;
+  j["dt"] = o.sim.dt_s;
+  j["settle_seconds"] = o.sim.settle_seconds;
+  j["gravity_feedforward"] = o.sim.gravity_feedforward;
+  j["contact_on_n"] = o.sim.contact_on_n;
+  j["contact_off_n"] = o.sim.contact_off_n;
+  j["friction_coefficient"] = config.friction_coefficient;
+  j["torque_limit_nm"] = config.torque_limit_nm;
+  return j;
 }
 
 void runSimulate(SimulateCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
   o.sim.gravity_feedforward = o.feedforward;
+  o.sim.engine = *engineFromName(o.engine);
+  o.sim.tracking = o.tracking == "joint" ? TrackingMode::JointPd : TrackingMode::Stance;
+  if (o.sim.tracking == TrackingMode::Stance) o.sim.stance.joint = o.sim.gains;
   ensureDirectory(o.out);
-  std::printf("Simulating %s: %zu ticks, dt %.4g s, Kp %.4g, Kd %.4g, settle %.3g s, %s feed-forward\n", o.trajectory.c_str(),
-              trajectory.ticks.size(), o.sim.dt_s, o.sim.gains.kp_nm_per_rad, o.sim.gains.kd_nm_s_per_rad, o.sim.settle_seconds,
-              o.sim.gravity_feedforward ? "with" : "no");
+  std::printf("Simulating %s in %s: %zu ticks, dt %.4g s, %s tracking (Kp %.4g, Kd %.4g), settle %.3g s\n", o.trajectory.c_str(),
+              o.engine.c_str(), trajectory.ticks.size(), o.sim.dt_s, o.tracking == "joint" ? "joint-PD" : "stance-aware",
+              o.sim.gains.kp_nm_per_rad, o.sim.gains.kd_nm_s_per_rad, o.sim.settle_seconds);
   std::fflush(stdout);
   const SimulationResult r = simulateTrajectory(robot.model, robot.config, trajectory, o.sim);
 
   writeFileAtomically(o.out + "/sim.csv", [&](std::ostream& s) { s << simCsv(r); }, false);
-  nlohmann::json j;
-  j["trajectory"] = o.trajectory;
-  j["ticks"] = r.rows.size();
-  j["tracking_rms_rad"] = r.tracking_rms_rad;
-  j["min_base_height_m"] = r.min_base_height_m;
-  j["max_roll_rad"] = r.max_roll_rad;
-  j["max_pitch_rad"] = r.max_pitch_rad;
-  j["distance_m"] = r.distance_m;
-  j["foot_slip_m"] = r.foot_slip_m;
-  j["foot_slip_max_m"] = r.foot_slip_max_m;
-  j["stance_phases"] = r.stance_phases;
-  j["fell"] = r.fell;
-  j["settle_drift_m"] = r.settle_drift_m;
-  j["kp"] = o.sim.gains.kp_nm_per_rad;
-  j["kd"] = o.sim.gains.kd_nm_s_per_rad;
-  j["dt"] = o.sim.dt_s;
-  j["settle_seconds"] = o.sim.settle_seconds;
-  j["gravity_feedforward"] = o.sim.gravity_feedforward;
-  j["friction_coefficient"] = robot.config.friction_coefficient;
-  j["torque_limit_nm"] = robot.config.torque_limit_nm;
+  const nlohmann::json j = simJson(r, o, robot.config);
   writeFileAtomically(o.out + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
 
-  std::printf("  %s; tracking RMS %.4f rad; base height min %.3f m; max roll %.3f rad, pitch %.3f rad\n",
-              r.fell ? "FELL" : "stayed up", r.tracking_rms_rad, r.min_base_height_m, r.max_roll_rad, r.max_pitch_rad);
-  std::printf("  walked %.1f mm in x; foot slip %.1f mm over %d stance phases (max %.1f mm per stance)\n", 1e3 * r.distance_m,
-              1e3 * r.foot_slip_m, r.stance_phases, 1e3 * r.foot_slip_max_m);
-  std::printf("  wrote %s/sim.csv and sim.json\n", o.out.c_str());
+  std::printf("  %s; tracking RMS %.4f rad; max roll %.3f rad, pitch %.3f rad; attitude off the plan by %.3f rad at most\n",
+              r.fell ? "FELL" : "stayed up", r.tracking_rms_rad, r.max_roll_rad, r.max_pitch_rad, r.attitude_error_max_rad);
+  std::printf("  walked %.1f mm in x (plan %.1f mm); heading %+.3f rad and %+.1f mm sideways off the plan\n", 1e3 * r.distance_m,
+              1e3 * r.plan_distance_m, r.heading_change_rad, 1e3 * r.lateral_drift_m);
+  std::printf("  slip per stance phase: median %.1f mm, 95 %% %.1f mm, max %.1f mm over %zu phases; %d contact breaks\n",
+              1e3 * r.slip_median_m, 1e3 * r.slip_p95_m, 1e3 * r.slip_max_m, r.stance_phases.size(), r.contact_breaks);
+  std::printf("  contact forces %.1f N RMS off the plan's; %.1f x real time; wrote %s/sim.csv and sim.json\n", r.force_rms_error_n,
+              r.realTimeFactor(), o.out.c_str());
 }
 
 }  // namespace
 
 void addSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateCliOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "Track a trajectory file with joint PD control in Bullet physics");
+  CLI::App* cmd = app.add_subcommand("simulate", "Track a trajectory file in physics (Bullet or MuJoCo)");
   cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV (from evaluate --save-trajectories or walk)")->required();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--kp", o->sim.gains.kp_nm_per_rad, "Joint PD stiffness, N m / rad")->capture_default_str()->check(CLI::Range(0.0, 1e6));
@@ -102,7 +151,29 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--dt", o->sim.dt_s, "Physics time step, s")->capture_default_str()->check(CLI::Range(1e-5, 0.05));
   cmd->add_option("--settle", o->sim.settle_seconds, "Seconds standing on the first pose before tracking")
       ->capture_default_str()->check(CLI::Range(0.0, 60.0));
-  cmd->add_flag("--feedforward", o->feedforward, "Add the planned pose's static (gravity) torques to the PD torques");
+  cmd->add_option("--engine", o->engine, "Physics engine: bullet or mujoco")->capture_default_str()->check(CLI::IsMember({"bullet", "mujoco"}));
+  cmd->add_option("--tracking", o->tracking,
+                  "stance (anchored standing feet, plan forces as feed-forward, base feedback through the forces) or joint "
+                  "(PD on every decoded joint angle)")
+      ->capture_default_str()->check(CLI::IsMember({"stance", "joint"}));
+  cmd->add_option("--base-kp", o->sim.stance.base_position_kp, "stance tracking: base position feedback, 1/s^2")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e5));
+  cmd->add_option("--base-kd", o->sim.stance.base_position_kd, "stance tracking: base velocity feedback, 1/s")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--attitude-kp", o->sim.stance.base_attitude_kp, "stance tracking: base attitude feedback, 1/s^2")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e5));
+  cmd->add_option("--attitude-kd", o->sim.stance.base_attitude_kd, "stance tracking: base angular velocity feedback, 1/s")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--standing-kp", o->sim.stance.standing_joint.kp_nm_per_rad, "stance tracking: joint PD of standing legs, N m / rad")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--standing-kd", o->sim.stance.standing_joint.kd_nm_s_per_rad, "stance tracking: joint PD of standing legs, N m s / rad")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--base-smoothing", o->sim.stance.base_smoothing_ticks, "stance tracking: ticks either side of the plan's base average")
+      ->capture_default_str()->check(CLI::Range(0, 400));
+  cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")
+      ->capture_default_str()->check(CLI::Range(1, 400));
+  cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
+  cmd->add_flag("--feedforward", o->feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);
   cmd->callback([o] { runSimulate(*o); });
 }

@@ -1,289 +1,136 @@
 #include "physics_simulation.h"
 
-#include <btBulletDynamicsCommon.h>
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-
-#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "kinematics.h"
-#include "statics.h"
 
 namespace lw {
 namespace {
 
-// Contact solver iterations per step; Bullet's default of 10 leaves the standing force sum a
-// few per cent off while the contacts settle.
-constexpr int kSolverIterations = 50;
-constexpr double kRobotFriction = 1.0;  // Bullet multiplies it with the ground's mu
-
-btVector3 toBullet(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d fromBullet(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-btQuaternion toBullet(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
-btTransform toBullet(const Eigen::Isometry3d& t) {
-  return btTransform(toBullet(Eigen::Quaterniond(t.linear()).normalized()), toBullet(Eigen::Vector3d(t.translation())));
-}
-Eigen::Isometry3d fromBullet(const btTransform& t) {
-  const btQuaternion q = t.getRotation();
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-  out.translation() = fromBullet(t.getOrigin());
-  return out;
-}
-
-// btMultiBody wants each body's frame at its CoM along its principal axes: the body-to-that-
-// frame transform and the diagonal inertia.
-struct PrincipalFrame {
-  Eigen::Isometry3d body_to_frame = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d inertia_diagonal = Eigen::Vector3d::Zero();
-};
-
-PrincipalFrame principalFrame(const RobotModel& model, int body) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(model.body_inertia[body]);
-  Eigen::Matrix3d axes = eig.eigenvectors();
-  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);  // a proper rotation
-  PrincipalFrame f;
-  f.body_to_frame.linear() = axes;
-  f.body_to_frame.translation() = model.body_com[body];
-  f.inertia_diagonal = eig.eigenvalues().cwiseMax(0.0);
-  return f;
-}
-
-int shankLink(int leg) { return kJointsPerLeg * leg + 2; }  // link index = joint index
-
-void rollPitch(const Eigen::Matrix3d& r, double& roll, double& pitch) {
+void rollPitchYaw(const Eigen::Matrix3d& r, double& roll, double& pitch, double& yaw) {
   roll = std::atan2(r(2, 1), r(2, 2));
   pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  yaw = std::atan2(r(1, 0), r(0, 0));
+}
+
+double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double at = p * double(v.size() - 1);
+  const std::size_t lo = std::size_t(std::floor(at)), hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
+}
+
+// The engine's contact by force with hysteresis, and the slide of each foot's contact point over
+// the ground while it lasts, integrated step by step from the foot centre's motion and the
+// shank's rotation (finite differences over one step).
+class ContactTracker {
+ public:
+  ContactTracker(double radius, double on_n, double off_n) : radius_(radius), on_n_(on_n), off_n_(off_n) {}
+
+  void reset(const MeasuredState& m) {
+    previous_ = m;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      contact_[std::size_t(leg)] = m.foot_normal_force_n[leg] > on_n_;
+      slip_[leg] = 0;
+    }
+  }
+
+  // After each step (its time step is the states' own); `phase_ended(leg, slip)` when a contact phase ends.
+  template <class PhaseEnded>
+  void update(const MeasuredState& m, PhaseEnded&& phase_ended) {
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const bool was = contact_[std::size_t(leg)];
+      const double fz = m.foot_normal_force_n[leg];
+      const bool now = was ? fz > off_n_ : fz > on_n_;
+      if (was && now) {
+        slip_[leg] += contactPointSlide(previous_, m, leg, radius_);
+      }
+      if (was && !now) {
+        phase_ended(leg, slip_[leg]);
+        slip_[leg] = 0;
+      }
+      contact_[std::size_t(leg)] = now;
+    }
+    previous_ = m;
+  }
+
+  const std::array<bool, kLegs>& contact() const { return contact_; }
+  const Eigen::Vector4d& slip() const { return slip_; }
+
+ private:
+  double radius_, on_n_, off_n_;
+  MeasuredState previous_;
+  std::array<bool, kLegs> contact_{};
+  Eigen::Vector4d slip_ = Eigen::Vector4d::Zero();
+};
+
+void summarise(SimulationResult& r, const Trajectory& trajectory) {
+  const auto& rows = r.rows;
+  double squared = 0;
+  for (const SimulationRow& row : rows) squared += (row.measured.q - row.q_planned).squaredNorm();
+  r.tracking_rms_rad = std::sqrt(squared / double(rows.size() * kJoints));
+  const Eigen::Isometry3d& first = rows.front().measured.base_in_world;
+  const Eigen::Isometry3d& last = rows.back().measured.base_in_world;
+  const Eigen::Isometry3d& plan_first = rows.front().plan_base_in_world;
+  const Eigen::Isometry3d& plan_last = rows.back().plan_base_in_world;
+  r.distance_m = last.translation().x() - first.translation().x();
+  r.plan_distance_m = plan_last.translation().x() - plan_first.translation().x();
+  r.lateral_drift_m = (last.translation().y() - first.translation().y()) - (plan_last.translation().y() - plan_first.translation().y());
+  double roll, pitch, yaw0, yaw1, pyaw0, pyaw1;
+  rollPitchYaw(first.linear(), roll, pitch, yaw0);
+  rollPitchYaw(last.linear(), roll, pitch, yaw1);
+  rollPitchYaw(plan_first.linear(), roll, pitch, pyaw0);
+  rollPitchYaw(plan_last.linear(), roll, pitch, pyaw1);
+  r.heading_change_rad = wrapAngle(wrapAngle(yaw1 - yaw0) - wrapAngle(pyaw1 - pyaw0));
+
+  double force_squared = 0;
+  int force_samples = 0;
+  std::array<bool, kLegs> was_contact = rows.front().contact;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const SimulationRow& row = rows[k];
+    double er, ep, ey, pr, pp, py;
+    rollPitchYaw(row.measured.base_in_world.linear(), er, ep, ey);
+    rollPitchYaw(row.plan_base_in_world.linear(), pr, pp, py);
+    r.attitude_error_max_rad = std::max({r.attitude_error_max_rad, std::abs(er - pr), std::abs(ep - pp)});
+    const Snapshot& plan = trajectory.ticks[k].state;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      if (!row.plan_standing[std::size_t(leg)]) {
+        was_contact[std::size_t(leg)] = row.contact[std::size_t(leg)];
+        continue;
+      }
+      if (was_contact[std::size_t(leg)] && !row.contact[std::size_t(leg)]) ++r.contact_breaks;
+      was_contact[std::size_t(leg)] = row.contact[std::size_t(leg)];
+      const Eigen::Vector3d plan_force = row.plan_base_in_world.linear() * Eigen::Vector3d(plan.lambda_in_base.col(leg));
+      force_squared += (row.mean_foot_force_in_world.col(leg) - plan_force).squaredNorm();
+      ++force_samples;
+    }
+  }
+  r.force_rms_error_n = force_samples > 0 ? std::sqrt(force_squared / force_samples) : 0;
+  std::vector<double> slips;
+  for (const StancePhase& phase : r.stance_phases) slips.push_back(phase.slip_m);
+  r.foot_slip_m = 0;
+  for (double s : slips) r.foot_slip_m += s;
+  r.slip_median_m = percentile(slips, 0.5);
+  r.slip_p95_m = percentile(slips, 0.95);
+  r.slip_max_m = slips.empty() ? 0 : *std::max_element(slips.begin(), slips.end());
 }
 
 }  // namespace
 
-struct PhysicsSimulation::Impl {
-  double dt;
-  double torque_limit;
-  std::array<PrincipalFrame, kBodies> frames;
-  std::array<Eigen::Vector3d, kLegs> foot_in_shank_frame;  // foot centre in the shank's CoM frame
-  std::array<int, kLegs> foot_child_index{};                // the foot sphere within the shank compound
-
-  btDefaultCollisionConfiguration configuration;
-  btCollisionDispatcher dispatcher{&configuration};
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
-  std::unique_ptr<btRigidBody> ground;
-  std::unique_ptr<btMultiBody> body;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::array<std::unique_ptr<btCompoundShape>, kBodies> compounds;
-  std::array<std::unique_ptr<btMultiBodyLinkCollider>, kBodies> colliders;
-  btAlignedObjectArray<btQuaternion> scratch_rotations;
-  btAlignedObjectArray<btVector3> scratch_origins;
-
-  double time = 0;
-  JointVector applied = JointVector::Zero();
-  Eigen::Vector4d foot_force = Eigen::Vector4d::Zero();
-
-  Impl(const RobotModel& model, const RobotConfig& config, double dt_s) : dt(dt_s), torque_limit(config.torque_limit_nm) {
-    world.setGravity(btVector3(0, 0, -config.gravity));
-    world.getSolverInfo().m_numIterations = kSolverIterations;
-
-    btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
-    ground = std::make_unique<btRigidBody>(ground_info);
-    ground->setFriction(config.friction_coefficient);
-    ground->setRestitution(0);
-    world.addRigidBody(ground.get(), int(btBroadphaseProxy::StaticFilter),
-                       int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter));
-
-    for (int b = 0; b < kBodies; ++b) frames[b] = principalFrame(model, b);
-    body = std::make_unique<btMultiBody>(kJoints, model.body_mass[0], toBullet(frames[0].inertia_diagonal), false, false);
-    for (int j = 0; j < kJoints; ++j) {
-      const JointSpec& joint = model.joints[j];
-      const int parent_body = RobotModel::parentBody(j), child_body = 1 + j;
-      const Eigen::Matrix3d& rp = frames[parent_body].body_to_frame.linear();
-      const Eigen::Matrix3d& rc = frames[child_body].body_to_frame.linear();
-      const Eigen::Vector3d& cp = frames[parent_body].body_to_frame.translation();
-      const Eigen::Vector3d& cc = frames[child_body].body_to_frame.translation();
-      const Eigen::Matrix3d& joint_rotation = joint.parent_body_to_joint.linear();
-      // The child body frame is the joint frame turned by q; Bullet's frames are the CoM frames.
-      const Eigen::Matrix3d parent_to_child_at_zero = rc.transpose() * joint_rotation.transpose() * rp;
-      const Eigen::Vector3d axis_in_child = rc.transpose() * joint.axis;
-      const Eigen::Vector3d parent_com_to_pivot = rp.transpose() * (joint.parent_body_to_joint.translation() - cp);
-      const Eigen::Vector3d pivot_to_child_com = rc.transpose() * cc;
-      body->setupRevolute(j, model.body_mass[child_body], toBullet(frames[child_body].inertia_diagonal), parent_body - 1,
-                          toBullet(Eigen::Quaterniond(parent_to_child_at_zero).normalized()), toBullet(axis_in_child),
-                          toBullet(parent_com_to_pivot), toBullet(pivot_to_child_com), true);
-    }
-    body->finalizeMultiDof();
-    body->setLinearDamping(0);
-    body->setAngularDamping(0);
-    body->setHasSelfCollision(false);
-    body->setCanSleep(false);
-    world.addMultiBody(body.get());
-
-    for (int b = 0; b < kBodies; ++b) compounds[b] = std::make_unique<btCompoundShape>();
-    auto addShape = [&](int b, const Eigen::Isometry3d& body_to_shape, std::unique_ptr<btCollisionShape> shape) {
-      const int index = compounds[b]->getNumChildShapes();
-      compounds[b]->addChildShape(toBullet(frames[b].body_to_frame.inverse() * body_to_shape), shape.get());
-      shapes.push_back(std::move(shape));
-      return index;
-    };
-    for (int leg = 0; leg < kLegs; ++leg) {
-      const int b = 1 + shankLink(leg);
-      foot_in_shank_frame[leg] = frames[b].body_to_frame.inverse() * model.shank_to_foot[leg].translation();
-      Eigen::Isometry3d at_foot = Eigen::Isometry3d::Identity();
-      at_foot.translation() = model.shank_to_foot[leg].translation();
-      foot_child_index[leg] = addShape(b, at_foot, std::make_unique<btSphereShape>(model.foot_radius));
-    }
-    for (const CollisionPrimitive& prim : model.collisions) {
-      // The URDF's own foot spheres are replaced by the config's foot sphere at <leg>_FOOT.
-      const bool is_shank = prim.body >= 1 && (prim.body - 1) % kJointsPerLeg == 2;
-      if (prim.type == CollisionPrimitive::Type::Sphere && is_shank) continue;
-      switch (prim.type) {
-        case CollisionPrimitive::Type::Box:
-          addShape(prim.body, prim.body_to_shape, std::make_unique<btBoxShape>(toBullet(Eigen::Vector3d(prim.box_size / 2))));
-          break;
-        case CollisionPrimitive::Type::Cylinder:
-          addShape(prim.body, prim.body_to_shape,
-                   std::make_unique<btCylinderShapeZ>(btVector3(prim.radius, prim.radius, prim.length / 2)));
-          break;
-        case CollisionPrimitive::Type::Sphere:
-          addShape(prim.body, prim.body_to_shape, std::make_unique<btSphereShape>(prim.radius));
-          break;
-      }
-    }
-    for (int b = 0; b < kBodies; ++b) {
-      auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), b - 1);
-      collider->setCollisionShape(compounds[b].get());
-      collider->setFriction(kRobotFriction);
-      collider->setRestitution(0);
-      collider->setActivationState(DISABLE_DEACTIVATION);
-      world.addCollisionObject(collider.get(), int(btBroadphaseProxy::DefaultFilter), int(btBroadphaseProxy::StaticFilter));
-      if (b == 0)
-        body->setBaseCollider(collider.get());
-      else
-        body->getLink(b - 1).m_collider = collider.get();
-      colliders[b] = std::move(collider);
-    }
-    setState(JointVector::Zero(), Eigen::Isometry3d::Identity());
-  }
-
-  ~Impl() {
-    for (auto& collider : colliders) world.removeCollisionObject(collider.get());
-    world.removeMultiBody(body.get());
-    world.removeRigidBody(ground.get());
-  }
-
-  void setState(const JointVector& q, const Eigen::Isometry3d& base_in_world) {
-    body->setBaseWorldTransform(toBullet(base_in_world * frames[0].body_to_frame));
-    body->setBaseVel(btVector3(0, 0, 0));
-    body->setBaseOmega(btVector3(0, 0, 0));
-    for (int j = 0; j < kJoints; ++j) {
-      body->setJointPos(j, q[j]);
-      body->setJointVel(j, 0);
-    }
-    body->clearForcesAndTorques();
-    body->forwardKinematics(scratch_rotations, scratch_origins);
-    body->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_origins);
-    world.updateAabbs();
-    applied.setZero();
-    foot_force.setZero();
-  }
-
-  void measureFootForces() {
-    foot_force.setZero();
-    for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
-      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
-      const bool robot_is_0 = manifold->getBody1() == ground.get();
-      const btCollisionObject* robot_side = robot_is_0 ? manifold->getBody0() : manifold->getBody1();
-      if (!robot_is_0 && manifold->getBody0() != ground.get()) continue;
-      const auto* collider = btMultiBodyLinkCollider::upcast(robot_side);
-      if (!collider || collider->m_link < 0 || collider->m_link % kJointsPerLeg != 2) continue;
-      const int leg = collider->m_link / kJointsPerLeg;
-      for (int c = 0; c < manifold->getNumContacts(); ++c) {
-        const btManifoldPoint& pt = manifold->getContactPoint(c);
-        const int child = robot_is_0 ? pt.m_index0 : pt.m_index1;
-        if (child == foot_child_index[leg]) foot_force[leg] += pt.getAppliedImpulse() / dt;
-      }
-    }
-  }
-};
-
-PhysicsSimulation::PhysicsSimulation(const RobotModel& model, const RobotConfig& config, double dt_s) {
-  if (!(dt_s > 0) || !std::isfinite(dt_s)) throw std::invalid_argument("physics time step must be positive");
-  impl_ = std::make_unique<Impl>(model, config, dt_s);
-}
-
-PhysicsSimulation::~PhysicsSimulation() = default;
-
-double PhysicsSimulation::multibodyMass() const {
-  double mass = impl_->body->getBaseMass();
-  for (int j = 0; j < impl_->body->getNumLinks(); ++j) mass += impl_->body->getLink(j).m_mass;
-  return mass;
-}
-
-double PhysicsSimulation::dt() const { return impl_->dt; }
-
-void PhysicsSimulation::setState(const JointVector& q, const Eigen::Isometry3d& base_in_world) {
-  impl_->setState(q, base_in_world);
-}
-
-void PhysicsSimulation::step(const JointVector& q_target, const JointVector& qd_target, const JointVector& feedforward_nm,
-                             const JointPdGains& gains) {
-  Impl& s = *impl_;
-  s.body->clearForcesAndTorques();
-  for (int j = 0; j < kJoints; ++j) {
-    const double q = s.body->getJointPos(j), qd = s.body->getJointVel(j);
-    const double tau = gains.kp_nm_per_rad * (q_target[j] - q) + gains.kd_nm_s_per_rad * (qd_target[j] - qd) + feedforward_nm[j];
-    s.applied[j] = std::clamp(tau, -s.torque_limit, s.torque_limit);
-    s.body->addJointTorque(j, s.applied[j]);
-  }
-  s.world.stepSimulation(s.dt, 0, s.dt);
-  s.time += s.dt;
-  s.measureFootForces();
-}
-
-MeasuredState PhysicsSimulation::state() const {
-  const Impl& s = *impl_;
-  MeasuredState m;
-  m.time_s = s.time;
-  for (int j = 0; j < kJoints; ++j) {
-    m.q[j] = s.body->getJointPos(j);
-    m.qd[j] = s.body->getJointVel(j);
-  }
-  m.base_in_world = fromBullet(s.body->getBaseWorldTransform()) * s.frames[0].body_to_frame.inverse();
-  for (int leg = 0; leg < kLegs; ++leg)
-    m.feet_in_world.col(leg) = fromBullet(s.body->localPosToWorld(shankLink(leg), toBullet(s.foot_in_shank_frame[leg])));
-  m.foot_normal_force_n = s.foot_force;
-  return m;
-}
-
-const JointVector& PhysicsSimulation::appliedTorques() const { return impl_->applied; }
-
-JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
-                                      const Eigen::Quaterniond& base_in_world, const ContactSet& contact) {
-  BodyPoses poses;
-  bodyPoses(model, q, poses);
-  FootPositions feet;
-  LegJacobians jacobians;
-  forwardKinematics(model, q, feet, &jacobians);
-  const Eigen::Vector3d gravity_in_base = base_in_world.conjugate() * Eigen::Vector3d(0, 0, -config.gravity);
-  const ContactForces forces =
-      minimumNormContactForces(feet, contact, centerOfMass(model, poses), model.total_mass * gravity_in_base);
-  JointVector tau = staticJointTorques(jacobians, forces);
-  // The legs' own weight: tau_j -= sum over the bodies j moves of m_b g . (axis_j x (c_b - o_j)).
-  for (int j = 0; j < kJoints; ++j) {
-    const Eigen::Vector3d axis = poses[1 + j].linear() * model.joints[j].axis;
-    const Eigen::Vector3d origin = poses[1 + j].translation();
-    const int last_body_of_leg = 1 + kJointsPerLeg * (j / kJointsPerLeg) + 2;
-    for (int b = 1 + j; b <= last_body_of_leg; ++b)
-      tau[j] -= model.body_mass[b] * gravity_in_base.dot(axis.cross(poses[b] * model.body_com[b] - origin));
-  }
-  return tau;
+double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius) {
+  const double dt = after.time_s - before.time_s;
+  if (!(dt > 0)) return 0;
+  const Eigen::Vector3d v_centre = (after.feet_in_world.col(leg) - before.feet_in_world.col(leg)) / dt;
+  const Eigen::AngleAxisd turn(after.shank_rotation_in_world[std::size_t(leg)] * before.shank_rotation_in_world[std::size_t(leg)].transpose());
+  const Eigen::Vector3d omega = turn.angle() * turn.axis() / dt;
+  const Eigen::Vector3d v_contact = v_centre + omega.cross(Eigen::Vector3d(0, 0, -radius));
+  return v_contact.head<2>().norm() * dt;
 }
 
 Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state) {
@@ -293,7 +140,7 @@ Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state) {
   const bool any_contact = std::any_of(state.contact.begin(), state.contact.end(), [](bool c) { return c; });
   double lowest = 1e300;
   for (int leg = 0; leg < kLegs; ++leg)
-    if (state.contact[leg] || !any_contact) lowest = std::min(lowest, (rotation * feet.col(leg)).z());
+    if (state.contact[std::size_t(leg)] || !any_contact) lowest = std::min(lowest, (rotation * feet.col(leg)).z());
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = rotation;
   base.translation() = Eigen::Vector3d(state.base_position_in_world.x(), state.base_position_in_world.y(), model.foot_radius - lowest);
@@ -308,17 +155,18 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
     if (!(ticks[k].time > ticks[k - 1].time))
       throw std::invalid_argument("trajectory times must increase (tick " + std::to_string(ticks[k].tick) + ")");
   if (!(options.settle_seconds >= 0)) throw std::invalid_argument("settle time must not be negative");
+  if (!(options.contact_on_n > options.contact_off_n) || options.contact_off_n < 0)
+    throw std::invalid_argument("the contact hysteresis needs on > off >= 0 N");
 
-  PhysicsSimulation sim(model, config, options.dt_s);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::unique_ptr<PhysicsEngine> engine = makePhysicsEngine(options.engine, model, config, options.dt_s);
+  TrackingController controller(model, config, trajectory, options.tracking, options.stance, options.gains, options.gravity_feedforward);
   SimulationResult result;
+  result.engine = engineName(options.engine);
   result.min_base_height_m = 1e300;
-  auto feedforward = [&](const Snapshot& s) -> JointVector {
-    if (!options.gravity_feedforward) return JointVector::Zero();
-    return gravityFeedforwardTorques(model, config, s.q, s.base_orientation_in_world, s.contact);
-  };
   auto watch = [&](const MeasuredState& m) {
-    double roll = 0, pitch = 0;
-    rollPitch(m.base_in_world.linear(), roll, pitch);
+    double roll = 0, pitch = 0, yaw = 0;
+    rollPitchYaw(m.base_in_world.linear(), roll, pitch, yaw);
     const double height = m.base_in_world.translation().z();
     result.min_base_height_m = std::min(result.min_base_height_m, height);
     result.max_roll_rad = std::max(result.max_roll_rad, std::abs(roll));
@@ -328,71 +176,66 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   };
 
   const Snapshot& first = ticks.front().state;
-  sim.setState(first.q, baseOnGround(model, first));
-  const Eigen::Vector3d settle_start = sim.state().base_in_world.translation();
-  watch(sim.state());
-  JointVector ff_previous = feedforward(first);
+  engine->setState(first.q, baseOnGround(model, first));
+  MeasuredState m = engine->state();
+  const Eigen::Vector3d settle_start = m.base_in_world.translation();
+  watch(m);
+  controller.start(m);
   const long settle_steps = std::lround(options.settle_seconds / options.dt_s);
   for (long s = 0; s < settle_steps; ++s) {
-    sim.step(first.q, JointVector::Zero(), ff_previous, options.gains);
-    watch(sim.state());
+    engine->stepTorques(controller.torques(0, 1.0, m));
+    m = engine->state();
+    watch(m);
   }
-  {
-    SimulationRow row;
-    row.tick = ticks.front().tick;
-    row.time_s = ticks.front().time;
-    row.q_planned = first.q;
-    row.measured = sim.state();
-    row.mean_foot_normal_force_n = row.measured.foot_normal_force_n;
-    result.rows.push_back(row);
-  }
-  result.settle_drift_m = (sim.state().base_in_world.translation() - settle_start).norm();
+  result.settle_drift_m = (m.base_in_world.translation() - settle_start).norm();
 
-  for (std::size_t k = 1; k < ticks.size(); ++k) {
-    const Snapshot& from = ticks[k - 1].state;
-    const Snapshot& to = ticks[k].state;
-    const double span = ticks[k].time - ticks[k - 1].time;
-    const long steps = std::max(1L, std::lround(span / options.dt_s));
-    const JointVector qd_plan = options.plan_velocity_feedforward * (to.q - from.q) / span;
-    const JointVector ff_next = feedforward(to);
-    Eigen::Vector4d force_sum = Eigen::Vector4d::Zero();
-    for (long s = 1; s <= steps; ++s) {
-      const double alpha = double(s) / double(steps);
-      sim.step(from.q + alpha * (to.q - from.q), qd_plan, ff_previous + alpha * (ff_next - ff_previous), options.gains);
-      const MeasuredState m = sim.state();
-      force_sum += m.foot_normal_force_n;
-      watch(m);
-    }
-    ff_previous = ff_next;
+  ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n);
+  contacts.reset(m);
+  std::array<int, kLegs> phase_first{};
+  auto endPhase = [&](int leg, double slip, int last_tick) {
+    result.stance_phases.push_back({leg, phase_first[std::size_t(leg)], last_tick, slip});
+  };
+  auto record = [&](std::size_t k, const Eigen::Vector4d& normal, const FootPositions& force) {
     SimulationRow row;
     row.tick = ticks[k].tick;
     row.time_s = ticks[k].time;
-    row.q_planned = to.q;
-    row.measured = sim.state();
-    row.mean_foot_normal_force_n = force_sum / double(steps);
-    result.rows.push_back(row);
-  }
-
-  double squared = 0;
-  for (const SimulationRow& row : result.rows) squared += (row.measured.q - row.q_planned).squaredNorm();
-  result.tracking_rms_rad = std::sqrt(squared / double(result.rows.size() * kJoints));
-  result.distance_m = result.rows.back().measured.base_in_world.translation().x() - result.rows.front().measured.base_in_world.translation().x();
-  for (int leg = 0; leg < kLegs; ++leg) {
-    std::size_t k = 0;
-    while (k < ticks.size()) {
-      if (!ticks[k].state.contact[leg]) {
-        ++k;
-        continue;
-      }
-      const Eigen::Vector2d anchor = result.rows[k].measured.feet_in_world.col(leg).head<2>();
-      double slip = 0;
-      for (; k < ticks.size() && ticks[k].state.contact[leg]; ++k)
-        slip = std::max(slip, (result.rows[k].measured.feet_in_world.col(leg).head<2>() - anchor).norm());
-      result.foot_slip_m += slip;
-      result.foot_slip_max_m = std::max(result.foot_slip_max_m, slip);
-      ++result.stance_phases;
+    row.q_planned = ticks[k].state.q;
+    row.measured = m;
+    row.mean_foot_normal_force_n = normal;
+    row.mean_foot_force_in_world = force;
+    row.contact = contacts.contact();
+    for (int leg = 0; leg < kLegs; ++leg) {
+      row.slip_m[leg] = row.contact[std::size_t(leg)] ? contacts.slip()[leg] : 0.0;
+      row.plan_standing[std::size_t(leg)] = controller.planStanding(int(k), leg);
     }
+    row.plan_base_in_world = controller.planBase(int(k));
+    result.rows.push_back(row);
+  };
+  record(0, m.foot_normal_force_n, m.foot_force_in_world);
+
+  for (std::size_t k = 1; k < ticks.size(); ++k) {
+    const double span = ticks[k].time - ticks[k - 1].time;
+    const long steps = std::max(1L, std::lround(span / options.dt_s));
+    Eigen::Vector4d normal_sum = Eigen::Vector4d::Zero();
+    FootPositions force_sum = FootPositions::Zero();
+    for (long s = 1; s <= steps; ++s) {
+      engine->stepTorques(controller.torques(int(k), double(s) / double(steps), m));
+      m = engine->state();
+      normal_sum += m.foot_normal_force_n;
+      force_sum += m.foot_force_in_world;
+      watch(m);
+      const std::array<bool, kLegs> before = contacts.contact();
+      contacts.update(m, [&](int leg, double slip) { endPhase(leg, slip, int(k)); });
+      for (int leg = 0; leg < kLegs; ++leg)
+        if (!before[std::size_t(leg)] && contacts.contact()[std::size_t(leg)]) phase_first[std::size_t(leg)] = int(k);
+    }
+    record(k, normal_sum / double(steps), force_sum / double(steps));
   }
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (contacts.contact()[std::size_t(leg)]) endPhase(leg, contacts.slip()[leg], int(ticks.size()) - 1);
+  result.simulated_seconds = double(settle_steps) * options.dt_s + (ticks.back().time - ticks.front().time);
+  summarise(result, trajectory);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
 

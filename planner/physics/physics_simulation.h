@@ -1,82 +1,42 @@
-// Bullet physics check of a planned motion (METHOD.md "Locomotion", Validation): ANYmal C as a
-// btMultiBody built from the RobotModel (not Bullet's URDF importer) on a flat ground plane,
-// its joints driven by PD control towards a planned joint trajectory. Reports what the robot
-// really did: joint tracking, base pose, feet and their contact forces. Not a planner and not
-// a renderer; Bullet stays behind this header (PhysicsSimulation hides it in its Impl).
+// The physics check of a planned motion (METHOD.md "Locomotion", Validation; the Physics
+// issue): the robot on a flat ground in Bullet or MuJoCo (physics_engine.h), tracking a planned
+// trajectory with the stance-aware controller or joint PD alone (tracking_controller.h).
+// Reports what the robot really did: joint tracking, base pose against the plan's, feet, the
+// engine's contact forces and contacts, and slip as physics defines it. Not a planner and not a
+// renderer.
 #pragma once
-#include <memory>
+#include <string>
 #include <vector>
 
+#include "physics_engine.h"
 #include "robot_config.h"
 #include "robot_model.h"
+#include "tracking_controller.h"
 #include "trajectory_io.h"
 
 namespace lw {
-
-struct JointPdGains {
-  double kp_nm_per_rad = 2000;  // PHYSICS_NOTES.md: at 1000 front feet still dragged in swing
-  double kd_nm_s_per_rad = 20;  // keep kd * dt well below the shank's ~0.01 kg m^2
-};
-
-// The measured state after a physics step. The base pose is the URDF base frame, not Bullet's
-// base-CoM frame; feet are the <leg>_FOOT origins (foot sphere centres) in the world.
-struct MeasuredState {
-  double time_s = 0;
-  JointVector q = JointVector::Zero();
-  JointVector qd = JointVector::Zero();
-  Eigen::Isometry3d base_in_world = Eigen::Isometry3d::Identity();
-  FootPositions feet_in_world = FootPositions::Zero();
-  Eigen::Vector4d foot_normal_force_n = Eigen::Vector4d::Zero();  // ground on each foot sphere, last step
-};
-
-// One ANYmal C on a ground plane with friction config.friction_coefficient (robot friction 1,
-// Bullet multiplies the two), gravity config.gravity, no damping, torques clamped to
-// config.torque_limit_nm. Self-collision is off (plans are checked for it beforehand).
-class PhysicsSimulation {
- public:
-  PhysicsSimulation(const RobotModel& model, const RobotConfig& config, double dt_s = 1e-3);
-  ~PhysicsSimulation();
-  PhysicsSimulation(const PhysicsSimulation&) = delete;
-  PhysicsSimulation& operator=(const PhysicsSimulation&) = delete;
-
-  // Sum of the multibody's base and link masses (the model's total mass if built right).
-  double multibodyMass() const;
-  double dt() const;
-
-  // Teleports the robot: URDF base frame pose, joint angles, all velocities zero.
-  void setState(const JointVector& q, const Eigen::Isometry3d& base_in_world);
-  // One physics step: tau = kp (q_target - q) + kd (qd_target - qd) + feedforward, clamped.
-  void step(const JointVector& q_target, const JointVector& qd_target, const JointVector& feedforward_nm,
-            const JointPdGains& gains);
-  MeasuredState state() const;
-  // The torques applied in the last step (after clamping).
-  const JointVector& appliedTorques() const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-// Joint torques that hold pose q still with the base at orientation `base_in_world` on the
-// feet in `contact`: minimum-norm contact forces (statics.h) plus the legs' own weight.
-JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
-                                      const Eigen::Quaterniond& base_in_world, const ContactSet& contact);
 
 // Where the base must be for the lowest foot sphere in `contact` (all feet if none) to touch
 // z = 0, keeping the state's base x, y and orientation.
 Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state);
 
 struct SimulationOptions {
+  PhysicsEngineKind engine = PhysicsEngineKind::Bullet;
+  TrackingMode tracking = TrackingMode::Stance;
   double dt_s = 1e-3;  // PHYSICS_NOTES.md: kd 20 was clean at 1 ms, chattered at 1/400 s
-  JointPdGains gains;
+  JointPdGains gains;  // joint PD of TrackingMode::JointPd
+  StanceTrackingGains stance;
   double settle_seconds = 0.5;      // standing on the first pose before tracking starts
-  // Add gravityFeedforwardTorques of the planned pose. Exact for a statically stable plan; off
-  // by default because on statically unstable poses (evaluate's episode starts) its min-norm
-  // forces pull on the ground and it tracked no better than PD alone.
+  // JointPd only: add gravityFeedforwardTorques of the planned pose. Off by default because on
+  // statically unstable poses (evaluate's episode starts) its min-norm forces pull on the
+  // ground and it tracked no better than PD alone.
   bool gravity_feedforward = false;
-  double plan_velocity_feedforward = 1.0;  // 1: kd acts on (planned - measured) velocity; 0: on -qd
   double fall_height_m = 0.2;       // fell: base frame origin below this ...
   double fall_angle_rad = 0.8;      // ... or |roll| or |pitch| above this, at any step
+  // A foot is in contact by the engine's own force with hysteresis: it touches down when the
+  // ground pushes it with more than contact_on_n and lifts when that falls under contact_off_n.
+  double contact_on_n = 20;
+  double contact_off_n = 5;
 };
 
 struct SimulationRow {
@@ -85,25 +45,53 @@ struct SimulationRow {
   JointVector q_planned = JointVector::Zero();
   MeasuredState measured;
   Eigen::Vector4d mean_foot_normal_force_n = Eigen::Vector4d::Zero();  // over the steps since the last row
+  FootPositions mean_foot_force_in_world = FootPositions::Zero();      // the same, as vectors
+  std::array<bool, kLegs> contact{};                                   // the engine's, with the hysteresis
+  Eigen::Vector4d slip_m = Eigen::Vector4d::Zero();                    // slid so far in the current contact phase
+  std::array<bool, kLegs> plan_standing{};
+  Eigen::Isometry3d plan_base_in_world = Eigen::Isometry3d::Identity();  // offset to the engine's start
+};
+
+// One contact phase of one foot in the engine.
+struct StancePhase {
+  int leg = 0;
+  int first_tick = 0, last_tick = 0;
+  double slip_m = 0;  // the contact point's material slide over the ground
 };
 
 struct SimulationResult {
+  std::string engine;
   std::vector<SimulationRow> rows;  // one per trajectory tick, measured at that tick's time
   double tracking_rms_rad = 0;      // over ticks and joints, measured - planned
   double min_base_height_m = 0;     // base frame origin, every step of settle and tracking
   double max_roll_rad = 0, max_pitch_rad = 0;
+  double attitude_error_max_rad = 0;  // largest |roll - plan roll| or |pitch - plan pitch| at a tick
   double distance_m = 0;            // base x at the last tick - base x at the first tick
-  double foot_slip_m = 0;           // sum over stance phases (contact_<leg> runs) ...
-  double foot_slip_max_m = 0;       // ... and the largest one
-  int stance_phases = 0;
+  double plan_distance_m = 0;       // the same in the plan
+  double heading_change_rad = 0;    // yaw change over the run minus the plan's
+  double lateral_drift_m = 0;       // base y travel minus the plan's
+  std::vector<StancePhase> stance_phases;
+  double slip_median_m = 0, slip_p95_m = 0, slip_max_m = 0;  // over stance phases
+  double foot_slip_m = 0;           // summed over stance phases
+  int contact_breaks = 0;           // a foot lost the engine's contact while the plan had it standing
+  double force_rms_error_n = 0;     // engine contact force - plan lambda (world), standing feet, per tick
   bool fell = false;
   double settle_drift_m = 0;        // base travel during the settle phase
+  double simulated_seconds = 0, wall_seconds = 0;
+  double realTimeFactor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0; }
 };
 
+// How far the material point of a foot sphere at its contact (straight below the centre) slid
+// over the ground from one step to the next: |horizontal part of v_centre + omega x (-r z)| dt,
+// with the centre's velocity and the shank's angular velocity by finite differences. A sphere
+// rolling without slipping slides 0.
+double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius);
+
 // Starts the robot on the ground at the first tick, settles standing on that pose, then tracks
-// the joint angles linearly interpolated between ticks (times from the trajectory's t).
-// A foot's slip in one stance phase is the largest horizontal distance it gets from where it
-// was at the phase's first tick. Throws std::invalid_argument on non-increasing times.
+// the plan (times from the trajectory's t). Slip, per contact phase of the engine: the integral
+// of the horizontal speed of the foot sphere's material point at the contact,
+// v_centre + omega_shank x (-r z), over the phase (rolling is not slip). Throws
+// std::invalid_argument on non-increasing times.
 SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& config, const Trajectory& trajectory,
                                     const SimulationOptions& options);
 

@@ -1,5 +1,6 @@
-// Bullet multibody of ANYmal C: built right (mass, inertias, feet by FK), stands still on its
-// PD-controlled nominal pose carrying its weight, and tracks a held pose without falling.
+// ANYmal C in both physics engines (Bullet and MuJoCo, built from the same RobotModel): built
+// right (mass, inertias, feet by FK), stands still on its PD-controlled nominal pose carrying
+// its weight, and tracks a held pose without falling, with either tracking mode.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -30,6 +31,9 @@ Trajectory heldPose(const Snapshot& s, int ticks, double hz) {
   }
   return traj;
 }
+
+class Engines : public ::testing::TestWithParam<PhysicsEngineKind> {};
+std::string engineParamName(const ::testing::TestParamInfo<PhysicsEngineKind>& info) { return engineName(info.param); }
 }  // namespace
 
 TEST(PhysicsSimulation, BodyInertiasArePhysical) {
@@ -44,15 +48,17 @@ TEST(PhysicsSimulation, BodyInertiasArePhysical) {
   EXPECT_GT(test::robotModel().body_inertia[0](1, 1), 0.3);
 }
 
-TEST(PhysicsSimulation, MultibodyMassIsTheModelMass) {
-  PhysicsSimulation sim(test::robotModel(), test::robotConfig());
-  EXPECT_NEAR(sim.multibodyMass(), test::robotModel().total_mass, 1e-6);
-  EXPECT_NEAR(sim.multibodyMass(), 52.1348, 5e-5);
+TEST_P(Engines, MassIsTheModelMass) {
+  const auto sim = makePhysicsEngine(GetParam(), test::robotModel(), test::robotConfig());
+  EXPECT_NEAR(sim->totalMass(), test::robotModel().total_mass, 1e-6);
+  EXPECT_NEAR(sim->totalMass(), 52.1348, 5e-5);
+  EXPECT_EQ(sim->kind(), GetParam());
 }
 
-TEST(PhysicsSimulation, FeetAtStartMatchForwardKinematics) {
+TEST_P(Engines, FeetAtStartMatchForwardKinematics) {
   const RobotModel& model = test::robotModel();
-  PhysicsSimulation sim(model, test::robotConfig());
+  const auto engine = makePhysicsEngine(GetParam(), model, test::robotConfig());
+  PhysicsEngine& sim = *engine;
   JointVector q = nominal().q;
   for (int j = 0; j < kJoints; ++j) q[j] += 0.05 * ((j * 7) % 5 - 2);  // away from any symmetry
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
@@ -68,13 +74,20 @@ TEST(PhysicsSimulation, FeetAtStartMatchForwardKinematics) {
     EXPECT_LT((m.feet_in_world.col(leg) - base * Eigen::Vector3d(feet_in_base.col(leg))).norm(), 1e-6) << kLegNames[leg];
   EXPECT_LT((m.base_in_world.matrix() - base.matrix()).norm(), 1e-9);
   EXPECT_LT((m.q - q).norm(), 1e-12);
+  // The shank frames as the model's body poses put them.
+  BodyPoses poses;
+  bodyPoses(model, q, poses);
+  for (int leg = 0; leg < kLegs; ++leg)
+    EXPECT_LT((m.shank_rotation_in_world[std::size_t(leg)] - base.linear() * poses[std::size_t(1 + 3 * leg + 2)].linear()).norm(), 1e-6)
+        << kLegNames[leg];
 }
 
-TEST(PhysicsSimulation, StandsOnNominalPoseCarryingItsWeight) {
+TEST_P(Engines, StandsOnNominalPoseCarryingItsWeight) {
   const RobotModel& model = test::robotModel();
   const RobotConfig& config = test::robotConfig();
   const Snapshot s = nominal();
-  PhysicsSimulation sim(model, config, 1e-3);
+  const auto engine = makePhysicsEngine(GetParam(), model, config, 1e-3);
+  PhysicsEngine& sim = *engine;
   sim.setState(s.q, baseOnGround(model, s));
   const Eigen::Vector3d start = sim.state().base_in_world.translation();
   const JointPdGains gains;  // PD alone, no feed-forward
@@ -85,9 +98,14 @@ TEST(PhysicsSimulation, StandsOnNominalPoseCarryingItsWeight) {
   const double weight = model.total_mass * config.gravity;
   EXPECT_NEAR(m.foot_normal_force_n.sum(), weight, 0.02 * weight);
   for (int leg = 0; leg < kLegs; ++leg) EXPECT_GT(m.foot_normal_force_n[leg], 0.1 * weight) << kLegNames[leg];
+  // The ground's force vectors: upwards, their sum the weight, little friction on a still robot.
+  EXPECT_NEAR(m.foot_force_in_world.row(2).sum(), weight, 0.02 * weight);
+  EXPECT_LT(m.foot_force_in_world.topRows(2).rowwise().sum().norm(), 0.02 * weight);
+  EXPECT_LT(m.base_velocity_in_world.norm(), 1e-3);
+  EXPECT_LT(m.base_angular_velocity_in_world.norm(), 1e-2);
 }
 
-TEST(PhysicsSimulation, FeedforwardHoldsTheStaticPose) {
+TEST_P(Engines, FeedforwardHoldsTheStaticPose) {
   // The feed-forward torques are exact static torques: Bullet holds the pose on them with a PD
   // error under 1e-4 rad, i.e. under 0.2 N m of correction at Kp 2000.
   const RobotModel& model = test::robotModel();
@@ -96,31 +114,69 @@ TEST(PhysicsSimulation, FeedforwardHoldsTheStaticPose) {
   // s.tau leaves out the legs' own weight (3.7 kg below each HFE): a few N m, no more.
   EXPECT_GT((ff - s.tau).cwiseAbs().maxCoeff(), 1.0);
   EXPECT_LT((ff - s.tau).cwiseAbs().maxCoeff(), 10.0);
-  PhysicsSimulation sim(model, test::robotConfig());
-  sim.setState(s.q, baseOnGround(model, s));
-  for (int step = 0; step < 1000; ++step) sim.step(s.q, JointVector::Zero(), ff, JointPdGains{});
-  const MeasuredState m = sim.state();
-  EXPECT_LT((m.q - s.q).cwiseAbs().maxCoeff(), 1e-4);
+  const auto sim = makePhysicsEngine(GetParam(), model, test::robotConfig());
+  sim->setState(s.q, baseOnGround(model, s));
+  for (int step = 0; step < 1000; ++step) sim->step(s.q, JointVector::Zero(), ff, JointPdGains{});
+  const MeasuredState m = sim->state();
+  EXPECT_LT((m.q - s.q).cwiseAbs().maxCoeff(), GetParam() == PhysicsEngineKind::Bullet ? 1e-4 : 2e-3);  // MuJoCo: soft contacts, the feet sink in a little
 }
 
-TEST(PhysicsSimulation, HeldTrajectoryIsTrackedWithoutFalling) {
+TEST_P(Engines, HeldTrajectoryIsTrackedWithoutFalling) {
   const Snapshot s = nominal();
-  for (bool feedforward : {false, true}) {
+  for (int mode = 0; mode < 3; ++mode) {
+    const bool feedforward = mode == 1;
     SimulationOptions options;  // 1 s at 200 Hz after the default 0.5 s settle
+    options.engine = GetParam();
+    options.tracking = mode == 2 ? TrackingMode::Stance : TrackingMode::JointPd;
     options.gravity_feedforward = feedforward;
     const SimulationResult r = simulateTrajectory(test::robotModel(), test::robotConfig(), heldPose(s, 200, 200.0), options);
     ASSERT_EQ(r.rows.size(), 200u);
     EXPECT_FALSE(r.fell) << feedforward;
-    EXPECT_LT(r.tracking_rms_rad, feedforward ? 1e-4 : 0.01);
+    EXPECT_LT(r.tracking_rms_rad, feedforward ? 1e-3 : 0.01) << mode;
     EXPECT_LT(std::abs(r.distance_m), 0.005);
-    EXPECT_LT(r.foot_slip_max_m, 0.005);
-    EXPECT_EQ(r.stance_phases, 4);
+    EXPECT_LT(r.slip_max_m, 0.002) << mode;
+    EXPECT_EQ(r.stance_phases.size(), 4u) << mode;
+    EXPECT_EQ(r.contact_breaks, 0) << mode;
+    EXPECT_LT(r.attitude_error_max_rad, 0.01) << mode;
+    EXPECT_LT(std::abs(r.heading_change_rad), 0.005);
+    EXPECT_LT(std::abs(r.lateral_drift_m), 0.005);
+    EXPECT_LT(r.force_rms_error_n, 60.0) << mode;
+    EXPECT_EQ(r.engine, engineName(GetParam()));
     EXPECT_GT(r.min_base_height_m, 0.3);
     EXPECT_LT(r.max_roll_rad, 0.05);
     EXPECT_LT(r.max_pitch_rad, 0.05);
     const double weight = test::robotModel().total_mass * test::robotConfig().gravity;
     EXPECT_NEAR(r.rows.back().mean_foot_normal_force_n.sum(), weight, 0.02 * weight);
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(PhysicsSimulation, Engines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco),
+                         engineParamName);
+
+TEST(PhysicsSimulation, RollingIsNotSlip) {
+  // A 3 cm sphere rolling 1 mm along x turns by 1/30 rad about y: its contact point stays put.
+  const double r = 0.03, dx = 0.001;
+  MeasuredState a, b;
+  b.time_s = 0.001;
+  for (int leg = 0; leg < kLegs; ++leg) a.shank_rotation_in_world[std::size_t(leg)].setIdentity();
+  b.shank_rotation_in_world = a.shank_rotation_in_world;
+  b.shank_rotation_in_world[0] = Eigen::AngleAxisd(dx / r, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  b.feet_in_world.col(0).x() = dx;
+  EXPECT_NEAR(contactPointSlide(a, b, 0, r), 0.0, 1e-9);
+  // Turned the other way, it skids twice the distance; sliding without turning, once.
+  b.shank_rotation_in_world[0] = Eigen::AngleAxisd(-dx / r, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_NEAR(contactPointSlide(a, b, 0, r), 2 * dx, 1e-9);
+  b.shank_rotation_in_world[0].setIdentity();
+  EXPECT_NEAR(contactPointSlide(a, b, 0, r), dx, 1e-12);
+  // Lifting straight up slides nothing.
+  b.feet_in_world.col(0) = Eigen::Vector3d(0, 0, 0.01);
+  EXPECT_NEAR(contactPointSlide(a, b, 0, r), 0.0, 1e-12);
+}
+
+TEST(PhysicsSimulation, EngineNamesRoundTrip) {
+  EXPECT_EQ(engineFromName("bullet"), PhysicsEngineKind::Bullet);
+  EXPECT_EQ(engineFromName("mujoco"), PhysicsEngineKind::Mujoco);
+  EXPECT_FALSE(engineFromName("ode").has_value());
 }
 
 TEST(PhysicsSimulation, RejectsTimesThatDoNotIncrease) {

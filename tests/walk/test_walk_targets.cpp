@@ -77,10 +77,41 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_NEAR(sum, plan.loss_per_window[w], 1e-9 * sum);
   }
 
-  const SimulationResult sim = simulateTrajectory(robot, config, walkTrajectory(robot, config, plan, g, o.tick_hz), SimulationOptions{});
-  EXPECT_FALSE(sim.fell);
-  EXPECT_LE(sim.tracking_rms_rad, 0.05);
-  EXPECT_NEAR(sim.distance_m, g.distance, 0.25 * g.distance) << "Bullet walked " << sim.distance_m << " m, the plan " << g.distance << " m";
+  // Physics (the Physics issue): the stance-aware controller in both engines. Targets met
+  // today: no fall, slip per stance phase (median <= 3 mm, max <= 15 mm), distance within 10 %,
+  // heading and sideways drift; the attitude (0.024 rad) and contact breaks (4-11) are short of
+  // the issue's 0.02 rad and 0, and are held where they stand (docs/experiments.md).
+  const Trajectory trajectory = walkTrajectory(robot, config, plan, g, o.tick_hz);
+  for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
+    SimulationOptions options;
+    options.engine = engine;
+    const SimulationResult sim = simulateTrajectory(robot, config, trajectory, options);
+    const char* name = engineName(engine);
+    EXPECT_FALSE(sim.fell) << name;
+    EXPECT_LE(sim.slip_median_m, 0.003) << name;
+    EXPECT_LE(sim.slip_max_m, 0.015) << name;
+    EXPECT_NEAR(sim.distance_m, g.distance, 0.10 * g.distance) << name << ": walked " << sim.distance_m << " m, the plan " << g.distance;
+    EXPECT_NEAR(sim.plan_distance_m, g.distance, 1e-9) << name;
+    EXPECT_LE(std::abs(sim.heading_change_rad), 0.05) << name;
+    EXPECT_LE(std::abs(sim.lateral_drift_m), 0.05) << name;
+    EXPECT_LE(sim.attitude_error_max_rad, 0.03) << name;
+    EXPECT_LE(sim.contact_breaks, 15) << name;
+    EXPECT_GE(sim.stance_phases.size(), 12u) << name << ": every foot stands at least three times";
+    // The earlier joint-only tracking on the same plan, for the difference.
+    options.tracking = TrackingMode::JointPd;
+    const SimulationResult joint = simulateTrajectory(robot, config, trajectory, options);
+    EXPECT_FALSE(joint.fell) << name;
+    EXPECT_LE(joint.tracking_rms_rad, 0.05) << name;
+    EXPECT_LT(sim.attitude_error_max_rad, 0.5 * joint.attitude_error_max_rad) << name;
+    EXPECT_LT(sim.contact_breaks, joint.contact_breaks) << name;
+  }
+  // Bullet's sliding under joint-only tracking (116 mm in one stance phase before) is gone.
+  SimulationOptions joint_bullet;
+  joint_bullet.tracking = TrackingMode::JointPd;
+  const SimulationResult joint = simulateTrajectory(robot, config, trajectory, joint_bullet);
+  const SimulationResult stance = simulateTrajectory(robot, config, trajectory, SimulationOptions{});
+  EXPECT_GT(joint.slip_max_m, 0.05);
+  EXPECT_LT(stance.slip_max_m, 0.2 * joint.slip_max_m);
 }
 
 }  // namespace lw

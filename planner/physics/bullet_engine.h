@@ -1,0 +1,12 @@
+// The Bullet engine (Bullet 3.24, double precision): the robot as a btMultiBody built from the
+// RobotModel, not Bullet's URDF importer (PHYSICS_NOTES.md). Use it through PhysicsEngine.
+#pragma once
+#include <memory>
+
+#include "physics_engine.h"
+
+namespace lw {
+
+std::unique_ptr<PhysicsEngine> makeBulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s);
+
+}  // namespace lw

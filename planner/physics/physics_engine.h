@@ -1,0 +1,81 @@
+// A physics engine as the tracking code sees it: the robot as a floating-base multibody on a
+// flat ground, stepped with joint torques, and measured (joints, base pose and velocity, foot
+// spheres, shank orientations, the ground's force on each foot). Two engines implement it,
+// Bullet (bullet_engine.h) and MuJoCo (mujoco_engine.h), built from the same RobotModel, so
+// that one controller and one set of figures run on both. Engine types stay behind this header.
+#pragma once
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "robot_config.h"
+#include "robot_model.h"
+
+namespace lw {
+
+enum class PhysicsEngineKind { Bullet, Mujoco };
+const char* engineName(PhysicsEngineKind kind);
+std::optional<PhysicsEngineKind> engineFromName(const std::string& name);
+
+struct JointPdGains {
+  double kp_nm_per_rad = 2000;  // PHYSICS_NOTES.md: at 1000 front feet still dragged in swing
+  double kd_nm_s_per_rad = 20;  // keep kd * dt well below the shank's ~0.01 kg m^2
+};
+
+// The measured state after a step. The base pose is the URDF base frame (not the base CoM);
+// feet are the <leg>_FOOT origins (foot sphere centres) in the world.
+struct MeasuredState {
+  double time_s = 0;
+  JointVector q = JointVector::Zero();
+  JointVector qd = JointVector::Zero();
+  Eigen::Isometry3d base_in_world = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d base_velocity_in_world = Eigen::Vector3d::Zero();          // of the base frame origin
+  Eigen::Vector3d base_angular_velocity_in_world = Eigen::Vector3d::Zero();
+  FootPositions feet_in_world = FootPositions::Zero();
+  std::array<Eigen::Matrix3d, kLegs> shank_rotation_in_world{};               // the shank body's frame
+  FootPositions foot_force_in_world = FootPositions::Zero();                  // ground on each foot sphere, last step
+  Eigen::Vector4d foot_normal_force_n = Eigen::Vector4d::Zero();              // its vertical part
+};
+
+class PhysicsEngine {
+ public:
+  virtual ~PhysicsEngine() = default;
+  PhysicsEngine(const PhysicsEngine&) = delete;
+  PhysicsEngine& operator=(const PhysicsEngine&) = delete;
+
+  virtual PhysicsEngineKind kind() const = 0;
+  virtual double dt() const = 0;
+  // Sum of the engine's body masses (the model's total mass if built right).
+  virtual double totalMass() const = 0;
+  // Teleports the robot: URDF base frame pose, joint angles, all velocities zero.
+  virtual void setState(const JointVector& q, const Eigen::Isometry3d& base_in_world) = 0;
+  virtual MeasuredState state() const = 0;
+
+  // One step with these joint torques, clamped to the config's torque limit.
+  void stepTorques(const JointVector& torque_nm);
+  // One step of joint PD: tau = kp (q_target - q) + kd (qd_target - qd) + feedforward, clamped.
+  void step(const JointVector& q_target, const JointVector& qd_target, const JointVector& feedforward_nm, const JointPdGains& gains);
+  // The torques applied in the last step (after clamping).
+  const JointVector& appliedTorques() const { return applied_; }
+
+ protected:
+  explicit PhysicsEngine(double torque_limit_nm) : torque_limit_nm_(torque_limit_nm) {}
+  virtual void advance(const JointVector& torque_nm) = 0;
+  // Joint angles and speeds only: what the PD step needs, cheaper than state().
+  virtual void joints(JointVector& q, JointVector& qd) const = 0;
+  void clearApplied() { applied_.setZero(); }
+
+ private:
+  double torque_limit_nm_;
+  JointVector applied_ = JointVector::Zero();
+};
+
+// One robot on a ground plane with config.friction_coefficient, gravity config.gravity, no
+// joint damping, torques clamped to config.torque_limit_nm. Only the foot spheres (radius
+// model.foot_radius at <leg>_FOOT) touch the ground; self-collision is off (plans are checked
+// for it beforehand).
+std::unique_ptr<PhysicsEngine> makePhysicsEngine(PhysicsEngineKind kind, const RobotModel& model, const RobotConfig& config,
+                                                 double dt_s = 1e-3);
+
+}  // namespace lw

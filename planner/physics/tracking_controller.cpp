@@ -1,0 +1,354 @@
+#include "tracking_controller.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "inverse_kinematics.h"
+#include "kinematics.h"
+#include "stance.h"
+#include "statics.h"
+
+namespace lw {
+namespace {
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// The rotation vector taking `from` to `to` (world frame): log(to * from^T).
+Eigen::Vector3d rotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from) {
+  const Eigen::AngleAxisd aa(to * from.transpose());
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Isometry3d planBaseRaw(const Snapshot& s) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  t.translation() = s.base_position_in_world;
+  return t;
+}
+
+Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double alpha) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(a.linear()).slerp(alpha, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  t.translation() = (1 - alpha) * a.translation() + alpha * b.translation();
+  return t;
+}
+}  // namespace
+
+namespace {
+// The kinematics of one pose that the feed-forward needs, computed once.
+struct PoseKinematics {
+  BodyPoses poses;
+  FootPositions feet;
+  LegJacobians jacobians;
+  PoseKinematics(const RobotModel& model, const JointVector& q) {
+    bodyPoses(model, q, poses);
+    forwardKinematics(model, q, feet, &jacobians);
+  }
+};
+
+JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const PoseKinematics& k,
+                                      const Eigen::Matrix3d& base_rotation_in_world, const ContactForces& forces_in_base) {
+  const Eigen::Vector3d gravity_in_base = base_rotation_in_world.transpose() * Eigen::Vector3d(0, 0, -config.gravity);
+  JointVector tau = staticJointTorques(k.jacobians, forces_in_base);
+  // The legs' own weight: tau_j -= sum over the bodies j moves of m_b g . (axis_j x (c_b - o_j)).
+  for (int j = 0; j < kJoints; ++j) {
+    const Eigen::Vector3d axis = k.poses[std::size_t(1 + j)].linear() * model.joints[std::size_t(j)].axis;
+    const Eigen::Vector3d origin = k.poses[std::size_t(1 + j)].translation();
+    const int last_body_of_leg = 1 + kJointsPerLeg * (j / kJointsPerLeg) + 2;
+    for (int b = 1 + j; b <= last_body_of_leg; ++b)
+      tau[j] -= model.body_mass[std::size_t(b)] *
+                gravity_in_base.dot(axis.cross(k.poses[std::size_t(b)] * model.body_com[std::size_t(b)] - origin));
+  }
+  return tau;
+}
+}  // namespace
+
+JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                      const Eigen::Matrix3d& base_rotation_in_world, const ContactForces& forces_in_base) {
+  return contactFeedforwardTorques(model, config, PoseKinematics(model, q), base_rotation_in_world, forces_in_base);
+}
+
+JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                      const Eigen::Quaterniond& base_in_world, const ContactSet& contact) {
+  BodyPoses poses;
+  bodyPoses(model, q, poses);
+  FootPositions feet;
+  forwardKinematics(model, q, feet);
+  const Eigen::Matrix3d rotation = base_in_world.normalized().toRotationMatrix();
+  const Eigen::Vector3d gravity_in_base = rotation.transpose() * Eigen::Vector3d(0, 0, -config.gravity);
+  const ContactForces forces = minimumNormContactForces(feet, contact, centerOfMass(model, poses), model.total_mass * gravity_in_base);
+  return contactFeedforwardTorques(model, config, q, rotation, forces);
+}
+
+TrackingController::TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
+                                       const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward)
+    : model_(model), config_(config), plan_(plan), mode_(mode), gains_(gains), joint_pd_(joint_pd), gravity_feedforward_(gravity_feedforward) {
+  if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
+  // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
+  // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
+  const int n = int(plan.ticks.size());
+  standing_.resize(std::size_t(n));
+  std::vector<std::array<double, kLegs>>& height = plan_height_;
+  height.assign(std::size_t(n), {});
+  for (int k = 0; k < n; ++k) {
+    const Snapshot& s = plan.ticks[std::size_t(k)].state;
+    FootPositions feet;
+    forwardKinematics(model, s.q, feet);
+    const Eigen::Vector3d gravity = s.gravity_force_in_base.squaredNorm() > 0 ? s.gravity_force_in_base : Eigen::Vector3d(0, 0, -1);
+    height[std::size_t(k)] = footHeightsAboveGround(feet, gravity);
+    for (int leg = 0; leg < kLegs; ++leg) standing_[std::size_t(k)][std::size_t(leg)] = s.contact[std::size_t(leg)];
+  }
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int lift = 1; lift < n; ++lift) {
+      if (!(standing_[std::size_t(lift - 1)][std::size_t(leg)] && !standing_[std::size_t(lift)][std::size_t(leg)])) continue;
+      for (int t = lift - 1; t >= 0 && lift - t <= gains.lift_search_ticks; --t) {
+        const double h = height[std::size_t(t)][std::size_t(leg)], above = height[std::size_t(t + 1)][std::size_t(leg)];
+        if (!(h > gains.standing_height_m && h < above)) break;
+        standing_[std::size_t(t)][std::size_t(leg)] = false;
+      }
+    }
+  load_share_.assign(std::size_t(n), {});
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double ramp = std::max(1, gains.load_ramp_ticks);
+    int since = 1000000;  // standing since (ticks); the walk's first stance counts as long
+    for (int k = 0; k < n; ++k) {
+      since = standing_[std::size_t(k)][std::size_t(leg)] ? (k > 0 && !standing_[std::size_t(k - 1)][std::size_t(leg)] ? 0 : since + 1) : 0;
+      load_share_[std::size_t(k)][std::size_t(leg)] = standing_[std::size_t(k)][std::size_t(leg)] ? std::min(1.0, (since + 1) / ramp) : 0.0;
+    }
+    int until = 1000000;  // ticks to the next lift
+    for (int k = n - 1; k >= 0; --k) {
+      until = standing_[std::size_t(k)][std::size_t(leg)] ? (k + 1 < n && !standing_[std::size_t(k + 1)][std::size_t(leg)] ? 0 : until + 1) : 0;
+      double& share = load_share_[std::size_t(k)][std::size_t(leg)];
+      share = std::min(share, std::min(1.0, (until + 1) / ramp));
+    }
+  }
+  // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
+  // its own world, the engine's ground stays at z = 0, so the reference height is the plan's
+  // height above its own ground.
+  std::vector<double>& ground = plan_ground_;
+  ground.assign(std::size_t(n), 0.0);
+  for (int k = 0; k < n; ++k) {
+    const Snapshot& s = plan.ticks[std::size_t(k)].state;
+    FootPositions feet;
+    forwardKinematics(model, s.q, feet);
+    const Eigen::Isometry3d base = planBaseRaw(s);
+    double sum = 0;
+    int count = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (standing_[std::size_t(k)][std::size_t(leg)]) sum += (base * Eigen::Vector3d(feet.col(leg))).z(), ++count;
+    ground[std::size_t(k)] = count > 0 ? sum / count - model.foot_radius : (k > 0 ? ground[std::size_t(k - 1)] : 0.0);
+  }
+  {
+    const std::vector<double> raw = ground;
+    for (int k = 0; k < n; ++k) {
+      const int half = std::min({gains.base_smoothing_ticks, k, n - 1 - k});
+      double sum = 0;
+      for (int t = k - half; t <= k + half; ++t) sum += raw[std::size_t(t)];
+      ground[std::size_t(k)] = sum / (2 * half + 1);
+    }
+  }
+  smoothed_base_.resize(std::size_t(n));
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    Eigen::Vector4d orientation = Eigen::Vector4d::Zero();
+    const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
+    int count = 0;
+    // Symmetric windows, narrowing at the ends: the first and last poses stay the plan's.
+    const int half = std::min({gains.base_smoothing_ticks, k, n - 1 - k});
+    for (int t = k - half; t <= k + half; ++t, ++count) {
+      const Snapshot& s = plan.ticks[std::size_t(t)].state;
+      position += s.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]);
+      Eigen::Quaterniond q = s.base_orientation_in_world.normalized();
+      if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
+      orientation += q.coeffs();
+    }
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = position / count;
+    pose.linear() = Eigen::Quaterniond(orientation / count).normalized().toRotationMatrix();
+    smoothed_base_[std::size_t(k)] = pose;
+  }
+}
+
+Eigen::Isometry3d TrackingController::planBase(int k) const {
+  Eigen::Isometry3d t = planBaseRaw(plan_.ticks[std::size_t(k)].state);
+  t.translation() += base_offset_;
+  return t;
+}
+
+void TrackingController::start(const MeasuredState& m) {
+  base_offset_ = m.base_in_world.translation() - plan_.ticks.front().state.base_position_in_world;
+  reference_offset_ = m.base_in_world.translation() - smoothed_base_.front().translation();
+  for (int leg = 0; leg < kLegs; ++leg) anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = false;
+  last_measured_ = &m;
+  reference_tick_ = -1;
+  reference_ = previous_reference_ = referenceAt(0);
+  previous_base_reference_ = base_reference_;
+  reference_tick_ = 0;
+}
+
+JointVector TrackingController::referenceAt(int k) {
+  const Snapshot& s = plan_.ticks[std::size_t(k)].state;
+  JointVector q = s.q;
+  const Eigen::Isometry3d plan_base = planBaseRaw(s);
+  FootPositions plan_feet;
+  forwardKinematics(model_, s.q, plan_feet);
+  std::array<Eigen::Vector3d, kLegs> target{};
+  std::array<bool, kLegs> has_target{};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const Eigen::Vector3d plan_foot_world = plan_base * Eigen::Vector3d(plan_feet.col(leg));
+    if (planStanding(k, leg)) {
+      if (!anchored_[std::size_t(leg)]) {
+        // Touched down in the plan: the foot stays where the engine has it, on the ground.
+        Eigen::Vector3d at = last_measured_->feet_in_world.col(leg);
+        at.z() = std::min(at.z(), model_.foot_radius);
+        anchor_.col(leg) = at;
+        anchored_[std::size_t(leg)] = true;
+      }
+      target[std::size_t(leg)] = anchor_.col(leg);
+      lift_anchor_.col(leg) = anchor_.col(leg);
+      plan_lift_foot_.col(leg) = plan_foot_world;
+      has_lift_anchor_[std::size_t(leg)] = has_target[std::size_t(leg)] = true;
+    } else {
+      anchored_[std::size_t(leg)] = false;
+      // In the air: the plan's swing as a displacement from where the foot lifted, so the
+      // reference is continuous at lift-off and the step has the plan's length.
+      if (!has_lift_anchor_[std::size_t(leg)]) continue;
+      // Along the ground the plan's displacement; up, the plan's height over the ground of its
+      // other feet (a long plan's own world drifts up or down, the engine's ground is flat).
+      target[std::size_t(leg)] = lift_anchor_.col(leg) + (plan_foot_world - plan_lift_foot_.col(leg));
+      target[std::size_t(leg)].z() = model_.foot_radius + std::max(0.0, plan_height_[std::size_t(k)][std::size_t(leg)]);
+      has_target[std::size_t(leg)] = true;
+    }
+  }
+  base_reference_ = baseReference(k, plan_feet);
+  const Eigen::Isometry3d base_inverse = base_reference_.inverse();
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (has_target[std::size_t(leg)])
+      if (const auto ik = inverseKinematicsLeg(model_, leg, base_inverse * target[std::size_t(leg)])) q.segment<3>(kJointsPerLeg * leg) = *ik;
+  return q;
+}
+
+Eigen::Isometry3d TrackingController::baseReference(int k, const FootPositions& plan_feet_in_base) const {
+  const Snapshot& s = plan_.ticks[std::size_t(k)].state;
+  // Attitude: roll and pitch from the plan's decoded gravity direction (smooth, unlike the
+  // rigid fit's), heading from the smoothed rigid fit.
+  const Eigen::Vector3d up_in_base =
+      s.gravity_force_in_base.squaredNorm() > 0 ? Eigen::Vector3d(-s.gravity_force_in_base.normalized()) : Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d tilt = Eigen::Quaterniond::FromTwoVectors(up_in_base, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d& heading_source = smoothed_base_[std::size_t(k)].linear();
+  const double yaw = std::atan2(heading_source(1, 0), heading_source(0, 0)) - std::atan2(tilt(1, 0), tilt(0, 0));
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
+  base.translation() = smoothed_base_[std::size_t(k)].translation() + reference_offset_;
+  if (!gains_.attitude_from_gravity) base.linear() = smoothed_base_[std::size_t(k)].linear();
+  (void)plan_feet_in_base;
+  return base;
+}
+
+JointVector TrackingController::feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
+                                            const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k) {
+  const Snapshot& s = plan_.ticks[std::size_t(k)].state;
+  const Eigen::Matrix3d& rotation = m.base_in_world.linear();
+  std::vector<int> standing;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (planStanding(k, leg)) standing.push_back(leg);
+  desired_force_.setZero();
+  const PoseKinematics kinematics(model_, q);
+  if (standing.empty()) return contactFeedforwardTorques(model_, config_, kinematics, rotation, ContactForces::Zero());
+
+  // The wrench PD on the base pose asks for, about the CoM, world frame.
+  const Eigen::Vector3d com = m.base_in_world * centerOfMass(model_, kinematics.poses);
+  const Eigen::Vector3d accel = gains_.base_position_kp * (base_ref.translation() - m.base_in_world.translation()) +
+                                gains_.base_position_kd * (v_ref - m.base_velocity_in_world);
+  const Eigen::Vector3d alpha = gains_.base_attitude_kp * rotationError(base_ref.linear(), rotation) +
+                                gains_.base_attitude_kd * (omega_ref - m.base_angular_velocity_in_world);
+  Eigen::Matrix<double, 6, 1> wrench;
+  wrench.head<3>() = model_.total_mass * (accel + Eigen::Vector3d(0, 0, config_.gravity));
+  wrench.tail<3>() = rotation * model_.body_inertia[0] * rotation.transpose() * alpha;
+
+  // Distribute it over the standing feet near the plan's own forces, each weighted by its load
+  // share w (weighted least squares): f = f0 + W G^T (G W G^T + eps I)^-1 (wrench - G f0),
+  // f0 = w f_plan. A foot about to lift (w -> 0) is unloaded before it goes.
+  const int n = int(standing.size());
+  using Grasp = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kLegs>;
+  using Forces = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kLegs, 1>;
+  Grasp G(6, 3 * n);
+  Forces f0(3 * n), share(3 * n);
+  const FootPositions& feet = kinematics.feet;
+  const Eigen::Matrix3d plan_rotation = base_ref.linear();
+  for (int i = 0; i < n; ++i) {
+    const int leg = standing[std::size_t(i)];
+    const Eigen::Vector3d r = m.base_in_world * Eigen::Vector3d(feet.col(leg)) - com;
+    G.block<3, 3>(0, 3 * i).setIdentity();
+    G.block<3, 3>(3, 3 * i) = skew(r);
+    const double w = std::max(1e-3, load_share_[std::size_t(k)][std::size_t(leg)]);
+    share.segment<3>(3 * i).setConstant(w);
+    f0.segment<3>(3 * i) = w * (plan_rotation * s.lambda_in_base.col(leg));
+  }
+  const Grasp GW = G * share.asDiagonal();
+  const Eigen::Matrix<double, 6, 6> A = GW * G.transpose();
+  const double eps = gains_.force_regularisation * A.trace() / 6.0;
+  const Forces f = f0 + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench - G * f0);
+
+  // Inside the friction cone, with a minimum load.
+  const double mu = gains_.friction_margin * config_.friction_coefficient;
+  ContactForces forces_in_base = ContactForces::Zero();
+  for (int i = 0; i < n; ++i) {
+    const int leg = standing[std::size_t(i)];
+    Eigen::Vector3d fi = f.segment<3>(3 * i);
+    fi.z() = std::max(fi.z(), gains_.min_normal_force_n * load_share_[std::size_t(k)][std::size_t(leg)]);
+    const double tangential = fi.head<2>().norm();
+    if (tangential > mu * fi.z()) fi.head<2>() *= mu * fi.z() / tangential;
+    desired_force_.col(leg) = fi;
+    forces_in_base.col(leg) = rotation.transpose() * fi;
+  }
+  return contactFeedforwardTorques(model_, config_, kinematics, rotation, forces_in_base);
+}
+
+JointVector TrackingController::torques(int k, double alpha, const MeasuredState& m) {
+  const auto& ticks = plan_.ticks;
+  const int from = std::max(0, k - 1);
+  const double span = k > 0 ? ticks[std::size_t(k)].time - ticks[std::size_t(from)].time : 1.0;
+  if (mode_ == TrackingMode::JointPd) {
+    const Snapshot& a = ticks[std::size_t(from)].state;
+    const Snapshot& b = ticks[std::size_t(k)].state;
+    const JointVector q_target = a.q + alpha * (b.q - a.q), qd_target = k > 0 ? JointVector((b.q - a.q) / span) : JointVector::Zero();
+    JointVector ff = JointVector::Zero();
+    if (gravity_feedforward_) {
+      const JointVector ff_a = gravityFeedforwardTorques(model_, config_, a.q, a.base_orientation_in_world, a.contact);
+      const JointVector ff_b = k > 0 ? gravityFeedforwardTorques(model_, config_, b.q, b.base_orientation_in_world, b.contact) : ff_a;
+      ff = ff_a + alpha * (ff_b - ff_a);
+    }
+    return joint_pd_.kp_nm_per_rad * (q_target - m.q) + joint_pd_.kd_nm_s_per_rad * (qd_target - m.qd) + ff;
+  }
+  last_measured_ = &m;
+  if (k != reference_tick_) {
+    previous_reference_ = reference_;
+    previous_base_reference_ = base_reference_;
+    reference_ = referenceAt(k);
+    reference_tick_ = k;
+  }
+  const JointVector q_target = previous_reference_ + alpha * (reference_ - previous_reference_);
+  const JointVector qd_target = k > 0 ? JointVector((reference_ - previous_reference_) / span) : JointVector::Zero();
+  const Eigen::Isometry3d& base_a = previous_base_reference_;
+  const Eigen::Isometry3d& base_b = base_reference_;
+  const Eigen::Isometry3d base_ref = interpolate(base_a, base_b, alpha);
+  const Eigen::Vector3d v_ref = k > 0 ? Eigen::Vector3d((base_b.translation() - base_a.translation()) / span) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d omega_ref = k > 0 ? Eigen::Vector3d(rotationError(base_b.linear(), base_a.linear()) / span) : Eigen::Vector3d::Zero();
+  JointVector tau = feedforward(m.q, m, base_ref, v_ref, omega_ref, k);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const JointPdGains& g = planStanding(k, leg) ? gains_.standing_joint : gains_.joint;
+    const auto j = Eigen::seqN(kJointsPerLeg * leg, kJointsPerLeg);
+    tau(j) += g.kp_nm_per_rad * (q_target(j) - m.q(j)) + g.kd_nm_s_per_rad * (qd_target(j) - m.qd(j));
+  }
+  return tau;
+}
+
+}  // namespace lw

@@ -1,0 +1,108 @@
+// Tracking a planned walk on a physics engine as legged robots are tracked (the Physics issue):
+//  - a kinematically consistent reference: each standing foot stays where it touched down in
+//    the engine, the base follows the plan's rigid fit (offset to where the engine started),
+//    standing legs' joints come from inverse kinematics of the anchored feet seen from that
+//    base, swing legs follow the decoded plan;
+//  - feed-forward torques from contact forces, tau = g(q) - J^T f (f: the plan's own lambda
+//    plus a correction), with joint PD on top;
+//  - base position and attitude feedback through the standing feet's forces: the wrench that
+//    PD on the base pose asks for, distributed over the standing feet by regularised least
+//    squares and kept inside the friction cone.
+// The plain mode (TrackingMode::JointPd) is the earlier tracking of every decoded joint angle by
+// PD alone, kept so that the two can be compared. Engine-agnostic: it reads MeasuredState only.
+#pragma once
+#include <vector>
+
+#include "physics_engine.h"
+#include "trajectory_io.h"
+
+namespace lw {
+
+enum class TrackingMode { JointPd, Stance };
+
+struct StanceTrackingGains {
+  JointPdGains joint{2000, 20};         // swing legs, on the consistent reference
+  JointPdGains standing_joint{300, 8};  // standing legs: soft, the feed-forward forces carry the load
+  double base_position_kp = 100;        // 1/s^2: the base's desired acceleration a = kp e + kd e'
+  double base_position_kd = 20;         // 1/s
+  double base_attitude_kp = 300;        // 1/s^2: alpha = kp e_R + kd e_omega, times the base inertia
+  double base_attitude_kd = 30;         // 1/s
+  // The plan's base (a rigid fit to the feet in contact) jumps where the fitted set of feet
+  // changes; the reference is its centred moving average over this many ticks either side.
+  int base_smoothing_ticks = 40;
+  bool attitude_from_gravity = false;  // measured: 0.046 rad off the plan against 0.028 with the rigid fit
+  double force_regularisation = 1e-3;  // relative weight of small corrections in the distribution
+  // A standing foot's share of the load ramps from 0 after touch-down and down to 0 before
+  // lift-off over this many ticks, so that no foot lifts loaded or lands with a jolt.
+  int load_ramp_ticks = 30;
+  double friction_margin = 0.8;        // use this share of the config's friction coefficient
+  double min_normal_force_n = 10;      // a standing foot keeps at least this much load
+  // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
+  // in which it already rises (above standing_height_m over the others' ground, up to
+  // lift_search_ticks before the judge's lift at 20 mm).
+  double standing_height_m = 0.002;
+  int lift_search_ticks = 40;
+};
+
+class TrackingController {
+ public:
+  TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
+                     const StanceTrackingGains& gains = StanceTrackingGains{}, const JointPdGains& joint_pd = JointPdGains{},
+                     bool gravity_feedforward = false);
+
+  // Anchors the standing feet where the engine has them and aligns the plan's base to the
+  // engine's (at the first tick).
+  void start(const MeasuredState& measured);
+  // The joint torques of a physics step at fraction alpha (0..1] of the way from tick k - 1 to
+  // tick k (k = 0: holding the first tick, as while settling).
+  JointVector torques(int k, double alpha, const MeasuredState& measured);
+
+  // Whether the plan has `leg` standing at tick k.
+  bool planStanding(int k, int leg) const { return standing_[std::size_t(k)][std::size_t(leg)]; }
+  // The plan's base pose at tick k in the engine's world (offset to the engine's start).
+  Eigen::Isometry3d planBase(int k) const;
+  // The last step's desired contact forces on the standing feet, world frame.
+  const FootPositions& desiredForces() const { return desired_force_; }
+
+ private:
+  JointVector referenceAt(int k);
+  Eigen::Isometry3d baseReference(int k, const FootPositions& plan_feet_in_base) const;
+  JointVector feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
+                          const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k);
+
+  const RobotModel& model_;
+  const RobotConfig& config_;
+  const Trajectory& plan_;
+  TrackingMode mode_;
+  StanceTrackingGains gains_;
+  JointPdGains joint_pd_;
+  bool gravity_feedforward_;
+  std::vector<std::array<bool, kLegs>> standing_;
+  std::vector<std::array<double, kLegs>> plan_height_;  // each plan foot over the ground of the others
+  std::vector<double> plan_ground_;  // the plan's ground height under its standing feet, per tick
+  std::vector<Eigen::Isometry3d> smoothed_base_;  // the plan's base pose per tick, smoothed
+  std::vector<std::array<double, kLegs>> load_share_;  // 0..1 per standing foot (the ramps), 0 in the air
+  Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();       // plan base -> engine world
+  Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
+  FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
+  std::array<bool, kLegs> anchored_{};
+  FootPositions lift_anchor_ = FootPositions::Zero(), plan_lift_foot_ = FootPositions::Zero();  // world, at the last standing tick
+  std::array<bool, kLegs> has_lift_anchor_{};
+  int reference_tick_ = -1;
+  JointVector reference_ = JointVector::Zero(), previous_reference_ = JointVector::Zero();
+  Eigen::Isometry3d base_reference_ = Eigen::Isometry3d::Identity(), previous_base_reference_ = Eigen::Isometry3d::Identity();
+  FootPositions desired_force_ = FootPositions::Zero();
+  const MeasuredState* last_measured_ = nullptr;
+};
+
+// Joint torques that balance contact forces `forces_in_base` (ground on foot) and the legs' own
+// weight at joint angles q, with gravity along the base's `base_rotation_in_world`.
+JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                      const Eigen::Matrix3d& base_rotation_in_world, const ContactForces& forces_in_base);
+
+// Joint torques that hold pose q still with the base at orientation `base_in_world` on the
+// feet in `contact`: minimum-norm contact forces (statics.h) plus the legs' own weight.
+JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                      const Eigen::Quaterniond& base_in_world, const ContactSet& contact);
+
+}  // namespace lw
