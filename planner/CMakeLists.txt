@@ -17,6 +17,7 @@ add_library(latentwalk_planner STATIC
   stability/stability_lp.cpp
   stability/statics.cpp
   stability/support_polygon.cpp
+  data/csv_table.cpp
   data/dataset.cpp
   data/sampling.cpp
   data/trajectory_io.cpp
@@ -38,6 +39,7 @@ add_library(latentwalk_planner STATIC
   physics/mujoco_engine.cpp
   physics/physics_engine.cpp
   physics/physics_simulation.cpp
+  physics/simulation_io.cpp
   physics/tracking_controller.cpp
 )
 set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics)

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "atomic_file.h"
@@ -13,6 +15,7 @@
 #include "progress_bar.h"
 #include "renderer.h"
 #include "robot_setup.h"
+#include "simulation_io.h"
 #include "sampling.h"
 #include "trajectory_io.h"
 #include "video_export.h"
@@ -23,6 +26,7 @@ namespace {
 struct RenderOptions {
   RobotOptions robot;
   std::string trajectory;
+  std::string simulation;
   std::string out = "out/render";
   int width = 1280, height = 720;
   double fps = 30;
@@ -39,12 +43,27 @@ void drawCaption(cv::Mat& img, const std::string& text, int line, cv::Scalar col
   cv::putText(img, text, {16, 30 + 26 * line}, cv::FONT_HERSHEY_SIMPLEX, 0.62, colour, 1, cv::LINE_AA);
 }
 
+// The engine named in the sim.json beside a sim.csv, or "physics".
+std::string engineOfSimulation(const std::string& sim_csv) {
+  std::ifstream in((std::filesystem::path(sim_csv).parent_path() / "sim.json").string());
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("engine") && j["engine"].is_string() ? j["engine"].get<std::string>() : "physics";
+}
+
 void runRender(const RenderOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   LoadedRobot robot = loadRobot(o.robot);
   render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
   Trajectory traj;
-  if (!o.trajectory.empty()) {
+  std::vector<SimulationRow> sim_rows;
+  const std::string engine = o.simulation.empty() ? "" : engineOfSimulation(o.simulation);
+  if (!o.simulation.empty()) {
+    sim_rows = readSimulationCsv(o.simulation);
+    traj = simulationTrajectory(sim_rows);
+    if (o.frame >= int(traj.ticks.size()))
+      throw std::invalid_argument("--frame " + std::to_string(o.frame) + " is beyond the " + std::to_string(traj.ticks.size()) +
+                                  " ticks of '" + o.simulation + "'");
+  } else if (!o.trajectory.empty()) {
     traj = readTrajectoryCsv(o.trajectory);
     if (o.frame >= int(traj.ticks.size()))
       throw std::invalid_argument("--frame " + std::to_string(o.frame) + " is beyond the " + std::to_string(traj.ticks.size()) +
@@ -66,8 +85,10 @@ void runRender(const RenderOptions& o) {
   std::printf("Robot: %zu visuals, %zu triangles, %zu textures, loaded in %.2f s%s\n", geometry.visuals.size(),
               geometry.triangleCount(), geometry.textures.size(), load_seconds, geometry.fallback ? " (primitive fallback)" : "");
 
+  const bool from_file = !o.trajectory.empty() || !o.simulation.empty();
   render::SceneOptions scene_options;
   scene_options.margin = o.margin;
+  scene_options.tint_unstable = o.simulation.empty();
   const Eigen::Vector3d start = traj.ticks.front().state.base_position_in_world;
   std::vector<Eigen::Vector3d> trail;
   auto drawTick = [&](std::size_t i) {
@@ -79,7 +100,16 @@ void runRender(const RenderOptions& o) {
     else camera.target = Eigen::Vector3d(start.x(), start.y(), 0.3);
     renderer.draw(scene, camera, 0, 0, o.width, o.height);
     cv::Mat img = context.readBgr();
-    if (!o.trajectory.empty()) {
+    if (!o.simulation.empty()) {
+      const SimulationRow& row = sim_rows[i];
+      char caption[200];
+      std::snprintf(caption, sizeof caption, "%s run   tick %d   t = %.3f s   contact %c%c%c%c (LF RF LH RH)", engine.c_str(), tick.tick,
+                    tick.time, row.contact[0] ? 'x' : '-', row.contact[1] ? 'x' : '-', row.contact[2] ? 'x' : '-', row.contact[3] ? 'x' : '-');
+      drawCaption(img, caption, 0);
+      std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces",
+                    1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3]);
+      drawCaption(img, caption, 1);
+    } else if (!o.trajectory.empty()) {
       char caption[160];
       std::snprintf(caption, sizeof caption, "tick %d   t = %.3f s   p_stable %.3f   LP: %s", tick.tick, tick.time, tick.p_stable,
                     tick.state.stable ? "stable" : "unstable");
@@ -91,13 +121,13 @@ void runRender(const RenderOptions& o) {
     return img;
   };
 
-  if (o.frame >= 0 || o.trajectory.empty()) {
+  if (o.frame >= 0 || !from_file) {
     const std::size_t index = o.frame >= 0 ? std::size_t(o.frame) : 0;
     for (std::size_t i = 0; i < index; ++i) {  // the trail up to the frame
       const render::Scene s = render::sceneFromSnapshot(robot.model, traj.ticks[i].state, scene_options);
       trail.push_back(Eigen::Vector3d(s.overlays.com.x(), s.overlays.com.y(), 0.004));
     }
-    const std::string path = o.out + (o.trajectory.empty() ? "/nominal.png" : "/frame_" + std::to_string(index) + ".png");
+    const std::string path = o.out + (!from_file ? "/nominal.png" : "/frame_" + std::to_string(index) + ".png");
     render::writePng(path, drawTick(index));
     std::printf("Wrote %s\n", path.c_str());
     return;
@@ -141,7 +171,9 @@ void runRender(const RenderOptions& o) {
 void addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Draw a trajectory (or the nominal stance) off-screen to PNG frames and an MP4");
-  cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV from `evaluate --save-trajectories` or `walk`");
+  auto* trajectory = cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV from `evaluate --save-trajectories` or `walk`");
+  cmd->add_option("--simulation", o->simulation, "sim.csv from `simulate`: the robot where the engine put it, with its contact forces")
+      ->excludes(trajectory);
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
   cmd->add_option("--height", o->height, "Image height in pixels")->capture_default_str();

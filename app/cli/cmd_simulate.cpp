@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "atomic_file.h"
 #include "commands.h"
 #include "physics_simulation.h"
+#include "simulation_io.h"
 #include "robot_setup.h"
 #include "trajectory_io.h"
 
@@ -24,47 +24,6 @@ struct SimulateCliOptions {
   std::string engine = "bullet";
   std::string tracking = "stance";
 };
-
-std::string simCsv(const SimulationResult& r) {
-  std::ostringstream s;
-  s << "tick,t";
-  for (int j = 0; j < kJoints; ++j) s << ",q_" << jointName(j);
-  for (int j = 0; j < kJoints; ++j) s << ",plan_q_" << jointName(j);
-  s << ",base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz";
-  for (const char* axis : {"x", "y", "z"})
-    for (const char* leg : kLegNames) s << ",foot_" << axis << '_' << leg;
-  for (const char* leg : kLegNames) s << ",force_" << leg;
-  for (const char* leg : kLegNames) s << ",contact_" << leg;
-  for (const char* leg : kLegNames) s << ",slip_" << leg;
-  for (const char* leg : kLegNames) s << ",plan_standing_" << leg;
-  s << ",plan_base_x,plan_base_y,plan_base_z,plan_base_qw,plan_base_qx,plan_base_qy,plan_base_qz";
-  for (const char* axis : {"x", "y", "z"})
-    for (const char* leg : kLegNames) s << ",force_" << axis << '_' << leg;
-  s << '\n';
-  s.precision(9);
-  for (const SimulationRow& row : r.rows) {
-    const MeasuredState& m = row.measured;
-    s << row.tick << ',' << row.time_s;
-    for (int j = 0; j < kJoints; ++j) s << ',' << m.q[j];
-    for (int j = 0; j < kJoints; ++j) s << ',' << row.q_planned[j];
-    const Eigen::Vector3d p = m.base_in_world.translation();
-    const Eigen::Quaterniond q(m.base_in_world.linear());
-    s << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z();
-    for (int axis = 0; axis < 3; ++axis)
-      for (int leg = 0; leg < kLegs; ++leg) s << ',' << m.feet_in_world(axis, leg);
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_normal_force_n[leg];
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << int(row.contact[std::size_t(leg)]);
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.slip_m[leg];
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << int(row.plan_standing[std::size_t(leg)]);
-    const Eigen::Vector3d pp = row.plan_base_in_world.translation();
-    const Eigen::Quaterniond pq(row.plan_base_in_world.linear());
-    s << ',' << pp.x() << ',' << pp.y() << ',' << pp.z() << ',' << pq.w() << ',' << pq.x() << ',' << pq.y() << ',' << pq.z();
-    for (int axis = 0; axis < 3; ++axis)
-      for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_force_in_world(axis, leg);
-    s << '\n';
-  }
-  return s.str();
-}
 
 nlohmann::json simJson(const SimulationResult& r, const SimulateCliOptions& o, const RobotConfig& config) {
   nlohmann::json j;
@@ -125,7 +84,7 @@ void runSimulate(SimulateCliOptions& o) {
   std::fflush(stdout);
   const SimulationResult r = simulateTrajectory(robot.model, robot.config, trajectory, o.sim);
 
-  writeFileAtomically(o.out + "/sim.csv", [&](std::ostream& s) { s << simCsv(r); }, false);
+  writeFileAtomically(o.out + "/sim.csv", [&](std::ostream& s) { s << simulationCsv(r); }, false);
   const nlohmann::json j = simJson(r, o, robot.config);
   writeFileAtomically(o.out + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
 

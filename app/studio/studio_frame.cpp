@@ -115,7 +115,7 @@ void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayo
 }
 
 void drawViewport(StudioState& s, const StudioLayout& l, render::Renderer& renderer) {
-  const Snapshot& pose = s.show_walk && s.walk ? s.walk->ticks[std::size_t(s.walk_tick)].state : s.current;
+  const Snapshot& pose = s.show_walk && s.walk ? shownWalk(s)->ticks[std::size_t(s.walk_tick)].state : s.current;
   render::SceneOptions options;
   options.tint_unstable = false;
   render::Scene scene = render::sceneFromSnapshot(s.robot.model, pose, options);
@@ -136,7 +136,7 @@ void viewportOverlay(StudioState& s, const StudioLayout& l) {
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
   const bool showing_walk = s.show_walk && s.walk;
-  const Snapshot& pose = showing_walk ? s.walk->ticks[std::size_t(s.walk_tick)].state : s.current;
+  const Snapshot& pose = showing_walk ? shownWalk(s)->ticks[std::size_t(s.walk_tick)].state : s.current;
   const double p = showing_walk ? s.walk->ticks[std::size_t(s.walk_tick)].p_stable : s.p_stable;
   const bool stable_pred = p >= 0.5;
   ImGui::TextDisabled("STABILITY");
@@ -145,7 +145,11 @@ void viewportOverlay(StudioState& s, const StudioLayout& l) {
   std::snprintf(label, sizeof label, "p_stable %.3f", p);
   ImGui::ProgressBar(float(p), ImVec2(220, 18), s.model ? label : "no model");
   ImGui::PopStyleColor();
-  ImGui::TextColored(widgets::toVec4(widgets::stableColour(pose.stable)), "LP verdict: %s", pose.stable ? "STABLE" : "UNSTABLE");
+  if (showing_walk && shownWalk(s) != &*s.walk)
+    ImGui::Text("engine contacts: %s %s %s %s", pose.contact[0] ? "LF" : "--", pose.contact[1] ? "RF" : "--", pose.contact[2] ? "LH" : "--",
+                pose.contact[3] ? "RH" : "--");
+  else
+    ImGui::TextColored(widgets::toVec4(widgets::stableColour(pose.stable)), "LP verdict: %s", pose.stable ? "STABLE" : "UNSTABLE");
   if (s.dragging) ImGui::TextColored(ImVec4(1, 0.8f, 0.4f, 1), s.drag_clamped ? "dragging (clamped: out of reach)" : "dragging");
   else if (s.am)
     ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "%s running  t = %.3f s", s.am_space == AmSpace::Latent ? "latent-AM" : "input-AM",
@@ -155,8 +159,10 @@ void viewportOverlay(StudioState& s, const StudioLayout& l) {
                        s.max_velocity_episode);
   else if (s.am_done)
     ImGui::TextColored(ImVec4(1, 0.55f, 0.45f, 1), "AM stopped without an LP-stable pose");
-  else if (showing_walk)
+  else if (showing_walk && shownWalk(s) == &*s.walk)
     ImGui::TextDisabled("walk plan, tick %d", s.walk_tick);
+  else if (showing_walk)
+    ImGui::TextDisabled("physics run, tick %d (engine contacts and forces)", s.walk_tick);
   else
     ImGui::TextDisabled("drag the body to perturb");
   if (!s.model_message.empty()) {
@@ -235,8 +241,41 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   const int picked = widgets::stancePicker("stances", sv, (w - 18) / 4.0f);
   if (picked >= 0) setGoalStance(s, picked);
 
+  // The walk section above the live plots: at 720 px they shrink, it stays in view.
+  if (s.walk) {
+    sectionHeader(s.walk_physics ? "Walk plan and its physics run" : "Walk plan (out/walk/trajectory.csv)");
+    if (ImGui::Checkbox("show", &s.show_walk)) s.camera_snap = true;
+    ImGui::SameLine();
+    if (s.walk_physics) {
+      if (ImGui::Checkbox("physics", &s.show_physics)) s.show_walk = true;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Play the walk as the physics engine ran it (sim.csv): the robot where it went, its contacts and forces");
+      ImGui::SameLine();
+    }
+    const auto& tick = s.walk->ticks[std::size_t(s.walk_tick)];
+    const widgets::TimelineEvents te =
+        widgets::timeline("walk", s.walk_tick, int(s.walk->ticks.size()), tick.time - s.walk->ticks.front().time, s.walk_playing);
+    if (te.toggle_play) {
+      s.show_walk = true;
+      s.walk_playing = !s.walk_playing;
+      if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_tick = 0;
+      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
+    }
+    if (te.scrubbed_to >= 0) {
+      s.show_walk = true;
+      s.walk_tick = te.scrubbed_to;
+      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
+    }
+    // The plan's loss per term (metrics.json loss_terms) for the window of the shown tick.
+    if (!s.walk_loss_terms.empty() && ImGui::TreeNode("walk loss terms")) {
+      const std::size_t window = std::size_t(s.walk_tick / std::max(1, s.walk_ticks_per_window));
+      for (const auto& term : s.walk_loss_terms)
+        if (window < term.per_window.size()) ImGui::Text("%-13s %10.1f", term.name.c_str(), term.per_window[window]);
+      ImGui::TextDisabled("window %zu", window + 1);
+      ImGui::TreePop();
+    }
+  }
   sectionHeader("Live plots (robot time, last 3 s)");
-  const float plot_h = std::clamp((l.viewport_h - ImGui::GetCursorPosY() - (s.walk ? 70 : 16)) / 3.0f - 5, 40.0f, 110.0f);
+  const float plot_h = std::clamp((l.viewport_h - ImGui::GetCursorPosY() - 16) / 3.0f - 5, 40.0f, 110.0f);
   widgets::PlotView pp;
   pp.title = "p_stable";
   pp.series = {{"", &s.hist_p_stable, IM_COL32(90, 200, 140, 255)}};
@@ -262,33 +301,6 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   pl.capacity = kPlotCapacity;
   widgets::linePlot("l", pl, ImVec2(w, plot_h));
 
-  if (s.walk) {
-    sectionHeader("Walk plan (out/walk/trajectory.csv)");
-    if (ImGui::Checkbox("show", &s.show_walk)) s.camera_snap = true;
-    ImGui::SameLine();
-    const auto& tick = s.walk->ticks[std::size_t(s.walk_tick)];
-    const widgets::TimelineEvents te =
-        widgets::timeline("walk", s.walk_tick, int(s.walk->ticks.size()), tick.time - s.walk->ticks.front().time, s.walk_playing);
-    if (te.toggle_play) {
-      s.show_walk = true;
-      s.walk_playing = !s.walk_playing;
-      if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_tick = 0;
-      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
-    }
-    if (te.scrubbed_to >= 0) {
-      s.show_walk = true;
-      s.walk_tick = te.scrubbed_to;
-      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
-    }
-    // The plan's loss per term (metrics.json loss_terms) for the window of the shown tick.
-    if (!s.walk_loss_terms.empty() && ImGui::TreeNode("walk loss terms")) {
-      const std::size_t window = std::size_t(s.walk_tick / std::max(1, s.walk_ticks_per_window));
-      for (const auto& term : s.walk_loss_terms)
-        if (window < term.per_window.size()) ImGui::Text("%-13s %10.1f", term.name.c_str(), term.per_window[window]);
-      ImGui::TextDisabled("window %zu", window + 1);
-      ImGui::TreePop();
-    }
-  }
   ImGui::End();
 }
 

@@ -6,6 +6,7 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_option("--model", o.model_path, "Model file (default: assets/models/default.lwmodel)");
   cmd.add_option("--data", o.data, "Dataset for the latent map")->capture_default_str();
   cmd.add_option("--walk", o.walk, "Walk plan shown on the timeline when the file exists")->capture_default_str();
+  cmd.add_option("--simulation", o.simulation, "The walk's physics run (sim.csv), played on the timeline on request")->capture_default_str();
   cmd.add_option("--script", o.script, "Replay file of mouse/key events (headless): see tests/studio_scripts/");
   cmd.add_option("--out", o.out, "Output directory (default: out/studio, or out/demo for the headless demo)");
   cmd.add_option("--width", o.width, "Window width in pixels")->capture_default_str()->check(CLI::Range(320, 4096));

@@ -14,6 +14,7 @@
 #include "rigid_fit.h"
 #include "sampling.h"
 #include "stance.h"
+#include "simulation_io.h"
 #include "walk_evaluation.h"
 
 namespace lw::app {
@@ -126,6 +127,14 @@ void loadStudio(StudioState& s) {
       s.walk = readTrajectoryCsv(s.options.walk);
       if (s.walk->ticks.empty()) s.walk.reset();
       s.walk_loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
+      if (s.walk && std::filesystem::exists(s.options.simulation)) {
+        s.walk_physics = simulationTrajectory(readSimulationCsv(s.options.simulation));
+        if (s.walk_physics->ticks.size() != s.walk->ticks.size()) {
+          s.walk_message = "The physics run '" + s.options.simulation + "' is not of this walk (" +
+                           std::to_string(s.walk_physics->ticks.size()) + " ticks, the plan " + std::to_string(s.walk->ticks.size()) + ")";
+          s.walk_physics.reset();
+        }
+      }
     } catch (const std::exception& e) {
       s.walk_message = e.what();
     }

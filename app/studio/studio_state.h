@@ -34,6 +34,7 @@ struct StudioOptions {
   std::string model_path;  // empty: default model
   std::string data = "out/dataset.lwds";
   std::string walk = "out/walk/trajectory.csv";
+  std::string simulation = "out/simulate/sim.csv";  // the walk's physics run, played on the timeline on request
   std::string script;
   std::string out;  // empty: out/studio (window) or out/demo (headless demo)
   int width = 1280, height = 720;
@@ -102,6 +103,9 @@ struct StudioState {
   double max_velocity_episode = 0;
   // Walk timeline.
   std::optional<Trajectory> walk;
+  std::optional<Trajectory> walk_physics;  // the same walk as the engine ran it (sim.csv), tick for tick
+  std::string walk_physics_engine;
+  bool show_physics = false;
   std::vector<WalkTermSeries> walk_loss_terms;  // metrics.json beside the trajectory, if any
   int walk_ticks_per_window = 400;
   bool show_walk = false, walk_playing = false;
@@ -123,5 +127,13 @@ struct StudioState {
   int screenshots_taken = 0, recordings = 0;
   bool screenshot_requested = false;
 };
+
+// The walk the timeline plays: the physics run when it is asked for and matches the plan tick
+// for tick, else the plan; nullptr without a walk.
+inline const Trajectory* shownWalk(const StudioState& s) {
+  if (!s.walk) return nullptr;
+  if (s.show_physics && s.walk_physics && s.walk_physics->ticks.size() == s.walk->ticks.size()) return &*s.walk_physics;
+  return &*s.walk;
+}
 
 }  // namespace lw::app

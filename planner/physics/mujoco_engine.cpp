@@ -90,11 +90,18 @@ void writeLeg(std::ostringstream& s, const RobotModel& model, int leg) {
 }
 
 // MuJoCo's warnings go to MUJOCO_LOG.TXT in the working directory unless a handler takes
-// them: one line on stderr per kind of warning instead.
+// them: the first five of a process go to stderr instead (a diverging step is an error, below).
 void warnOnce(const char* message) {
   static std::atomic<int> warnings{0};
   if (warnings++ < 5) std::fprintf(stderr, "MuJoCo warning: %s\n", message);
 }
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
 
 std::string temporaryModelPath() {
   static std::atomic<int> counter{0};
@@ -108,31 +115,32 @@ class MujocoEngine final : public PhysicsEngine {
   MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config.torque_limit_nm), dt_(dt_s) {
     mju_user_warning = warnOnce;
     const std::string path = temporaryModelPath();
+    std::error_code ec;
     {
       std::ofstream out(path);
       out << mujocoModelXml(model, config, dt_s);
-      if (!out) throw std::runtime_error("cannot write the MuJoCo model to " + path);
+      if (!out) {
+        std::filesystem::remove(path, ec);
+        throw std::runtime_error("cannot write the MuJoCo model to " + path);
+      }
     }
     char error[1024] = "";
-    model_ = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-    std::filesystem::remove(path);
+    model_.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+    std::filesystem::remove(path, ec);
     if (!model_) throw std::runtime_error(std::string("MuJoCo refused the robot model: ") + error);
-    data_ = mj_makeData(model_);
+    data_.reset(mj_makeData(model_.get()));
+    if (!data_) throw std::runtime_error("MuJoCo could not allocate its data");
     if (model_->nq != 7 + kJoints || model_->nv != 6 + kJoints)
       throw std::runtime_error("the MuJoCo model has " + std::to_string(model_->nv) + " degrees of freedom, not 18");
     for (int leg = 0; leg < kLegs; ++leg) {
-      foot_geom_[std::size_t(leg)] = mj_name2id(model_, mjOBJ_GEOM, (std::string("foot_") + kLegNames[leg]).c_str());
-      shank_body_[std::size_t(leg)] = mj_name2id(model_, mjOBJ_BODY, model.body_names[std::size_t(1 + kJointsPerLeg * leg + 2)].c_str());
+      foot_geom_[std::size_t(leg)] = mj_name2id(model_.get(), mjOBJ_GEOM, (std::string("foot_") + kLegNames[leg]).c_str());
+      shank_body_[std::size_t(leg)] = mj_name2id(model_.get(), mjOBJ_BODY, model.body_names[std::size_t(1 + kJointsPerLeg * leg + 2)].c_str());
       if (foot_geom_[std::size_t(leg)] < 0 || shank_body_[std::size_t(leg)] < 0) throw std::runtime_error("the MuJoCo model lost a foot");
     }
-    floor_geom_ = mj_name2id(model_, mjOBJ_GEOM, "floor");
+    floor_geom_ = mj_name2id(model_.get(), mjOBJ_GEOM, "floor");
     Eigen::Isometry3d clear_of_the_ground = Eigen::Isometry3d::Identity();
     clear_of_the_ground.translation().z() = 1.0;
     setState(JointVector::Zero(), clear_of_the_ground);
-  }
-  ~MujocoEngine() override {
-    mj_deleteData(data_);
-    mj_deleteModel(model_);
   }
 
   PhysicsEngineKind kind() const override { return PhysicsEngineKind::Mujoco; }
@@ -144,13 +152,13 @@ class MujocoEngine final : public PhysicsEngine {
   }
 
   void setState(const JointVector& q, const Eigen::Isometry3d& base_in_world) override {
-    mj_resetData(model_, data_);
+    mj_resetData(model_.get(), data_.get());
     const Eigen::Vector3d p = base_in_world.translation();
     const Eigen::Quaterniond r = Eigen::Quaterniond(base_in_world.linear()).normalized();
     const double pose[7] = {p.x(), p.y(), p.z(), r.w(), r.x(), r.y(), r.z()};
     for (int i = 0; i < 7; ++i) data_->qpos[i] = pose[i];
     for (int j = 0; j < kJoints; ++j) data_->qpos[7 + j] = q[j];
-    mj_forward(model_, data_);
+    mj_forward(model_.get(), data_.get());
     clearApplied();
     foot_force_.setZero();
   }
@@ -178,8 +186,13 @@ class MujocoEngine final : public PhysicsEngine {
  protected:
   void advance(const JointVector& torque) override {
     for (int j = 0; j < kJoints; ++j) data_->qfrc_applied[6 + j] = torque[j];
-    mj_step(model_, data_);
+    const int diverged_before = data_->warning[mjWARN_BADQACC].number;
+    mj_step(model_.get(), data_.get());
+    if (data_->warning[mjWARN_BADQACC].number != diverged_before)
+      throw std::runtime_error("the MuJoCo simulation diverged (bad accelerations) at t = " + std::to_string(data_->time) + " s");
+    // mj_step's positions are those before its integration; the contacts and forces belong there too.
     measureFootForces();
+    mj_kinematics(model_.get(), data_.get());
   }
   void joints(JointVector& q, JointVector& qd) const override {
     for (int j = 0; j < kJoints; ++j) {
@@ -199,7 +212,7 @@ class MujocoEngine final : public PhysicsEngine {
       for (int leg = 0; leg < kLegs; ++leg) {
         if (other != foot_geom_[std::size_t(leg)]) continue;
         mjtNum f[6];
-        mj_contactForce(model_, data_, c, f);
+        mj_contactForce(model_.get(), data_.get(), c, f);
         Eigen::Vector3d world = Eigen::Vector3d::Zero();
         for (int k = 0; k < 3; ++k) world += f[k] * Eigen::Vector3d(contact.frame[3 * k], contact.frame[3 * k + 1], contact.frame[3 * k + 2]);
         foot_force_.col(leg) += contact.geom2 == other ? world : Eigen::Vector3d(-world);
@@ -208,8 +221,8 @@ class MujocoEngine final : public PhysicsEngine {
   }
 
   double dt_;
-  mjModel* model_ = nullptr;
-  mjData* data_ = nullptr;
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjData, DataDeleter> data_;
   std::array<int, kLegs> foot_geom_{}, shank_body_{};
   int floor_geom_ = -1;
   FootPositions foot_force_ = FootPositions::Zero();

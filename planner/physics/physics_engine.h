@@ -33,7 +33,8 @@ struct MeasuredState {
   Eigen::Vector3d base_velocity_in_world = Eigen::Vector3d::Zero();          // of the base frame origin
   Eigen::Vector3d base_angular_velocity_in_world = Eigen::Vector3d::Zero();
   FootPositions feet_in_world = FootPositions::Zero();
-  std::array<Eigen::Matrix3d, kLegs> shank_rotation_in_world{};               // the shank body's frame
+  std::array<Eigen::Matrix3d, kLegs> shank_rotation_in_world{Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity(),
+                                                             Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};  // the shank body's frame
   FootPositions foot_force_in_world = FootPositions::Zero();                  // ground on each foot sphere, last step
   Eigen::Vector4d foot_normal_force_n = Eigen::Vector4d::Zero();              // its vertical part
 };

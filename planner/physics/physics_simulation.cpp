@@ -225,7 +225,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
       force_sum += m.foot_force_in_world;
       watch(m);
       const std::array<bool, kLegs> before = contacts.contact();
-      contacts.update(m, [&](int leg, double slip) { endPhase(leg, slip, int(k)); });
+      contacts.update(m, [&](int leg, double slip) { endPhase(leg, slip, std::max(phase_first[std::size_t(leg)], int(k) - 1)); });
       for (int leg = 0; leg < kLegs; ++leg)
         if (!before[std::size_t(leg)] && contacts.contact()[std::size_t(leg)]) phase_first[std::size_t(leg)] = int(k);
     }

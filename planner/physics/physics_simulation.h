@@ -55,7 +55,7 @@ struct SimulationRow {
 // One contact phase of one foot in the engine.
 struct StancePhase {
   int leg = 0;
-  int first_tick = 0, last_tick = 0;
+  int first_tick = 0, last_tick = 0;  // the first and last ticks with the foot in contact
   double slip_m = 0;  // the contact point's material slide over the ground
 };
 

@@ -91,6 +91,8 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
                                        const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward)
     : model_(model), config_(config), plan_(plan), mode_(mode), gains_(gains), joint_pd_(joint_pd), gravity_feedforward_(gravity_feedforward) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
+  if (gains.base_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0)
+    throw std::invalid_argument("stance tracking: smoothing and lift search must be >= 0 ticks, the load ramp >= 1");
   // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
   // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
   const int n = int(plan.ticks.size());

@@ -36,7 +36,7 @@ struct StanceTrackingGains {
   // lift-off over this many ticks, so that no foot lifts loaded or lands with a jolt.
   int load_ramp_ticks = 30;
   double friction_margin = 0.8;        // use this share of the config's friction coefficient
-  double min_normal_force_n = 10;      // a standing foot keeps at least this much load
+  double min_normal_force_n = 10;      // a fully loaded standing foot keeps at least this (scaled by its load share)
   // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
   // in which it already rises (above standing_height_m over the others' ground, up to
   // lift_search_ticks before the judge's lift at 20 mm).

@@ -3,11 +3,16 @@
 // its weight, and tracks a held pose without falling, with either tracking mode.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <Eigen/Eigenvalues>
+#include <filesystem>
+#include <fstream>
 
 #include "kinematics.h"
 #include "physics_simulation.h"
 #include "sampling.h"
+#include "simulation_io.h"
 #include "test_support.h"
 
 namespace lw {
@@ -171,6 +176,37 @@ TEST(PhysicsSimulation, RollingIsNotSlip) {
   // Lifting straight up slides nothing.
   b.feet_in_world.col(0) = Eigen::Vector3d(0, 0, 0.01);
   EXPECT_NEAR(contactPointSlide(a, b, 0, r), 0.0, 1e-12);
+}
+
+TEST(PhysicsSimulation, SimCsvRoundTrips) {
+  SimulationOptions options;
+  options.settle_seconds = 0.05;
+  const SimulationResult r = simulateTrajectory(test::robotModel(), test::robotConfig(), heldPose(nominal(), 20, 200.0), options);
+  const std::string path = (std::filesystem::temp_directory_path() / ("latentwalk-sim-" + std::to_string(getpid()) + ".csv")).string();
+  std::ofstream(path) << simulationCsv(r);
+  const std::vector<SimulationRow> rows = readSimulationCsv(path);
+  ASSERT_EQ(rows.size(), r.rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].tick, r.rows[k].tick);
+    EXPECT_LT((rows[k].measured.q - r.rows[k].measured.q).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_LT((rows[k].measured.base_in_world.matrix() - r.rows[k].measured.base_in_world.matrix()).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_LT((rows[k].mean_foot_force_in_world - r.rows[k].mean_foot_force_in_world).cwiseAbs().maxCoeff(), 1e-5);
+    EXPECT_EQ(rows[k].contact, r.rows[k].contact);
+    EXPECT_EQ(rows[k].plan_standing, r.rows[k].plan_standing);
+  }
+  // A damaged file is one clear error naming the file, line and column.
+  std::string text = simulationCsv(r);
+  text.replace(text.find('\n') + 1, 1, "x");
+  std::ofstream(path) << text;
+  try {
+    readSimulationCsv(path);
+    ADD_FAILURE() << "a damaged sim.csv was read";
+  } catch (const CsvError& e) {
+    EXPECT_NE(std::string(e.what()).find(":2: column 'tick'"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "tick,t\n0,0\n";
+  EXPECT_THROW(readSimulationCsv(path), CsvError);
+  std::filesystem::remove(path);
 }
 
 TEST(PhysicsSimulation, EngineNamesRoundTrip) {
