@@ -107,3 +107,14 @@ add_test(NAME StudioMonkey
 set_tests_properties(StudioMonkey PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 900)
 # The one-way arrows between planner's rooms (ARCHITECTURE.md), checked on the includes.
 add_test(NAME PlannerLayering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_layering.sh ${LATENTWALK_SOURCE_DIR})
+# The fuzz targets' seed corpora (tests/fuzz/corpus/<loader>/) replayed on every build by a
+# libFuzzer-free driver, each input whole and cut short: no loader may crash on them.
+foreach(target dataset model trajectory robot_config replay_script)
+  add_executable(fuzz_replay_${target} fuzz/fuzz_${target}.cpp fuzz/replay_main.cpp)
+  if(target STREQUAL "replay_script")
+    target_link_libraries(fuzz_replay_${target} PRIVATE latentwalk_studio_script latentwalk_warnings)
+  else()
+    target_link_libraries(fuzz_replay_${target} PRIVATE latentwalk_planner latentwalk_warnings)
+  endif()
+  add_test(NAME FuzzCorpus.${target} COMMAND fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+endforeach()

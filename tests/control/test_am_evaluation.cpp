@@ -135,10 +135,8 @@ TEST(AmEvaluation, LiftedPredictedFootIsDroppedAndTheOtherThreeStillCount) {
   // Body 6 cm back and right: the CoM is well inside the triangle RF, LH, RH. LF is 12 cm up.
   // A four-foot prediction should lose LF only (METHOD.md: a predicted foot counts if it is
   // within 20 mm of the others' plane) and then succeed on the remaining three.
-  // DISABLED: bug in am_evaluation.cpp groundedContacts(). Each grounded foot is measured
-  // against the plane through the other three, which includes the lifted LF, so RF, LH and RH
-  // are each ~0.12 m off "their" plane and are dropped too: the set becomes empty and
-  // success_predicted_contacts is false, whatever the CoM does.
+  // Regression: groundedContacts() once measured each foot against the plane through the other
+  // three, lifted LF included, so RF, LH and RH were dropped too and the set came out empty.
   const Snapshot lifted = shiftedPose({-0.06, -0.06, 0}, kWithoutLf, LF, 0.12);
   const auto traj = hold(features(lifted), 2);
   const EpisodeOutcome three = evaluateTrajectory(ctx(), traj, kWithoutLf, kWithoutLf);

@@ -1,9 +1,11 @@
 // The disturbance-rejection experiment on a small model: determinism, result shape, Table I, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "disturbance_rejection.h"
+#include "model_file.h"
 #include "test_support.h"
 
 namespace lw {
@@ -133,15 +135,43 @@ TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
   EXPECT_NE(table.find(std::to_string(kEpisodes) + " unstable test configurations, 40 ticks"), std::string::npos);
 }
 
-// DISABLED: disturbanceResults() (planner/src/disturbance_rejection.cpp) does not record the
-// number of ticks, but tableOneMarkdown() reads r["steps"] through the const operator[] of
-// nlohmann::json: for a missing key that is an assertion, and undefined behaviour with NDEBUG
-// (Release). Only app/cmd_evaluate.cpp, which adds "steps" itself, calls it safely. Either
-// disturbanceResults should store the step count or tableOneMarkdown should not require it.
+// Regression: disturbanceResults() once left out the number of ticks that tableOneMarkdown()
+// reads (a missing key through nlohmann::json's const operator[] is undefined behaviour); the
+// results now carry "steps" themselves.
 TEST(DisturbanceRejection, ResultsCanBePassedStraightToTableOne) {
   const nlohmann::json j = disturbanceResults(report(), test::robotConfig());
   ASSERT_TRUE(j.contains("steps"));  // checked first: calling tableOneMarkdown without it is UB
   EXPECT_NE(tableOneMarkdown(j).find("40 ticks"), std::string::npos);
+}
+
+// Table I with the shipped model on the small fixed dataset (its unstable test rows, 300 ticks):
+// latent-AM succeeds almost always (100 % at margin 0 and 91 % at 31 % on the full experiment),
+// input-AM far less (14 % and 0 %), the intervals apart. A model that cannot steer, or an
+// evaluation that counts every episode as a success, fails here.
+TEST(DisturbanceRejection, TableOneOutcomesWithTheShippedModel) {
+  const TrainedModel model = readModel(std::string(LATENTWALK_SOURCE_DIR) + "/assets/models/default.lwmodel", test::robotConfig().hash);
+  DisturbanceOptions o;
+  o.episodes = std::min(60, unstableTestRows());
+  o.kpca_landmarks = 100;
+  o.keep_trajectories = false;
+  ASSERT_GE(o.episodes, 40);
+  const DisturbanceReport r = runDisturbanceRejection(model, test::robotModel(), test::robotConfig(), test::smallDataset(), o);
+  auto successes = [](const MethodRun& run, int margin) {
+    int k = 0;
+    for (const EpisodeOutcome& e : run.outcomes) k += e.success_by_margin[std::size_t(margin)];
+    return k;
+  };
+  const int n = o.episodes;
+  const WilsonInterval latent0 = wilsonInterval(successes(r.latent_am, 0), n), input0 = wilsonInterval(successes(r.input_am, 0), n);
+  const WilsonInterval latent31 = wilsonInterval(successes(r.latent_am, 5), n), input31 = wilsonInterval(successes(r.input_am, 5), n);
+  EXPECT_GE(latent0.p, 0.9) << successes(r.latent_am, 0) << " of " << n;
+  EXPECT_GE(latent31.p, 0.7) << successes(r.latent_am, 5) << " of " << n;
+  EXPECT_LT(input0.hi, latent0.lo) << "input-AM " << input0.p << ", latent-AM " << latent0.p;
+  EXPECT_LT(input31.hi, latent31.lo) << "input-AM " << input31.p << ", latent-AM " << latent31.p;
+  // Latent-AM's steps stay under the 12 rad/s joint speed limit.
+  double fastest = 0;
+  for (const EpisodeOutcome& e : r.latent_am.outcomes) fastest = std::max(fastest, e.max_joint_velocity);
+  EXPECT_LT(fastest, 12.0);
 }
 
 }  // namespace lw

@@ -73,12 +73,9 @@ TEST(Wilson, HalfIsSymmetricAndAWiderZWidens) {
   EXPECT_GT(wide.hi, w.hi);
 }
 
-// DISABLED: bug in am_evaluation.cpp wilsonInterval(). At k = n the upper bound is
-// centre + half = (1 + z^2/2n)/d + (z^2/2n)/d, which rounds to 1 - 2^-53 for many n (10, 13, 25,
-// 30, ...): wilsonInterval(10, 10).hi = 0.9999999999999999 < p = 1. At k = 0, centre - half
-// rounds to a tiny positive number for n = 3, 6, 7, 12, ... so lo > p = 0. The interval then
-// does not contain its own p; clamping the bounds to [0, p] and [p, 1] (or computing lo at
-// k = 0 and hi at k = n exactly) would fix it.
+// Regression: at k = n the upper bound centre + half once rounded to 1 - 2^-53 for many n (10, 13,
+// 25, ...), and at k = 0 the lower bound to a tiny positive number, so the interval did not
+// contain its own p; the bounds are now clamped to [0, p] and [p, 1].
 TEST(Wilson, EndpointsContainP) {
   for (int n = 1; n <= 1000; ++n) {
     const WilsonInterval none = wilsonInterval(0, n), all = wilsonInterval(n, n);

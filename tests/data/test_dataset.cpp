@@ -191,8 +191,15 @@ TEST_F(DatasetFile, CsvExport) {
 }
 
 TEST(Dataset, WriteToMissingDirectoryThrowsAndLeavesNothing) {
-  EXPECT_ANY_THROW(writeDataset("/nonexistent_dir/x.lwds", small()));
-  EXPECT_FALSE(fs::exists("/nonexistent_dir/x.lwds"));
-  EXPECT_FALSE(fs::exists("/nonexistent_dir"));
+  // A "directory" that is a regular file: no write can succeed there, not even as root, and
+  // nothing is written outside the temporary directory.
+  const fs::path file = fs::temp_directory_path() / ("latentwalk-not-a-dir-" + std::to_string(getpid()));
+  std::ofstream(file) << "x";
+  const fs::path target = file / "x.lwds";
+  EXPECT_ANY_THROW(writeDataset(target.string(), small()));
+  EXPECT_TRUE(fs::is_regular_file(file));
+  std::error_code ec;
+  EXPECT_FALSE(fs::exists(target, ec));
+  fs::remove(file);
 }
 }  // namespace lw

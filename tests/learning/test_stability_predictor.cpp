@@ -1,6 +1,8 @@
 // StabilityPredictor (folded standardisation, float) against latent_model.h, single and batched.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "stability_predictor.h"
 #include "test_support.h"
 
@@ -72,13 +74,17 @@ TEST(StabilityPredictor, BatchEqualsSingleWhateverTheThreadCount) {
 TEST(StabilityPredictor, AgreesWithTheLabelsMostOfTheTime) {
   const Dataset& d = test::smallDataset();
   const StabilityPredictor predictor(test::smallModel());
-  int right = 0, n = 0;
+  int right = 0, n = 0, stable = 0;
   for (int i = 0; i < d.rows; ++i)
     if (d.isTest(i)) {
       right += (predictor.probability(d.features(i)) > 0.5f) == d.stable(i);
+      stable += d.stable(i);
       ++n;
     }
-  EXPECT_GT(double(right) / n, 0.7);
+  // Above the majority rate (about 79 % of the samples are stable) by a margin: a predictor
+  // that always answers "stable" fails.
+  const double majority = std::max(double(stable), double(n - stable)) / n;
+  EXPECT_GT(double(right) / n, majority + 0.05) << "majority rate " << majority;
 }
 
 }  // namespace lw

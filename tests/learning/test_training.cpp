@@ -1,6 +1,7 @@
 // Training on a small generated dataset: the loss falls, the same seed gives the same weights
 // whatever the thread count, and the model file round-trips bit-exactly and rejects bad files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -30,7 +31,8 @@ bool sameWeights(const nn::Mlp<float>& a, const nn::Mlp<float>& b) {
 }
 
 std::string tempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("latentwalk_test_" + name)).string();
+  // Unique per process: ctest runs the tests of this file in parallel processes.
+  return (std::filesystem::temp_directory_path() / ("latentwalk_test_" + std::to_string(getpid()) + "_" + name)).string();
 }
 }  // namespace
 
@@ -45,7 +47,16 @@ TEST(Training, LossFallsByHalfInThreeEpochs) {
   ASSERT_EQ(log.size(), 3u);
   EXPECT_LT(log.back().train.total, 0.5 * first_batch);
   EXPECT_LT(log.back().train.total, log.front().train.total);
-  EXPECT_GT(log.back().test.latent_stability_accuracy, 0.75);
+  // Above what always answering the majority label gets (about 79 % stable), by a margin, and a
+  // ranking far better than chance: a predictor that always says "stable" fails both.
+  int stable = 0, held_out = 0;
+  for (int i = 0; i < smallDataset().rows; ++i)
+    if (smallDataset().isTest(i)) stable += smallDataset().stable(i), ++held_out;
+  const double majority = std::max(double(stable), double(held_out - stable)) / held_out;
+  EXPECT_GT(log.back().test.latent_stability_accuracy, majority + 0.05) << "majority rate " << majority;
+  EXPECT_GT(log.back().test.latent_stability_auc, 0.9);
+  EXPECT_GT(log.back().test.classifier_stability_accuracy, majority + 0.05);
+  EXPECT_GT(log.back().test.classifier_stability_auc, 0.9);
 }
 
 TEST(Training, SameSeedSameWeightsWhateverTheThreadCount) {

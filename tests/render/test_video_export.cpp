@@ -1,6 +1,9 @@
 // Encoding a short MP4 with OpenCV and reading it back; cameras and bad sizes.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <unistd.h>
+
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -35,8 +38,12 @@ TEST(VideoExport, ShortMp4ReadsBackWithItsFramesAndSize) {
 }
 
 TEST(VideoExport, UnwritableDirectoryOrUnknownCodecThrowsAndLeavesNothing) {
-  EXPECT_THROW(render::VideoExport("/nonexistent_dir/x.mp4", 30, 64, 48), std::runtime_error);
-  const std::string path = (std::filesystem::temp_directory_path() / "latentwalk_badcodec.mp4").string();
+  // A "directory" that is a regular file: unwritable even as root, nothing written outside /tmp.
+  const auto file = std::filesystem::temp_directory_path() / ("latentwalk-not-a-dir-" + std::to_string(getpid()));
+  std::ofstream(file) << "x";
+  EXPECT_THROW(render::VideoExport((file / "x.mp4").string(), 30, 64, 48), std::runtime_error);
+  std::filesystem::remove(file);
+  const std::string path = (std::filesystem::temp_directory_path() / ("latentwalk_badcodec_" + std::to_string(getpid()) + ".mp4")).string();
   EXPECT_THROW(render::VideoExport(path, 30, 64, 48, "zzzz"), std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
