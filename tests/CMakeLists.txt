@@ -118,3 +118,8 @@ foreach(target dataset model trajectory robot_config replay_script)
   endif()
   add_test(NAME FuzzCorpus.${target} COMMAND fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
 endforeach()
+# The command line's error paths: exit 2 for a bad flag, 1 for a bad file, one error line, no
+# output left behind (issue "Tests").
+add_test(NAME Cli.ErrorPathsAndExitCodes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_errors.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-cli-errors)
+set_tests_properties(Cli.ErrorPathsAndExitCodes PROPERTIES TIMEOUT 300)

@@ -77,6 +77,7 @@ void handleKeys(StudioState& s, const StudioInput& in) {
         if (s.walk) s.show_walk = true, s.walk_playing = !s.walk_playing;
         break;
       case kKeyQuit: s.quit = true; break;
+      case kKeyRecover: startAm(s); break;
       default: break;
     }
   }

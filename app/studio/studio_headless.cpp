@@ -52,6 +52,7 @@ int studioKey(ScriptKey key) {
     case ScriptKey::Colouring: return kKeyColouring;
     case ScriptKey::Play: return kKeyPlay;
     case ScriptKey::Quit: return kKeyQuit;
+    case ScriptKey::Recover: return kKeyRecover;
   }
   return 0;
 }

@@ -10,6 +10,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <vector>
 #include <cstdio>
 
 #include "allocator_tuning.h"
@@ -32,7 +33,16 @@ constexpr KeyBinding kKeys[] = {{GLFW_KEY_H, lw::app::kKeyHelp},       {GLFW_KEY
                                 {GLFW_KEY_F12, lw::app::kKeyScreenshot}, {GLFW_KEY_P, lw::app::kKeyScreenshot},
                                 {GLFW_KEY_F9, lw::app::kKeyRecord},      {GLFW_KEY_R, lw::app::kKeyReset},
                                 {GLFW_KEY_I, lw::app::kKeyAmSpace},      {GLFW_KEY_C, lw::app::kKeyColouring},
-                                {GLFW_KEY_T, lw::app::kKeyPlay},         {GLFW_KEY_ESCAPE, lw::app::kKeyQuit}};
+                                {GLFW_KEY_T, lw::app::kKeyPlay},         {GLFW_KEY_ESCAPE, lw::app::kKeyQuit},
+                                {GLFW_KEY_SPACE, lw::app::kKeyRecover}};
+
+// Key presses as GLFW reports them, between two frames: a tap shorter than a frame is not lost
+// (polling glfwGetKey once a frame missed quick taps). Installed before Dear ImGui's callbacks,
+// which chain to it.
+std::vector<int> g_pressed_keys;
+void onKey(GLFWwindow*, int key, int, int action, int) {
+  if (action == GLFW_PRESS) g_pressed_keys.push_back(key);
+}
 
 int runWindow(lw::app::StudioOptions o) {
   using namespace lw::app;
@@ -59,10 +69,10 @@ int runWindow(lw::app::StudioOptions o) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   lw::widgets::applyStudioStyle();
+  glfwSetKeyCallback(window, onKey);
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   const std::string out = o.out.empty() ? "out/studio" : o.out;
-  bool key_was_down[sizeof kKeys / sizeof kKeys[0]] = {};
   auto last = std::chrono::steady_clock::now();
   const auto start = last;
   auto fps_window_start = last;
@@ -83,11 +93,10 @@ int runWindow(lw::app::StudioOptions o) {
     ImGui::NewFrame();
     input.wheel = ImGui::GetIO().MouseWheel;
     if (!ImGui::GetIO().WantTextInput)
-      for (std::size_t k = 0; k < sizeof kKeys / sizeof kKeys[0]; ++k) {
-        const bool down = glfwGetKey(window, kKeys[k].glfw_key) == GLFW_PRESS;
-        if (down && !key_was_down[k]) input.keys_pressed.push_back(kKeys[k].studio_key);
-        key_was_down[k] = down;
-      }
+      for (int pressed : g_pressed_keys)
+        for (const KeyBinding& binding : kKeys)
+          if (binding.glfw_key == pressed) input.keys_pressed.push_back(binding.studio_key);
+    g_pressed_keys.clear();
     if (o.auto_perturb && !s.dragging) {
       if (s.am) next_perturb = s.clock + kAutoPerturbPauseS;
       else if (s.clock >= next_perturb) {

@@ -34,7 +34,7 @@ screenshot frame-4-recovered.png
 record stop
 )";
 
-constexpr std::array<std::pair<std::string_view, ScriptKey>, 10> kKeyNames{{{"H", ScriptKey::Help},
+constexpr std::array<std::pair<std::string_view, ScriptKey>, 11> kKeyNames{{{"H", ScriptKey::Help},
                                                                            {"F1", ScriptKey::Help},
                                                                            {"F12", ScriptKey::Screenshot},
                                                                            {"P", ScriptKey::Screenshot},
@@ -43,6 +43,7 @@ constexpr std::array<std::pair<std::string_view, ScriptKey>, 10> kKeyNames{{{"H"
                                                                            {"I", ScriptKey::AmSpace},
                                                                            {"C", ScriptKey::Colouring},
                                                                            {"T", ScriptKey::Play},
+                                                                           {"Space", ScriptKey::Recover},
                                                                            {"Esc", ScriptKey::Quit}}};
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }

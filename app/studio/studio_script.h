@@ -11,7 +11,7 @@
 //   wheel STEPS                   turn the wheel, one frame
 //   drag X0 Y0 X1 Y1 [FRAMES]     press at (X0, Y0), move to (X1, Y1) in FRAMES frames (10)
 //   drag-body-m DX DY [FRAMES]    the same from the robot's base to base + (DX, DY) m in the world
-//   key NAME                      press H F1 F12 P F9 R I C T or Esc, one frame
+//   key NAME                      press H F1 F12 P F9 R I C T Space or Esc, one frame
 //   wait-am [FRAMES]              draw frames while AM runs, at most FRAMES (600)
 //   record start|stop             start / stop the video recording
 //   pose STANCE [N]               reset to the Nth (0) stable test pose of a stance, one frame
@@ -38,7 +38,7 @@ struct ReplayScriptError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ScriptKey { Help, Screenshot, Record, Reset, AmSpace, Colouring, Play, Quit };
+enum class ScriptKey { Help, Screenshot, Record, Reset, AmSpace, Colouring, Play, Quit, Recover };
 
 namespace script {
 struct Wait { int frames; };

@@ -58,7 +58,7 @@ struct StudioInput {
   double dt = 1.0 / 30.0;         // s of wall time since the last frame
 };
 
-enum StudioKey : int { kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit };
+enum StudioKey : int { kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit, kKeyRecover };
 
 struct StudioState {
   StudioOptions options;

@@ -121,7 +121,7 @@ TEST(StudioScript, ErrorNamesOriginLineUsageAndProblem) {
   EXPECT_EQ(errorOf("jump 3"),
             "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot)");
   // The first bad line is reported, not a later one.
-  EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T Esc)");
+  EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T Space Esc)");
 }
 
 TEST(StudioScript, CountsOutOfRangeAreRejected) {

@@ -5,11 +5,13 @@ namespace lw::widgets {
 bool helpOverlay(const std::vector<Shortcut>& shortcuts, ImVec2 display) {
   bool open = true;
   ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(460, 0));
   ImGui::SetNextWindowBgAlpha(0.96f);
-  ImGui::Begin("Shortcuts", &open, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize);
-  if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_RowBg)) {
-    ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, 150);
+  // Sized to its text (a fixed 460 px clipped the longest line at 1280 x 720).
+  ImGui::Begin("Shortcuts", &open,
+               ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize);
+  if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+    ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed);
+    ImGui::TableSetupColumn("action", ImGuiTableColumnFlags_WidthFixed);
     for (const Shortcut& s : shortcuts) {
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
