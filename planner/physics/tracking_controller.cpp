@@ -14,12 +14,6 @@
 
 namespace lw {
 namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // The rotation vector taking `from` to `to` (world frame): log(to * from^T).
 Eigen::Vector3d rotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from) {
   const Eigen::AngleAxisd aa(to * from.transpose());
@@ -99,9 +93,14 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
   standing_.resize(std::size_t(n));
   std::vector<std::array<double, kLegs>>& height = plan_height_;
   height.assign(std::size_t(n), {});
+  if (gravity_feedforward)
+    for (const TrajectoryTick& tick : plan.ticks)
+      gravity_feedforward_per_tick_.push_back(
+          gravityFeedforwardTorques(model, config, tick.state.q, tick.state.base_orientation_in_world, tick.state.contact));
+  plan_feet_.resize(std::size_t(n));
   for (int k = 0; k < n; ++k) {
     const Snapshot& s = plan.ticks[std::size_t(k)].state;
-    FootPositions feet;
+    FootPositions& feet = plan_feet_[std::size_t(k)];
     forwardKinematics(model, s.q, feet);
     const Eigen::Vector3d gravity = s.gravity_force_in_base.squaredNorm() > 0 ? s.gravity_force_in_base : Eigen::Vector3d(0, 0, -1);
     height[std::size_t(k)] = footHeightsAboveGround(feet, gravity);
@@ -134,13 +133,10 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
   // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
   // its own world, the engine's ground stays at z = 0, so the reference height is the plan's
   // height above its own ground.
-  std::vector<double>& ground = plan_ground_;
-  ground.assign(std::size_t(n), 0.0);
+  std::vector<double> ground(static_cast<std::size_t>(n), 0.0);
   for (int k = 0; k < n; ++k) {
-    const Snapshot& s = plan.ticks[std::size_t(k)].state;
-    FootPositions feet;
-    forwardKinematics(model, s.q, feet);
-    const Eigen::Isometry3d base = planBaseRaw(s);
+    const FootPositions& feet = plan_feet_[std::size_t(k)];
+    const Eigen::Isometry3d base = planBaseRaw(plan.ticks[std::size_t(k)].state);
     double sum = 0;
     int count = 0;
     for (int leg = 0; leg < kLegs; ++leg)
@@ -199,8 +195,7 @@ JointVector TrackingController::referenceAt(int k) {
   const Snapshot& s = plan_.ticks[std::size_t(k)].state;
   JointVector q = s.q;
   const Eigen::Isometry3d plan_base = planBaseRaw(s);
-  FootPositions plan_feet;
-  forwardKinematics(model_, s.q, plan_feet);
+  const FootPositions& plan_feet = plan_feet_[std::size_t(k)];
   std::array<Eigen::Vector3d, kLegs> target{};
   std::array<bool, kLegs> has_target{};
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -229,7 +224,7 @@ JointVector TrackingController::referenceAt(int k) {
       has_target[std::size_t(leg)] = true;
     }
   }
-  base_reference_ = baseReference(k, plan_feet);
+  base_reference_ = baseReference(k);
   const Eigen::Isometry3d base_inverse = base_reference_.inverse();
   for (int leg = 0; leg < kLegs; ++leg)
     if (has_target[std::size_t(leg)])
@@ -237,7 +232,7 @@ JointVector TrackingController::referenceAt(int k) {
   return q;
 }
 
-Eigen::Isometry3d TrackingController::baseReference(int k, const FootPositions& plan_feet_in_base) const {
+Eigen::Isometry3d TrackingController::baseReference(int k) const {
   const Snapshot& s = plan_.ticks[std::size_t(k)].state;
   // Attitude: roll and pitch from the plan's decoded gravity direction (smooth, unlike the
   // rigid fit's), heading from the smoothed rigid fit.
@@ -250,7 +245,6 @@ Eigen::Isometry3d TrackingController::baseReference(int k, const FootPositions& 
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
   base.translation() = smoothed_base_[std::size_t(k)].translation() + reference_offset_;
   if (!gains_.attitude_from_gravity) base.linear() = smoothed_base_[std::size_t(k)].linear();
-  (void)plan_feet_in_base;
   return base;
 }
 
@@ -261,7 +255,6 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   std::vector<int> standing;
   for (int leg = 0; leg < kLegs; ++leg)
     if (planStanding(k, leg)) standing.push_back(leg);
-  desired_force_.setZero();
   const PoseKinematics kinematics(model_, q);
   if (standing.empty()) return contactFeedforwardTorques(model_, config_, kinematics, rotation, ContactForces::Zero());
 
@@ -289,7 +282,7 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
     const int leg = standing[std::size_t(i)];
     const Eigen::Vector3d r = m.base_in_world * Eigen::Vector3d(feet.col(leg)) - com;
     G.block<3, 3>(0, 3 * i).setIdentity();
-    G.block<3, 3>(3, 3 * i) = skew(r);
+    G.block<3, 3>(3, 3 * i) = crossProductMatrix(r);
     const double w = std::max(1e-3, load_share_[std::size_t(k)][std::size_t(leg)]);
     share.segment<3>(3 * i).setConstant(w);
     f0.segment<3>(3 * i) = w * (plan_rotation * s.lambda_in_base.col(leg));
@@ -308,7 +301,6 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
     fi.z() = std::max(fi.z(), gains_.min_normal_force_n * load_share_[std::size_t(k)][std::size_t(leg)]);
     const double tangential = fi.head<2>().norm();
     if (tangential > mu * fi.z()) fi.head<2>() *= mu * fi.z() / tangential;
-    desired_force_.col(leg) = fi;
     forces_in_base.col(leg) = rotation.transpose() * fi;
   }
   return contactFeedforwardTorques(model_, config_, kinematics, rotation, forces_in_base);
@@ -324,9 +316,8 @@ JointVector TrackingController::torques(int k, double alpha, const MeasuredState
     const JointVector q_target = a.q + alpha * (b.q - a.q), qd_target = k > 0 ? JointVector((b.q - a.q) / span) : JointVector::Zero();
     JointVector ff = JointVector::Zero();
     if (gravity_feedforward_) {
-      const JointVector ff_a = gravityFeedforwardTorques(model_, config_, a.q, a.base_orientation_in_world, a.contact);
-      const JointVector ff_b = k > 0 ? gravityFeedforwardTorques(model_, config_, b.q, b.base_orientation_in_world, b.contact) : ff_a;
-      ff = ff_a + alpha * (ff_b - ff_a);
+      const JointVector& ff_a = gravity_feedforward_per_tick_[std::size_t(from)];
+      ff = ff_a + alpha * (gravity_feedforward_per_tick_[std::size_t(k)] - ff_a);
     }
     return joint_pd_.kp_nm_per_rad * (q_target - m.q) + joint_pd_.kd_nm_s_per_rad * (qd_target - m.qd) + ff;
   }

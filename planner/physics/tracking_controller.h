@@ -1,6 +1,7 @@
 // Tracking a planned walk on a physics engine as legged robots are tracked (the Physics issue):
 //  - a kinematically consistent reference: each standing foot stays where it touched down in
-//    the engine, the base follows the plan's rigid fit (offset to where the engine started),
+//    the engine, the base follows the plan's rigid fit (smoothed, its height over the plan's own
+//    ground, offset to where the engine started),
 //    standing legs' joints come from inverse kinematics of the anchored feet seen from that
 //    base, swing legs follow the decoded plan;
 //  - feed-forward torques from contact forces, tau = g(q) - J^T f (f: the plan's own lambda
@@ -61,12 +62,10 @@ class TrackingController {
   bool planStanding(int k, int leg) const { return standing_[std::size_t(k)][std::size_t(leg)]; }
   // The plan's base pose at tick k in the engine's world (offset to the engine's start).
   Eigen::Isometry3d planBase(int k) const;
-  // The last step's desired contact forces on the standing feet, world frame.
-  const FootPositions& desiredForces() const { return desired_force_; }
 
  private:
   JointVector referenceAt(int k);
-  Eigen::Isometry3d baseReference(int k, const FootPositions& plan_feet_in_base) const;
+  Eigen::Isometry3d baseReference(int k) const;
   JointVector feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
                           const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k);
 
@@ -79,7 +78,8 @@ class TrackingController {
   bool gravity_feedforward_;
   std::vector<std::array<bool, kLegs>> standing_;
   std::vector<std::array<double, kLegs>> plan_height_;  // each plan foot over the ground of the others
-  std::vector<double> plan_ground_;  // the plan's ground height under its standing feet, per tick
+  std::vector<FootPositions> plan_feet_;  // the plan's feet per tick, base frame
+  std::vector<JointVector> gravity_feedforward_per_tick_;  // JointPd with gravity feed-forward only
   std::vector<Eigen::Isometry3d> smoothed_base_;  // the plan's base pose per tick, smoothed
   std::vector<std::array<double, kLegs>> load_share_;  // 0..1 per standing foot (the ramps), 0 in the air
   Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();       // plan base -> engine world
@@ -91,7 +91,6 @@ class TrackingController {
   int reference_tick_ = -1;
   JointVector reference_ = JointVector::Zero(), previous_reference_ = JointVector::Zero();
   Eigen::Isometry3d base_reference_ = Eigen::Isometry3d::Identity(), previous_base_reference_ = Eigen::Isometry3d::Identity();
-  FootPositions desired_force_ = FootPositions::Zero();
   const MeasuredState* last_measured_ = nullptr;
 };
 

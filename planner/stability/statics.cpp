@@ -3,13 +3,11 @@
 #include <Eigen/Dense>
 
 namespace lw {
-namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+Eigen::Matrix3d crossProductMatrix(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
   s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return s;
 }
-}  // namespace
 
 ContactForces minimumNormContactForces(const FootPositions& feet_in_base, const ContactSet& contact,
                                        const Eigen::Vector3d& com_in_base, const Eigen::Vector3d& gravity_force_in_base) {
@@ -22,7 +20,7 @@ ContactForces minimumNormContactForces(const FootPositions& feet_in_base, const 
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kLegs> grasp(6, 3 * n);
   for (int i = 0; i < n; ++i) {
     grasp.block<3, 3>(0, 3 * i).setIdentity();
-    grasp.block<3, 3>(3, 3 * i) = skew(feet_in_base.col(legs[i]) - com_in_base);
+    grasp.block<3, 3>(3, 3 * i) = crossProductMatrix(feet_in_base.col(legs[i]) - com_in_base);
   }
   Eigen::Matrix<double, 6, 1> wrench;
   wrench << -gravity_force_in_base, Eigen::Vector3d::Zero();

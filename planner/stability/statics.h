@@ -5,6 +5,9 @@
 
 namespace lw {
 
+// The matrix of v x (): crossProductMatrix(v) * w == v.cross(w).
+Eigen::Matrix3d crossProductMatrix(const Eigen::Vector3d& v);
+
 // Forces exerted by the ground on each contact foot (zero columns for feet not in contact)
 // that balance the gravity wrench about the CoM with the least sum of squared forces.
 ContactForces minimumNormContactForces(const FootPositions& feet_in_base, const ContactSet& contact,

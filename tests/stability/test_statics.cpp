@@ -100,4 +100,10 @@ TEST(Statics, TorquesAreMinusJacobianTransposeForces) {
     EXPECT_NEAR(f.col(leg).dot(jac[leg] * dq), -tau.segment<3>(3 * leg).dot(dq), 1e-9);
   }
 }
+TEST(Statics, CrossProductMatrixIsTheCrossProduct) {
+  const Eigen::Vector3d v(0.3, -1.2, 2.5), w(-0.7, 0.4, 1.1);
+  EXPECT_LT((crossProductMatrix(v) * w - v.cross(w)).norm(), 1e-15);
+  EXPECT_LT((crossProductMatrix(v) + crossProductMatrix(v).transpose()).norm(), 1e-15);
+}
+
 }  // namespace lw
