@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # LatentWalk set-up on Debian 12: installs the missing Debian packages, configures and builds,
 # then runs the main job (default) or the test suite (`./setup.sh test`).
-#   ./setup.sh          build, then the whole tool on the default model (assets/models/default.lwmodel):
+#   ./setup.sh          build, then the whole tool on the default model (assets/models/anymal_c.lwmodel):
 #                       generate the dataset, the disturbance-rejection experiment (Table I and
 #                       figures), a planned walk, its Bullet check, a rendered video, and the studio
 #                       (a window when $DISPLAY is set, otherwise its headless demo); outputs in out/
@@ -33,7 +33,7 @@ case "$mode" in
     lw=./build/latentwalk
     echo "== 1/6 dataset (paper IV-A)"
     $lw generate --threads "$jobs" --out out/dataset.lwds
-    echo "== 2/6 disturbance rejection with the default model assets/models/default.lwmodel (paper IV-C)"
+    echo "== 2/6 disturbance rejection with the default model assets/models/anymal_c.lwmodel (paper IV-C)"
     $lw evaluate --data out/dataset.lwds --out out/evaluate --save-trajectories 3 --threads "$jobs"
     echo "== 3/6 walk planned in latent space (paper IV-D)"
     $lw walk --out out/walk --threads "$jobs"

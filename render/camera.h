@@ -24,7 +24,13 @@ struct OrbitCamera {
 };
 
 const std::vector<std::string>& cameraPresetNames();
-// Throws std::invalid_argument naming the presets for an unknown name.
-OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target = Eigen::Vector3d(0, 0, 0.3));
+// Throws std::invalid_argument naming the presets for an unknown name. `scale` multiplies
+// the preset's distance (framingScale of the robot).
+OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target = Eigen::Vector3d(0, 0, 0.3), double scale = 1.0);
+
+// How large the robot is against ANYmal C, whose framing the presets were made for: its
+// nominal fore-aft foot spread plus its highest body (0.36 + 0.56 m on ANYmal C). Camera
+// distances and the height looked at scale with it.
+double framingScale(double nominal_foot_x, double max_body_height);
 
 }  // namespace lw::render

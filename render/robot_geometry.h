@@ -36,8 +36,9 @@ struct RobotGeometry {
   std::vector<MeshData> meshes;
   std::vector<TextureData> textures;
   std::vector<VisualInstance> visuals;
-  bool fallback = false;
-  std::string notice;  // why the fallback is shown (empty with the full meshes)
+  bool fallback = false;  // the whole robot drawn with collision primitives
+  // Why the fallback is shown, or which bodies lack a mesh (empty with the full meshes).
+  std::string notice;
   std::size_t vertexCount() const;
   std::size_t triangleCount() const;
 };
@@ -50,7 +51,8 @@ MeshData sphereMesh(int rings = 12, int segments = 24);
 
 // The URDF collision primitives as visuals (also the robot's shadow casters).
 RobotGeometry primitiveGeometry(const lw::RobotModel& model);
-// The full meshes; falls back to primitiveGeometry() with a notice when any mesh fails.
+// The full meshes; a body whose mesh file is absent gets its collision primitives (and a
+// notice names it); falls back to primitiveGeometry() with a notice when a mesh fails to load.
 RobotGeometry loadRobotGeometry(const lw::RobotModel& model, int threads = 2);
 
 }  // namespace lw::render

@@ -7,6 +7,7 @@ set(LATENTWALK_TEST_SOURCES
   robot/test_inverse_kinematics.cpp
   robot/test_kinematics.cpp
   robot/test_rigid_fit.cpp
+  robot/test_any_quadruped.cpp
   robot/test_robot_config.cpp
   robot/test_robot_model.cpp
   robot/test_self_collision.cpp

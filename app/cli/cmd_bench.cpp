@@ -70,7 +70,7 @@ void runBench(const BenchOptions& o) {
     p.gravity_force_in_base = s.gravity_force_in_base;
     p.ground_normal_in_base = -s.gravity_force_in_base.normalized();
     p.friction_coefficient = robot.config.friction_coefficient;
-    p.torque_limit_nm = robot.config.torque_limit_nm;
+    p.torque_limit_nm = torqueLimits(robot.config);
     return p;
   };
   std::vector<Timing> timings;
@@ -117,15 +117,17 @@ void runBench(const BenchOptions& o) {
   }, ""));
   timings.push_back(timeIt("one dataset sample (with rejections)", std::max(20, o.repeats / 4), 20, [&](int i) {
     Rng r(std::uint64_t(i) + 99);
-    for (;;)
-      if (auto s = drawSnapshot(ctx, r.index(kStances), r)) {
+    const int stance = r.index(kStances);
+    for (int draw = 0; draw < 2000; ++draw)  // bounded as in generate: a robot config that rejects everything must not hang
+      if (auto s = drawSnapshot(ctx, stance, r)) {
         g_sink = g_sink + s->q[0];
-        break;
+        return;
       }
+    throw std::runtime_error("stance " + std::to_string(stance) + ": no valid pose in 2000 draws (run `latentwalk generate` for the reasons)");
   }, "88,000 in <= 60 s on 2 threads"));
 
   // The paper's timing claim (IV-C): the learned predictor against the analytical check.
-  const TrainedModel trained = loadModel(o.model, robot.config.hash);
+  const TrainedModel trained = loadModel(o.model, robot.config);
   const StabilityPredictor predictor(trained);
   Eigen::MatrixXd batch(kFeatureDim, 1000);
   for (int c = 0; c < 1000; ++c) batch.col(c) = features(pick(c));

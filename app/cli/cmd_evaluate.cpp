@@ -91,7 +91,7 @@ Trajectory episodeTrajectory(const RobotModel& model, const RobotConfig& config,
 
 void runEvaluate(const EvaluateOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
-  const TrainedModel model = loadModel(o.model, robot.config.hash);
+  const TrainedModel model = loadModel(o.model, robot.config);
   const Dataset data = readDataset(o.data);
   if (data.config_hash != robot.config.hash)
     throw DatasetError("'" + o.data + "' was generated for another robot config; regenerate it with `latentwalk generate`");
@@ -108,14 +108,14 @@ void runEvaluate(const EvaluateOptions& o) {
   d.input_am = d.am;
   d.input_am.step = o.input_step;
   std::printf("Evaluating %s on %d unstable test configurations of %s (%d ticks, %s steps of %.3g, stop at p > %.4g)\n",
-              o.model.resolved().c_str(), o.episodes, o.data.c_str(), o.steps, o.optimiser.c_str(), o.step, o.stop);
+              o.model.resolved(robot.config).c_str(), o.episodes, o.data.c_str(), o.steps, o.optimiser.c_str(), o.step, o.stop);
   std::fflush(stdout);
   const auto start = std::chrono::steady_clock::now();
   DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d, [](const std::string& stage) {
     std::fprintf(stderr, "  %s ...\n", stage.c_str());
   });
   nlohmann::json results = disturbanceResults(report, robot.config);
-  results["model"] = o.model.resolved();
+  results["model"] = o.model.resolved(robot.config);
   results["dataset"] = o.data;
   results["episodes"] = o.episodes;
   results["steps"] = o.steps;

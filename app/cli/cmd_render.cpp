@@ -52,8 +52,10 @@ std::string engineOfSimulation(const std::string& sim_csv) {
 
 void runRender(const RenderOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
-  LoadedRobot robot = loadRobot(o.robot);
   render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
+  LoadedRobot robot = loadRobot(o.robot);
+  const double framing = render::framingScale(robot.config.nominal_foot_x, robot.config.body_height_range[1]);
+  camera.distance *= framing;
   Trajectory traj;
   std::vector<SimulationRow> sim_rows;
   const std::string engine = o.simulation.empty() ? "" : engineOfSimulation(o.simulation);
@@ -80,7 +82,7 @@ void runRender(const RenderOptions& o) {
   const auto t_load = std::chrono::steady_clock::now();
   const render::RobotGeometry geometry = o.primitives ? render::primitiveGeometry(robot.model) : render::loadRobotGeometry(robot.model);
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
-  if (geometry.fallback && !o.primitives) std::fprintf(stderr, "latentwalk: notice: %s\n", geometry.notice.c_str());
+  if (!geometry.notice.empty() && !o.primitives) std::fprintf(stderr, "latentwalk: notice: %s\n", geometry.notice.c_str());
   render::Renderer renderer(geometry, render::primitiveGeometry(robot.model), render::defaultShaderDirectory());
   std::printf("Robot: %zu visuals, %zu triangles, %zu textures, loaded in %.2f s%s\n", geometry.visuals.size(),
               geometry.triangleCount(), geometry.textures.size(), load_seconds, geometry.fallback ? " (primitive fallback)" : "");
@@ -96,8 +98,8 @@ void runRender(const RenderOptions& o) {
     render::Scene scene = render::sceneFromSnapshot(robot.model, tick.state, scene_options);
     trail.push_back(Eigen::Vector3d(scene.overlays.com.x(), scene.overlays.com.y(), 0.004));
     scene.overlays.trail = trail;
-    if (o.follow) camera.target = Eigen::Vector3d(tick.state.base_position_in_world.x(), tick.state.base_position_in_world.y(), 0.3);
-    else camera.target = Eigen::Vector3d(start.x(), start.y(), 0.3);
+    if (o.follow) camera.target = Eigen::Vector3d(tick.state.base_position_in_world.x(), tick.state.base_position_in_world.y(), 0.3 * framing);
+    else camera.target = Eigen::Vector3d(start.x(), start.y(), 0.3 * framing);
     renderer.draw(scene, camera, 0, 0, o.width, o.height);
     cv::Mat img = context.readBgr();
     if (!o.simulation.empty()) {
@@ -115,9 +117,9 @@ void runRender(const RenderOptions& o) {
                     tick.state.stable ? "stable" : "unstable");
       drawCaption(img, caption, 0);
     } else {
-      drawCaption(img, "ANYmal C, nominal stance", 0);
+      drawCaption(img, robot.config.display_name + ", nominal stance", 0);
     }
-    if (geometry.fallback) drawCaption(img, "notice: " + geometry.notice, 1, cv::Scalar(0, 0, 190));
+    if (!geometry.notice.empty()) drawCaption(img, "notice: " + geometry.notice, 1, cv::Scalar(0, 0, 190));
     return img;
   };
 

@@ -23,6 +23,8 @@ struct SimulateCliOptions {
   bool feedforward = false;
   std::string engine = "bullet";
   std::string tracking = "stance";
+  // Joint gains given on the command line (< 0: the robot config's tracking gains).
+  double kp = -1, kd = -1, standing_kp = -1, standing_kd = -1;
 };
 
 nlohmann::json simJson(const SimulationResult& r, const SimulateCliOptions& o, const RobotConfig& config) {
@@ -66,7 +68,8 @@ nlohmann::json simJson(const SimulationResult& r, const SimulateCliOptions& o, c
   j["contact_on_n"] = o.sim.contact_on_n;
   j["contact_off_n"] = o.sim.contact_off_n;
   j["friction_coefficient"] = config.friction_coefficient;
-  j["torque_limit_nm"] = config.torque_limit_nm;
+  j["torque_limits_nm"] = config.torque_limits_nm;
+  j["robot"] = config.name;
   return j;
 }
 
@@ -76,7 +79,12 @@ void runSimulate(SimulateCliOptions& o) {
   o.sim.gravity_feedforward = o.feedforward;
   o.sim.engine = *engineFromName(o.engine);
   o.sim.tracking = o.tracking == "joint" ? TrackingMode::JointPd : TrackingMode::Stance;
-  if (o.sim.tracking == TrackingMode::Stance) o.sim.stance.joint = o.sim.gains;
+  applyTrackingConfig(o.sim, robot.config.tracking);
+  if (o.kp >= 0) o.sim.gains.kp_nm_per_rad = o.kp;
+  if (o.kd >= 0) o.sim.gains.kd_nm_s_per_rad = o.kd;
+  if (o.standing_kp >= 0) o.sim.stance.standing_joint.kp_nm_per_rad = o.standing_kp;
+  if (o.standing_kd >= 0) o.sim.stance.standing_joint.kd_nm_s_per_rad = o.standing_kd;
+  o.sim.stance.joint = o.sim.gains;
   ensureDirectory(o.out);
   std::printf("Simulating %s in %s: %zu ticks, dt %.4g s, %s tracking (Kp %.4g, Kd %.4g), settle %.3g s\n", o.trajectory.c_str(),
               o.engine.c_str(), trajectory.ticks.size(), o.sim.dt_s, o.tracking == "joint" ? "joint-PD" : "stance-aware",
@@ -105,8 +113,9 @@ void addSimulateCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("simulate", "Track a trajectory file in physics (Bullet or MuJoCo)");
   cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV (from evaluate --save-trajectories or walk)")->required();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
-  cmd->add_option("--kp", o->sim.gains.kp_nm_per_rad, "Joint PD stiffness, N m / rad")->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--kd", o->sim.gains.kd_nm_s_per_rad, "Joint PD damping, N m s / rad")->capture_default_str()->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--kp", o->kp, "Joint PD stiffness, N m / rad (default: the robot config's tracking.swing_kp; ANYmal C 2000)")
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--kd", o->kd, "Joint PD damping, N m s / rad (default: tracking.swing_kd; ANYmal C 20)")->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--dt", o->sim.dt_s, "Physics time step, s")->capture_default_str()->check(CLI::Range(1e-5, 0.05));
   cmd->add_option("--settle", o->sim.settle_seconds, "Seconds standing on the first pose before tracking")
       ->capture_default_str()->check(CLI::Range(0.0, 60.0));
@@ -123,10 +132,10 @@ void addSimulateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1e5));
   cmd->add_option("--attitude-kd", o->sim.stance.base_attitude_kd, "stance tracking: base angular velocity feedback, 1/s")
       ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  cmd->add_option("--standing-kp", o->sim.stance.standing_joint.kp_nm_per_rad, "stance tracking: joint PD of standing legs, N m / rad")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--standing-kd", o->sim.stance.standing_joint.kd_nm_s_per_rad, "stance tracking: joint PD of standing legs, N m s / rad")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--standing-kp", o->standing_kp, "stance tracking: joint PD of standing legs, N m / rad (default: tracking.standing_kp; ANYmal C 300)")
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--standing-kd", o->standing_kd, "stance tracking: joint PD of standing legs, N m s / rad (default: tracking.standing_kd; ANYmal C 8)")
+      ->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--base-smoothing", o->sim.stance.base_smoothing_ticks, "stance tracking: ticks either side of the plan's base average")
       ->capture_default_str()->check(CLI::Range(0, 400));
   cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")

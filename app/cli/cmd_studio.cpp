@@ -85,7 +85,7 @@ void addStudioCommand(CLI::App& app) {
     if (o->frames > 0) add("--frames", std::to_string(o->frames));
     if (o->primitives) forward.push_back("--primitives");
     if (o->auto_perturb) forward.push_back("--auto-perturb");
-    add("--robot", o->robot.robot_dir);
+    add("--robot", o->robot.robot);
     add("--config", o->robot.config_path);
     runStudio(*o, forward);
   });

@@ -29,10 +29,12 @@ struct WalkCliOptions {
 
 void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
-  const TrainedModel model = loadModel(o.model, robot.config.hash);
+  const TrainedModel model = loadModel(o.model, robot.config);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
   if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = o.walk.footprint_weight = o.walk.sway_weight = 0;
   o.walk.step_length = robot.config.step_length;
+  if (o.walk.clearance < 0)
+    o.walk.clearance = 0.5 * *std::max_element(robot.config.swing_heights.begin(), robot.config.swing_heights.end());
   o.walk.nominal_foot_x = robot.config.nominal_foot_x;
   ensureDirectory(o.out);
   SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
@@ -40,7 +42,7 @@ void runWalk(WalkCliOptions& o) {
   const auto nominal = stanceSnapshot(ctx, 0);
   if (!nominal) throw std::runtime_error("the standing pose of stance 0 is not reachable with this robot config");
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
-              o.walk.iterations, o.model.resolved().c_str());
+              o.walk.iterations, o.model.resolved(robot.config).c_str());
   std::fflush(stdout);
   ProgressBar bar("walk", long(o.walk.windows) * o.walk.iterations, "iterations");
   const WalkPlan plan = planWalk(model, robot.model, features(*nominal), o.walk,
@@ -75,7 +77,7 @@ void runWalk(WalkCliOptions& o) {
   m["loss_terms"] = nlohmann::json::parse(lossTermsJson(plan));
   m["windows"] = o.walk.windows;
   m["ticks"] = plan.ticks.size();
-  m["model"] = o.model.resolved();
+  m["model"] = o.model.resolved(robot.config);
   writeFileAtomically(o.out + "/metrics.json", [&](std::ostream& s) { s << m.dump(2) << '\n'; }, false);
   std::printf("Stances visited (decoded geometry): ");
   for (int s : g.stances_visited) std::printf("%d ", s);
@@ -112,7 +114,9 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
   addWeight("--sway-weight", o->walk.sway_weight, "Weight on the base's acceleration over the ground");
   addWeight("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid");
-  cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m")->capture_default_str()->check(CLI::Range(0.0, 0.5));
+  o->walk.clearance = -1;  // from the robot config unless given
+  cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m (default: half the robot config's highest swing height; ANYmal C 0.06)")
+      ->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));

@@ -20,8 +20,11 @@ void methodDistributionFigure(const DisturbanceReport& r, const RobotConfig& con
     ++category;
   }
   if (!acceleration) {
-    fig.horizontalLine(config.velocity_limit_paper, {200, 0, 0}, "12 rad/s limit (paper)");
-    fig.horizontalLine(config.velocity_limit_urdf, {120, 120, 120}, "7.5 rad/s limit (URDF)");
+    char paper[64], urdf[64];
+    std::snprintf(paper, sizeof paper, "%g rad/s limit (feasibility)", config.velocity_limit_paper);
+    std::snprintf(urdf, sizeof urdf, "%g rad/s limit (URDF)", config.velocity_limit_urdf);
+    fig.horizontalLine(config.velocity_limit_paper, {200, 0, 0}, paper);
+    if (config.velocity_limit_urdf != config.velocity_limit_paper) fig.horizontalLine(config.velocity_limit_urdf, {120, 120, 120}, urdf);
   }
   fig.save(path);
 }

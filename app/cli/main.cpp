@@ -9,7 +9,7 @@
 
 int main(int argc, char** argv) {
   lw::app::keepFreedMemoryForReuse();
-  CLI::App app{"LatentWalk: latent-space control with semantic constraints for ANYmal C (Mitchell et al., IROS 2020)",
+  CLI::App app{"LatentWalk: latent-space control with semantic constraints for quadrupeds (Mitchell et al., IROS 2020); ANYmal C, ANYmal B, Go1 or yours (docs/robots.md)",
                "latentwalk"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "latentwalk 0.1.0");

@@ -5,15 +5,17 @@
 #include <string>
 
 #include "model_file.h"
+#include "robot_config.h"
 
 namespace lw::app {
 
 struct ModelOptions {
-  std::string path;  // empty: assets/models/default.lwmodel
+  std::string path;  // empty: the robot's shipped model, assets/models/<robot>.lwmodel
   void addFlags(CLI::App& command);
-  std::string resolved() const { return path.empty() ? defaultModelPath() : path; }
+  std::string resolved(const RobotConfig& robot) const { return path.empty() ? defaultModelPath(robot.name) : path; }
 };
 
-TrainedModel loadModel(const ModelOptions& options, std::uint64_t robot_config_hash);
+// The model, refused with one line when it was trained for another robot config.
+TrainedModel loadModel(const ModelOptions& options, const RobotConfig& robot);
 
 }  // namespace lw::app

@@ -1,5 +1,6 @@
-// The robot every command loads: flags --robot and --config, the search path of METHOD.md,
-// and one clear error line when the description or the config cannot be found.
+// The robot every command loads: --robot NAME (a config in assets/robots/) or DIR (a
+// description folder, matched to its config by package name), --config FILE, the search path
+// of METHOD.md, and one clear error line when the description or the config cannot be found.
 #pragma once
 #include <CLI/CLI.hpp>
 #include <string>
@@ -10,8 +11,8 @@
 namespace lw::app {
 
 struct RobotOptions {
-  std::string robot_dir;
-  std::string config_path;
+  std::string robot;        // a name in assets/robots/ or a description folder; "" = anymal_c
+  std::string config_path;  // overrides the config the name or folder selects
   void addFlags(CLI::App& command);
 };
 

@@ -201,8 +201,9 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
                                        ImGuiWindowFlags_NoBringToFrontOnFocus);
   const float w = ImGui::GetContentRegionAvail().x;
   ImGui::Text("LatentWalk Studio");
-  ImGui::SameLine(w - 150);
-  ImGui::TextDisabled("ANYmal C  |  200 Hz AM");
+  const std::string badge = s.robot.config.display_name + "  |  200 Hz AM";
+  ImGui::SameLine(w - ImGui::CalcTextSize(badge.c_str()).x - 8);
+  ImGui::TextDisabled("%s", badge.c_str());
   sectionHeader("Latent space (kernel PCA of test poses)");
   widgets::LatentMapView view;
   view.points = &s.map_points;
@@ -289,8 +290,8 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   pv.series = {{"", &s.hist_velocity, IM_COL32(120, 170, 250, 255)}};
   pv.y_max = 1;
   pv.auto_max = true;
-  pv.limit = float(kJointVelocityLimit);
-  pv.limit_label = "limit 12 rad/s";
+  pv.limit = float(s.robot.config.velocity_limit_paper);
+  pv.limit_label = "limit " + std::to_string(int(std::lround(s.robot.config.velocity_limit_paper))) + " rad/s";
   pv.capacity = kPlotCapacity;
   widgets::linePlot("v", pv, ImVec2(w, plot_h));
   widgets::PlotView pl;

@@ -64,7 +64,7 @@ class HeadlessStudio {
     loadStudio(state_);
     const render::RobotGeometry geometry =
         state_.options.primitives ? render::primitiveGeometry(state_.robot.model) : render::loadRobotGeometry(state_.robot.model);
-    if (geometry.fallback) state_.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
+    if (geometry.fallback || !geometry.notice.empty()) state_.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
     renderer_ = std::make_unique<render::Renderer>(geometry, render::primitiveGeometry(state_.robot.model), render::defaultShaderDirectory());
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -268,7 +268,7 @@ int runHeadlessStudio(StudioOptions o) {
                 s.lp_after ? "stable" : "unstable");
     if (s.recovered_tick >= 0) std::printf("  time to recover: %.3f s of robot time (%d ticks at 200 Hz)\n", s.recovered_tick / kStudioTickHz, s.recovered_tick);
     else std::printf("  not recovered\n");
-    std::printf("  max joint velocity %.2f rad/s (limit %.0f)\n", s.max_velocity_episode, kJointVelocityLimit);
+    std::printf("  max joint velocity %.2f rad/s (limit %.0f)\n", s.max_velocity_episode, s.robot.config.velocity_limit_paper);
     std::printf("  files: %s\n", video.c_str());
     for (const auto& f : studio.written()) std::printf("         %s\n", f.c_str());
     std::printf("  %d frames in %.1f s\n", studio.frames(), seconds);

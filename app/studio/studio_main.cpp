@@ -63,7 +63,7 @@ int runWindow(lw::app::StudioOptions o) {
   loadStudio(s);
   const lw::render::RobotGeometry geometry =
       o.primitives ? lw::render::primitiveGeometry(s.robot.model) : lw::render::loadRobotGeometry(s.robot.model);
-  if (geometry.fallback) s.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
+  if (geometry.fallback || !geometry.notice.empty()) s.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
   lw::render::Renderer renderer(geometry, lw::render::primitiveGeometry(s.robot.model), lw::render::defaultShaderDirectory());
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -138,7 +138,7 @@ int runWindow(lw::app::StudioOptions o) {
 
 int main(int argc, char** argv) {
   lw::app::keepFreedMemoryForReuse();
-  CLI::App app{"LatentWalk Studio: explore the latent space, drag-perturb ANYmal C, watch latent-AM live", "latentwalk-studio"};
+  CLI::App app{"LatentWalk Studio: explore the latent space, drag-perturb the robot (--robot NAME), watch latent-AM live", "latentwalk-studio"};
   lw::app::StudioOptions o;
   lw::app::addStudioFlags(app, o);
   try {

@@ -91,7 +91,7 @@ void loadStudio(StudioState& s) {
   try {
     ModelOptions mo;
     mo.path = s.options.model_path;
-    s.model = loadModel(mo, s.robot.config.hash);
+    s.model = loadModel(mo, s.robot.config);
   } catch (const std::exception& e) {
     s.model_message = std::string("No model: ") + e.what() + ". Train one with `latentwalk train` and pass --model FILE.";
   }
@@ -139,8 +139,9 @@ void loadStudio(StudioState& s) {
       s.walk_message = e.what();
     }
   }
-  s.camera = render::cameraPreset("three-quarter");
-  s.camera.distance = 2.0;
+  const double framing = robotFraming(s);
+  s.camera = render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3 * framing));
+  s.camera.distance = 2.0 * framing;
   resetToNominal(s);
 }
 
@@ -331,7 +332,7 @@ DragTrialStats runDragTrials(StudioState& s, int trials, std::uint64_t seed, dou
     const int pick = n ? stablePoseOfStance(s, -1, int(rng.uniform(0, n / 2))) : -1;
     if (pick >= 0) resetToPose(s, s.map_snapshots[std::size_t(pick)]);
     else resetToNominal(s);
-    const double a = rng.uniform(0, 2 * M_PI), r = rng.uniform(0.05, 0.35);
+    const double a = rng.uniform(0, 2 * M_PI), r = robotFraming(s) * rng.uniform(0.05, 0.35);
     const Eigen::Vector3d anchor = s.current.base_position_in_world;
     beginDrag(s, anchor);
     updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));

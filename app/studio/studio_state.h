@@ -21,7 +21,6 @@
 namespace lw::app {
 
 inline constexpr double kStudioTickHz = 200.0;          // AM control rate (paper IV)
-inline constexpr double kJointVelocityLimit = 12.0;      // rad/s, ANYmal C actuators (Fig. 4 line)
 inline constexpr int kPlotCapacity = 600;                // 3 s of ticks in the plots
 inline constexpr int kStudioAmMaxTicks = 600;            // AM gives up after 3 s of robot time
 inline constexpr double kStanceReachedProbability = 0.8;  // each stance bit within 0.2 of the goal
@@ -134,6 +133,12 @@ inline const Trajectory* shownWalk(const StudioState& s) {
   if (!s.walk) return nullptr;
   if (s.show_physics && s.walk_physics && s.walk_physics->ticks.size() == s.walk->ticks.size()) return &*s.walk_physics;
   return &*s.walk;
+}
+
+// The robot's size against ANYmal C (render::framingScale): camera distance, the height the
+// camera looks at and the random drags of the measurements scale with it.
+inline double robotFraming(const StudioState& s) {
+  return render::framingScale(s.robot.config.nominal_foot_x, s.robot.config.body_height_range[1]);
 }
 
 }  // namespace lw::app

@@ -40,7 +40,7 @@ bool stableByLp(const EvaluationContext& ctx, const JointVector& q, const Eigen:
   p.gravity_force_in_base = gravity.normalized() * ctx.model.total_mass * ctx.config.gravity;
   p.ground_normal_in_base = -gravity.normalized();
   p.friction_coefficient = ctx.config.friction_coefficient;
-  p.torque_limit_nm = ctx.config.torque_limit_nm;
+  p.torque_limit_nm = torqueLimits(ctx.config);
   return isStaticallyStable(p);
 }
 }  // namespace

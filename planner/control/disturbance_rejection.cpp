@@ -224,8 +224,8 @@ nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) 
   j["within_joint_limits"] = proportion(out, [](const EpisodeOutcome& o) { return o.within_joint_limits; });
   j["collision_free"] = proportion(out, [](const EpisodeOutcome& o) { return o.collision_free; });
   const double v12 = config.velocity_limit_paper, v75 = config.velocity_limit_urdf;
-  j["dyn_feasible_12"] = proportion(out, [v12](const EpisodeOutcome& o) { return o.max_joint_velocity <= v12; });
-  j["dyn_feasible_7_5"] = proportion(out, [v75](const EpisodeOutcome& o) { return o.max_joint_velocity <= v75; });
+  j["dyn_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) { return o.max_joint_velocity <= v12; });
+  j["dyn_feasible_urdf"] = proportion(out, [v75](const EpisodeOutcome& o) { return o.max_joint_velocity <= v75; });
   j["success_and_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) {
     return o.success_by_margin[0] && o.kinematically_feasible() && o.max_joint_velocity <= v12;
   });
@@ -268,10 +268,12 @@ nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig&
   j["kernel_pca"] = {{"landmarks", r.map.landmarks.rows()},
                      {"bandwidth", r.map.bandwidth},
                      {"eigenvalues", {r.map.eigenvalues[0], r.map.eigenvalues[1]}}};
+  j["robot"] = config.name;
+  j["velocity_limits_rad_s"] = {{"feasibility", config.velocity_limit_paper}, {"urdf", config.velocity_limit_urdf}};
   j["paper"] = {{"latent_am", {{"success_by_margin", {{"0", 0.946}, {"7", 0.938}, {"13", 0.932}, {"19", 0.929}, {"25", 0.927}, {"31", 0.926}}},
-                               {"dyn_feasible_12", 1.0}, {"success_and_feasible", 0.946}}},
+                               {"dyn_feasible", 1.0}, {"success_and_feasible", 0.946}}},
                 {"input_am", {{"success_by_margin", {{"0", 0.626}, {"7", 0.598}, {"13", 0.584}, {"19", 0.564}, {"25", 0.548}, {"31", 0.520}}},
-                              {"dyn_feasible_12", 0.593}, {"success_and_feasible", 0.259}}}};
+                              {"dyn_feasible", 0.593}, {"success_and_feasible", 0.259}}}};
   return j;
 }
 
@@ -289,6 +291,7 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
   };
   std::ostringstream s;
   s << "# Table I: successful trajectories (%), 95 % Wilson intervals\n\n";
+  if (r.contains("robot")) s << "Robot: " << r["robot"].get<std::string>() << ". ";
   s << "Episodes: " << r["latent_am"]["episodes"] << " unstable test configurations, " << r["steps"] << " ticks at 200 Hz. "
     << "Success: the CoM of the final decoded pose, projected along its gravity, inside the support polygon of the "
        "contact feet at x0 shrunk to (1 - margin) of its area.\n\n";
@@ -309,8 +312,11 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
   row("success by the full LP", "success_lp", "-", "-");
   row("success, model's own contact set", "success_predicted_contacts", "-", "-");
   row("kinematically feasible", "kin_feasible", "-", "-");
-  row("dynamically feasible (12 rad/s)", "dyn_feasible_12", "100.0", "59.3");
-  row("dynamically feasible (7.5 rad/s)", "dyn_feasible_7_5", "-", "-");
+  char feasible_label[96], urdf_label[96];
+  std::snprintf(feasible_label, sizeof feasible_label, "dynamically feasible (%g rad/s)", r["velocity_limits_rad_s"]["feasibility"].get<double>());
+  std::snprintf(urdf_label, sizeof urdf_label, "dynamically feasible (%g rad/s, URDF)", r["velocity_limits_rad_s"]["urdf"].get<double>());
+  row(feasible_label, "dyn_feasible", "100.0", "59.3");
+  row(urdf_label, "dyn_feasible_urdf", "-", "-");
   row("successful and feasible", "success_and_feasible", "94.6", "25.9");
   char buf[256];
   s << "\n| median | latent-AM | input-AM | stance prototype |\n|---|---|---|---|\n";

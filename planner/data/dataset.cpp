@@ -104,7 +104,10 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
         for (int i = begin; i < end; ++i) {
           Rng rng(splitmix64(options.seed) ^ splitmix64(std::uint64_t(i) + 0x51ed2701ull));
           const int stance = rng.index(kStances);
-          for (;;) {
+          std::array<long, 5> sample_rejections{};
+          for (long draw = 0;; ++draw) {
+            if (draw == options.max_draws_per_sample)
+              throw DatasetError(samplingFailureMessage(stance, draw, sample_rejections));
             Rejection why = Rejection::None;
             auto s = drawSnapshot(ctx, stance, rng, &why);
             if (s) {
@@ -112,9 +115,10 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
               break;
             }
             ++rejections[int(why)];
+            ++sample_rejections[std::size_t(why)];
           }
+          ++done;
         }
-        done += end - begin;
       }
       std::lock_guard<std::mutex> lock(stats_mutex);
       for (int r = 0; r < 5; ++r) stats.rejections[r] += rejections[r];

@@ -63,6 +63,9 @@ struct GenerationOptions {
   std::uint64_t seed = 1;
   int threads = 2;
   double test_fraction = 0.2;
+  // Draws per sample before generation gives up with one line naming the stance, the
+  // rejection reasons and the config value to look at (the nominal acceptance is > 50 %).
+  int max_draws_per_sample = 2000;
   std::function<void(int done, int total)> progress;  // called from the calling thread
   const std::atomic<bool>* cancel = nullptr;          // set to stop early (throws)
 };

@@ -90,10 +90,43 @@ void labelSnapshot(const RobotModel& model, const RobotConfig& config, const Joi
   lp.ground_normal_in_base = world_to_base * Eigen::Vector3d::UnitZ();
   lp.friction_coefficient = config.friction_coefficient;
   lp.jacobians_in_base = jacobians;
-  lp.torque_limit_nm = config.torque_limit_nm;
+  lp.torque_limit_nm = torqueLimits(config);
   s.stable = isStaticallyStable(lp);
   s.base_position_in_world = base_in_world.translation();
   s.base_orientation_in_world = Eigen::Quaterniond(base_in_world.linear()).normalized();
+}
+
+const char* rejectionName(Rejection why) {
+  switch (why) {
+    case Rejection::Unreachable: return "unreachable";
+    case Rejection::JointLimits: return "joint limits";
+    case Rejection::KneeTooLow: return "knee too low";
+    case Rejection::SelfCollision: return "self-collision";
+    case Rejection::None: break;
+  }
+  return "accepted";
+}
+
+const char* rejectionConfigHint(Rejection why) {
+  switch (why) {
+    case Rejection::Unreachable: return "body_height_range, nominal_foot_x and nominal_foot_y (the feet are out of the legs' reach)";
+    case Rejection::JointLimits: return "joint_limits and knee_configuration (the IK's angles fall outside them)";
+    case Rejection::KneeTooLow: return "min_knee_height and body_height_range";
+    case Rejection::SelfCollision: return "nominal_foot_y and self_collision_excluded_pairs";
+    case Rejection::None: break;
+  }
+  return "";
+}
+
+std::string samplingFailureMessage(int stance, long draws, const std::array<long, 5>& rejections) {
+  static const char* names[kStances] = {"0 (four feet)", "1 (LH up)", "2 (four feet)", "3 (LF up)", "4 (four feet)", "5 (RH up)", "6 (four feet)", "7 (RF up)"};
+  std::string line = "stance " + std::string(names[stance]) + ": no valid pose in " + std::to_string(draws) + " draws (";
+  int worst = 1;
+  for (int r = 1; r < 5; ++r) {
+    line += std::string(r > 1 ? ", " : "") + rejectionName(Rejection(r)) + " " + std::to_string(rejections[std::size_t(r)]);
+    if (rejections[std::size_t(r)] > rejections[std::size_t(worst)]) worst = r;
+  }
+  return line + "); look at the robot config's " + rejectionConfigHint(Rejection(worst));
 }
 
 std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng, Rejection* why) {

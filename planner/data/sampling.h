@@ -2,7 +2,9 @@
 // with noise, a CoM target, body height and attitude; joints by IK; rejection of unreachable,
 // out-of-limit, low-knee and self-colliding poses; then forces, torques and the LP label.
 #pragma once
+#include <array>
 #include <optional>
+#include <string>
 
 #include "random.h"
 #include "robot_config.h"
@@ -23,6 +25,13 @@ struct SamplingContext {
 // `base_in_world` and the given contact set (fills everything in `s` but the stance).
 void labelSnapshot(const RobotModel& model, const RobotConfig& config, const JointVector& q,
                    const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s);
+
+// What a rejection reason means, and the config values to look at when every draw fails.
+const char* rejectionName(Rejection why);
+const char* rejectionConfigHint(Rejection why);
+// One line for a stance whose draws all failed: the stance, the counts per reason and the
+// config value behind the most frequent one.
+std::string samplingFailureMessage(int stance, long draws, const std::array<long, 5>& rejections);
 
 // One draw for `stance`; nullopt (and the reason) when the draw is rejected.
 std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng, Rejection* why = nullptr);

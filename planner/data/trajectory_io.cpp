@@ -28,7 +28,7 @@ Snapshot snapshotFromFeatures(const RobotModel& model, const RobotConfig& config
   lp.gravity_force_in_base = s.gravity_force_in_base.normalized() * model.total_mass * config.gravity;
   lp.ground_normal_in_base = -s.gravity_force_in_base.normalized();
   lp.friction_coefficient = config.friction_coefficient;
-  lp.torque_limit_nm = config.torque_limit_nm;
+  lp.torque_limit_nm = torqueLimits(config);
   s.stable = s.q.allFinite() && isStaticallyStable(lp);
   s.base_position_in_world = base_in_world.translation();
   s.base_orientation_in_world = Eigen::Quaterniond(base_in_world.linear()).normalized();

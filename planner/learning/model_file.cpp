@@ -62,7 +62,7 @@ std::vector<int> readSizes(BinaryReader& r, const std::string& path) {
 }
 }  // namespace
 
-std::string defaultModelPath() { return assetsDirectory() + "/models/default.lwmodel"; }
+std::string defaultModelPath(const std::string& robot_name) { return assetsDirectory() + "/models/" + robot_name + ".lwmodel"; }
 
 void writeModel(const std::string& path, const TrainedModel& m) {
   BinaryWriter w;
@@ -119,7 +119,11 @@ TrainedModel parseModel(const std::string& bytes, const std::string& path, std::
     m.sizes.predictor_hidden = readSizes(r, path);
     m.robot_config_hash = r.u64();
     if (expected_config_hash != 0 && m.robot_config_hash != expected_config_hash)
-      throw ModelFileError("'" + path + "' was trained for another robot config (hash mismatch); retrain with `latentwalk train`");
+    {
+      const std::string robot = robotNamedByHash(m.robot_config_hash);
+      throw ModelFileError("'" + path + "' was trained for " + (robot.empty() ? "another robot config (hash mismatch)" : "robot '" + robot + "' (pass --robot " + robot + ")") +
+                           ", not the robot config loaded; retrain with `latentwalk train`");
+    }
     r.doubles(m.standardizer.mean.data(), kFeatureDim);
     r.doubles(m.standardizer.std_dev.data(), kFeatureDim);
     if (!m.standardizer.mean.allFinite() || !(m.standardizer.std_dev.array() > 0).all())

@@ -19,7 +19,7 @@ void writeModel(const std::string& path, const TrainedModel& model);
 // for another robot config (unless expected_config_hash is 0).
 TrainedModel readModel(const std::string& path, std::uint64_t expected_config_hash);
 TrainedModel parseModel(const std::string& bytes, const std::string& origin, std::uint64_t expected_config_hash);
-// assets/models/default.lwmodel
-std::string defaultModelPath();
+// The shipped model of a robot: assets/models/<robot>.lwmodel (anymal_c.lwmodel, ...).
+std::string defaultModelPath(const std::string& robot_name);
 
 }  // namespace lw

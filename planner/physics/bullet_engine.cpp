@@ -80,7 +80,7 @@ class BulletEngine final : public PhysicsEngine {
   double time = 0;
   FootPositions foot_force = FootPositions::Zero();  // ground on each foot sphere, world
 
-  BulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config.torque_limit_nm), dt_(dt_s) {
+  BulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config), dt_(dt_s) {
     world.setGravity(btVector3(0, 0, -config.gravity));
     world.getSolverInfo().m_numIterations = kSolverIterations;
 

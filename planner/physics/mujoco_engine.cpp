@@ -112,7 +112,7 @@ std::string temporaryModelPath() {
 
 class MujocoEngine final : public PhysicsEngine {
  public:
-  MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config.torque_limit_nm), dt_(dt_s) {
+  MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config), dt_(dt_s) {
     mju_user_warning = warnOnce;
     const std::string path = temporaryModelPath();
     std::error_code ec;

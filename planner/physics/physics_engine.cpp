@@ -19,7 +19,7 @@ std::optional<PhysicsEngineKind> engineFromName(const std::string& name) {
 
 void PhysicsEngine::stepTorques(const JointVector& torque_nm) {
   if (!torque_nm.allFinite()) throw std::runtime_error("a joint torque is not finite: the controller diverged");
-  for (int j = 0; j < kJoints; ++j) applied_[j] = std::clamp(torque_nm[j], -torque_limit_nm_, torque_limit_nm_);
+  for (int j = 0; j < kJoints; ++j) applied_[j] = std::clamp(torque_nm[j], -torque_limit_nm_[j], torque_limit_nm_[j]);
   advance(applied_);
 }
 

@@ -61,19 +61,21 @@ class PhysicsEngine {
   const JointVector& appliedTorques() const { return applied_; }
 
  protected:
-  explicit PhysicsEngine(double torque_limit_nm) : torque_limit_nm_(torque_limit_nm) {}
+  explicit PhysicsEngine(const RobotConfig& config) {
+    for (int j = 0; j < kJoints; ++j) torque_limit_nm_[j] = config.torqueLimit(j);
+  }
   virtual void advance(const JointVector& torque_nm) = 0;
   // Joint angles and speeds only: what the PD step needs, cheaper than state().
   virtual void joints(JointVector& q, JointVector& qd) const = 0;
   void clearApplied() { applied_.setZero(); }
 
  private:
-  double torque_limit_nm_;
+  JointVector torque_limit_nm_;
   JointVector applied_ = JointVector::Zero();
 };
 
 // One robot on a ground plane with config.friction_coefficient, gravity config.gravity, no
-// joint damping, torques clamped to config.torque_limit_nm. Only the foot spheres (radius
+// joint damping, torques clamped to config.torque_limits_nm. Only the foot spheres (radius
 // model.foot_radius at <leg>_FOOT) touch the ground; self-collision is off (plans are checked
 // for it beforehand).
 std::unique_ptr<PhysicsEngine> makePhysicsEngine(PhysicsEngineKind kind, const RobotModel& model, const RobotConfig& config,

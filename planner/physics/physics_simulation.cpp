@@ -147,6 +147,21 @@ Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state) {
   return base;
 }
 
+void applyTrackingConfig(SimulationOptions& o, const TrackingConfig& t) {
+  o.gains = {t.swing_kp, t.swing_kd};
+  o.stance.joint = o.gains;
+  o.stance.standing_joint = {t.standing_kp, t.standing_kd};
+  o.contact_on_n = t.contact_on_n;
+  o.contact_off_n = t.contact_off_n;
+  o.fall_height_m = t.fall_height_m;
+}
+
+SimulationOptions simulationOptionsFor(const RobotConfig& config) {
+  SimulationOptions o;
+  applyTrackingConfig(o, config.tracking);
+  return o;
+}
+
 SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& config, const Trajectory& trajectory,
                                     const SimulationOptions& options) {
   const auto& ticks = trajectory.ticks;

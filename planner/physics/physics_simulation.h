@@ -39,6 +39,11 @@ struct SimulationOptions {
   double contact_off_n = 5;
 };
 
+// The options with the robot's own tracking numbers (RobotConfig::tracking): joint PD gains of
+// both modes, contact force thresholds and fall height. The defaults above are ANYmal C's.
+SimulationOptions simulationOptionsFor(const RobotConfig& config);
+void applyTrackingConfig(SimulationOptions& options, const TrackingConfig& tracking);
+
 struct SimulationRow {
   int tick = 0;
   double time_s = 0;  // the trajectory's t of this tick

@@ -10,8 +10,8 @@ double wrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 namespace {
 // HFE and KFE for a given HAA angle: a planar two-link problem about the HFE axis u, in the
-// hip body frame, on the knee branch of the X configuration.
-std::optional<Eigen::Vector3d> solveForHaa(const LegIkGeometry& g, int leg, const Eigen::Vector3d& p_haa, double q0) {
+// hip body frame, on the configured knee branch (RobotModel::kfe_sign).
+std::optional<Eigen::Vector3d> solveForHaa(const LegIkGeometry& g, double want_sign, const Eigen::Vector3d& p_haa, double q0) {
   const Eigen::Vector3d& u = g.hfe_axis;
   const Eigen::Vector3d p_hip = Eigen::AngleAxisd(-q0, g.haa_axis) * p_haa;
   Eigen::Vector3d w = p_hip - g.hfe_origin;
@@ -24,7 +24,6 @@ std::optional<Eigen::Vector3d> solveForHaa(const LegIkGeometry& g, int leg, cons
   // phi is the shank rotation about u (KFE = phi * kfe_axis_sign). The knee branch is the side
   // of the thigh the shank folds to, the sign of (phi + theta0); choosing it by the sign of KFE
   // alone fails near full flexion, where both branches give a KFE of the same sign.
-  const double want_sign = isFrontLeg(leg) ? -1.0 : 1.0;
   const double phi = wrapAngle(want_sign * g.kfe_axis_sign * bend - theta0);
   const Eigen::Vector3d v = g.thigh_in_plane + Eigen::AngleAxisd(phi, u) * g.shank_in_plane;
   const double q1 = std::atan2(u.dot(v.cross(w)), v.dot(w));
@@ -54,7 +53,7 @@ std::optional<Eigen::Vector3d> inverseKinematicsLeg(const RobotModel& model, int
   // Prefer a whole solution within the practical limits, then the HAA nearer zero.
   std::optional<Eigen::Vector3d> first;
   for (double q0 : haa) {
-    auto q = solveForHaa(g, leg, p, q0);
+    auto q = solveForHaa(g, model.kfe_sign[std::size_t(leg)], p, q0);
     if (!q) continue;
     if (legWithinLimits(model, leg, *q)) return q;
     if (!first) first = q;

@@ -1,5 +1,7 @@
 #include "robot_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +31,46 @@ double number(const json& root, const std::string& key, const std::string& origi
   return x;
 }
 
+std::string text(const json& root, const std::string& key, const std::string& origin) {
+  const json& v = entry(root, key, origin);
+  if (!v.is_string() || v.get<std::string>().empty()) throw RobotConfigError(origin + ": '" + key + "' must be a non-empty string");
+  return v.get<std::string>();
+}
+
+double sign(const json& v, const std::string& key, const std::string& origin) {
+  if (!v.is_number() || std::abs(std::abs(v.get<double>()) - 1.0) > 0) throw RobotConfigError(origin + ": '" + key + "' must be -1 or 1");
+  return v.get<double>();
+}
+
+RobotNaming parseNaming(const json& root, const std::string& origin) {
+  RobotNaming n;
+  const json& v = entry(root, "naming", origin);
+  if (!v.is_object()) throw RobotConfigError(origin + ": 'naming' must be an object");
+  n.root_link = text(v, "root_link", origin);
+  const json& legs = entry(v, "legs", origin);
+  const json& joints = entry(v, "joints", origin);
+  if (!legs.is_object() || !joints.is_object()) throw RobotConfigError(origin + ": 'naming.legs' and 'naming.joints' must be objects");
+  const char* leg_slots[] = {"LF", "RF", "LH", "RH"};
+  const char* joint_slots[] = {"HAA", "HFE", "KFE"};
+  for (int leg = 0; leg < 4; ++leg) n.legs[std::size_t(leg)] = text(legs, leg_slots[leg], origin + " naming.legs");
+  for (int k = 0; k < 3; ++k) n.joints[std::size_t(k)] = text(joints, joint_slots[k], origin + " naming.joints");
+  n.joint_pattern = text(v, "joint_pattern", origin);
+  n.foot_pattern = text(v, "foot_pattern", origin);
+  if (n.joint_pattern.find("{leg}") == std::string::npos || n.joint_pattern.find("{joint}") == std::string::npos)
+    throw RobotConfigError(origin + ": 'naming.joint_pattern' must contain {leg} and {joint}");
+  if (n.foot_pattern.find("{leg}") == std::string::npos) throw RobotConfigError(origin + ": 'naming.foot_pattern' must contain {leg}");
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b)
+      if (n.legs[std::size_t(a)] == n.legs[std::size_t(b)]) throw RobotConfigError(origin + ": two leg slots name the same URDF leg");
+  return n;
+}
+
+std::string substitute(std::string pattern, const std::string& key, const std::string& value) {
+  for (auto at = pattern.find(key); at != std::string::npos; at = pattern.find(key, at + value.size()))
+    pattern.replace(at, key.size(), value);
+  return pattern;
+}
+
 std::array<double, 2> range(const json& v, const std::string& key, const std::string& origin) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
     throw RobotConfigError(origin + ": '" + key + "' must be a [low, high] pair of numbers");
@@ -38,6 +80,11 @@ std::array<double, 2> range(const json& v, const std::string& key, const std::st
 }
 }  // namespace
 
+std::string RobotNaming::jointName(int leg, int joint_type) const {
+  return substitute(substitute(joint_pattern, "{leg}", legs[std::size_t(leg)]), "{joint}", joints[std::size_t(joint_type)]);
+}
+std::string RobotNaming::footName(int leg) const { return substitute(foot_pattern, "{leg}", legs[std::size_t(leg)]); }
+
 RobotConfig parseRobotConfig(const std::string& json_text, const std::string& origin) {
   json root;
   try {
@@ -46,15 +93,21 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
     throw RobotConfigError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!root.is_object()) throw RobotConfigError(origin + ": top level must be an object");
-  if (!root.contains("format_version") || root["format_version"] != 1)
-    throw RobotConfigError(origin + ": unsupported or missing format_version (expected 1)");
+  if (!root.contains("format_version") || root["format_version"] != 2)
+    throw RobotConfigError(origin + ": unsupported or missing format_version (expected 2; see docs/robots.md)");
   RobotConfig c;
   try {
-    const json& urdf = entry(root, "urdf_relative_path", origin);
-    if (!urdf.is_string()) throw RobotConfigError(origin + ": 'urdf_relative_path' must be a string");
-    c.urdf_relative_path = urdf.get<std::string>();
+    c.name = text(root, "robot", origin);
+    c.display_name = text(root, "display_name", origin);
+    c.description_package = text(root, "description_package", origin);
+    c.repository = text(root, "repository", origin);
+    c.urdf_relative_path = text(root, "urdf_relative_path", origin);
+    c.naming = parseNaming(root, origin);
     c.friction_coefficient = number(root, "friction_coefficient", origin, 0.01, 5.0);
-    c.torque_limit_nm = number(root, "torque_limit", origin, 0.1, 1e4);
+    const json& torques = entry(root, "torque_limits", origin);
+    if (!torques.is_object()) throw RobotConfigError(origin + ": 'torque_limits' must be an object");
+    c.torque_limits_nm = {number(torques, "HAA", origin + " torque_limits", 0.1, 1e4), number(torques, "HFE", origin + " torque_limits", 0.1, 1e4),
+                          number(torques, "KFE", origin + " torque_limits", 0.1, 1e4)};
     c.velocity_limit_paper = number(root, "velocity_limit_paper", origin, 0.01, 1e3);
     c.velocity_limit_urdf = number(root, "velocity_limit_urdf", origin, 0.01, 1e3);
     c.gravity = number(root, "gravity", origin, 0.1, 100.0);
@@ -66,7 +119,9 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
     c.kfe_magnitude_limits = range(entry(limits, "KFE_magnitude", origin), "joint_limits.KFE_magnitude", origin);
     if (c.kfe_magnitude_limits[0] < 0) throw RobotConfigError(origin + ": KFE_magnitude must be non-negative");
     const json& knee = entry(root, "knee_configuration", origin);
-    if (knee != "X") throw RobotConfigError(origin + ": only the 'X' knee configuration is supported");
+    if (!knee.is_object()) throw RobotConfigError(origin + ": 'knee_configuration' must be {\"front_kfe_sign\": -1|1, \"hind_kfe_sign\": -1|1}");
+    c.kfe_sign = {sign(entry(knee, "front_kfe_sign", origin), "knee_configuration.front_kfe_sign", origin),
+                  sign(entry(knee, "hind_kfe_sign", origin), "knee_configuration.hind_kfe_sign", origin)};
     c.min_knee_height = number(root, "min_knee_height", origin, -1.0, 1.0);
     c.nominal_foot_x = number(root, "nominal_foot_x", origin, 0.05, 1.0);
     c.nominal_foot_y = number(root, "nominal_foot_y", origin, 0.05, 1.0);
@@ -84,6 +139,16 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
         throw RobotConfigError(origin + ": 'swing_heights' entries must be numbers in [0, 0.5]");
       c.swing_heights.push_back(h.get<double>());
     }
+    const json& tracking = entry(root, "tracking", origin);
+    if (!tracking.is_object()) throw RobotConfigError(origin + ": 'tracking' must be an object");
+    const std::string where = origin + " tracking";
+    c.tracking.swing_kp = number(tracking, "swing_kp", where, 0.0, 1e6);
+    c.tracking.swing_kd = number(tracking, "swing_kd", where, 0.0, 1e4);
+    c.tracking.standing_kp = number(tracking, "standing_kp", where, 0.0, 1e6);
+    c.tracking.standing_kd = number(tracking, "standing_kd", where, 0.0, 1e4);
+    c.tracking.contact_on_n = number(tracking, "contact_on_n", where, 0.0, 1e5);
+    c.tracking.contact_off_n = number(tracking, "contact_off_n", where, 0.0, c.tracking.contact_on_n);
+    c.tracking.fall_height_m = number(tracking, "fall_height_m", where, 0.0, 5.0);
     const json& pairs = entry(root, "self_collision_excluded_pairs", origin);
     if (!pairs.is_array()) throw RobotConfigError(origin + ": 'self_collision_excluded_pairs' must be an array");
     for (const json& p : pairs) {
@@ -97,13 +162,21 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
   // Hash the values only (comments and sources may change without changing the robot).
   std::ostringstream canon;
   canon.precision(17);
-  canon << c.urdf_relative_path << '|' << c.friction_coefficient << '|' << c.torque_limit_nm << '|'
-        << c.velocity_limit_paper << '|' << c.velocity_limit_urdf << '|' << c.gravity << '|' << c.foot_radius;
+  canon << c.name << '|' << c.description_package << '|' << c.urdf_relative_path << '|' << c.naming.root_link << '|'
+        << c.naming.joint_pattern << '|' << c.naming.foot_pattern;
+  for (const auto& leg : c.naming.legs) canon << '|' << leg;
+  for (const auto& joint : c.naming.joints) canon << '|' << joint;
+  canon << '|' << c.friction_coefficient;
+  for (double t : c.torque_limits_nm) canon << '|' << t;
+  canon << '|' << c.kfe_sign[0] << ',' << c.kfe_sign[1] << '|' << c.velocity_limit_paper << '|' << c.velocity_limit_urdf << '|' << c.gravity << '|' << c.foot_radius;
   for (auto r : {c.haa_limits, c.hfe_limits, c.kfe_magnitude_limits, c.body_height_range}) canon << '|' << r[0] << ',' << r[1];
   canon << '|' << c.min_knee_height << '|' << c.nominal_foot_x << '|' << c.nominal_foot_y << '|' << c.step_length << '|'
         << c.foot_noise << '|' << c.com_range_x << '|' << c.com_range_y << '|' << c.body_attitude_range;
   for (double h : c.swing_heights) canon << '|' << h;
   for (auto& p : c.self_collision_excluded_pairs) canon << '|' << p.first << '-' << p.second;
+  const TrackingConfig& t = c.tracking;
+  canon << '|' << t.swing_kp << ',' << t.swing_kd << ',' << t.standing_kp << ',' << t.standing_kd << ',' << t.contact_on_n << ','
+        << t.contact_off_n << ',' << t.fall_height_m;
   c.hash = fnv1a64(canon.str());
   return c;
 }
@@ -121,6 +194,35 @@ std::string assetsDirectory() {
   return std::string(LATENTWALK_SOURCE_DIR) + "/assets";
 }
 
-std::string defaultRobotConfigPath() { return assetsDirectory() + "/robot_config.json"; }
+std::vector<std::string> knownRobots() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(assetsDirectory() + "/robots", ec))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string robotConfigPath(const std::string& name) {
+  const std::string path = assetsDirectory() + "/robots/" + name + ".json";
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) return path;
+  std::string known;
+  for (const std::string& n : knownRobots()) known += (known.empty() ? "" : ", ") + n;
+  throw RobotConfigError("unknown robot '" + name + "' (known: " + (known.empty() ? "none" : known) +
+                         "; or pass a description folder, or --config FILE)");
+}
+
+std::string defaultRobotConfigPath() { return robotConfigPath(kDefaultRobot); }
+
+std::string robotNamedByHash(std::uint64_t hash) {
+  for (const std::string& name : knownRobots()) {
+    try {
+      if (loadRobotConfig(robotConfigPath(name)).hash == hash) return name;
+    } catch (const RobotConfigError&) {
+    }
+  }
+  return "";
+}
 
 }  // namespace lw

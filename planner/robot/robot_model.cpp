@@ -32,10 +32,10 @@ std::string resolvePackageUri(const std::string& uri, const std::string& package
   return urdf_dir + "/" + uri;
 }
 
-int jointIndexFromName(const std::string& name) {
+int jointIndexFromName(const RobotNaming& naming, const std::string& name) {
   for (int leg = 0; leg < kLegs; ++leg)
     for (int k = 0; k < kJointsPerLeg; ++k)
-      if (name == std::string(kLegNames[leg]) + "_" + kJointTypeNames[k]) return kJointsPerLeg * leg + k;
+      if (name == naming.jointName(leg, k)) return kJointsPerLeg * leg + k;
   return -1;
 }
 
@@ -48,7 +48,7 @@ std::string jointName(int joint) {
 }
 
 namespace {
-urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& urdf_path) {
+urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& urdf_path, const std::string& root_link) {
   if (!std::filesystem::is_regular_file(urdf_path)) throw RobotModelError("URDF not found: '" + urdf_path + "'");
   // urdfdom warns on stderr about cosmetic issues (undefined materials); keep errors only.
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
@@ -60,7 +60,9 @@ urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& urdf_path) {
   }
   if (!urdf_model) throw RobotModelError("cannot parse URDF '" + urdf_path + "' (malformed XML or URDF)");
   urdf::LinkConstSharedPtr root = urdf_model->getRoot();
-  if (!root || root->name != "base") throw RobotModelError("URDF '" + urdf_path + "': root link must be 'base'");
+  if (!root || root->name != root_link)
+    throw RobotModelError("URDF '" + urdf_path + "': root link is '" + (root ? root->name : std::string()) + "', the config's naming.root_link says '" +
+                          root_link + "'");
   return urdf_model;
 }
 
@@ -111,6 +113,7 @@ struct RobotModelBuilder {
     Eigen::Matrix3d inertia_in_body;
   };
   RobotModel& model;
+  const RobotNaming& naming;
   std::string urdf_path, urdf_dir;
   std::map<std::string, LinkPlace> places;
   std::vector<LinkInertia> link_inertias;
@@ -157,10 +160,12 @@ struct RobotModelBuilder {
     }
     if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS)
       throw RobotModelError("URDF joint '" + joint->name + "' has an unsupported type");
-    const int j = jointIndexFromName(joint->name);
-    if (j < 0) throw RobotModelError("URDF joint '" + joint->name + "' is not one of ANYmal's 12 leg joints");
+    const int j = jointIndexFromName(naming, joint->name);
+    if (j < 0)
+      throw RobotModelError("URDF joint '" + joint->name + "' is none of the 12 leg joints the config's naming gives (" + naming.jointName(0, 0) +
+                            " ... " + naming.jointName(kLegs - 1, kJointsPerLeg - 1) + ")");
     if (place.body != RobotModel::parentBody(j))
-      throw RobotModelError("URDF joint '" + joint->name + "' is not attached where ANYmal's leg order expects");
+      throw RobotModelError("URDF joint '" + joint->name + "' is not attached where the leg order HAA -> HFE -> KFE expects");
     JointSpec& spec = model.joints[j];
     spec.name = joint->name;
     spec.parent_body_to_joint = parent_to_joint;
@@ -189,7 +194,9 @@ struct RobotModelBuilder {
       for (const auto& child : link->child_links) addChild(child, place);
     }
     for (int j = 0; j < kJoints; ++j)
-      if (!seen[j]) throw RobotModelError("URDF '" + urdf_path + "' has no joint " + jointName(j));
+      if (!seen[j])
+        throw RobotModelError("URDF '" + urdf_path + "' has no joint " + naming.jointName(j / kJointsPerLeg, j % kJointsPerLeg) + " (slot " +
+                              jointName(j) + ")");
   }
 
   // Masses, CoMs and inertias of the merged bodies (parallel-axis theorem).
@@ -208,7 +215,7 @@ struct RobotModelBuilder {
 
   // The foot frame on the shank and the closed-form IK geometry of one leg.
   void finishLeg(int leg) {
-    const std::string foot = std::string(kLegNames[leg]) + "_FOOT";
+    const std::string foot = naming.footName(leg);
     auto it = places.find(foot);
     const int shank_body = 1 + kJointsPerLeg * leg + 2;
     if (it == places.end()) throw RobotModelError("URDF '" + urdf_path + "' has no link " + foot);
@@ -246,18 +253,15 @@ void setPracticalLimits(RobotModel& model, const RobotConfig& config, int leg) {
   model.upper_limit[j0] = std::min(config.haa_limits[1], haa.urdf_upper);
   model.lower_limit[j0 + 1] = config.hfe_limits[0];
   model.upper_limit[j0 + 1] = config.hfe_limits[1];
-  if (isFrontLeg(leg)) {
-    model.lower_limit[j0 + 2] = -config.kfe_magnitude_limits[1];
-    model.upper_limit[j0 + 2] = -config.kfe_magnitude_limits[0];
-  } else {
-    model.lower_limit[j0 + 2] = config.kfe_magnitude_limits[0];
-    model.upper_limit[j0 + 2] = config.kfe_magnitude_limits[1];
-  }
+  const double sign = config.kfeSign(isFrontLeg(leg));
+  model.kfe_sign[std::size_t(leg)] = sign;
+  model.lower_limit[j0 + 2] = sign > 0 ? config.kfe_magnitude_limits[0] : -config.kfe_magnitude_limits[1];
+  model.upper_limit[j0 + 2] = sign > 0 ? config.kfe_magnitude_limits[1] : -config.kfe_magnitude_limits[0];
 }
 }  // namespace
 
 RobotModel loadRobotModel(const std::string& urdf_path, const std::string& package_dir, const RobotConfig& config) {
-  const urdf::ModelInterfaceSharedPtr urdf_model = parseUrdf(urdf_path);
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseUrdf(urdf_path, config.naming.root_link);
   RobotModel model;
   model.urdf_path = urdf_path;
   model.package_dir = package_dir;
@@ -266,7 +270,7 @@ RobotModel loadRobotModel(const std::string& urdf_path, const std::string& packa
   model.body_mass.fill(0);
   for (auto& c : model.body_com) c.setZero();
   for (auto& inertia : model.body_inertia) inertia.setZero();
-  RobotModelBuilder builder{model, urdf_path, std::filesystem::path(urdf_path).parent_path().string(), {}, {}, {}, {}};
+  RobotModelBuilder builder{model, config.naming, urdf_path, std::filesystem::path(urdf_path).parent_path().string(), {}, {}, {}, {}};
   builder.walkTree(urdf_model->getRoot());
   builder.finishInertias();
   for (int leg = 0; leg < kLegs; ++leg) {

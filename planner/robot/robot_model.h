@@ -1,5 +1,5 @@
-// RobotModel: the immutable kinematic, mass and geometry model of ANYmal C built from the
-// URDF with urdfdom. Fixed joints are merged into 13 moving bodies (base + 12 leg bodies).
+// RobotModel: the immutable kinematic, mass and geometry model of a quadruped built from its
+// URDF with urdfdom, in LatentWalk's slots (legs LF RF LH RH, joints HAA HFE KFE). Fixed joints are merged into 13 moving bodies (base + 12 leg bodies).
 // Holds no per-pose state: algorithms (kinematics.h, inverse_kinematics.h) take it plus q.
 #pragma once
 #include <Eigen/Geometry>
@@ -83,17 +83,18 @@ struct RobotModel {
   double total_mass = 0;
   std::vector<CollisionPrimitive> collisions;
   std::vector<VisualMesh> visuals;
-  // Practical limits from RobotConfig (see robot_config.json), per joint.
+  // Practical limits from RobotConfig (see assets/robots/<robot>.json), per joint.
   JointVector lower_limit, upper_limit;
+  std::array<double, kLegs> kfe_sign{-1, -1, 1, 1};  // the knee branch's KFE sign per leg
   double foot_radius = 0.03;
 
   static int parentBody(int joint) { return joint % kJointsPerLeg == 0 ? 0 : joint; }
 };
 
-// Parses the URDF at `urdf_path`, resolving package://anymal_c_simple_description/ to
+// Parses the URDF at `urdf_path` with the config's naming, resolving package://<name>/ to
 // `package_dir`. Throws RobotModelError naming the problem.
 RobotModel loadRobotModel(const std::string& urdf_path, const std::string& package_dir, const RobotConfig& config);
 
-std::string jointName(int joint);  // "LF_HAA" ...
+std::string jointName(int joint);  // LatentWalk's slot name, "LF_HAA" ... (CSV columns)
 
 }  // namespace lw

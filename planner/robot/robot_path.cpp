@@ -10,39 +10,40 @@
 namespace lw {
 namespace {
 // A directory names the package itself or contains it (ROS_PACKAGE_PATH convention).
-void addCandidates(std::vector<std::string>& out, const std::string& dir) {
+void addCandidates(std::vector<std::string>& out, const std::string& dir, const std::string& package_name) {
   if (dir.empty()) return;
   out.push_back(dir);
-  out.push_back(dir + "/" + kRobotPackageName);
+  out.push_back(dir + "/" + package_name);
 }
 }  // namespace
 
-std::vector<std::string> robotSearchPath(const std::string& explicit_dir) {
+std::vector<std::string> robotSearchPath(const std::string& explicit_dir, const std::string& package_name) {
   std::vector<std::string> out;
   if (!explicit_dir.empty()) {
-    addCandidates(out, explicit_dir);
+    addCandidates(out, explicit_dir, package_name);
     return out;  // an explicit --robot is the only place looked at
   }
   if (const char* env = std::getenv("LATENTWALK_ROBOT_PATH"); env && *env) {
     std::stringstream ss(env);
     std::string item;
-    while (std::getline(ss, item, ':')) addCandidates(out, item);
+    while (std::getline(ss, item, ':')) addCandidates(out, item, package_name);
   }
-  out.push_back(assetsDirectory() + "/" + kRobotPackageName);
-  out.push_back(std::string(LATENTWALK_SOURCE_DIR) + "/../shared/" + kRobotPackageName);
-  out.push_back(std::string("../shared/") + kRobotPackageName);
+  out.push_back(assetsDirectory() + "/" + package_name);
+  out.push_back(std::string(LATENTWALK_SOURCE_DIR) + "/../shared/" + package_name);
+  out.push_back(std::string("../shared/") + package_name);
   return out;
 }
 
-std::string findRobotPackage(const std::string& explicit_dir, const std::string& urdf_relative_path) {
-  for (const std::string& dir : robotSearchPath(explicit_dir)) {
+std::string findRobotPackage(const std::string& explicit_dir, const RobotConfig& config) {
+  const std::string& urdf_relative_path = config.urdf_relative_path;
+  for (const std::string& dir : robotSearchPath(explicit_dir, config.description_package)) {
     std::error_code ec;
     if (std::filesystem::is_regular_file(dir + "/" + urdf_relative_path, ec))
       return std::filesystem::weakly_canonical(dir, ec).string();
   }
   std::string where = explicit_dir.empty() ? "in LATENTWALK_ROBOT_PATH, assets/ or ../shared/" : "in '" + explicit_dir + "'";
-  throw RobotModelError("ANYmal C description not found " + where + ": clone " + kRobotRepository +
-                        " into assets/ or pass --robot DIR");
+  throw RobotModelError(config.display_name + " description (" + config.description_package + "/" + urdf_relative_path + ") not found " + where +
+                        ": clone " + config.repository + " into assets/ or pass --robot DIR");
 }
 
 }  // namespace lw

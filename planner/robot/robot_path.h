@@ -1,18 +1,18 @@
-// Where the ANYmal C description lives: the search path of METHOD.md (--robot DIR,
-// LATENTWALK_ROBOT_PATH, assets/anymal_c_simple_description, ../shared/...).
+// Where a robot's description lives: the search path of METHOD.md (--robot DIR,
+// LATENTWALK_ROBOT_PATH, assets/<package>, ../shared/<package>), <package> being the config's
+// description_package (anymal_c_simple_description for ANYmal C).
 #pragma once
 #include <string>
 #include <vector>
 
+#include "robot_config.h"
+
 namespace lw {
 
-inline constexpr const char* kRobotPackageName = "anymal_c_simple_description";
-inline constexpr const char* kRobotRepository = "https://github.com/ANYbotics/anymal_c_simple_description";
-
 // Candidate directories in search order (existing or not), for messages and tests.
-std::vector<std::string> robotSearchPath(const std::string& explicit_dir);
-// First candidate holding `urdf_relative_path`; throws RobotModelError with one line naming
-// the repository to clone when there is none.
-std::string findRobotPackage(const std::string& explicit_dir, const std::string& urdf_relative_path);
+std::vector<std::string> robotSearchPath(const std::string& explicit_dir, const std::string& package_name);
+// First candidate holding the config's URDF; throws RobotModelError with one line naming the
+// repository to clone when there is none.
+std::string findRobotPackage(const std::string& explicit_dir, const RobotConfig& config);
 
 }  // namespace lw

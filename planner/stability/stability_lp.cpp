@@ -36,8 +36,8 @@ InequalityRows inequalityRows(const StabilityProblem& p, const std::array<int, k
       rows.hi[r0 + 1 + k] = 0.0;
     }
     rows.a.block<3, 3>(r0 + 5, 3 * i) = -p.jacobians_in_base[legs[i]].transpose();
-    rows.lo.segment<3>(r0 + 5).setConstant(-p.torque_limit_nm);
-    rows.hi.segment<3>(r0 + 5).setConstant(p.torque_limit_nm);
+    rows.lo.segment<3>(r0 + 5) = -p.torque_limit_nm;
+    rows.hi.segment<3>(r0 + 5) = p.torque_limit_nm;
   }
   return rows;
 }

@@ -14,8 +14,13 @@ struct StabilityProblem {
   Eigen::Vector3d ground_normal_in_base = Eigen::Vector3d::UnitZ();
   double friction_coefficient = 0.5;
   LegJacobians jacobians_in_base{};
-  double torque_limit_nm = 80.0;
+  Eigen::Vector3d torque_limit_nm = Eigen::Vector3d::Constant(80.0);  // |tau| per joint type: HAA, HFE, KFE
 };
+
+// The config's torque limits per joint type, as StabilityProblem takes them.
+inline Eigen::Vector3d torqueLimits(const RobotConfig& config) {
+  return {config.torque_limits_nm[0], config.torque_limits_nm[1], config.torque_limits_nm[2]};
+}
 
 // Which way a call was decided (for benchmarks): the minimum-norm forces already satisfy
 // every constraint, or Clp solved the LP.

@@ -33,8 +33,8 @@ struct WalkOptions {
   // over the feet for stability.
   double footprint_weight = 3e4;
   double sway_weight = 3e4;          // on the base's acceleration over the ground (contact feet, m per tick^2)
-  double step_length = 0.14;         // m per foot per gait cycle (robot_config.json)
-  double nominal_foot_x = 0.36;      // m (robot_config.json)
+  double step_length = 0.14;         // m per foot per gait cycle (assets/robots/<robot>.json)
+  double nominal_foot_x = 0.36;      // m (assets/robots/<robot>.json)
   double hold_fraction = 0.4;        // of each transition spent holding the current stance
   // The last transition of the walk finishes its ramp this much early and holds: the last
   // foot touches down inside the plan (otherwise it lands in the next window's hold).

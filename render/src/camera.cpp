@@ -58,7 +58,9 @@ const std::vector<std::string>& cameraPresetNames() {
   return names;
 }
 
-OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target) {
+double framingScale(double nominal_foot_x, double max_body_height) { return (nominal_foot_x + max_body_height) / (0.36 + 0.56); }
+
+OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target, double scale) {
   OrbitCamera c;
   c.target = target;
   if (name == "three-quarter") {
@@ -74,6 +76,7 @@ OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target)
     for (const auto& n : cameraPresetNames()) known += (known.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown camera '" + name + "' (known: " + known + ")");
   }
+  c.distance *= scale;
   return c;
 }
 

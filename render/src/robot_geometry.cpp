@@ -4,6 +4,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <future>
@@ -195,17 +197,26 @@ TextureData decodeTexture(const std::string& path) {
 }  // namespace
 
 RobotGeometry loadRobotGeometry(const lw::RobotModel& model, int threads) {
-  std::vector<std::string> files;
+  std::vector<std::string> files, absent;
   std::map<std::string, int> file_index;
+  // A description may lack some meshes (ANYmal B's base, Go1's trunk in ../shared): those bodies
+  // are drawn with their collision primitives, the others with their meshes.
+  std::array<bool, kBodies> body_absent{};
   for (const auto& v : model.visuals)
-    if (!file_index.count(v.mesh_file)) {
+    if (!std::filesystem::is_regular_file(v.mesh_file)) {
+      body_absent[std::size_t(v.body)] = true;
+      if (std::find(absent.begin(), absent.end(), v.mesh_file) == absent.end()) absent.push_back(v.mesh_file);
+    }
+  for (const auto& v : model.visuals)
+    if (!body_absent[std::size_t(v.body)] && !file_index.count(v.mesh_file)) {
       file_index[v.mesh_file] = int(files.size());
       files.push_back(v.mesh_file);
     }
   if (files.empty()) {
     RobotGeometry g = primitiveGeometry(model);
     g.fallback = true;
-    g.notice = "the URDF names no visual meshes: showing collision primitives";
+    g.notice = absent.empty() ? "the URDF names no visual meshes: showing collision primitives"
+                              : "no mesh file of the URDF is present: showing collision primitives";
     return g;
   }
   try {
@@ -245,8 +256,21 @@ RobotGeometry loadRobotGeometry(const lw::RobotModel& model, int threads) {
         g.meshes.push_back(std::move(mesh));
       }
     for (const auto& v : model.visuals)
-      for (int mesh : meshes_of_file[std::size_t(file_index[v.mesh_file])])
-        g.visuals.push_back({mesh, v.body, v.body_to_visual, v.scale});
+      if (!body_absent[std::size_t(v.body)])
+        for (int mesh : meshes_of_file[std::size_t(file_index[v.mesh_file])])
+          g.visuals.push_back({mesh, v.body, v.body_to_visual, v.scale});
+    if (!absent.empty()) {
+      RobotGeometry prims = primitiveGeometry(model);
+      const int offset = int(g.meshes.size());
+      for (auto& m : prims.meshes) g.meshes.push_back(std::move(m));
+      std::string bodies;
+      for (const auto& v : prims.visuals)
+        if (body_absent[std::size_t(v.body)]) g.visuals.push_back({v.mesh + offset, v.body, v.body_to_visual, v.scale});
+      for (int b = 0; b < kBodies; ++b)
+        if (body_absent[std::size_t(b)]) bodies += (bodies.empty() ? "" : ", ") + model.body_names[std::size_t(b)];
+      g.notice = std::filesystem::path(absent.front()).filename().string() + (absent.size() > 1 ? " and others" : "") + " absent: " + bodies +
+                 " drawn as collision primitives";
+    }
     return g;
   } catch (const std::exception& e) {
     RobotGeometry g = primitiveGeometry(model);

@@ -85,7 +85,7 @@ TEST(DisturbanceRejection, ResultsHaveTheRightShape) {
       previous = p;
     }
     for (const char* key : {"success_lp", "success_predicted_contacts", "kin_feasible", "within_joint_limits",
-                            "collision_free", "dyn_feasible_12", "dyn_feasible_7_5", "success_and_feasible"}) {
+                            "collision_free", "dyn_feasible", "dyn_feasible_urdf", "success_and_feasible"}) {
       SCOPED_TRACE(key);
       check(j[method][key]);
     }
@@ -149,7 +149,7 @@ TEST(DisturbanceRejection, ResultsCanBePassedStraightToTableOne) {
 // input-AM far less (14 % and 0 %), the intervals apart. A model that cannot steer, or an
 // evaluation that counts every episode as a success, fails here.
 TEST(DisturbanceRejection, TableOneOutcomesWithTheShippedModel) {
-  const TrainedModel model = readModel(std::string(LATENTWALK_SOURCE_DIR) + "/assets/models/default.lwmodel", test::robotConfig().hash);
+  const TrainedModel model = readModel(std::string(LATENTWALK_SOURCE_DIR) + "/assets/models/anymal_c.lwmodel", test::robotConfig().hash);
   DisturbanceOptions o;
   o.episodes = std::min(60, unstableTestRows());
   o.kpca_landmarks = 100;

@@ -86,4 +86,34 @@ TEST(RenderScreenshot, ImageIsNotBlank) {
   EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 20.0);
 }
 
+
+// Every other robot of assets/robots/ at its nominal stance, framed by its size: its own meshes
+// with collision primitives for the bodies whose mesh the description lacks (ANYmal B's base,
+// Go1's trunk), named in the geometry's notice.
+class RobotNominalScreenshot : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RobotNominalScreenshot, MatchesItsReference) {
+  const RobotModel& model = test::robotModel(GetParam());
+  const RobotConfig& config = test::robotConfig(GetParam());
+  fixture();  // the GL context, before any GL object
+  const render::RobotGeometry meshes = render::loadRobotGeometry(model);
+  EXPECT_FALSE(meshes.fallback) << meshes.notice;
+  EXPECT_NE(meshes.notice.find("drawn as collision primitives"), std::string::npos) << meshes.notice;
+  render::Renderer renderer{meshes, render::primitiveGeometry(model), render::defaultShaderDirectory()};
+  SelfCollisionChecker collisions(model, config.self_collision_excluded_pairs);
+  SamplingContext ctx{model, config, collisions};
+  const auto s = nominalSnapshot(ctx);
+  ASSERT_TRUE(s.has_value());
+  const render::Scene scene = render::sceneFromSnapshot(model, *s);
+  EXPECT_TRUE(scene.overlays.com_inside);
+  EXPECT_EQ(scene.overlays.support_polygon.size(), 4u);
+  const double framing = render::framingScale(config.nominal_foot_x, config.body_height_range[1]);
+  render::OrbitCamera cam = render::cameraPreset("three-quarter", Eigen::Vector3d(s->base_position_in_world.x(), s->base_position_in_world.y(), 0.3 * framing), framing);
+  renderer.draw(scene, cam, 0, 0, kWidth, kHeight);
+  expectMatches(fixture().context.readBgr(), "render-nominal-" + GetParam() + ".png");
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, RobotNominalScreenshot, ::testing::Values("anymal_b", "go1"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) { return param_info.param; });
+
 }  // namespace lw

@@ -5,6 +5,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -79,8 +80,36 @@ TEST(RobotGeometry, MissingMeshesFallBackToPrimitivesWithANotice) {
   const RobotModel m = loadRobotModel(dir + "/urdf/anymal.urdf", dir, test::robotConfig());
   const render::RobotGeometry g = render::loadRobotGeometry(m);
   EXPECT_TRUE(g.fallback);
-  EXPECT_NE(g.notice.find("not found"), std::string::npos) << g.notice;
+  EXPECT_NE(g.notice.find("no mesh file"), std::string::npos) << g.notice;
   EXPECT_EQ(g.visuals.size(), m.collisions.size());
+  std::filesystem::remove_all(dir);
+}
+
+// One mesh absent (as ANYmal B's base and Go1's trunk are in ../shared): that body gets its
+// collision primitives, every other body keeps its meshes.
+TEST(RobotGeometry, OneAbsentMeshFallsBackForItsBodyOnly) {
+  const std::string dir = makePackageCopy("latentwalk_one_mesh_absent", false);
+  std::filesystem::copy(test::robotModel().package_dir + "/meshes", dir + "/meshes",
+                        std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+  const RobotModel m = loadRobotModel(dir + "/urdf/anymal.urdf", dir, test::robotConfig());
+  std::string base_mesh;  // a mesh file of the base that no other body uses
+  for (const auto& v : m.visuals)
+    if (v.body == 0 && std::none_of(m.visuals.begin(), m.visuals.end(), [&](const VisualMesh& o) { return o.body != 0 && o.mesh_file == v.mesh_file; }))
+      base_mesh = v.mesh_file;
+  ASSERT_FALSE(base_mesh.empty());
+  std::filesystem::remove(base_mesh);
+  const render::RobotGeometry g = render::loadRobotGeometry(m);
+  EXPECT_FALSE(g.fallback);
+  EXPECT_NE(g.notice.find("base drawn as collision primitives"), std::string::npos) << g.notice;
+  std::size_t base_primitives = 0, leg_visuals = 0;
+  for (const auto& c : m.collisions) base_primitives += c.body == 0;
+  for (const auto& v : g.visuals) leg_visuals += v.body != 0;
+  std::size_t base_visuals = g.visuals.size() - leg_visuals;
+  EXPECT_EQ(base_visuals, base_primitives);
+  const render::RobotGeometry full = render::loadRobotGeometry(test::robotModel());
+  std::size_t full_leg_visuals = 0;
+  for (const auto& v : full.visuals) full_leg_visuals += v.body != 0;
+  EXPECT_EQ(leg_visuals, full_leg_visuals) << "the legs keep their meshes";
   std::filesystem::remove_all(dir);
 }
 

@@ -20,7 +20,7 @@ std::string assetText() {
 }
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in robot_config.json";
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in anymal_c.json";
   if (at != std::string::npos) text.replace(at, from.size(), to);
   return text;
 }
@@ -29,7 +29,11 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 TEST(RobotConfig, LoadsAssetValues) {
   const RobotConfig c = loadRobotConfig(defaultRobotConfigPath());
   EXPECT_DOUBLE_EQ(c.friction_coefficient, 0.5);
-  EXPECT_DOUBLE_EQ(c.torque_limit_nm, 80.0);
+  EXPECT_EQ(c.torque_limits_nm, (std::array<double, 3>{80.0, 80.0, 80.0}));
+  EXPECT_EQ(c.name, "anymal_c");
+  EXPECT_EQ(c.naming.jointName(2, 2), "LH_KFE");
+  EXPECT_EQ(c.naming.footName(3), "RH_FOOT");
+  EXPECT_EQ(c.kfe_sign, (std::array<double, 2>{-1.0, 1.0}));
   EXPECT_DOUBLE_EQ(c.velocity_limit_paper, 12.0);
   EXPECT_DOUBLE_EQ(c.velocity_limit_urdf, 7.5);
   EXPECT_DOUBLE_EQ(c.gravity, 9.81);
@@ -53,7 +57,7 @@ TEST(RobotConfig, RejectsBadValuesAndBadJson) {
   }
   EXPECT_THROW(parseRobotConfig(text.substr(0, text.size() / 2), "cut"), RobotConfigError);
   EXPECT_THROW(parseRobotConfig("{ \"format_version\": 1, ", "broken"), RobotConfigError);
-  EXPECT_THROW(parseRobotConfig(replaced(text, "\"format_version\": 1", "\"format_version\": 2"), "v2"), RobotConfigError);
+  EXPECT_THROW(parseRobotConfig(replaced(text, "\"format_version\": 2", "\"format_version\": 1"), "v1"), RobotConfigError);
   EXPECT_THROW(parseRobotConfig(replaced(text, "[-1.5, 1.5]", "[1.5, -1.5]"), "range"), RobotConfigError);
   EXPECT_THROW(loadRobotConfig("/nonexistent_dir/robot_config.json"), RobotConfigError);
 }
@@ -62,7 +66,7 @@ TEST(RobotConfig, HashFollowsValuesOnly) {
   const std::string text = assetText();
   const std::uint64_t h = parseRobotConfig(text, "a").hash;
   EXPECT_EQ(parseRobotConfig(text, "b").hash, h);
-  EXPECT_NE(parseRobotConfig(replaced(text, "\"torque_limit\": {\"value\": 80.0", "\"torque_limit\": {\"value\": 81.0"), "t").hash, h);
+  EXPECT_NE(parseRobotConfig(replaced(text, "\"KFE\": {\"value\": 80.0", "\"KFE\": {\"value\": 81.0"), "t").hash, h);
   EXPECT_NE(parseRobotConfig(replaced(text, "\"friction_coefficient\": {\"value\": 0.5", "\"friction_coefficient\": {\"value\": 0.6"), "f").hash, h);
   // A comment ("source") changes nothing the robot does.
   EXPECT_EQ(parseRobotConfig(replaced(text, "standard gravity", "gravity"), "s").hash, h);

@@ -33,7 +33,7 @@ TEST(RobotModel, TwelveJointsInLegOrder) {
 }
 
 TEST(RobotModel, PracticalLimitsFromConfig) {
-  // robot_config.json: HAA [-0.6, 0.6] intersected with the URDF's (LF/LH -0.72..0.49, RF/RH
+  // anymal_c.json: HAA [-0.6, 0.6] intersected with the URDF's (LF/LH -0.72..0.49, RF/RH
   // -0.49..0.72); HFE [-1.5, 1.5]; |KFE| in [0.1, 2.7], KFE < 0 at the front, > 0 at the hind.
   const RobotModel& m = test::robotModel();
   const double haa[kLegs][2] = {{-0.6, 0.49}, {-0.49, 0.6}, {-0.6, 0.49}, {-0.49, 0.6}};

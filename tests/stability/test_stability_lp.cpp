@@ -71,10 +71,10 @@ TEST(StabilityLp, TorqueLimitBinds) {
   p.contact = {true, true, true, true};
   p.com_in_base = centerOfMass(m, s->q);
   p.gravity_force_in_base << 0, 0, -m.total_mass * 9.81;
-  p.torque_limit_nm = 80.0;
+  p.torque_limit_nm.setConstant(80.0);
   EXPECT_TRUE(isStaticallyStable(p));
   EXPECT_TRUE(s->stable);
-  p.torque_limit_nm = 1.0;
+  p.torque_limit_nm.setConstant(1.0);
   EXPECT_FALSE(isStaticallyStable(p));
 }
 

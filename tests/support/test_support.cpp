@@ -3,6 +3,9 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include "robot_path.h"
@@ -14,10 +17,30 @@ const RobotConfig& robotConfig() {
 }
 const RobotModel& robotModel() {
   static const RobotModel model = [] {
-    const std::string package = findRobotPackage("", robotConfig().urdf_relative_path);
+    const std::string package = findRobotPackage("", robotConfig());
     return loadRobotModel(package + "/" + robotConfig().urdf_relative_path, package, robotConfig());
   }();
   return model;
+}
+const RobotConfig& robotConfig(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<RobotConfig>> configs;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& c = configs[name];
+  if (!c) c = std::make_unique<RobotConfig>(loadRobotConfig(robotConfigPath(name)));
+  return *c;
+}
+const RobotModel& robotModel(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<RobotModel>> models;
+  static std::mutex mutex;
+  const RobotConfig& config = robotConfig(name);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& m = models[name];
+  if (!m) {
+    const std::string package = findRobotPackage("", config);
+    m = std::make_unique<RobotModel>(loadRobotModel(package + "/" + config.urdf_relative_path, package, config));
+  }
+  return *m;
 }
 const Dataset& smallDataset() {
   static const Dataset data = [] {
@@ -41,10 +64,22 @@ const TrainedModel& smallModel() {
   return model;
 }
 Eigen::Isometry3d urdfLinkPose(const std::string& link_name, const JointVector& q) {
-  static const urdf::ModelInterfaceSharedPtr urdf = [] {
-    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
-    return urdf::parseURDFFile(robotModel().urdf_path);
-  }();
+  return urdfLinkPose(robotModel(), robotConfig(), link_name, q);
+}
+
+Eigen::Isometry3d urdfLinkPose(const RobotModel& model, const RobotConfig& config, const std::string& link_name, const JointVector& q) {
+  static std::map<std::string, urdf::ModelInterfaceSharedPtr> parsed;
+  static std::mutex mutex;
+  urdf::ModelInterfaceSharedPtr urdf;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& entry = parsed[model.urdf_path];
+    if (!entry) {
+      console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+      entry = urdf::parseURDFFile(model.urdf_path);
+    }
+    urdf = entry;
+  }
   if (!urdf) throw std::runtime_error("cannot parse the URDF");
   auto toIsometry = [](const urdf::Pose& p) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -61,7 +96,7 @@ Eigen::Isometry3d urdfLinkPose(const std::string& link_name, const JointVector& 
     if (joint.type == urdf::Joint::REVOLUTE) {
       int index = -1;
       for (int j = 0; j < kJoints; ++j)
-        if (jointName(j) == joint.name) index = j;
+        if (config.naming.jointName(j / kJointsPerLeg, j % kJointsPerLeg) == joint.name) index = j;
       if (index < 0) throw std::runtime_error("unknown revolute joint " + joint.name);
       step.rotate(Eigen::AngleAxisd(q[index], Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z).normalized()));
     }

@@ -24,7 +24,7 @@ namespace lw {
 TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   const RobotModel& robot = test::robotModel();
   const RobotConfig& config = test::robotConfig();
-  const TrainedModel model = readModel(std::string(LATENTWALK_SOURCE_DIR) + "/assets/models/default.lwmodel", config.hash);
+  const TrainedModel model = readModel(std::string(LATENTWALK_SOURCE_DIR) + "/assets/models/anymal_c.lwmodel", config.hash);
   SelfCollisionChecker collisions(robot, config.self_collision_excluded_pairs);
   SamplingContext ctx{robot, config, collisions};
   const auto start = stanceSnapshot(ctx, 0);
