@@ -12,7 +12,7 @@ mode="${1:-main}"
 
 packages=(build-essential cmake pkg-config libeigen3-dev liburdfdom-dev coinor-libclp-dev libbullet-dev
           libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libspectra-dev libassimp-dev
-          libmujoco-dev libosmesa6-dev libopencv-dev libglfw3-dev libimgui-dev libstb-dev xvfb xauth)
+          libmujoco-dev libosmesa6-dev libopencv-dev libglfw3-dev libimgui-dev libstb-dev xvfb xauth xdotool)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

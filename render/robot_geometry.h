@@ -1,4 +1,4 @@
-// What the renderer draws of the robot, on the CPU side: the ANYmal C COLLADA meshes loaded
+// What the renderer draws of the robot, on the CPU side: the robot's COLLADA meshes loaded
 // with assimp (each texture decoded once, at a quarter resolution), or, when a mesh cannot
 // be loaded, the URDF's collision primitives with a notice saying so.
 #pragma once

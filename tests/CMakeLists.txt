@@ -66,6 +66,8 @@ gtest_discover_tests(latentwalk_render_tests DISCOVERY_TIMEOUT 120)
 #     --data build/test-data/dataset.lwds --reference-dir screenshots --update-references
 add_test(NAME StudioTestData COMMAND latentwalk generate --samples 4000 --seed 1 --out ${CMAKE_BINARY_DIR}/test-data/dataset.lwds)
 set_tests_properties(StudioTestData PROPERTIES FIXTURES_SETUP studio_data)
+add_test(NAME StudioTestWalk COMMAND latentwalk walk --out ${CMAKE_BINARY_DIR}/test-data/walk)
+set_tests_properties(StudioTestWalk PROPERTIES FIXTURES_SETUP studio_walk)
 foreach(script start dragged recovered stance_goal)
   add_test(NAME StudioScreenshot.${script}
     COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/${script}.txt
@@ -89,6 +91,18 @@ if(XVFB_RUN)
   # name; leak checking is off for this one test, the other sanitizer checks stay on.
   set_tests_properties(StudioWindowUnderXvfb PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  # The real window driven by real X input (xdotool's XTEST events) and checked on its
+  # per-frame state log: drag, release and recovery, every listed key tapped, a stance goal,
+  # the wheel, the screenshot and record keys, Esc (issue "Studio").
+  find_program(XDOTOOL xdotool)
+  if(XDOTOOL)
+    add_test(NAME StudioWindowDrivenByXdotool
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" bash ${CMAKE_CURRENT_SOURCE_DIR}/app/studio_window.sh
+              $<TARGET_FILE:latentwalk-studio> ${CMAKE_BINARY_DIR}/test-data/dataset.lwds ${CMAKE_BINARY_DIR}/test-data/walk/trajectory.csv
+              ${CMAKE_BINARY_DIR}/test-studio-window)
+    set_tests_properties(StudioWindowDrivenByXdotool PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 300
+      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
 endif()
 
 # Command-line level checks of determinism and of Ctrl-C (issue "Reliability").

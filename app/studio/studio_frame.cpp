@@ -325,6 +325,22 @@ ImVec2 worldToWindow(const StudioState& s, const Eigen::Vector3d& p, int width, 
   return ImVec2(float((c.x() / c.w() + 1) * 0.5 * l.viewport_w), float((1 - c.y() / c.w()) * 0.5 * l.viewport_h));
 }
 
+std::string studioStateJson(const StudioState& s, int frame, int width, int height) {
+  const ImVec2 base = worldToWindow(s, s.current.base_position_in_world, width, height);
+  auto flag = [](bool b) { return b ? "true" : "false"; };
+  char line[1024];
+  std::snprintf(line, sizeof line,
+                "{\"frame\":%d,\"t\":%.4f,\"width\":%d,\"height\":%d,\"show_help\":%s,\"dragging\":%s,\"am_running\":%s,"
+                "\"am_space\":\"%s\",\"am_starts\":%d,\"resets\":%d,\"p_stable\":%.6f,\"lp_stable\":%s,\"predicted_stance\":%d,"
+                "\"stance_goal\":%d,\"colour_by_stance\":%s,\"walk_shown\":%s,\"walk_playing\":%s,\"walk_tick\":%d,"
+                "\"recording\":%s,\"screenshots\":%d,\"camera_distance\":%.4f,\"fps\":%.2f,\"base_px\":[%.1f,%.1f]}",
+                frame, s.clock, width, height, flag(s.show_help), flag(s.dragging), flag(bool(s.am)),
+                s.am_space == AmSpace::Latent ? "latent" : "input", s.am_starts, s.resets, s.p_stable, flag(s.current.stable),
+                s.predicted_stance, s.goal_stance, flag(s.colour_by_stance), flag(s.show_walk), flag(s.walk_playing), s.walk_tick,
+                flag(s.recording), s.screenshots_taken, s.camera.distance, s.fps, base.x, base.y);
+  return line;
+}
+
 void studioFrame(StudioState& s, const StudioInput& input, int width, int height, render::Renderer& renderer) {
   const StudioLayout l = studioLayout(width, height);
   handleKeys(s, input);

@@ -5,6 +5,8 @@
 #pragma once
 #include <imgui.h>
 
+#include <string>
+
 #include "renderer.h"
 #include "studio_state.h"
 
@@ -17,5 +19,10 @@ StudioLayout studioLayout(int width, int height);
 void studioFrame(StudioState& s, const StudioInput& input, int width, int height, render::Renderer& renderer);
 // Pixel position of a world point in the window (top-left origin), for scripts and tests.
 ImVec2 worldToWindow(const StudioState& s, const Eigen::Vector3d& p, int width, int height);
+// The studio's state after frame `frame` as one line of JSON (no newline), keys in a fixed
+// order: frame, t, width, height, show_help, dragging, am_running, am_space, am_starts, resets,
+// p_stable, lp_stable, predicted_stance, stance_goal, colour_by_stance, walk_shown,
+// walk_playing, walk_tick, recording, screenshots, camera_distance, fps, base_px [x, y].
+std::string studioStateJson(const StudioState& s, int frame, int width, int height);
 
 }  // namespace lw::app

@@ -62,6 +62,10 @@ class HeadlessStudio {
   explicit HeadlessStudio(StudioOptions o) : context_(o.width, o.height) {
     state_.options = std::move(o);
     loadStudio(state_);
+    if (!state_.options.state_log.empty()) {
+      state_log_.open(state_.options.state_log, std::ios::trunc);
+      if (!state_log_) throw std::runtime_error("cannot write the state log '" + state_.options.state_log + "'");
+    }
     const render::RobotGeometry geometry =
         state_.options.primitives ? render::primitiveGeometry(state_.robot.model) : render::loadRobotGeometry(state_.robot.model);
     if (geometry.fallback || !geometry.notice.empty()) state_.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
@@ -103,19 +107,23 @@ class HeadlessStudio {
     input_.keys_pressed.clear();
     input_.wheel = 0;
     ++frames_;
+    if (state_log_.is_open()) state_log_ << studioStateJson(state_, frames_, w, h) << '\n';
     if (frames_ % kMemorySampleFrames == 0) rss_samples_mb_.push_back(residentMegabytes());
   }
 
   // Resident memory sampled every kMemorySampleFrames frames, MB.
   const std::vector<double>& rssSamplesMb() const { return rss_samples_mb_; }
 
-  // Returns the number of screenshots that differ from their references.
-  int run(const std::vector<ScriptEvent>& events, const std::string& out_dir) {
+  // Returns the number of screenshots that differ from their references plus the number of
+  // failed expectations (each printed with its line).
+  int run(const std::vector<ScriptEvent>& events, const std::string& out_dir, const std::string& origin) {
     out_dir_ = out_dir;
+    origin_ = origin;
     std::filesystem::create_directories(out_dir);
     failures_ = 0;
     for (const ScriptEvent& event : events) {
       if (state_.options.frames > 0 && frames_ >= state_.options.frames) break;
+      line_ = event.line;
       std::visit([this](const auto& action) { play(action); }, event.action);
     }
     return failures_;
@@ -173,6 +181,27 @@ class HeadlessStudio {
     frame();
   }
   void play(const script::Screenshot& a) { failures_ += screenshot(a.file_name) ? 0 : 1; }
+  void play(const script::Expect& a) {
+    using What = script::Expect::What;
+    const StudioState& s = state_;
+    char observed[160];
+    std::snprintf(observed, sizeof observed, "LP %s, p_stable %.4f, AM %s, predicted stance %d", s.current.stable ? "stable" : "unstable",
+                  s.p_stable, s.am ? "running" : "idle", s.predicted_stance);
+    bool ok = false;
+    std::string wanted;
+    switch (a.what) {
+      case What::Stable: ok = s.current.stable, wanted = "stable"; break;
+      case What::Unstable: ok = !s.current.stable, wanted = "unstable"; break;
+      case What::AmRunning: ok = bool(s.am), wanted = "am-running"; break;
+      case What::AmIdle: ok = !s.am, wanted = "am-idle"; break;
+      case What::Stance: ok = s.predicted_stance == int(a.value), wanted = "stance " + std::to_string(int(a.value)); break;
+      case What::PStableAbove: ok = s.p_stable > a.value, wanted = "p-stable-above " + std::to_string(a.value); break;
+      case What::PStableBelow: ok = s.p_stable < a.value, wanted = "p-stable-below " + std::to_string(a.value); break;
+    }
+    if (ok) return;
+    std::fprintf(stderr, "latentwalk: %s:%zu: expect %s failed: %s\n", origin_.c_str(), line_, wanted.c_str(), observed);
+    ++failures_;
+  }
 
   // Press at (x0, y0) and move to (x1, y1) in `frames` frames; the button stays down: `up` releases it.
   void drag(float x0, float y0, float x1, float y1, int frames) {
@@ -233,6 +262,9 @@ class HeadlessStudio {
   std::vector<std::string> written_;
   int frames_ = 0;
   int failures_ = 0;
+  std::ofstream state_log_;
+  std::string origin_;
+  std::size_t line_ = 0;
   std::vector<double> rss_samples_mb_;
 };
 
@@ -253,7 +285,7 @@ int runHeadlessStudio(StudioOptions o) {
   const std::vector<ScriptEvent> events = parseReplayScript(script, origin);  // every line checked before the studio starts
   const auto t0 = std::chrono::steady_clock::now();
   HeadlessStudio studio(o);
-  const int failures = studio.run(events, out);
+  const int failures = studio.run(events, out, origin);
   StudioState& s = studio.state();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (demo) {
@@ -274,7 +306,7 @@ int runHeadlessStudio(StudioOptions o) {
     std::printf("  %d frames in %.1f s\n", studio.frames(), seconds);
   } else {
     std::printf("Script %s: %d frames in %.1f s, %zu screenshots in %s%s\n", origin.c_str(), studio.frames(), seconds,
-                studio.written().size(), out.c_str(), failures ? ", differences found" : "");
+                studio.written().size(), out.c_str(), failures ? ", differences or failed expectations found" : "");
     // Bounded memory: what the second half of a long script adds on top of the first half's
     // peak (the first half loads meshes, GL state, the video encoder and fills every capped
     // history and trail).

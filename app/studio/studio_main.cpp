@@ -10,6 +10,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <fstream>
 #include <vector>
 #include <cstdio>
 
@@ -77,6 +78,11 @@ int runWindow(lw::app::StudioOptions o) {
   const auto start = last;
   auto fps_window_start = last;
   int frames = 0, fps_window_frames = 0, perturbs = 0, am_frames = 0;
+  std::ofstream state_log;
+  if (!o.state_log.empty()) {
+    state_log.open(o.state_log, std::ios::trunc);
+    if (!state_log) throw std::runtime_error("cannot write the state log '" + o.state_log + "'");
+  }
   double next_perturb = 0.5;
   while (!glfwWindowShouldClose(window) && !s.quit && (o.frames == 0 || frames < o.frames)) {
     glfwPollEvents();
@@ -114,6 +120,7 @@ int runWindow(lw::app::StudioOptions o) {
     serviceCapture(s, fb_w, fb_h, out, kRecordFps);
     glfwSwapBuffers(window);
     ++frames, ++fps_window_frames;
+    if (state_log.is_open()) state_log << studioStateJson(s, frames, fb_w, fb_h) << std::endl;  // flushed: a test reads it live
     const double window_s = std::chrono::duration<double>(now - fps_window_start).count();
     if (window_s >= 1.0) {
       s.fps = fps_window_frames / window_s;

@@ -24,6 +24,9 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_flag("--update-references", o.update_references, "Write the script's screenshots into --reference-dir instead");
   cmd.add_option("--tolerance", o.tolerance, "Per-pixel max channel difference allowed")->capture_default_str();
   cmd.add_option("--max-fraction", o.max_fraction, "Fraction of pixels allowed beyond the tolerance")->capture_default_str();
+  cmd.add_option("--state-log", o.state_log,
+                 "Write one JSON object per frame to FILE (frame, t, show_help, dragging, am_running, am_space, p_stable, lp_stable, "
+                 "stance_goal, walk_playing, recording, fps, base_px, ...): for tests driving the window");
   o.robot.addFlags(cmd);
 }
 

@@ -184,7 +184,26 @@ ScriptAction parseAction(LineArguments& a) {
     a.expect("screenshot NAME.png", 1, 1);
     return script::Screenshot{screenshotName(a)};
   }
-  a.fail("unknown command " + quoted(cmd) + " (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot)");
+  if (cmd == "expect") {
+    constexpr std::string_view kUsage = "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P";
+    a.expect(kUsage, 1, 2);
+    using What = script::Expect::What;
+    const std::string_view what = a[0];
+    const bool takes_value = what == "stance" || what == "p-stable-above" || what == "p-stable-below";
+    if (takes_value != (a.count() == 2)) a.failUsage(takes_value ? quoted(what) + " needs a value" : quoted(what) + " takes no value");
+    if (what == "stable") return script::Expect{What::Stable};
+    if (what == "unstable") return script::Expect{What::Unstable};
+    if (what == "am-running") return script::Expect{What::AmRunning};
+    if (what == "am-idle") return script::Expect{What::AmIdle};
+    if (what == "stance") return script::Expect{What::Stance, double(a.integer(1, "N", 0, kStances - 1))};
+    if (what == "p-stable-above" || what == "p-stable-below") {
+      const double p = a.real(1, "P", 1.0);
+      if (p < 0) a.failUsage("P must be from 0 to 1, not " + quoted(a[1]));
+      return script::Expect{what == "p-stable-above" ? What::PStableAbove : What::PStableBelow, p};
+    }
+    a.failUsage("unknown expectation " + quoted(what));
+  }
+  a.fail("unknown command " + quoted(cmd) + " (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot expect)");
 }
 
 std::vector<std::string_view> words(std::string_view line) {

@@ -16,6 +16,10 @@
 //   record start|stop             start / stop the video recording
 //   pose STANCE [N]               reset to the Nth (0) stable test pose of a stance, one frame
 //   screenshot NAME.png           save (and compare) the window
+//   expect WHAT                   check the studio's state, no frame: stable | unstable (the LP's
+//                                 verdict on the pose shown), am-running | am-idle, stance N
+//                                 (the model's predicted stance), p-stable-above P | p-stable-below P;
+//                                 a failed expectation makes the run exit 1, naming the line
 #pragma once
 #include <cstddef>
 #include <stdexcept>
@@ -53,10 +57,15 @@ struct WaitAm { int max_frames; };
 struct Record { bool start; };
 struct Pose { int stance, nth; };
 struct Screenshot { std::string file_name; };
+struct Expect {
+  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow } what;
+  double value = 0;  // the stance, or the p_stable bound
+};
 }  // namespace script
 
 using ScriptAction = std::variant<script::Wait, script::Move, script::Button, script::Click, script::Wheel, script::Drag,
-                                  script::DragBody, script::Key, script::WaitAm, script::Record, script::Pose, script::Screenshot>;
+                                  script::DragBody, script::Key, script::WaitAm, script::Record, script::Pose, script::Screenshot,
+                                  script::Expect>;
 
 struct ScriptEvent {
   std::size_t line;  // 1-based, in the script's text

@@ -72,6 +72,7 @@ int stablePoseOfStance(const StudioState& s, int stance, int nth) {
 }
 
 void resetToPose(StudioState& s, Snapshot pose) {
+  ++s.resets;
   pose.base_position_in_world.head<2>() = s.nominal.base_position_in_world.head<2>();
   s.am.reset();
   s.goal_stance = -1;
@@ -186,6 +187,7 @@ void endDrag(StudioState& s) {
 }
 
 void startAm(StudioState& s) {
+  ++s.am_starts;
   if (!s.model) {
     showToast(s, "AM needs a model: " + s.model_message);
     return;

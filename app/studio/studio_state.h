@@ -47,6 +47,7 @@ struct StudioOptions {
   std::string reference_dir;  // compare `screenshot` lines of the script with these images
   bool update_references = false;
   double tolerance = 40, max_fraction = 0.02;
+  std::string state_log;  // one JSON object per frame (studioStateJson), "" = none
 };
 
 struct StudioInput {
@@ -91,6 +92,7 @@ struct StudioState {
   double p_before = 0, p_after = 0;
   bool lp_before = true, lp_after = true;
   bool am_done = false;
+  int am_starts = 0, resets = 0;  // counted for the state log (--state-log)
   double last_am_tick_ms = 0;
   // Histories (one sample per AM tick, or per frame while dragging).
   std::vector<float> hist_p_stable, hist_velocity, hist_loss_stability, hist_loss_stance;

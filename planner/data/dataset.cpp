@@ -12,6 +12,7 @@
 #include "atomic_file.h"
 #include "binary_io.h"
 #include "hashing.h"
+#include "stance.h"
 
 namespace lw {
 namespace {
@@ -186,6 +187,37 @@ Dataset readDataset(const std::string& path) {
   return parseDataset(bytes, path);
 }
 
+namespace {
+// The label columns of every row: what the rest of LatentWalk indexes arrays with and trains
+// on. A stance outside 0..7 would index past the per-stance arrays (stance prototypes), a
+// label of 7 would be a BCE target.
+void validateRows(const Dataset& data, std::uint64_t train_rows_declared, const std::string& path) {
+  auto bad = [&](int row, const std::string& what) {
+    throw DatasetError("'" + path + "' row " + std::to_string(row) + ": " + what);
+  };
+  auto flag = [](double v) { return v == 0.0 || v == 1.0; };
+  std::uint64_t train = 0;
+  for (int i = 0; i < data.rows; ++i) {
+    const double* row = data.row(i);
+    const double stance = row[kColStance];
+    if (!(stance >= 0 && stance < kStances && stance == std::floor(stance))) bad(i, "stance " + std::to_string(stance) + " is not 0..7");
+    if (!flag(row[kColStable])) bad(i, "the stable label is not 0 or 1");
+    if (!flag(row[kColSplit])) bad(i, "the split flag is not 0 or 1");
+    const StanceBits bits = stanceBits(int(stance));
+    const ContactSet contact = stanceContacts(int(stance));
+    for (int k = 0; k < 4; ++k) {
+      if (row[kColStanceBits + k] != bits[std::size_t(k)]) bad(i, "the stance bits do not match stance " + std::to_string(int(stance)));
+      if (row[kColContact + k] != (contact[std::size_t(k)] ? 1.0 : 0.0)) bad(i, "the contacts do not match stance " + std::to_string(int(stance)));
+    }
+    const Eigen::Vector4d q(row[kColBaseOrientation], row[kColBaseOrientation + 1], row[kColBaseOrientation + 2], row[kColBaseOrientation + 3]);
+    if (std::abs(q.norm() - 1.0) > 1e-6) bad(i, "the base orientation is not a unit quaternion");
+    train += row[kColSplit] == 0.0;
+  }
+  if (train != train_rows_declared)
+    throw DatasetError("'" + path + "' declares " + std::to_string(train_rows_declared) + " training rows and holds " + std::to_string(train));
+}
+}  // namespace
+
 Dataset parseDataset(const std::string& bytes, const std::string& path) {
   try {
     BinaryReader r(bytes, path);
@@ -206,7 +238,7 @@ Dataset parseDataset(const std::string& bytes, const std::string& path) {
     const std::uint64_t rows = r.u64();
     data.seed = r.u64();
     data.config_hash = r.u64();
-    r.u64();
+    const std::uint64_t train_rows = r.u64();
     for (std::uint32_t c = 0; c < cols; ++c) {
       std::string name = r.str();
       if (name != datasetColumnNames()[c])
@@ -221,6 +253,7 @@ Dataset parseDataset(const std::string& bytes, const std::string& path) {
     if (r.remaining() != 0) throw DatasetError("'" + path + "' has trailing bytes");
     for (double v : data.values)
       if (!std::isfinite(v)) throw DatasetError("'" + path + "' holds NaN or infinite values");
+    validateRows(data, train_rows, path);
     return data;
   } catch (const BinaryFormatError& e) {
     throw DatasetError(e.what());

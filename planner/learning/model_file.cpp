@@ -118,15 +118,14 @@ TrainedModel parseModel(const std::string& bytes, const std::string& path, std::
     m.sizes.vae_hidden = readSizes(r, path);
     m.sizes.predictor_hidden = readSizes(r, path);
     m.robot_config_hash = r.u64();
-    if (expected_config_hash != 0 && m.robot_config_hash != expected_config_hash)
-    {
+    if (expected_config_hash != 0 && m.robot_config_hash != expected_config_hash) {
       const std::string robot = robotNamedByHash(m.robot_config_hash);
       throw ModelFileError("'" + path + "' was trained for " + (robot.empty() ? "another robot config (hash mismatch)" : "robot '" + robot + "' (pass --robot " + robot + ")") +
                            ", not the robot config loaded; retrain with `latentwalk train`");
     }
     r.doubles(m.standardizer.mean.data(), kFeatureDim);
     r.doubles(m.standardizer.std_dev.data(), kFeatureDim);
-    if (!m.standardizer.mean.allFinite() || !(m.standardizer.std_dev.array() > 0).all())
+    if (!m.standardizer.mean.allFinite() || !m.standardizer.std_dev.allFinite() || !(m.standardizer.std_dev.array() > 0).all())
       throw ModelFileError("'" + path + "' holds invalid normalisation statistics");
     m.training_record = r.str();
     const int latent = m.sizes.latent;

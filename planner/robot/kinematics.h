@@ -1,4 +1,4 @@
-// Forward kinematics of ANYmal C in the base frame: feet, foot Jacobians, body poses and the
+// Forward kinematics of the robot in the base frame: feet, foot Jacobians, body poses and the
 // whole-body CoM. Free functions of (model, q), after Pinocchio's style; no state kept.
 #pragma once
 #include "robot_model.h"

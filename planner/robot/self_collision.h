@@ -1,4 +1,4 @@
-// Self-collision of ANYmal C with Bullet on the URDF's collision primitives (boxes,
+// Self-collision of the robot with Bullet on the URDF's collision primitives (boxes,
 // cylinders, spheres), one compound shape per body. Parent-child bodies and the pairs listed
 // in the robot config are excluded. Not thread-safe: one checker per thread.
 #pragma once

@@ -57,15 +57,19 @@ TEST(StudioScript, DemoParsesToItsFifteenEvents) {
 }
 
 TEST(StudioScript, CommittedScriptsParse) {
-  EXPECT_EQ(parseReplayScript(scriptFile("start.txt"), "start").size(), 3u);
-  EXPECT_EQ(parseReplayScript(scriptFile("dragged.txt"), "dragged").size(), 5u);
-  EXPECT_EQ(parseReplayScript(scriptFile("recovered.txt"), "recovered").size(), 8u);
+  EXPECT_EQ(parseReplayScript(scriptFile("start.txt"), "start").size(), 6u);
+  EXPECT_EQ(parseReplayScript(scriptFile("dragged.txt"), "dragged").size(), 7u);
+  EXPECT_EQ(parseReplayScript(scriptFile("recovered.txt"), "recovered").size(), 13u);
   const std::vector<ScriptEvent> goal = parseReplayScript(scriptFile("stance_goal.txt"), "stance_goal");
-  ASSERT_EQ(goal.size(), 7u);
-  const auto& click = std::get<script::Click>(goal[2].action);
+  ASSERT_EQ(goal.size(), 11u);
+  const auto& click = std::get<script::Click>(goal[3].action);
   EXPECT_DOUBLE_EQ(click.x_px, 990);
   EXPECT_DOUBLE_EQ(click.y_px, 410);
-  EXPECT_EQ(std::get<script::WaitAm>(goal[4].action).max_frames, 200);
+  EXPECT_EQ(std::get<script::WaitAm>(goal[5].action).max_frames, 200);
+  // The state the screenshots show is asserted, not only drawn.
+  const auto& goal_reached = std::get<script::Expect>(goal[8].action);
+  EXPECT_EQ(goal_reached.what, script::Expect::What::Stance);
+  EXPECT_EQ(goal_reached.value, 1.0);
 
   const std::vector<ScriptEvent> monkey = parseReplayScript(scriptFile("monkey.txt"), "monkey");
   ASSERT_EQ(monkey.size(), 3000u);
@@ -119,7 +123,7 @@ TEST(StudioScript, ErrorNamesOriginLineUsageAndProblem) {
   EXPECT_EQ(errorOf("wait 2\n\nwait 10001\n"), "s.txt:3: wait [FRAMES]: FRAMES must be an integer from 1 to 10000, not '10001'");
   EXPECT_EQ(errorOf("move 1 nan"), "s.txt:1: move X Y: Y must be a number from -100000 to 100000, not 'nan'");
   EXPECT_EQ(errorOf("jump 3"),
-            "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot)");
+            "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot expect)");
   // The first bad line is reported, not a later one.
   EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T Space Esc)");
 }
@@ -151,6 +155,26 @@ TEST(StudioScript, RecordAndScreenshotArgumentsAreChecked) {
   for (const char* name : {"shot", "shot.jpg", ".png", ".hidden.png", "../up.png", "dir/a.png", "/tmp/a.png", "a\\b.png"})
     EXPECT_NE(errorOf(std::string("screenshot ") + name).find("NAME must be a file name ending in .png"), std::string::npos) << name;
   EXPECT_EQ(std::get<script::Screenshot>(only("screenshot studio-start.png")).file_name, "studio-start.png");
+}
+
+TEST(StudioScript, ExpectationsParseAndBadOnesAreRejected) {
+  using What = script::Expect::What;
+  EXPECT_EQ(std::get<script::Expect>(only("expect stable")).what, What::Stable);
+  EXPECT_EQ(std::get<script::Expect>(only("expect unstable")).what, What::Unstable);
+  EXPECT_EQ(std::get<script::Expect>(only("expect am-running")).what, What::AmRunning);
+  EXPECT_EQ(std::get<script::Expect>(only("expect am-idle")).what, What::AmIdle);
+  EXPECT_EQ(std::get<script::Expect>(only("expect stance 7")).value, 7.0);
+  const auto above = std::get<script::Expect>(only("expect p-stable-above 0.99"));
+  EXPECT_EQ(above.what, What::PStableAbove);
+  EXPECT_DOUBLE_EQ(above.value, 0.99);
+  EXPECT_EQ(std::get<script::Expect>(only("expect p-stable-below 0.5")).what, What::PStableBelow);
+  EXPECT_NE(errorOf("expect").find("missing argument"), std::string::npos);
+  EXPECT_NE(errorOf("expect happy").find("unknown expectation 'happy'"), std::string::npos);
+  EXPECT_NE(errorOf("expect stance").find("'stance' needs a value"), std::string::npos);
+  EXPECT_NE(errorOf("expect stable 1").find("'stable' takes no value"), std::string::npos);
+  EXPECT_NE(errorOf("expect stance 8").find("N must be an integer from 0 to 7"), std::string::npos);
+  EXPECT_NE(errorOf("expect p-stable-above 1.5").find("P must be a number"), std::string::npos);
+  EXPECT_NE(errorOf("expect p-stable-below -0.1").find("P must be from 0 to 1"), std::string::npos);
 }
 
 TEST(StudioScript, MessageStaysOneShortPrintableLine) {

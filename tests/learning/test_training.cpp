@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 
 #include "binary_io.h"
 #include "model_file.h"
+#include "random.h"
 #include "test_support.h"
 
 namespace lw {
@@ -141,6 +145,190 @@ TEST_F(ModelFile, RejectsCorruptTruncatedOtherVersionAndOtherRobot) {
   writeBytes(bad, "");
   EXPECT_THROW(readModel(bad, 0), ModelFileError);
   std::filesystem::remove(bad);
+}
+
+// Corrupt model files WITH A VALID CHECKSUM: each reaches the validator behind the checksum,
+// which must name its complaint. An untrained model of tiny sizes (no training needed: the
+// validators look at the structure and the numbers, not at the quality of the weights).
+namespace {
+constexpr float kNanF = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInfF = std::numeric_limits<float>::infinity();
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TrainedModel tinyModel() {
+  TrainedModel m;
+  m.sizes.latent = 3;
+  m.sizes.vae_hidden = {8, 6};
+  m.sizes.predictor_hidden = {5};
+  Rng rng(7);
+  m.latent = makeLatentModel<float>(m.sizes, rng);
+  m.classifier = makeInputClassifier<float>(m.sizes, rng);
+  m.robot_config_hash = test::robotConfig().hash;
+  m.standardizer.mean.setConstant(0.25);
+  m.standardizer.std_dev.setConstant(2.0);
+  m.training_record = "{\"note\":\"tiny\"}";
+  return m;
+}
+// The bytes writeModel writes (through a per-process temporary file, removed at once).
+std::string modelBytes(const TrainedModel& m) {
+  const std::string path = tempPath("validators.lwmodel");
+  writeModel(path, m);
+  std::string b = readWholeFile(path);
+  std::filesystem::remove(path);
+  return b;
+}
+// Recomputes the trailing checksum so that verifyChecksum passes.
+void resign(std::string& b) {
+  const std::uint64_t sum = fnv1a64(b.data(), b.size() - 8);
+  std::memcpy(b.data() + b.size() - 8, &sum, 8);
+}
+void putU32(std::string& b, std::size_t offset, std::uint32_t v) { std::memcpy(b.data() + offset, &v, 4); }
+std::uint32_t getU32(const std::string& b, std::size_t offset) {
+  std::uint32_t v;
+  std::memcpy(&v, b.data() + offset, 4);
+  return v;
+}
+// Offsets in the file of tinyModel(): magic 8, version, dim, latent, the two size lists, the
+// config hash, mean and std (51 doubles each), then the training record and the networks.
+std::size_t recordOffset(const TrainedModel& m) {
+  return 20 + 4 + 4 * m.sizes.vae_hidden.size() + 4 + 4 * m.sizes.predictor_hidden.size() + 8 + 2 * 8 * kFeatureDim;
+}
+std::size_t encoderOffset(const TrainedModel& m) { return recordOffset(m) + 4 + m.training_record.size(); }
+
+// The message of the ModelFileError parseModel throws, or "(accepted)".
+std::string modelError(const std::string& bytes, std::uint64_t expected_config_hash = 0) {
+  try {
+    parseModel(bytes, "corrupt.lwmodel", expected_config_hash);
+  } catch (const ModelFileError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+}  // namespace
+
+TEST(ModelFileValidators, TheTinyModelRoundTripsAndItsOffsetsAreRight) {
+  const TrainedModel m = tinyModel();
+  const std::string b = modelBytes(m);
+  const TrainedModel back = parseModel(b, "tiny.lwmodel", test::robotConfig().hash);
+  EXPECT_EQ(back.sizes.latent, 3);
+  EXPECT_EQ(back.sizes.vae_hidden, m.sizes.vae_hidden);
+  EXPECT_EQ(back.sizes.predictor_hidden, m.sizes.predictor_hidden);
+  EXPECT_TRUE(sameWeights(back.latent.encoder, m.latent.encoder));
+  EXPECT_TRUE(sameWeights(back.classifier, m.classifier));
+  EXPECT_EQ(back.training_record, m.training_record);
+  // The offsets the byte-level cases below patch.
+  EXPECT_EQ(getU32(b, 12), std::uint32_t(kFeatureDim));
+  EXPECT_EQ(getU32(b, 16), 3u);
+  EXPECT_EQ(getU32(b, recordOffset(m)), std::uint32_t(m.training_record.size()));
+  EXPECT_EQ(getU32(b, encoderOffset(m)), std::uint32_t(m.latent.encoder.layers.size()));
+  EXPECT_EQ(getU32(b, encoderOffset(m) + 4), 8u);                            // rows of layer 0
+  EXPECT_EQ(getU32(b, encoderOffset(m) + 8), std::uint32_t(kFeatureDim));  // cols of layer 0
+  EXPECT_EQ(getU32(b, encoderOffset(m) + 12), 1u);                          // ELU
+  // Any robot config is accepted when none is expected.
+  TrainedModel other = m;
+  other.robot_config_hash = 12345;
+  EXPECT_EQ(modelError(modelBytes(other), 0), "(accepted)");
+}
+
+TEST(ModelFileValidators, ReserialisedWithABadValue) {
+  struct Case {
+    const char* name;
+    std::function<void(TrainedModel&)> corrupt;
+    const char* complaint;
+  };
+  Rng rng(3);
+  const std::vector<Case> cases = {
+      {"latent size 0", [](TrainedModel& m) { m.sizes.latent = 0; }, "(bad latent size)"},
+      {"latent size 1025", [](TrainedModel& m) { m.sizes.latent = 1025; }, "(bad latent size)"},
+      {"no VAE hidden layer", [](TrainedModel& m) { m.sizes.vae_hidden.clear(); }, "(bad hidden sizes)"},
+      {"VAE hidden size 0", [](TrainedModel& m) { m.sizes.vae_hidden[1] = 0; }, "(bad hidden sizes)"},
+      {"predictor hidden size 4097", [](TrainedModel& m) { m.sizes.predictor_hidden[0] = 4097; }, "(bad hidden sizes)"},
+      {"nine predictor hidden sizes", [](TrainedModel& m) { m.sizes.predictor_hidden.assign(9, 5); }, "(bad hidden sizes)"},
+      {"NaN mean", [](TrainedModel& m) { m.standardizer.mean[7] = kNan; }, "invalid normalisation statistics"},
+      {"infinite mean", [](TrainedModel& m) { m.standardizer.mean[50] = -kInf; }, "invalid normalisation statistics"},
+      {"zero std", [](TrainedModel& m) { m.standardizer.std_dev[0] = 0.0; }, "invalid normalisation statistics"},
+      {"negative std", [](TrainedModel& m) { m.standardizer.std_dev[20] = -1.5; }, "invalid normalisation statistics"},
+      {"NaN std", [](TrainedModel& m) { m.standardizer.std_dev[33] = kNan; }, "invalid normalisation statistics"},
+      {"infinite std", [](TrainedModel& m) { m.standardizer.std_dev[7] = std::numeric_limits<double>::infinity(); }, "invalid normalisation statistics"},
+      {"encoder without layers", [](TrainedModel& m) { m.latent.encoder.layers.clear(); }, "(bad layer count)"},
+      {"encoder on 52 inputs",
+       [&](TrainedModel& m) { m.latent.encoder = nn::makeMlp<float>(kFeatureDim + 1, m.sizes.vae_hidden, 6, rng); },
+       "is corrupt or has another network shape"},
+      {"decoder inner layer of another width",
+       [&](TrainedModel& m) {
+         m.latent.decoder.layers[1].weight = nn::Matrix<float>::Ones(6, 7);  // layer 0 gives 8
+       },
+       "is corrupt or has another network shape"},
+      {"encoder giving 7 outputs for latent 3",
+       [&](TrainedModel& m) { m.latent.encoder = nn::makeMlp<float>(kFeatureDim, m.sizes.vae_hidden, 7, rng); },
+       "' has another network shape"},
+      {"stance predictor giving 3 outputs",
+       [&](TrainedModel& m) { m.latent.stance = nn::makeMlp<float>(3, m.sizes.predictor_hidden, 3, rng); },
+       "' has another network shape"},
+      {"classifier giving 4 outputs",
+       [&](TrainedModel& m) { m.classifier = nn::makeMlp<float>(kFeatureDim, m.sizes.predictor_hidden, 4, rng); },
+       "' has another network shape"},
+      {"NaN decoder weight", [](TrainedModel& m) { m.latent.decoder.layers[0].weight(2, 1) = kNanF; }, "NaN or infinite weights"},
+      {"infinite stability weight", [](TrainedModel& m) { m.latent.stability.layers[1].weight(0, 4) = kInfF; },
+       "NaN or infinite weights"},
+      {"infinite classifier bias", [](TrainedModel& m) { m.classifier.layers[0].bias[2] = -kInfF; }, "NaN or infinite weights"},
+  };
+  for (const Case& c : cases) {
+    TrainedModel m = tinyModel();
+    c.corrupt(m);
+    const std::string message = modelError(modelBytes(m));
+    EXPECT_EQ(message.rfind("'corrupt.lwmodel'", 0), 0u) << c.name << ": " << message;
+    EXPECT_NE(message.find(c.complaint), std::string::npos) << c.name << ": " << message;
+  }
+}
+
+TEST(ModelFileValidators, PatchedBytesWithARecomputedChecksum) {
+  const TrainedModel m = tinyModel();
+  const std::string good = modelBytes(m);
+  const std::size_t record = recordOffset(m), encoder = encoderOffset(m);
+  struct Case {
+    const char* name;
+    std::function<void(std::string&)> corrupt;
+    const char* complaint;
+  };
+  const std::vector<Case> cases = {
+      {"50 features", [](std::string& b) { putU32(b, 12, 50); }, "was trained on 50 features, expected 51"},
+      {"latent size 2^31", [](std::string& b) { putU32(b, 16, 0x80000000u); }, "(bad latent size)"},
+      {"record length 2 MiB", [&](std::string& b) { putU32(b, record, 1u << 21); }, "(bad string length)"},
+      {"record longer than the file", [&](std::string& b) { putU32(b, record, std::uint32_t(b.size())); },
+       "(bad string length)"},
+      {"17 encoder layers", [&](std::string& b) { putU32(b, encoder, 17); }, "(bad layer count)"},
+      {"activation 2", [&](std::string& b) { putU32(b, encoder + 12, 2); }, "is corrupt or has another network shape"},
+      {"layer of 0 rows", [&](std::string& b) { putU32(b, encoder + 4, 0); }, "is corrupt or has another network shape"},
+      {"layer of 4097 rows", [&](std::string& b) { putU32(b, encoder + 4, 4097); }, "is corrupt or has another network shape"},
+      {"four bytes before the checksum", [](std::string& b) { b.insert(b.size() - 8, 4, '\0'); }, "has trailing bytes"},
+      {"last weights cut off", [](std::string& b) { b.erase(b.size() - 8 - 12, 12); }, "is truncated"},
+      {"cut inside the header", [](std::string& b) { b.erase(30, b.size() - 8 - 30); }, "is truncated"},
+  };
+  for (const Case& c : cases) {
+    std::string b = good;
+    c.corrupt(b);
+    resign(b);
+    const std::string message = modelError(b);
+    EXPECT_EQ(message.find("checksum"), std::string::npos) << c.name << ": " << message;
+    EXPECT_NE(message.find(c.complaint), std::string::npos) << c.name << ": " << message;
+  }
+}
+
+TEST(ModelFileValidators, OtherRobotIsNamedWhenKnown) {
+  TrainedModel m = tinyModel();
+  m.robot_config_hash = test::robotConfig("anymal_c").hash;
+  const std::string for_anymal_c = modelBytes(m);
+  const std::string message = modelError(for_anymal_c, test::robotConfig("go1").hash);
+  EXPECT_NE(message.find("was trained for robot 'anymal_c'"), std::string::npos) << message;
+  EXPECT_NE(message.find("--robot anymal_c"), std::string::npos) << message;
+  EXPECT_EQ(modelError(for_anymal_c, test::robotConfig("anymal_c").hash), "(accepted)");
+  // A hash no known config has: the mismatch is reported without a name.
+  m.robot_config_hash = test::robotConfig("anymal_c").hash ^ 0x10;
+  const std::string unknown = modelError(modelBytes(m), test::robotConfig("anymal_c").hash);
+  EXPECT_NE(unknown.find("another robot config (hash mismatch)"), std::string::npos) << unknown;
+  EXPECT_EQ(unknown.find("robot '"), std::string::npos) << unknown;
 }
 
 }  // namespace lw
