@@ -30,7 +30,7 @@ tap() { xdotool key --delay 0 "$1"; }
 
 "$studio" --data "$data" --walk "$walk" --out "$out" --state-log "$log" --width 1280 --height 720 > "$out/stdout.txt" 2>&1 &
 pid=$!
-wait_for "the window draws frames" 60 bash -c "[ -s '$log' ] && [ \$(tail -n1 '$log' | sed -n 's/.*\"frame\":\([0-9]*\).*/\1/p') -gt 20 ]"
+wait_for "the window draws frames" 180 bash -c "[ -s '$log' ] && [ \$(tail -n1 '$log' | sed -n 's/.*\"frame\":\([0-9]*\).*/\1/p') -gt 20 ]"
 read -r bx by < <(last | sed -n 's/.*"base_px":\[\([-0-9.]*\),\([-0-9.]*\)\].*/\1 \2/p')
 bx=${bx%.*} by=${by%.*}
 echo "window up; base at ($bx, $by)"
@@ -56,12 +56,16 @@ for dir in "-1 1" "1 1" "-1 -1" "1 -1" "-1 0" "1 0" "0 1" "0 -1"; do
   xdotool mousemove "$bx" "$by" mousedown 1
   wait_for "pressing on the body starts a drag" 5 is dragging true
   for step in $(seq 1 30); do
+    f=$(frame)
     xdotool mousemove $((bx + 5 * ux * step)) $((by + 5 * uy * step))
-    sleep 0.04
+    wait_for "a frame after the move" 10 later_than $((f + 1))  # drawn with the pointer there, at any frame rate
     if is lp_stable false; then unstable=1; break; fi
   done
   [ $unstable = 1 ] && break
-  xdotool mousemove "$bx" "$by"; sleep 0.2; xdotool mouseup 1
+  f=$(frame)
+  xdotool mousemove "$bx" "$by"
+  wait_for "a frame after the move back" 10 later_than $((f + 1))
+  xdotool mouseup 1
   wait_for "a stable release starts no AM" 5 is am_running false
 done
 [ $unstable = 1 ] || fail "no drag of the body made the robot unstable"
