@@ -57,8 +57,10 @@ void runBench(const BenchOptions& o) {
   SamplingContext ctx{model, robot.config, collisions};
   std::vector<Snapshot> snapshots;
   Rng rng(7);
-  while (snapshots.size() < 256)
+  for (int draw = 0; snapshots.size() < 256; ++draw) {
+    if (draw == 256 * 2000) throw std::runtime_error("256 valid poses not found in 512,000 draws (run `latentwalk generate` for the reasons)");
     if (auto s = drawSnapshot(ctx, rng.index(kStances), rng)) snapshots.push_back(*s);
+  }
   const auto pick = [&](int i) -> const Snapshot& { return snapshots[std::size_t(i) % snapshots.size()]; };
 
   // The LP of a snapshot, as the dataset labels it (the FK is part of the timed work).

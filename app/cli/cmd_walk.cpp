@@ -78,6 +78,7 @@ void runWalk(WalkCliOptions& o) {
   m["windows"] = o.walk.windows;
   m["ticks"] = plan.ticks.size();
   m["model"] = o.model.resolved(robot.config);
+  m["robot"] = robot.config.name;
   writeFileAtomically(o.out + "/metrics.json", [&](std::ostream& s) { s << m.dump(2) << '\n'; }, false);
   std::printf("Stances visited (decoded geometry): ");
   for (int s : g.stances_visited) std::printf("%d ", s);

@@ -2,37 +2,36 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "robot_path.h"
 
 namespace lw::app {
 namespace {
-// The <name> of a ROS package.xml in `dir`, or "".
-std::string packageXmlName(const std::string& dir) {
-  std::ifstream in(dir + "/package.xml");
-  if (!in) return "";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::smatch m;
-  const std::string text = ss.str();
-  static const std::regex name_tag("<name>\\s*([^<\\s]+)\\s*</name>");
-  return std::regex_search(text, m, name_tag) ? m[1].str() : "";
-}
-
-// The known config whose description_package is the folder's name or its package.xml name.
+// The known config that describes a folder: first one whose description_package is the
+// folder's package (package.xml <name>, else the folder's name), then one whose package the
+// folder contains. Refused when none or several match, with one line saying what to pass.
 std::string configForFolder(const std::string& dir) {
   std::error_code ec;
-  const std::string base = std::filesystem::weakly_canonical(dir, ec).filename().string();
-  const std::string package = packageXmlName(dir);
+  const std::string package = descriptionPackageName(dir);
+  std::vector<std::string> exact, contained;
   for (const std::string& name : knownRobots()) {
-    const RobotConfig c = loadRobotConfig(robotConfigPath(name));
-    if (c.description_package == base || c.description_package == package) return robotConfigPath(name);
-    if (std::filesystem::is_directory(dir + "/" + c.description_package, ec)) return robotConfigPath(name);
+    RobotConfig c;
+    try {
+      c = loadRobotConfig(robotConfigPath(name));
+    } catch (const RobotConfigError&) {
+      continue;  // a broken config of another robot does not stand in the way
+    }
+    if (c.description_package == package) exact.push_back(name);
+    else if (std::filesystem::is_directory(dir + "/" + c.description_package, ec)) contained.push_back(name);
   }
-  return defaultRobotConfigPath();  // an ANYmal C clone in a folder of another name
+  const std::vector<std::string>& found = exact.empty() ? contained : exact;
+  if (found.size() == 1) return robotConfigPath(found.front());
+  std::string names;
+  for (const std::string& n : found) names += (names.empty() ? "" : ", ") + n;
+  if (found.empty())
+    throw RobotConfigError("no config in assets/robots/ describes '" + dir + "' (package '" + package +
+                           "'): pass --robot NAME, or write a config (docs/robots.md) and pass --config FILE");
+  throw RobotConfigError("'" + dir + "' holds the descriptions of several robots (" + names + "): pass --robot NAME");
 }
 }  // namespace
 
@@ -57,6 +56,13 @@ LoadedRobot loadRobot(const RobotOptions& options) {
     config_path = robotConfigPath(robot);  // a name; unknown names get one line listing the known ones
   }
   RobotConfig config = loadRobotConfig(config_path);
+  if (dir.empty() && options.config_path.empty() && config.name != robot)
+    throw RobotConfigError(config_path + " says \"robot\": \"" + config.name + "\"; a config's robot must be its file name");
+  // A name and a config file for another robot: say so rather than pick one (the shipped model
+  // is chosen by the config's name).
+  if (dir.empty() && !options.robot.empty() && !options.config_path.empty() && config.name != options.robot)
+    throw RobotConfigError("--robot " + options.robot + " and --config " + options.config_path + " (robot '" + config.name +
+                           "') name different robots");
   const std::string package = findRobotPackage(dir, config);
   RobotModel model = loadRobotModel(package + "/" + config.urdf_relative_path, package, config);
   return {std::move(config), std::move(model)};

@@ -326,7 +326,8 @@ ImVec2 worldToWindow(const StudioState& s, const Eigen::Vector3d& p, int width, 
 }
 
 std::string studioStateJson(const StudioState& s, int frame, int width, int height) {
-  const ImVec2 base = worldToWindow(s, s.current.base_position_in_world, width, height);
+  ImVec2 base = worldToWindow(s, s.current.base_position_in_world, width, height);
+  if (!std::isfinite(base.x) || !std::isfinite(base.y)) base = ImVec2(-1, -1);  // behind the camera: not on screen
   auto flag = [](bool b) { return b ? "true" : "false"; };
   char line[1024];
   std::snprintf(line, sizeof line,

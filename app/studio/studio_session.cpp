@@ -102,6 +102,11 @@ void loadStudio(StudioState& s) {
     } else {
       try {
         const Dataset data = readDataset(s.options.data);
+        if (data.config_hash != s.robot.config.hash) {
+          const std::string other = robotNamedByHash(data.config_hash);
+          throw DatasetError("'" + s.options.data + "' was generated for " + (other.empty() ? "another robot config" : "robot '" + other + "'") +
+                             ", not " + s.robot.config.name + " (generate one with --robot " + s.robot.config.name + ")");
+        }
         std::vector<FeatureVector> xs;
         for (int i = 0; i < data.rows && int(xs.size()) < kMapPoints; ++i) {
           if (!data.isTest(i)) continue;
@@ -127,6 +132,12 @@ void loadStudio(StudioState& s) {
     try {
       s.walk = readTrajectoryCsv(s.options.walk);
       if (s.walk->ticks.empty()) s.walk.reset();
+      // metrics.json beside a plan names its robot: another robot's walk is not played.
+      const std::string walk_robot = walkRobotName((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
+      if (s.walk && !walk_robot.empty() && walk_robot != s.robot.config.name) {
+        s.walk.reset();
+        throw std::runtime_error("'" + s.options.walk + "' is a walk of " + walk_robot + ", not " + s.robot.config.name);
+      }
       s.walk_loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
       if (s.walk && std::filesystem::exists(s.options.simulation)) {
         s.walk_physics = simulationTrajectory(readSimulationCsv(s.options.simulation));

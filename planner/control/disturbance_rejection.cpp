@@ -291,11 +291,11 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
   };
   std::ostringstream s;
   s << "# Table I: successful trajectories (%), 95 % Wilson intervals\n\n";
-  if (r.contains("robot")) s << "Robot: " << r["robot"].get<std::string>() << ". ";
+  if (r.contains("robot")) s << "Robot: " << r["robot"].get<std::string>() << " (the paper's columns are ANYmal B's, at 12 rad/s). ";
   s << "Episodes: " << r["latent_am"]["episodes"] << " unstable test configurations, " << r["steps"] << " ticks at 200 Hz. "
     << "Success: the CoM of the final decoded pose, projected along its gravity, inside the support polygon of the "
        "contact feet at x0 shrunk to (1 - margin) of its area.\n\n";
-  s << "| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper) | input-AM (paper) |\n";
+  s << "| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper, ANYmal B) | input-AM (paper, ANYmal B) |\n";
   s << "|---|---|---|---|---|---|\n";
   for (const char* m : kSuccessMarginNames) {
     s << "| " << m << " | " << cell(r["latent_am"]["success_by_margin"][m]) << " | " << cell(r["input_am"]["success_by_margin"][m])
@@ -307,7 +307,7 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
     s << "| " << label << " | " << cell(r["latent_am"][key]) << " | " << cell(r["input_am"][key]) << " | "
       << cell(r["stance_prototype"][key]) << " | " << paper_latent << " | " << paper_input << " |\n";
   };
-  s << "\n| figure | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper) | input-AM (paper) |\n";
+  s << "\n| figure | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper, ANYmal B) | input-AM (paper, ANYmal B) |\n";
   s << "|---|---|---|---|---|---|\n";
   row("success by the full LP", "success_lp", "-", "-");
   row("success, model's own contact set", "success_predicted_contacts", "-", "-");

@@ -79,6 +79,7 @@ Snapshot loadSnapshot(const double* row) {
 Dataset generateDataset(const RobotModel& model, const RobotConfig& config, const GenerationOptions& options,
                         GenerationStats* stats_out) {
   if (options.samples < 1) throw DatasetError("the number of samples must be at least 1");
+  if (options.max_draws_per_sample < 1) throw DatasetError("the draws per sample must be at least 1");
   const auto start = std::chrono::steady_clock::now();
   Dataset data;
   data.seed = options.seed;
@@ -107,7 +108,7 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
           const int stance = rng.index(kStances);
           std::array<long, 5> sample_rejections{};
           for (long draw = 0;; ++draw) {
-            if (draw == options.max_draws_per_sample)
+            if (draw >= options.max_draws_per_sample)
               throw DatasetError(samplingFailureMessage(stance, draw, sample_rejections));
             Rejection why = Rejection::None;
             auto s = drawSnapshot(ctx, stance, rng, &why);

@@ -59,9 +59,15 @@ RobotNaming parseNaming(const json& root, const std::string& origin) {
   if (n.joint_pattern.find("{leg}") == std::string::npos || n.joint_pattern.find("{joint}") == std::string::npos)
     throw RobotConfigError(origin + ": 'naming.joint_pattern' must contain {leg} and {joint}");
   if (n.foot_pattern.find("{leg}") == std::string::npos) throw RobotConfigError(origin + ": 'naming.foot_pattern' must contain {leg}");
-  for (int a = 0; a < 4; ++a)
-    for (int b = a + 1; b < 4; ++b)
-      if (n.legs[std::size_t(a)] == n.legs[std::size_t(b)]) throw RobotConfigError(origin + ": two leg slots name the same URDF leg");
+  // Twelve distinct joints and four distinct feet, whatever the patterns make of the names.
+  std::vector<std::string> names;
+  for (int leg = 0; leg < 4; ++leg) {
+    for (int k = 0; k < 3; ++k) names.push_back(n.jointName(leg, k));
+    names.push_back(n.footName(leg));
+  }
+  std::sort(names.begin(), names.end());
+  if (const auto twin = std::adjacent_find(names.begin(), names.end()); twin != names.end())
+    throw RobotConfigError(origin + ": the naming gives two slots the URDF name '" + *twin + "'");
   return n;
 }
 
@@ -111,7 +117,7 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
     c.velocity_limit_paper = number(root, "velocity_limit_paper", origin, 0.01, 1e3);
     c.velocity_limit_urdf = number(root, "velocity_limit_urdf", origin, 0.01, 1e3);
     c.gravity = number(root, "gravity", origin, 0.1, 100.0);
-    c.foot_radius = number(root, "foot_radius", origin, 0.0, 0.5);
+    c.foot_radius = number(root, "foot_radius", origin, 1e-3, 0.5);
     const json& limits = entry(root, "joint_limits", origin);
     if (!limits.is_object()) throw RobotConfigError(origin + ": 'joint_limits' must be an object");
     c.haa_limits = range(entry(limits, "HAA", origin), "joint_limits.HAA", origin);
@@ -130,6 +136,8 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
     c.com_range_x = number(root, "com_range_x", origin, 0.0, 0.5);
     c.com_range_y = number(root, "com_range_y", origin, 0.0, 0.5);
     c.body_height_range = range(entry(root, "body_height_range", origin), "body_height_range", origin);
+    if (!(c.body_height_range[0] > 0 && c.body_height_range[1] <= 3.0))
+      throw RobotConfigError(origin + ": 'body_height_range' must lie in (0, 3] m");
     c.body_attitude_range = number(root, "body_attitude_range", origin, 0.0, 1.0);
     const json& swing = entry(root, "swing_heights", origin);
     if (!swing.is_array() || swing.empty()) throw RobotConfigError(origin + ": 'swing_heights' must be a non-empty array");
@@ -148,6 +156,8 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
     c.tracking.standing_kd = number(tracking, "standing_kd", where, 0.0, 1e4);
     c.tracking.contact_on_n = number(tracking, "contact_on_n", where, 0.0, 1e5);
     c.tracking.contact_off_n = number(tracking, "contact_off_n", where, 0.0, c.tracking.contact_on_n);
+    if (!(c.tracking.contact_off_n < c.tracking.contact_on_n))
+      throw RobotConfigError(where + ": 'contact_off_n' must be below 'contact_on_n' (the contact hysteresis)");
     c.tracking.fall_height_m = number(tracking, "fall_height_m", where, 0.0, 5.0);
     const json& pairs = entry(root, "self_collision_excluded_pairs", origin);
     if (!pairs.is_array()) throw RobotConfigError(origin + ": 'self_collision_excluded_pairs' must be an array");

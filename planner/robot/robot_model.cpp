@@ -164,6 +164,7 @@ struct RobotModelBuilder {
     if (j < 0)
       throw RobotModelError("URDF joint '" + joint->name + "' is none of the 12 leg joints the config's naming gives (" + naming.jointName(0, 0) +
                             " ... " + naming.jointName(kLegs - 1, kJointsPerLeg - 1) + ")");
+    if (seen[std::size_t(j)]) throw RobotModelError("URDF joint '" + joint->name + "' appears twice");
     if (place.body != RobotModel::parentBody(j))
       throw RobotModelError("URDF joint '" + joint->name + "' is not attached where the leg order HAA -> HFE -> KFE expects");
     JointSpec& spec = model.joints[j];
@@ -249,8 +250,13 @@ struct RobotModelBuilder {
 void setPracticalLimits(RobotModel& model, const RobotConfig& config, int leg) {
   const int j0 = kJointsPerLeg * leg;
   const JointSpec& haa = model.joints[std::size_t(j0)];
-  model.lower_limit[j0] = std::max(config.haa_limits[0], haa.urdf_lower);
-  model.upper_limit[j0] = std::min(config.haa_limits[1], haa.urdf_upper);
+  // The URDF's HAA limits narrow the config's where they are real (a continuous joint, or one
+  // without <limit>, has none).
+  const bool urdf_limited = haa.urdf_lower < haa.urdf_upper;
+  model.lower_limit[j0] = urdf_limited ? std::max(config.haa_limits[0], haa.urdf_lower) : config.haa_limits[0];
+  model.upper_limit[j0] = urdf_limited ? std::min(config.haa_limits[1], haa.urdf_upper) : config.haa_limits[1];
+  if (!(model.lower_limit[j0] < model.upper_limit[j0]))
+    throw RobotModelError("joint " + haa.name + ": the config's HAA limits and the URDF's do not overlap");
   model.lower_limit[j0 + 1] = config.hfe_limits[0];
   model.upper_limit[j0 + 1] = config.hfe_limits[1];
   const double sign = config.kfeSign(isFrontLeg(leg));
@@ -266,7 +272,7 @@ RobotModel loadRobotModel(const std::string& urdf_path, const std::string& packa
   model.urdf_path = urdf_path;
   model.package_dir = package_dir;
   model.foot_radius = config.foot_radius;
-  model.body_names[0] = "base";
+  model.body_names[0] = config.naming.root_link;
   model.body_mass.fill(0);
   for (auto& c : model.body_com) c.setZero();
   for (auto& inertia : model.body_inertia) inertia.setZero();

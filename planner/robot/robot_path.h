@@ -9,10 +9,16 @@
 
 namespace lw {
 
+// The ROS package a description folder holds: the <name> of its package.xml, else the folder's
+// own name.
+std::string descriptionPackageName(const std::string& dir);
+
 // Candidate directories in search order (existing or not), for messages and tests.
 std::vector<std::string> robotSearchPath(const std::string& explicit_dir, const std::string& package_name);
 // First candidate holding the config's URDF; throws RobotModelError with one line naming the
-// repository to clone when there is none.
+// repository to clone when there is none. A search-path folder that is itself a package counts
+// only when it is the config's package (ANYmal B and C share urdf/anymal.urdf); an explicit
+// --robot DIR is taken as the user's word.
 std::string findRobotPackage(const std::string& explicit_dir, const RobotConfig& config);
 
 }  // namespace lw

@@ -50,6 +50,14 @@ std::vector<WalkTermSeries> readLossTerms(const std::string& path) {
   return out;
 }
 
+std::string walkRobotName(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return "";
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("robot") || !j["robot"].is_string()) return "";
+  return j["robot"].get<std::string>();
+}
+
 FeatureVector walkStartPose(const Dataset& data) {
   FeatureVector sum = FeatureVector::Zero();
   int n = 0;

@@ -46,6 +46,8 @@ struct WalkTermSeries {
 std::vector<WalkTermSeries> lossTermSeries(const WalkPlan& plan);
 std::string lossTermsJson(const WalkPlan& plan);
 std::vector<WalkTermSeries> readLossTerms(const std::string& metrics_json_path);
+// The robot metrics.json names ("robot"), or "" (no file, an older file).
+std::string walkRobotName(const std::string& metrics_json_path);
 
 // The start pose: the mean stable training pose of stance 0.
 FeatureVector walkStartPose(const Dataset& data);

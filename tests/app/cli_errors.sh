@@ -44,8 +44,21 @@ expect 1 "latentwalk: error: .*bad.lwds" -- train --data "$work/bad.lwds" --out 
 expect 1 "latentwalk: error: .*bad.lwds" -- evaluate --data "$work/bad.lwds" --out "$work/eval"
 expect 1 "latentwalk: error: .*nonexistent.lwmodel" -- walk --model "$work/nonexistent.lwmodel" --out "$work/walk"
 
+# Robots (the Any quadruped issue): unknown names, folders no config or several configs
+# describe, a name and a config for different robots, a bad config value, another robot's model.
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+sed 's/"contact_off_n": {"value": 5,/"contact_off_n": {"value": 20,/' "$root/assets/robots/anymal_c.json" > "$work/hysteresis.json"
+expect 1 "latentwalk: error: unknown robot 'spot' (known: anymal_b, anymal_c, go1" -- generate --robot spot --out "$work/r1.lwds"
+expect 1 "latentwalk: error: no config in assets/robots/ describes" -- generate --robot "$work" --samples 10 --out "$work/r2.lwds"
+if [ -d "$root/../shared/go1_description" ] && [ -d "$root/../shared/anymal_c_simple_description" ]; then
+  expect 1 "latentwalk: error: .*holds the descriptions of several robots" -- generate --robot "$root/../shared" --samples 10 --out "$work/r3.lwds"
+fi
+expect 1 "latentwalk: error: --robot go1 and --config .* name different robots" -- generate --robot go1 --config "$root/assets/robots/anymal_c.json" --samples 10 --out "$work/r4.lwds"
+expect 1 "latentwalk: error: .*'contact_off_n' must be below 'contact_on_n'" -- generate --config "$work/hysteresis.json" --samples 10 --out "$work/r5.lwds"
+expect 1 "latentwalk: error: .*was trained for robot 'anymal_c' (pass --robot anymal_c)" -- walk --robot go1 --model "$root/assets/models/anymal_c.lwmodel" --out "$work/walk2"
+
 # Nothing half-written: no sim.json, model or metrics from the failed runs.
-for f in sim1/sim.json sim2/sim.json model.lwmodel eval/results.json walk/metrics.json; do
+for f in sim1/sim.json sim2/sim.json model.lwmodel eval/results.json walk/metrics.json r1.lwds r2.lwds r3.lwds r4.lwds r5.lwds walk2/metrics.json; do
   if [ -e "$work/$f" ]; then
     echo "FAIL: a failed run left $f" >&2
     failures=$((failures + 1))

@@ -70,8 +70,10 @@ for dir in "-1 1" "1 1" "-1 -1" "1 -1" "-1 0" "1 0" "0 1" "0 -1"; do
 done
 [ $unstable = 1 ] || fail "no drag of the body made the robot unstable"
 echo "unstable after a drag of $((5 * step)) px towards ($ux, $uy)"
+n=$(field am_starts)
 xdotool mouseup 1
-wait_for "the release starts AM" 5 is am_running true
+# Counted, not sampled: at a low frame rate AM can start and recover within one logged frame.
+wait_for "the release starts AM" 10 is am_starts $((n + 1))
 wait_for "latent-AM recovers a stable pose" 20 bash -c "tail -n1 '$log' | grep -q '\"am_running\":false' && tail -n1 '$log' | grep -q '\"lp_stable\":true'"
 echo "recovered: $(last)"
 

@@ -120,8 +120,8 @@ TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
   nlohmann::json j = disturbanceResults(report(), test::robotConfig());
   j["steps"] = kTicks;  // as app/cmd_evaluate.cpp adds before writing table1.md
   const std::string table = tableOneMarkdown(j);
-  EXPECT_NE(table.find("| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper) | "
-                       "input-AM (paper) |"),
+  EXPECT_NE(table.find("| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper, ANYmal B) | "
+                       "input-AM (paper, ANYmal B) |"),
             std::string::npos);
   for (const char* m : kSuccessMarginNames) {
     const std::string prefix = std::string("\n| ") + m + " | ";

@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "dataset.h"
 #include "inverse_kinematics.h"
@@ -33,7 +36,8 @@ class AnyQuadruped : public ::testing::TestWithParam<std::string> {
 
 TEST(AnyQuadrupedConfigs, EveryConfigLoadsUnderItsOwnName) {
   const std::vector<std::string> names = knownRobots();
-  EXPECT_EQ(names, (std::vector<std::string>{"anymal_b", "anymal_c", "go1"}));
+  for (const char* shipped : {"anymal_b", "anymal_c", "go1"})  // and any config a user adds
+    EXPECT_NE(std::find(names.begin(), names.end(), shipped), names.end()) << shipped;
   std::set<std::uint64_t> hashes;
   for (const std::string& name : names) {
     const RobotConfig c = loadRobotConfig(robotConfigPath(name));
@@ -47,7 +51,23 @@ TEST(AnyQuadrupedConfigs, EveryConfigLoadsUnderItsOwnName) {
     robotConfigPath("spot");
     ADD_FAILURE() << "an unknown robot name must be refused";
   } catch (const RobotConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("known: anymal_b, anymal_c, go1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown robot 'spot' (known: "), std::string::npos) << e.what();
+  }
+}
+
+TEST(AnyQuadrupedConfigs, NamingThatGivesTwoSlotsOneNameIsRefused) {
+  std::ifstream in(robotConfigPath("go1"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string from = "\"HFE\": \"thigh_joint\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "\"HFE\": \"hip_joint\"");
+  try {
+    parseRobotConfig(text, "twin.json");
+    ADD_FAILURE() << "HAA and HFE named alike must be refused";
+  } catch (const RobotConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the naming gives two slots the URDF name 'FL_hip_joint'"), std::string::npos) << e.what();
   }
 }
 
@@ -164,8 +184,13 @@ TEST_P(AnyQuadruped, LpAgreesWithTheSupportPolygonWhereNothingElseBinds) {
   EXPECT_EQ(torque_bound, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, AnyQuadruped, ::testing::Values("anymal_c", "anymal_b", "go1"),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) { return param_info.param; });
+// Every config in assets/robots/, a user's new one included (docs/robots.md).
+INSTANTIATE_TEST_SUITE_P(Robots, AnyQuadruped, ::testing::ValuesIn(knownRobots()), [](const ::testing::TestParamInfo<std::string>& param_info) {
+  std::string name = param_info.param;  // gtest names: letters, digits and _
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+});
 
 // Three feet carry the robot with the one force distribution the statics allow, so the LP's
 // torque limit has a threshold: the largest |tau| of the minimum-norm solution. Bisect it.
