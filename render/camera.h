@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "robot_config.h"
+
 namespace lw::render {
 
 struct OrbitCamera {
@@ -31,6 +33,6 @@ OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target 
 // How large the robot is against ANYmal C, whose framing the presets were made for: its
 // nominal fore-aft foot spread plus its highest body (0.36 + 0.56 m on ANYmal C). Camera
 // distances and the height looked at scale with it.
-double framingScale(double nominal_foot_x, double max_body_height);
+double framingScale(const lw::RobotConfig& config);
 
 }  // namespace lw::render

@@ -54,7 +54,7 @@ void runRender(const RenderOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
   LoadedRobot robot = loadRobot(o.robot);
-  const double framing = render::framingScale(robot.config.nominal_foot_x, robot.config.body_height_range[1]);
+  const double framing = render::framingScale(robot.config);
   camera.distance *= framing;
   Trajectory traj;
   std::vector<SimulationRow> sim_rows;

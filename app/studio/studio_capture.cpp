@@ -74,7 +74,7 @@ void autoPerturb(StudioState& s, std::uint64_t seed) {
   Rng rng(seed);
   // A drag that makes the robot unstable by the LP (a few tries), so that AM has work to do.
   for (int attempt = 0; attempt < 20; ++attempt) {
-    const double a = rng.uniform(0, 2 * M_PI), r = robotFraming(s) * rng.uniform(0.12, 0.3);
+    const double a = rng.uniform(0, 2 * M_PI), r = render::framingScale(s.robot.config) * rng.uniform(0.12, 0.3);
     resetToNominal(s);
     const Eigen::Vector3d anchor = s.current.base_position_in_world;
     beginDrag(s, anchor);

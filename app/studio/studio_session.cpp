@@ -151,7 +151,7 @@ void loadStudio(StudioState& s) {
       s.walk_message = e.what();
     }
   }
-  const double framing = robotFraming(s);
+  const double framing = render::framingScale(s.robot.config);
   s.camera = render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3 * framing));
   s.camera.distance = 2.0 * framing;
   resetToNominal(s);
@@ -345,7 +345,7 @@ DragTrialStats runDragTrials(StudioState& s, int trials, std::uint64_t seed, dou
     const int pick = n ? stablePoseOfStance(s, -1, int(rng.uniform(0, n / 2))) : -1;
     if (pick >= 0) resetToPose(s, s.map_snapshots[std::size_t(pick)]);
     else resetToNominal(s);
-    const double a = rng.uniform(0, 2 * M_PI), r = robotFraming(s) * rng.uniform(0.05, 0.35);
+    const double a = rng.uniform(0, 2 * M_PI), r = render::framingScale(s.robot.config) * rng.uniform(0.05, 0.35);
     const Eigen::Vector3d anchor = s.current.base_position_in_world;
     beginDrag(s, anchor);
     updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));

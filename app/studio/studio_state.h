@@ -137,10 +137,4 @@ inline const Trajectory* shownWalk(const StudioState& s) {
   return &*s.walk;
 }
 
-// The robot's size against ANYmal C (render::framingScale): camera distance, the height the
-// camera looks at and the random drags of the measurements scale with it.
-inline double robotFraming(const StudioState& s) {
-  return render::framingScale(s.robot.config.nominal_foot_x, s.robot.config.body_height_range[1]);
-}
-
 }  // namespace lw::app

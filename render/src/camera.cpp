@@ -58,7 +58,9 @@ const std::vector<std::string>& cameraPresetNames() {
   return names;
 }
 
-double framingScale(double nominal_foot_x, double max_body_height) { return (nominal_foot_x + max_body_height) / (0.36 + 0.56); }
+double framingScale(const lw::RobotConfig& config) {
+  return (config.nominal_foot_x + config.body_height_range[1]) / (0.36 + 0.56);
+}
 
 OrbitCamera cameraPreset(const std::string& name, const Eigen::Vector3d& target, double scale) {
   OrbitCamera c;

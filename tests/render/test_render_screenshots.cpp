@@ -107,7 +107,7 @@ TEST_P(RobotNominalScreenshot, MatchesItsReference) {
   const render::Scene scene = render::sceneFromSnapshot(model, *s);
   EXPECT_TRUE(scene.overlays.com_inside);
   EXPECT_EQ(scene.overlays.support_polygon.size(), 4u);
-  const double framing = render::framingScale(config.nominal_foot_x, config.body_height_range[1]);
+  const double framing = render::framingScale(config);
   render::OrbitCamera cam = render::cameraPreset("three-quarter", Eigen::Vector3d(s->base_position_in_world.x(), s->base_position_in_world.y(), 0.3 * framing), framing);
   renderer.draw(scene, cam, 0, 0, kWidth, kHeight);
   expectMatches(fixture().context.readBgr(), "render-nominal-" + GetParam() + ".png");
