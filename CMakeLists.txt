@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LATENTWALK_WERROR "Treat warnings as errors (CI)" OFF)
 option(LATENTWALK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LATENTWALK_PYTHON "Build the Python module (pybind11, python3-numpy) into build/python/" ON)
 option(LATENTWALK_FUZZ "Build the libFuzzer targets (clang; checksums are skipped in this build)" OFF)
 
 add_library(latentwalk_warnings INTERFACE)

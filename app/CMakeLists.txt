@@ -2,9 +2,13 @@
 #   cli/     the command-line tool `latentwalk` and its subcommands
 #   studio/  the studio (its frame, session and capture code, and the window's main)
 #   common/  what both executables share: robot and model lookup, allocator tuning
-add_library(latentwalk_app_common STATIC common/allocator_tuning.cpp common/model_setup.cpp common/robot_setup.cpp)
+#   python/  the Python module `latentwalk` (pybind11), built into build/python/
+add_library(latentwalk_app_common STATIC common/allocator_tuning.cpp common/model_setup.cpp common/robot_setup.cpp
+  common/simulation_setup.cpp common/walk_setup.cpp)
 target_include_directories(latentwalk_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner PRIVATE latentwalk_warnings)
+target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner nlohmann_json::nlohmann_json PRIVATE latentwalk_warnings)
+# Position-independent: the Python module links it (see planner/CMakeLists.txt).
+set_target_properties(latentwalk_app_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(latentwalk
   cli/main.cpp
   cli/cmd_bench.cpp
@@ -55,3 +59,9 @@ add_executable(latentwalk-studio studio/studio_main.cpp $<TARGET_OBJECTS:latentw
 target_link_libraries(latentwalk-studio PRIVATE latentwalk_app_common latentwalk_studio_core latentwalk_widgets latentwalk_render latentwalk_planner
   latentwalk_warnings CLI11::CLI11 PkgConfig::GLFW OpenGL::GL)
 set_target_properties(latentwalk-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Python module (issue "Python"): off in the sanitizer and fuzz builds, whose runtime a plain
+# python3 cannot load.
+if(LATENTWALK_PYTHON AND NOT LATENTWALK_SANITIZE AND NOT LATENTWALK_FUZZ)
+  add_subdirectory(python)
+endif()

@@ -42,6 +42,10 @@ add_library(latentwalk_planner STATIC
   physics/simulation_io.cpp
   physics/tracking_controller.cpp
 )
+# Position-independent so that the Python module (app/python/, a shared object) can link it;
+# no semantic interposition, so calls inside the library inline as they would in an executable.
+set_target_properties(latentwalk_planner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(latentwalk_planner PRIVATE -fno-semantic-interposition)
 set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics)
 foreach(room ${LATENTWALK_PLANNER_ROOMS})
   target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${room})

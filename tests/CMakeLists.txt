@@ -138,3 +138,11 @@ endforeach()
 add_test(NAME Cli.ErrorPathsAndExitCodes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_errors.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-cli-errors)
 set_tests_properties(Cli.ErrorPathsAndExitCodes PROPERTIES TIMEOUT 300)
+# The Python module (issue "Python"): pytest, every function against the command-line tool's
+# own outputs on the same seeds, bad input, the GIL released.
+if(TARGET latentwalk_python)
+  add_test(NAME Python.Module
+    COMMAND ${LATENTWALK_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 900
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATENTWALK_CLI=$<TARGET_FILE:latentwalk>;LATENTWALK_TEST_DATA=${CMAKE_BINARY_DIR}/test-data;LATENTWALK_TEST_OUT=${CMAKE_BINARY_DIR}/test-python")
+endif()

@@ -10,6 +10,7 @@
 #include "physics_simulation.h"
 #include "simulation_io.h"
 #include "robot_setup.h"
+#include "simulation_setup.h"
 #include "trajectory_io.h"
 
 namespace lw::app {
@@ -20,80 +21,22 @@ struct SimulateCliOptions {
   std::string trajectory;
   std::string out = "out/simulate";
   SimulationOptions sim;
-  bool feedforward = false;
-  std::string engine = "bullet";
-  std::string tracking = "stance";
-  // Joint gains given on the command line (< 0: the robot config's tracking gains).
-  double kp = -1, kd = -1, standing_kp = -1, standing_kd = -1;
+  SimulationChoices choices;  // engine, tracking, feed-forward and the gains given on the command line
 };
-
-nlohmann::json simJson(const SimulationResult& r, const SimulateCliOptions& o, const RobotConfig& config) {
-  nlohmann::json j;
-  j["engine"] = r.engine;
-  j["tracking"] = o.tracking;
-  j["trajectory"] = o.trajectory;
-  j["ticks"] = r.rows.size();
-  j["fell"] = r.fell;
-  j["distance_m"] = r.distance_m;
-  j["plan_distance_m"] = r.plan_distance_m;
-  j["tracking_rms_rad"] = r.tracking_rms_rad;
-  j["min_base_height_m"] = r.min_base_height_m;
-  j["max_roll_rad"] = r.max_roll_rad;
-  j["max_pitch_rad"] = r.max_pitch_rad;
-  j["attitude_error_max_rad"] = r.attitude_error_max_rad;
-  j["stance_phases"] = r.stance_phases.size();
-  j["slip_median_m"] = r.slip_median_m;
-  j["slip_p95_m"] = r.slip_p95_m;
-  j["slip_max_m"] = r.slip_max_m;
-  j["foot_slip_m"] = r.foot_slip_m;
-  nlohmann::json per_leg = nlohmann::json::object();
-  for (int leg = 0; leg < kLegs; ++leg) {
-    nlohmann::json phases = nlohmann::json::array();
-    for (const StancePhase& p : r.stance_phases)
-      if (p.leg == leg) phases.push_back({{"first_tick", p.first_tick}, {"last_tick", p.last_tick}, {"slip_m", p.slip_m}});
-    per_leg[kLegNames[leg]] = phases;
-  }
-  j["stance_phases_per_leg"] = per_leg;
-  j["contact_breaks"] = r.contact_breaks;
-  j["heading_change_rad"] = r.heading_change_rad;
-  j["lateral_drift_m"] = r.lateral_drift_m;
-  j["force_rms_error_n"] = r.force_rms_error_n;
-  j["real_time_factor"] = r.realTimeFactor();
-  j["settle_drift_m"] = r.settle_drift_m;
-  j["kp"] = o.sim.tracking == TrackingMode::JointPd ? o.sim.gains.kp_nm_per_rad : o.sim.stance.joint.kp_nm_per_rad;
-  j["kd"] = o.sim.tracking == TrackingMode::JointPd ? o.sim.gains.kd_nm_s_per_rad : o.sim.stance.joint.kd_nm_s_per_rad;
-  j["dt"] = o.sim.dt_s;
-  j["settle_seconds"] = o.sim.settle_seconds;
-  j["gravity_feedforward"] = o.sim.gravity_feedforward;
-  j["contact_on_n"] = o.sim.contact_on_n;
-  j["contact_off_n"] = o.sim.contact_off_n;
-  j["friction_coefficient"] = config.friction_coefficient;
-  j["torque_limits_nm"] = config.torque_limits_nm;
-  j["robot"] = config.name;
-  return j;
-}
 
 void runSimulate(SimulateCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
-  o.sim.gravity_feedforward = o.feedforward;
-  o.sim.engine = *engineFromName(o.engine);
-  o.sim.tracking = o.tracking == "joint" ? TrackingMode::JointPd : TrackingMode::Stance;
-  applyTrackingConfig(o.sim, robot.config.tracking);
-  if (o.kp >= 0) o.sim.gains.kp_nm_per_rad = o.kp;
-  if (o.kd >= 0) o.sim.gains.kd_nm_s_per_rad = o.kd;
-  if (o.standing_kp >= 0) o.sim.stance.standing_joint.kp_nm_per_rad = o.standing_kp;
-  if (o.standing_kd >= 0) o.sim.stance.standing_joint.kd_nm_s_per_rad = o.standing_kd;
-  o.sim.stance.joint = o.sim.gains;
+  o.sim = simulationOptions(robot.config, o.choices, o.sim);
   ensureDirectory(o.out);
   std::printf("Simulating %s in %s: %zu ticks, dt %.4g s, %s tracking (Kp %.4g, Kd %.4g), settle %.3g s\n", o.trajectory.c_str(),
-              o.engine.c_str(), trajectory.ticks.size(), o.sim.dt_s, o.tracking == "joint" ? "joint-PD" : "stance-aware",
+              o.choices.engine.c_str(), trajectory.ticks.size(), o.sim.dt_s, o.choices.tracking == "joint" ? "joint-PD" : "stance-aware",
               o.sim.gains.kp_nm_per_rad, o.sim.gains.kd_nm_s_per_rad, o.sim.settle_seconds);
   std::fflush(stdout);
   const SimulationResult r = simulateTrajectory(robot.model, robot.config, trajectory, o.sim);
 
   writeFileAtomically(o.out + "/sim.csv", [&](std::ostream& s) { s << simulationCsv(r); }, false);
-  const nlohmann::json j = simJson(r, o, robot.config);
+  const nlohmann::json j = simulationJson(r, o.sim, o.trajectory, robot.config);
   writeFileAtomically(o.out + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
 
   std::printf("  %s; tracking RMS %.4f rad; max roll %.3f rad, pitch %.3f rad; attitude off the plan by %.3f rad at most\n",
@@ -113,14 +56,14 @@ void addSimulateCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("simulate", "Track a trajectory file in physics (Bullet or MuJoCo)");
   cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV (from evaluate --save-trajectories or walk)")->required();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
-  cmd->add_option("--kp", o->kp, "Joint PD stiffness, N m / rad (default: the robot config's tracking.swing_kp; ANYmal C 2000)")
+  cmd->add_option("--kp", o->choices.kp, "Joint PD stiffness, N m / rad (default: the robot config's tracking.swing_kp; ANYmal C 2000)")
       ->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--kd", o->kd, "Joint PD damping, N m s / rad (default: tracking.swing_kd; ANYmal C 20)")->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--kd", o->choices.kd, "Joint PD damping, N m s / rad (default: tracking.swing_kd; ANYmal C 20)")->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--dt", o->sim.dt_s, "Physics time step, s")->capture_default_str()->check(CLI::Range(1e-5, 0.05));
   cmd->add_option("--settle", o->sim.settle_seconds, "Seconds standing on the first pose before tracking")
       ->capture_default_str()->check(CLI::Range(0.0, 60.0));
-  cmd->add_option("--engine", o->engine, "Physics engine: bullet or mujoco")->capture_default_str()->check(CLI::IsMember({"bullet", "mujoco"}));
-  cmd->add_option("--tracking", o->tracking,
+  cmd->add_option("--engine", o->choices.engine, "Physics engine: bullet or mujoco")->capture_default_str()->check(CLI::IsMember({"bullet", "mujoco"}));
+  cmd->add_option("--tracking", o->choices.tracking,
                   "stance (anchored standing feet, plan forces as feed-forward, base feedback through the forces) or joint "
                   "(PD on every decoded joint angle)")
       ->capture_default_str()->check(CLI::IsMember({"stance", "joint"}));
@@ -132,16 +75,16 @@ void addSimulateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1e5));
   cmd->add_option("--attitude-kd", o->sim.stance.base_attitude_kd, "stance tracking: base angular velocity feedback, 1/s")
       ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  cmd->add_option("--standing-kp", o->standing_kp, "stance tracking: joint PD of standing legs, N m / rad (default: tracking.standing_kp; ANYmal C 300)")
+  cmd->add_option("--standing-kp", o->choices.standing_kp, "stance tracking: joint PD of standing legs, N m / rad (default: tracking.standing_kp; ANYmal C 300)")
       ->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--standing-kd", o->standing_kd, "stance tracking: joint PD of standing legs, N m s / rad (default: tracking.standing_kd; ANYmal C 8)")
+  cmd->add_option("--standing-kd", o->choices.standing_kd, "stance tracking: joint PD of standing legs, N m s / rad (default: tracking.standing_kd; ANYmal C 8)")
       ->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--base-smoothing", o->sim.stance.base_smoothing_ticks, "stance tracking: ticks either side of the plan's base average")
       ->capture_default_str()->check(CLI::Range(0, 400));
   cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")
       ->capture_default_str()->check(CLI::Range(1, 400));
   cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
-  cmd->add_flag("--feedforward", o->feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
+  cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);
   cmd->callback([o] { runSimulate(*o); });
 }

@@ -1,6 +1,5 @@
 // `latentwalk walk`: a walk planned as whole latent trajectories, window after window
 // (paper III-D, IV-D), judged by its decoded geometry; trajectory.csv and metrics.json.
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,10 +9,8 @@
 #include "model_setup.h"
 #include "progress_bar.h"
 #include "robot_setup.h"
-#include "sampling.h"
 #include "trajectory_io.h"
-#include "walk_evaluation.h"
-#include "walk_planner.h"
+#include "walk_setup.h"
 
 namespace lw::app {
 namespace {
@@ -31,55 +28,19 @@ void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
-  if (o.plain) o.walk.ground_weight = o.walk.slip_weight = o.walk.clearance_weight = o.walk.footprint_weight = o.walk.sway_weight = 0;
-  o.walk.step_length = robot.config.step_length;
-  if (o.walk.clearance < 0)
-    o.walk.clearance = 0.5 * *std::max_element(robot.config.swing_heights.begin(), robot.config.swing_heights.end());
-  o.walk.nominal_foot_x = robot.config.nominal_foot_x;
+  applyRobotToWalk(o.walk, robot.config, o.plain);
   ensureDirectory(o.out);
-  SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
-  SamplingContext ctx{robot.model, robot.config, collisions};
-  const auto nominal = stanceSnapshot(ctx, 0);
-  if (!nominal) throw std::runtime_error("the standing pose of stance 0 is not reachable with this robot config");
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
               o.walk.iterations, o.model.resolved(robot.config).c_str());
   std::fflush(stdout);
   ProgressBar bar("walk", long(o.walk.windows) * o.walk.iterations, "iterations");
-  const WalkPlan plan = planWalk(model, robot.model, features(*nominal), o.walk,
-                                 [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); });
+  const PlannedWalk walk = planRobotWalk(robot, model, o.walk, o.model.resolved(robot.config),
+                                         [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); });
   bar.finish();
-  std::vector<FeatureVector> states;
-  for (const auto& t : plan.ticks) states.push_back(t.x);
-  const WalkGeometry g = judgeWalk(robot.model, robot.config, states, o.walk.tick_hz);
-
-  const Trajectory traj = walkTrajectory(robot.model, robot.config, plan, g, o.walk.tick_hz);
-  writeTrajectoryCsv(o.out + "/trajectory.csv", traj);
-  nlohmann::json m;
-  m["stances_visited"] = g.stances_visited;
-  m["stances_in_order"] = g.stances_in_order;
-  m["stable_fraction_lp"] = g.stable_fraction_lp;
-  m["max_joint_velocity"] = g.max_joint_velocity;
-  m["max_joint_acceleration"] = g.max_joint_acceleration;
-  m["distance_m"] = g.distance;
-  m["slip_median_m"] = g.slip_median;
-  m["slip_p95_m"] = g.slip_p95;
-  m["slip_max_m"] = g.slip_max;
-  m["swing_clearance_m"] = g.swing_clearance;
-  m["step_lengths_m"] = g.step_lengths;
-  m["contact_spread_median_m"] = [&] {
-    std::vector<double> v = g.contact_spread;
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  }();
-  m["plan_seconds"] = plan.seconds;
-  m["iterations"] = plan.iterations_per_window;
-  m["loss_per_window"] = plan.loss_per_window;
-  m["loss_terms"] = nlohmann::json::parse(lossTermsJson(plan));
-  m["windows"] = o.walk.windows;
-  m["ticks"] = plan.ticks.size();
-  m["model"] = o.model.resolved(robot.config);
-  m["robot"] = robot.config.name;
-  writeFileAtomically(o.out + "/metrics.json", [&](std::ostream& s) { s << m.dump(2) << '\n'; }, false);
+  const WalkPlan& plan = walk.plan;
+  const WalkGeometry& g = walk.geometry;
+  writeTrajectoryCsv(o.out + "/trajectory.csv", walk.trajectory);
+  writeFileAtomically(o.out + "/metrics.json", [&](std::ostream& s) { s << walk.metrics.dump(2) << '\n'; }, false);
   std::printf("Stances visited (decoded geometry): ");
   for (int s : g.stances_visited) std::printf("%d ", s);
   std::printf("%s\n", g.stances_in_order ? "(in order)" : "(NOT in order)");

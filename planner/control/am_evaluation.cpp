@@ -33,15 +33,7 @@ Eigen::Vector2d comRelativeToFeet(const FootPositions& feet, const ContactSet& c
 
 
 bool stableByLp(const EvaluationContext& ctx, const JointVector& q, const Eigen::Vector3d& gravity, const ContactSet& contact) {
-  StabilityProblem p;
-  forwardKinematics(ctx.model, q, p.feet_in_base, &p.jacobians_in_base);
-  p.contact = contact;
-  p.com_in_base = centerOfMass(ctx.model, q);
-  p.gravity_force_in_base = gravity.normalized() * ctx.model.total_mass * ctx.config.gravity;
-  p.ground_normal_in_base = -gravity.normalized();
-  p.friction_coefficient = ctx.config.friction_coefficient;
-  p.torque_limit_nm = torqueLimits(ctx.config);
-  return isStaticallyStable(p);
+  return isStaticallyStable(stabilityProblemOf(ctx.model, ctx.config, q, gravity, contact));
 }
 }  // namespace
 

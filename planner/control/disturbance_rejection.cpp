@@ -61,23 +61,6 @@ MethodRun fromEpisodes(const std::string& name, std::vector<AmEpisode>& episodes
   }
   return run;
 }
-}  // namespace
-
-namespace {
-// o.episodes unstable test configurations, drawn with the experiment's seed, in row order.
-std::vector<int> pickEpisodeRows(const Dataset& data, const DisturbanceOptions& o) {
-  std::vector<int> unstable;
-  for (int i = 0; i < data.rows; ++i)
-    if (data.isTest(i) && !data.stable(i)) unstable.push_back(i);
-  if (o.episodes < 1 || o.episodes > int(unstable.size()))
-    throw std::invalid_argument("--episodes " + std::to_string(o.episodes) + " asks for more episodes than the " +
-                                std::to_string(unstable.size()) + " unstable configurations in the test split");
-  Rng rng(splitmix64(o.seed ^ 0xd157ull));
-  for (int i = int(unstable.size()) - 1; i > 0; --i) std::swap(unstable[i], unstable[rng.index(i + 1)]);
-  unstable.resize(std::size_t(o.episodes));
-  std::sort(unstable.begin(), unstable.end());
-  return unstable;
-}
 
 // The baseline: jump in one tick to the mean stable training pose of the episode's stance.
 void runStancePrototype(const Dataset& data, const std::vector<int>& rows, const std::vector<FeatureVector>& x0,
@@ -156,6 +139,20 @@ void fitLatentMap(const TrainedModel& model, const Dataset& data, const std::vec
   }
 }
 }  // namespace
+
+std::vector<int> pickEpisodeRows(const Dataset& data, const DisturbanceOptions& o) {
+  std::vector<int> unstable;
+  for (int i = 0; i < data.rows; ++i)
+    if (data.isTest(i) && !data.stable(i)) unstable.push_back(i);
+  if (o.episodes < 1 || o.episodes > int(unstable.size()))
+    throw std::invalid_argument("--episodes " + std::to_string(o.episodes) + " asks for more episodes than the " +
+                                std::to_string(unstable.size()) + " unstable configurations in the test split");
+  Rng rng(splitmix64(o.seed ^ 0xd157ull));
+  for (int i = int(unstable.size()) - 1; i > 0; --i) std::swap(unstable[i], unstable[rng.index(i + 1)]);
+  unstable.resize(std::size_t(o.episodes));
+  std::sort(unstable.begin(), unstable.end());
+  return unstable;
+}
 
 DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
                                           const Dataset& data, const DisturbanceOptions& o,

@@ -41,6 +41,10 @@ struct DisturbanceReport {
   std::vector<Eigen::MatrixXd> map_latent_trails;  // first few latent-AM episodes on the map
 };
 
+// The episodes' dataset rows: options.episodes unstable test rows drawn with options.seed,
+// in row order. Throws std::invalid_argument when the test split holds fewer.
+std::vector<int> pickEpisodeRows(const Dataset& data, const DisturbanceOptions& options);
+
 // Throws std::invalid_argument when the test split holds fewer unstable rows than asked.
 DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
                                           const Dataset& data, const DisturbanceOptions& options,

@@ -21,15 +21,7 @@ Snapshot snapshotFromFeatures(const RobotModel& model, const RobotConfig& config
   row[kColStance] = stance;
   Snapshot s = loadSnapshot(row.data());
   s.com_in_base = centerOfMass(model, s.q);
-  StabilityProblem lp;
-  forwardKinematics(model, s.q, lp.feet_in_base, &lp.jacobians_in_base);
-  lp.contact = contact;
-  lp.com_in_base = s.com_in_base;
-  lp.gravity_force_in_base = s.gravity_force_in_base.normalized() * model.total_mass * config.gravity;
-  lp.ground_normal_in_base = -s.gravity_force_in_base.normalized();
-  lp.friction_coefficient = config.friction_coefficient;
-  lp.torque_limit_nm = torqueLimits(config);
-  s.stable = s.q.allFinite() && isStaticallyStable(lp);
+  s.stable = s.q.allFinite() && isStaticallyStable(stabilityProblemOf(model, config, s.q, s.gravity_force_in_base, contact));
   s.base_position_in_world = base_in_world.translation();
   s.base_orientation_in_world = Eigen::Quaterniond(base_in_world.linear()).normalized();
   return s;

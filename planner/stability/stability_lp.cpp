@@ -6,6 +6,8 @@
 #include <Eigen/SVD>
 #include <vector>
 
+#include "kinematics.h"
+
 namespace lw {
 
 namespace {
@@ -111,6 +113,19 @@ bool isStaticallyStable(const StabilityProblem& p, StabilityLpPath* path) {
                  objective.data(), row_lo.data(), row_hi.data());
   lp.dual();
   return lp.isProvenOptimal();
+}
+
+StabilityProblem stabilityProblemOf(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                    const Eigen::Vector3d& gravity_in_base, const ContactSet& contact) {
+  StabilityProblem p;
+  forwardKinematics(model, q, p.feet_in_base, &p.jacobians_in_base);
+  p.contact = contact;
+  p.com_in_base = centerOfMass(model, q);
+  p.gravity_force_in_base = gravity_in_base.normalized() * model.total_mass * config.gravity;
+  p.ground_normal_in_base = -gravity_in_base.normalized();
+  p.friction_coefficient = config.friction_coefficient;
+  p.torque_limit_nm = torqueLimits(config);
+  return p;
 }
 
 }  // namespace lw

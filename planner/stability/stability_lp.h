@@ -22,6 +22,12 @@ inline Eigen::Vector3d torqueLimits(const RobotConfig& config) {
   return {config.torque_limits_nm[0], config.torque_limits_nm[1], config.torque_limits_nm[2]};
 }
 
+// The problem of a state standing on `contact`: feet, foot Jacobians and CoM by forward
+// kinematics of q, gravity m g along `gravity_in_base` (any length), the ground normal against
+// it, and the config's friction coefficient and torque limits.
+StabilityProblem stabilityProblemOf(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                    const Eigen::Vector3d& gravity_in_base, const ContactSet& contact);
+
 // Which way a call was decided (for benchmarks): the minimum-norm forces already satisfy
 // every constraint, or Clp solved the LP.
 enum class StabilityLpPath { MinimumNormFeasible, Solver };

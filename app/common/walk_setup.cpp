@@ -1,0 +1,63 @@
+#include "walk_setup.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "sampling.h"
+#include "self_collision.h"
+
+namespace lw::app {
+
+void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain) {
+  if (plain) o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = 0;
+  o.step_length = config.step_length;
+  if (o.clearance < 0) o.clearance = 0.5 * *std::max_element(config.swing_heights.begin(), config.swing_heights.end());
+  o.nominal_foot_x = config.nominal_foot_x;
+}
+
+FeatureVector walkStartFeatures(const LoadedRobot& robot) {
+  SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
+  SamplingContext ctx{robot.model, robot.config, collisions};
+  const auto nominal = stanceSnapshot(ctx, 0);
+  if (!nominal) throw std::runtime_error("the standing pose of stance 0 is not reachable with this robot config");
+  return features(*nominal);
+}
+
+PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
+                          const std::string& model_path, const std::function<void(int window, int iteration)>& progress) {
+  PlannedWalk w;
+  w.plan = planWalk(model, robot.model, walkStartFeatures(robot), options, progress);
+  std::vector<FeatureVector> states;
+  states.reserve(w.plan.ticks.size());
+  for (const auto& t : w.plan.ticks) states.push_back(t.x);
+  const WalkGeometry& g = w.geometry = judgeWalk(robot.model, robot.config, states, options.tick_hz);
+  w.trajectory = walkTrajectory(robot.model, robot.config, w.plan, g, options.tick_hz);
+  nlohmann::json& m = w.metrics;
+  m["stances_visited"] = g.stances_visited;
+  m["stances_in_order"] = g.stances_in_order;
+  m["stable_fraction_lp"] = g.stable_fraction_lp;
+  m["max_joint_velocity"] = g.max_joint_velocity;
+  m["max_joint_acceleration"] = g.max_joint_acceleration;
+  m["distance_m"] = g.distance;
+  m["slip_median_m"] = g.slip_median;
+  m["slip_p95_m"] = g.slip_p95;
+  m["slip_max_m"] = g.slip_max;
+  m["swing_clearance_m"] = g.swing_clearance;
+  m["step_lengths_m"] = g.step_lengths;
+  m["contact_spread_median_m"] = [&] {
+    std::vector<double> v = g.contact_spread;
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  }();
+  m["plan_seconds"] = w.plan.seconds;
+  m["iterations"] = w.plan.iterations_per_window;
+  m["loss_per_window"] = w.plan.loss_per_window;
+  m["loss_terms"] = nlohmann::json::parse(lossTermsJson(w.plan));
+  m["windows"] = options.windows;
+  m["ticks"] = w.plan.ticks.size();
+  m["model"] = model_path;
+  m["robot"] = robot.config.name;
+  return w;
+}
+
+}  // namespace lw::app

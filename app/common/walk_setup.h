@@ -1,0 +1,36 @@
+// The walk every front end plans (`latentwalk walk`, the Python module): the walk options with
+// the robot's own step length, footprint and clearance, the start pose, the judged plan as a
+// trajectory and metrics.json. Wiring of planner/walk; no algorithm lives here.
+#pragma once
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "robot_setup.h"
+#include "trajectory_io.h"
+#include "walk_evaluation.h"
+#include "walk_planner.h"
+
+namespace lw::app {
+
+// Fills what comes from the robot config: step length, nominal foot x and, where
+// options.clearance < 0, the clearance (half the config's highest swing height). `plain`
+// switches off every term beyond the paper's.
+void applyRobotToWalk(WalkOptions& options, const RobotConfig& config, bool plain = false);
+
+// The walk's start: the standing pose of stance 0. Throws std::runtime_error when unreachable.
+FeatureVector walkStartFeatures(const LoadedRobot& robot);
+
+struct PlannedWalk {
+  WalkPlan plan;
+  WalkGeometry geometry;
+  Trajectory trajectory;  // trajectory.csv's ticks
+  nlohmann::json metrics;  // metrics.json
+};
+
+// Plans, judges and records a walk from the standing pose; `model_path` is written into the
+// metrics. The options must have been through applyRobotToWalk.
+PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
+                          const std::string& model_path, const std::function<void(int window, int iteration)>& progress = {});
+
+}  // namespace lw::app

@@ -1,0 +1,188 @@
+// Model.plan_walk (the walk of `latentwalk walk`, paper III-D) and lw.simulate (the physics
+// check of `latentwalk simulate`): the same wiring as the command-line tool (app/common), with
+// metrics.json's and sim.json's figures and the files' columns as numpy arrays.
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "csv_table.h"
+#include "numpy_conversions.h"
+#include "simulation_io.h"
+#include "simulation_setup.h"
+#include "walk_setup.h"
+
+namespace lw::python {
+namespace {
+
+using namespace pybind11::literals;
+
+py::object fromJson(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+// The trajectory's columns, as trajectory.csv holds them, into `out`.
+void addTrajectoryArrays(const Trajectory& traj, py::dict& out) {
+  const py::ssize_t n = py::ssize_t(traj.ticks.size());
+  RowMatrix x(n, kFeatureDim), base_position(n, 3), base_orientation(n, 4);
+  std::vector<double> t, p;
+  py::array_t<bool> contact({n, py::ssize_t(kLegs)});
+  py::array_t<int> stance(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const TrajectoryTick& k = traj.ticks[std::size_t(i)];
+    x.row(i) = features(k.state).transpose();
+    base_position.row(i) = k.state.base_position_in_world.transpose();
+    const Eigen::Quaterniond& q = k.state.base_orientation_in_world;
+    base_orientation.row(i) << q.w(), q.x(), q.y(), q.z();
+    t.push_back(k.time);
+    p.push_back(k.p_stable);
+    for (int leg = 0; leg < kLegs; ++leg) contact.mutable_data()[i * kLegs + leg] = k.state.contact[std::size_t(leg)];
+    stance.mutable_data()[i] = k.state.stance;
+  }
+  out["t"] = toArray(t);
+  out["x"] = toArray(x, false);
+  out["p_stable"] = toArray(p);
+  out["contact"] = contact;
+  out["stance"] = stance;
+  out["base_position"] = toArray(base_position, false);
+  out["base_orientation"] = toArray(base_orientation, false);
+}
+
+py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads, const py::dict& weights) {
+  if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
+  if (iterations < 1) throw py::value_error("iterations: expected at least 1");
+  if (threads < 1) throw py::value_error("threads: expected at least 1");
+  WalkOptions o;
+  o.windows = windows;
+  o.iterations = iterations;
+  o.threads = threads;
+  o.clearance = -1;
+  for (const auto& [key, value] : weights) {
+    const std::string name = key.cast<std::string>();
+    const double w = value.cast<double>();
+    if (!(w >= 0) || !std::isfinite(w)) throw py::value_error(name + ": expected a weight >= 0");
+    bool found = false;
+    for (const WalkTerm& term : walkTerms(WalkOptions{}))
+      if (term.name + "_weight" == name) found = true;
+    if (!found) throw py::value_error("unknown walk weight '" + name + "' (see latentwalk.walk_terms())");
+    if (name == "velocity_weight") o.velocity_weight = w;
+    else if (name == "acceleration_weight") o.acceleration_weight = w;
+    else if (name == "stability_weight") o.stability_weight = w;
+    else if (name == "stance_weight") o.stance_weight = w;
+    else if (name == "ground_weight") o.ground_weight = w;
+    else if (name == "slip_weight") o.slip_weight = w;
+    else if (name == "clearance_weight") o.clearance_weight = w;
+    else if (name == "footprint_weight") o.footprint_weight = w;
+    else if (name == "sway_weight") o.sway_weight = w;
+    else throw py::value_error("walk weight '" + name + "' is not settable from Python");
+  }
+  app::applyRobotToWalk(o, m.robot.config());
+  app::PlannedWalk walk;
+  {
+    py::gil_scoped_release release;
+    walk = app::planRobotWalk(*m.robot.loaded, *m.trained, o, m.path);
+  }
+  py::dict out = fromJson(walk.metrics);
+  addTrajectoryArrays(walk.trajectory, out);
+  const py::ssize_t n = py::ssize_t(walk.plan.ticks.size());
+  RowMatrix prob(n, kStanceOutputs), target(n, kStanceOutputs);
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (int b = 0; b < kStanceOutputs; ++b) {
+      prob(i, b) = walk.plan.ticks[std::size_t(i)].stance_probability[std::size_t(b)];
+      target(i, b) = walk.plan.ticks[std::size_t(i)].stance_target[std::size_t(b)];
+    }
+  out["stance_probability"] = toArray(prob, false);
+  out["stance_target"] = toArray(target, false);
+  return out;
+}
+
+// The trajectory to track: a trajectory CSV path, or planned states (T, 51) judged as
+// `latentwalk walk` judges them and passed through the file's 9 significant digits, so that
+// both give `latentwalk simulate`'s numbers.
+Trajectory trajectoryOf(const PyRobot& robot, const py::handle& plan, double tick_hz) {
+  if (py::isinstance<py::str>(plan)) return readTrajectoryCsv(plan.cast<std::string>());
+  py::object states = py::reinterpret_borrow<py::object>(plan);
+  if (py::isinstance<py::dict>(plan)) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(plan);
+    if (!d.contains("x")) throw py::value_error("plan: a dict needs 'x' (T, 51), as plan_walk returns");
+    states = py::object(d["x"]);
+  }
+  const Rows x = rowsOf(states, kFeatureDim, "x");
+  if (x.values.rows() < 2) throw py::value_error("x: expected at least 2 ticks");
+  WalkPlan walk;
+  std::vector<FeatureVector> xs;
+  for (Eigen::Index i = 0; i < x.values.rows(); ++i) {
+    WalkTick t;
+    t.x = x.values.row(i).transpose();
+    walk.ticks.push_back(t);
+    xs.push_back(t.x);
+  }
+  const WalkGeometry g = judgeWalk(robot.model(), robot.config(), xs, tick_hz);
+  return parseTrajectoryCsv(trajectoryCsv(walkTrajectory(robot.model(), robot.config(), walk, g, tick_hz)), "the plan's states");
+}
+
+py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::string& engine, const std::string& tracking, double dt,
+                  double settle, bool feedforward, double tick_hz) {
+  if (!(dt >= 1e-5 && dt <= 0.05)) throw py::value_error("dt: expected 1e-5..0.05 s");
+  if (!(settle >= 0 && settle <= 60)) throw py::value_error("settle: expected 0..60 s");
+  if (!(tick_hz > 0)) throw py::value_error("tick_hz: expected > 0");
+  const Trajectory traj = trajectoryOf(robot, plan, tick_hz);
+  app::SimulationChoices choices;
+  choices.engine = engine;
+  choices.tracking = tracking;
+  choices.feedforward = feedforward;
+  SimulationOptions base;
+  base.dt_s = dt;
+  base.settle_seconds = settle;
+  const SimulationOptions options = app::simulationOptions(robot.config(), choices, base);
+  SimulationResult r;
+  std::string csv;
+  {
+    py::gil_scoped_release release;
+    r = simulateTrajectory(robot.model(), robot.config(), traj, options);
+    csv = simulationCsv(r);
+  }
+  py::dict out = fromJson(app::simulationJson(r, options, py::isinstance<py::str>(plan) ? plan.cast<std::string>() : "", robot.config()));
+  const CsvTable table = parseCsvTable(csv, "sim.csv");
+  py::dict columns;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    std::vector<double> v;
+    v.reserve(table.rows.size());
+    for (const auto& row : table.rows) v.push_back(row[c]);
+    columns[py::str(table.columns[c])] = toArray(v);
+  }
+  out["columns"] = columns;
+  return out;
+}
+
+}  // namespace
+
+void bindWalk(py::module_& m) {
+  m.def("walk_terms", [] {
+    py::dict out;
+    for (const WalkTerm& term : walkTerms(WalkOptions{})) out[py::str(term.name)] = py::make_tuple(term.weight, term.description);
+    return out;
+  }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
+  py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
+  model.def("plan_walk", [](const PyModel& mo, int windows, int iterations, int threads, const py::kwargs& weights) {
+    return planWalkDict(mo, windows, iterations, threads, weights);
+  }, "windows"_a = 3, "iterations"_a = 200, "threads"_a = 2,
+     R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
+each) from the standing pose, each a whole latent trajectory optimised for `iterations`
+steps. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
+
+Returns a dict: metrics.json's figures (distance_m, stances_visited, stable_fraction_lp,
+slip_median_m, loss_terms, ...) and trajectory.csv's columns as arrays: t (T,) s,
+x (T, 51), p_stable (T,), stance_probability (T, 4), stance_target (T, 4), contact (T, 4)
+bool, stance (T,) int, base_position (T, 3) m and base_orientation (T, 4) w x y z, world.
+Releases the GIL.)");
+  m.def("simulate", &simulate, "robot"_a, "plan"_a, "engine"_a = "bullet", "tracking"_a = "stance", "dt"_a = 1e-3, "settle"_a = 0.5,
+        "feedforward"_a = false, "tick_hz"_a = 200.0,
+        R"(Tracks a plan in physics as `latentwalk simulate` does (the Physics issue).
+
+plan: states x (T, 51) at tick_hz (plan_walk's "x"), plan_walk's dict, or a trajectory CSV path.
+engine: 'bullet' or 'mujoco'. tracking: 'stance' (anchored feet, plan forces, base feedback)
+or 'joint' (PD on every joint). dt: physics step, s. settle: seconds standing first.
+Returns a dict: sim.json's figures (fell, distance_m, slip_median_m, slip_max_m,
+contact_breaks, attitude_error_max_rad, real_time_factor, stance_phases_per_leg, ...) and
+"columns": sim.csv's columns as arrays (tick, t, base_x, ..., contact_LF, slip_LF, ...).
+Releases the GIL.)");
+}
+
+}  // namespace lw::python

@@ -1,0 +1,253 @@
+"""The Python module against the command-line tool's own outputs on the same seeds (the same
+numbers, not just "runs"), its input checks, and the GIL released in long calls."""
+import json
+import os
+import threading
+
+import numpy as np
+import pytest
+
+import latentwalk as lw
+from conftest import CLI, EPISODES, OUT, read_csv, run_cli
+
+
+# --- Robot -------------------------------------------------------------------------------------
+
+def test_robot_slots(robot):
+    assert robot.name == "anymal_c"
+    assert robot.leg_names == ["LF", "RF", "LH", "RH"]
+    assert robot.joint_names[:3] == ["LF_HAA", "LF_HFE", "LF_KFE"] and len(robot.joint_names) == 12
+    assert len(robot.feature_names) == 51
+    assert 40 < robot.mass_kg < 60
+    assert "anymal_c" in lw.robots() and "go1" in lw.robots()
+
+
+def test_feet_and_com_match_the_dataset(robot, data):
+    """The generator stored FK feet and the CoM of every snapshot: the module's FK gives them again."""
+    x = data.x
+    for i in range(0, len(data), 397):
+        q = x[i, :12]
+        feet = robot.feet_in_base(q)
+        assert feet.shape == (3, 4)
+        np.testing.assert_allclose(feet.T.reshape(-1), x[i, 12:24], atol=1e-12)
+        np.testing.assert_allclose(robot.com_in_base(q), data.com[i], atol=1e-12)
+
+
+def test_foot_jacobian_is_the_derivative_of_the_feet(robot, data):
+    q = data.x[7, :12].copy()
+    for leg in range(4):
+        jac = robot.foot_jacobian(q, leg)
+        assert jac.shape == (3, 3)
+        numeric = np.zeros((3, 3))
+        for k in range(3):
+            dq = np.zeros(12)
+            dq[3 * leg + k] = 1e-6
+            numeric[:, k] = (robot.feet_in_base(q + dq)[:, leg] - robot.feet_in_base(q - dq)[:, leg]) / 2e-6
+        np.testing.assert_allclose(jac, numeric, atol=1e-7)
+    np.testing.assert_array_equal(robot.foot_jacobian(q, "RH"), robot.foot_jacobian(q, 3))
+
+
+def test_other_robots_load():
+    go1 = lw.Robot("go1")
+    assert go1.name == "go1" and go1.urdf_joint_names[0] == "FL_hip_joint"
+    np.testing.assert_array_equal(go1.foot_jacobian(np.zeros(12), "FL"), go1.foot_jacobian(np.zeros(12), "LF"))
+
+
+# --- Stability LP and dataset -------------------------------------------------------------------
+
+def test_generate_gives_the_cli_dataset(robot, data):
+    """ctest's fixture ran `latentwalk generate --samples 4000 --seed 1`; the module, the same bytes."""
+    mine = lw.generate(robot, samples=4000, seed=1, threads=1)
+    assert len(mine) == len(data) == 4000 and mine.seed == 1
+    np.testing.assert_array_equal(mine.table, data.table)
+
+
+def test_dataset_arrays(data):
+    assert data.x.shape == (4000, 51) and data.x.dtype == np.float64
+    assert not data.x.flags.owndata  # a view of the table, not a copy
+    assert set(np.unique(data.stance)) == set(range(8))
+    assert set(np.unique(data.split)) == {0, 1}
+    assert 0.7 < data.stable.mean() < 0.9
+    for s in range(8):
+        np.testing.assert_array_equal(data.contact[data.stance == s], np.tile(lw.Robot.stance_contacts(s), (np.sum(data.stance == s), 1)))
+
+
+def test_is_stable_matches_the_dataset_labels(robot, data):
+    x, stable, contact = data.x, data.stable, data.contact
+    given = lw.is_stable(robot, x, contact)
+    assert given.dtype == bool and given.shape == (4000,)
+    # The generator's gravity is m g R^T z exactly; x's g is rounded once more: borderline
+    # poses may flip. At most 0.1 % may differ.
+    assert np.mean(given != stable) <= 1e-3
+    inferred = lw.is_stable(robot, x)  # contacts where x has forces
+    np.testing.assert_array_equal(inferred, given)
+    assert lw.is_stable(robot, x[0], contact[0]) == given[0]
+
+
+# --- Model, activation maximisation, Table I ----------------------------------------------------
+
+def test_episode_rows_and_latent_am_match_evaluate(robot, model, data, evaluation):
+    rows = lw.episode_rows(data, episodes=EPISODES, seed=1)
+    assert [int(e["dataset_row"]) for e in evaluation["episodes"] if e["method"] == "latent_am"] == rows
+    result = model.am(data.x[rows], space="latent", threads=2)
+    assert result["x"].shape == (EPISODES, 301, 51)
+    for e in range(3):
+        csv = read_csv(os.path.join(evaluation["out"], "trajectories", f"latent_am_{e:03d}.csv"))
+        mine = result["x"][e]
+        for k, name in enumerate(robot.feature_names):
+            np.testing.assert_allclose(mine[:, k], csv[name], rtol=1e-8, atol=1e-8, err_msg=name)
+        np.testing.assert_allclose(result["p_stable"][e], csv["p_stable"], rtol=1e-8, atol=1e-9)
+    np.testing.assert_array_equal(result["x"][:, 0], data.x[rows])
+
+
+def test_table_one_row_matches_results_json(robot, model, data, evaluation):
+    """Latent-AM's and input-AM's success by margin, judged by the module, are evaluate's."""
+    rows = lw.episode_rows(data, episodes=EPISODES, seed=1)
+    for method, space in [("latent_am", "latent"), ("input_am", "input")]:
+        result = model.am(data.x[rows], space=space, threads=2)
+        judged = lw.judge_episodes(robot, result["x"], data.contact[rows], result["stance_probability"][:, -1])
+        expected = evaluation["results"][method]["success_by_margin"]
+        for k, margin in enumerate(["0", "7", "13", "19", "25", "31"]):
+            assert judged["success_by_margin"][:, k].sum() == round(expected[margin]["p"] * expected[margin]["n"]), (method, margin)
+
+
+def test_predictors_and_codes(model, data, evaluation):
+    x0 = data.x[lw.episode_rows(data, episodes=EPISODES, seed=1)]
+    z = model.encode(x0)
+    assert z.shape == (EPISODES, 64) and model.latent_dim == 64
+    result = model.am(x0, threads=2)
+    np.testing.assert_allclose(z, result["z0"], rtol=1e-6, atol=1e-6)
+    # Tick 0's p_stable of evaluate is the latent predictor at the encoder mean.
+    np.testing.assert_allclose(model.p_stable(x0), result["p_stable"][:, 0], rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(model.latent_p_stable(z), model.p_stable(x0), rtol=1e-6, atol=1e-7)
+    # After the offset ramp the command is the decoded code itself.
+    np.testing.assert_allclose(model.decode(result["z_final"]), result["x"][:, -1], rtol=1e-4, atol=1e-4)
+    s = model.stance_probabilities(x0)
+    assert s.shape == (EPISODES, 4) and np.all((s >= 0) & (s <= 1))
+    # The stance predictor knows the training stances: bits right for most stable training rows.
+    train = (data.split == 0) & data.stable
+    bits = model.stance_probabilities(data.x[train]) > 0.5
+    first_bit = data.columns.index("s0")
+    truth = data.table[train][:, first_bit:first_bit + 4] > 0.5
+    assert np.mean(np.all(bits == truth, axis=1)) > 0.9
+    assert isinstance(model.p_stable(x0[0]), float)
+
+
+def test_a_model_for_another_robot_is_refused():
+    with pytest.raises(ValueError, match="trained for robot 'go1'"):
+        lw.Model(lw.Model(robot=lw.Robot("go1")).path, robot=lw.Robot())
+
+
+# --- Walk and physics ---------------------------------------------------------------------------
+
+def test_plan_walk_is_the_cli_walk(robot, plan, walk_dir):
+    csv = read_csv(os.path.join(walk_dir, "trajectory.csv"))
+    assert plan["x"].shape == (1200, 51)
+    for k, name in enumerate(robot.feature_names):
+        np.testing.assert_allclose(plan["x"][:, k], csv[name], rtol=1e-8, atol=1e-8, err_msg=name)
+    np.testing.assert_allclose(plan["p_stable"], csv["p_stable"], rtol=1e-8, atol=1e-9)
+    np.testing.assert_array_equal(plan["contact"][:, 0], csv["contact_LF"].astype(bool))
+    with open(os.path.join(walk_dir, "metrics.json")) as f:
+        metrics = json.load(f)
+    for key, value in metrics.items():
+        if key != "plan_seconds":
+            assert plan[key] == value, key
+    assert plan["stances_in_order"] and plan["stances_visited"][:8] == list(range(8))
+
+
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_simulate_is_the_cli_simulate(robot, plan, walk_dir, engine):
+    out = os.path.join(OUT, "simulate-" + engine)
+    run_cli("simulate", "--trajectory", os.path.join(walk_dir, "trajectory.csv"), "--engine", engine, "--out", out)
+    with open(os.path.join(out, "sim.json")) as f:
+        expected = json.load(f)
+    sim = lw.simulate(robot, plan["x"], engine=engine)
+    for key, value in expected.items():
+        if key not in ("real_time_factor", "trajectory"):
+            assert sim[key] == value, key
+    csv = read_csv(os.path.join(out, "sim.csv"))
+    assert set(csv) == set(sim["columns"])
+    for name, column in csv.items():
+        np.testing.assert_allclose(sim["columns"][name], column, rtol=1e-8, atol=1e-9, err_msg=name)
+    assert not sim["fell"] and sim["slip_max_m"] < 0.015
+
+
+# --- Bad input ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("call", [
+    lambda r, m: r.feet_in_base(np.zeros(11)),
+    lambda r, m: r.feet_in_base(np.zeros((2, 12))),
+    lambda r, m: r.feet_in_base(np.full(12, np.nan)),
+    lambda r, m: r.foot_jacobian(np.zeros(12), 4),
+    lambda r, m: r.foot_jacobian(np.zeros(12), "XX"),
+    lambda r, m: r.com_in_base("abc"),
+    lambda r, m: lw.is_stable(r, np.zeros((3, 50))),
+    lambda r, m: lw.is_stable(r, np.zeros(51)),
+    lambda r, m: lw.is_stable(r, np.ones((2, 51)), np.ones((3, 4))),
+    lambda r, m: m.encode(np.zeros((4, 52))),
+    lambda r, m: m.encode(np.array([[np.nan] * 51])),
+    lambda r, m: m.decode(np.zeros(63)),
+    lambda r, m: m.p_stable(np.zeros((0, 3))),
+    lambda r, m: m.latent_am(np.zeros(51), steps=-1),
+    lambda r, m: m.latent_am(np.full(51, np.inf)),
+    lambda r, m: m.am(np.zeros(51), space="joint"),
+    lambda r, m: m.latent_am(np.zeros(51), stance_goal=9),
+    lambda r, m: m.plan_walk(windows=0),
+    lambda r, m: m.plan_walk(windows=1, no_such_weight=1.0),
+    lambda r, m: lw.simulate(r, np.zeros((1, 51))),
+    lambda r, m: lw.simulate(r, np.zeros((5, 51)), engine="ode"),
+    lambda r, m: lw.simulate(r, "/nonexistent/trajectory.csv"),
+    lambda r, m: lw.Dataset.load("/nonexistent/dataset.lwds"),
+    lambda r, m: lw.Robot("no_such_robot"),
+    lambda r, m: lw.Model("/nonexistent/model.lwmodel"),
+    lambda r, m: lw.judge_episodes(r, np.zeros((2, 5, 50)), np.ones((2, 4))),
+])
+def test_bad_input_raises_value_error(robot, model, call):
+    with pytest.raises(ValueError):
+        call(robot, model)
+
+
+def test_corrupt_files_raise_value_error(tmp_path, dataset_path):
+    broken = tmp_path / "broken.lwds"
+    broken.write_bytes(open(dataset_path, "rb").read()[:1000])
+    with pytest.raises(ValueError):
+        lw.Dataset.load(str(broken))
+    not_a_model = tmp_path / "x.lwmodel"
+    not_a_model.write_bytes(b"hello")
+    with pytest.raises(ValueError):
+        lw.Model(str(not_a_model))
+
+
+# --- The GIL and the documentation --------------------------------------------------------------
+
+def test_long_calls_release_the_gil(model):
+    """A Python thread keeps counting while a walk is planned: it could not if the GIL were held."""
+    count = [0]
+    done = threading.Event()
+
+    def counter():
+        while not done.is_set():
+            count[0] += 1
+
+    thread = threading.Thread(target=counter)
+    thread.start()
+    start = count[0]
+    model.plan_walk(windows=1, iterations=30)
+    during = count[0] - start
+    done.set()
+    thread.join()
+    assert during > 10000
+
+
+def test_every_function_has_a_docstring():
+    assert "latent" in lw.__doc__.lower()
+    for name in dir(lw):
+        if name.startswith("_"):
+            continue
+        obj = getattr(lw, name)
+        if callable(obj):
+            assert obj.__doc__ and len(obj.__doc__) > 20, name
+        if isinstance(obj, type):
+            for member in dir(obj):
+                if not member.startswith("_"):
+                    assert getattr(obj, member).__doc__, f"{name}.{member}"
