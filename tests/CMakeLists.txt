@@ -68,12 +68,27 @@ add_test(NAME StudioTestData COMMAND latentwalk generate --samples 4000 --seed 1
 set_tests_properties(StudioTestData PROPERTIES FIXTURES_SETUP studio_data)
 add_test(NAME StudioTestWalk COMMAND latentwalk walk --out ${CMAKE_BINARY_DIR}/test-data/walk)
 set_tests_properties(StudioTestWalk PROPERTIES FIXTURES_SETUP studio_walk)
-foreach(script start dragged recovered stance_goal)
+# No walk is loaded (a missing --walk file) unless a script needs one: the pictures do not
+# depend on what out/ holds.
+foreach(script start dragged recovered stance_goal plan_walk)
   add_test(NAME StudioScreenshot.${script}
     COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/${script}.txt
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots
-            --out ${CMAKE_BINARY_DIR}/test-studio/${script})
-  set_tests_properties(StudioScreenshot.${script} PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300)
+            --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --out ${CMAKE_BINARY_DIR}/test-studio/${script})
+  set_tests_properties(StudioScreenshot.${script} PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 600)
+endforeach()
+# The layout at the smallest and the largest window the studio supports, with the walk loaded
+# and the help open (issue "Studio": the help fits, the panel scrolls at 1024 x 600).
+foreach(size 1024x600 1920x1080)
+  string(REPLACE "x" ";" wh ${size})
+  list(GET wh 0 width)
+  list(GET wh 1 height)
+  add_test(NAME StudioScreenshot.layout_${size}
+    COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/layout_${size}.txt
+            --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots
+            --walk ${CMAKE_BINARY_DIR}/test-data/walk/trajectory.csv --simulation ${CMAKE_BINARY_DIR}/test-data/no-sim.csv
+            --width ${width} --height ${height} --out ${CMAKE_BINARY_DIR}/test-studio/layout_${size})
+  set_tests_properties(StudioScreenshot.layout_${size} PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 300)
 endforeach()
 # Drag-perturb recovery (issue "The studio"): of seeded random drags of 5-35 cm that make the
 # robot unstable by the LP, at least 90 % must be stable again within 1.5 s of robot time.

@@ -11,7 +11,8 @@ struct StancePickerView {
   int predicted = -1;  // marked as the current predicted stance
 };
 
-int stancePicker(const char* id, const StancePickerView& view, float cell_width);
+// `columns` cells a row: 4 (two rows) or 8 (one row, for short windows).
+int stancePicker(const char* id, const StancePickerView& view, float cell_width, int columns = 4);
 // One diagram into a rectangle of the current window's draw list.
 void drawStanceDiagram(ImDrawList* dl, ImVec2 min, ImVec2 max, int stance, ImU32 accent);
 

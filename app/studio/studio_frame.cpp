@@ -23,6 +23,7 @@ constexpr float kPanelWidthFraction = 0.34f;
 constexpr float kPanelMinWidth = 380.0f;
 constexpr float kBodyPickRadiusFraction = 0.16f;  // of the viewport height, around the base
 constexpr double kOrbitRadPerPixel = 0.008;
+constexpr float kTwoRowStancePickerMinHeight = 900.0f;  // viewport px
 
 Eigen::Matrix4d viewProjection(const StudioState& s, const StudioLayout& l) {
   const double aspect = double(l.viewport_w) / std::max(1.0, double(l.viewport_h));
@@ -53,6 +54,7 @@ const std::vector<widgets::Shortcut>& shortcuts() {
       {"C", "map colours: stance / stable"},
       {"R", "reset to the nominal stance"},
       {"T", "play / pause the walk plan"},
+      {"W", "plan a walk (windows set in the panel)"},
       {"F9", "start / stop recording (MP4)"},
       {"F12 or P", "screenshot (PNG)"},
       {"H or F1", "this help"},
@@ -78,6 +80,7 @@ void handleKeys(StudioState& s, const StudioInput& in) {
         break;
       case kKeyQuit: s.quit = true; break;
       case kKeyRecover: startAm(s); break;
+      case kKeyPlanWalk: startWalkPlanning(s); break;
       default: break;
     }
   }
@@ -188,16 +191,100 @@ void viewportOverlay(StudioState& s, const StudioLayout& l) {
   }
 }
 
+// Every control says what it does and its shortcut.
+void tooltip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
 void sectionHeader(const char* text) {
   ImGui::Spacing();
   ImGui::TextColored(ImVec4(0.55f, 0.75f, 0.95f, 1), "%s", text);
   ImGui::Separator();
 }
 
+// Plan a walk here (a worker thread, a progress bar), check it in Bullet, and play either on
+// the timeline with the plan's curves along it.
+void walkSection(StudioState& s, float w) {
+  sectionHeader(s.walk ? ("Walk: " + s.walk_source).c_str() : "Walk (plan one in latent space)");
+  const bool busy = bool(s.job);
+  ImGui::BeginDisabled(busy);
+  ImGui::SetNextItemWidth(std::min(150.0f, w * 0.35f));
+  ImGui::SliderInt("##windows", &s.plan_windows, 1, kStudioMaxPlanWindows, "%d windows");
+  tooltip("Windows of the walk to plan: 400 ticks (2 s, two steps) each");
+  ImGui::SameLine();
+  if (ImGui::Button("Plan walk")) startWalkPlanning(s);
+  tooltip("Plan a walk of that many windows in latent space, on a worker thread, then play it (W)");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!s.walk);
+  if (ImGui::Button("Simulate")) startWalkSimulation(s);
+  tooltip("Track the shown walk in Bullet with the stance controller, then play the physics run");
+  ImGui::EndDisabled();
+  ImGui::EndDisabled();
+  if (busy) {
+    const bool planning = s.job->kind == StudioJob::Kind::PlanWalk;
+    char label[96];
+    if (planning)
+      std::snprintf(label, sizeof label, "planning: window %ld of %d", std::min<long>(s.job->windows, s.job->done / std::max(1, WalkOptions{}.iterations) + 1),
+                    s.job->windows);
+    else
+      std::snprintf(label, sizeof label, "tracking in Bullet ...");
+    ImGui::ProgressBar(planning ? float(studioJobProgress(s)) : float(std::fmod(0.5 * s.clock, 1.0)), ImVec2(w - 70, 0), label);
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!planning);
+    if (ImGui::Button("Cancel")) s.job->cancel = true;
+    tooltip("Stop planning (the shown walk stays)");
+    ImGui::EndDisabled();
+  }
+  if (!s.walk) return;
+  if (ImGui::Checkbox("show", &s.show_walk)) s.camera_snap = true;
+  tooltip("Show the walk in the viewport instead of the robot you drag (T plays it)");
+  ImGui::SameLine();
+  if (s.walk_physics) {
+    if (ImGui::Checkbox("physics", &s.show_physics)) s.show_walk = true;
+    tooltip("Play the walk as the physics engine ran it: the robot where it went, its contacts and forces");
+    ImGui::SameLine();
+  }
+  const auto& tick = s.walk->ticks[std::size_t(s.walk_tick)];
+  const widgets::TimelineEvents te =
+      widgets::timeline("walk", s.walk_tick, int(s.walk->ticks.size()), tick.time - s.walk->ticks.front().time, s.walk_playing);
+  int scrub = te.scrubbed_to;
+  widgets::TimelineCurves curves;
+  curves.p_stable = &s.walk_curve_p_stable;
+  for (int b = 0; b < kStanceOutputs; ++b)
+    if (!s.walk_curve_stance[std::size_t(b)].empty()) curves.stance_bits[std::size_t(b)] = &s.walk_curve_stance[std::size_t(b)];
+  curves.tick = s.walk_tick;
+  curves.ticks = int(s.walk->ticks.size());
+  curves.ticks_per_window = s.walk_ticks_per_window;
+  const int curve_scrub = widgets::timelineCurves("curves", curves, ImVec2(w, 58));
+  if (curve_scrub >= 0) scrub = curve_scrub;
+  if (te.toggle_play) {
+    s.show_walk = true;
+    s.walk_playing = !s.walk_playing;
+    if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_tick = 0;
+    s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
+  }
+  if (scrub >= 0) {
+    s.show_walk = true;
+    s.walk_playing = false;
+    s.walk_tick = scrub;
+    s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
+  }
+  // The plan's loss per term (metrics.json loss_terms) for the window of the shown tick.
+  if (!s.walk_loss_terms.empty() && ImGui::TreeNode("walk loss terms")) {
+    const std::size_t window = std::size_t(s.walk_tick / std::max(1, s.walk_ticks_per_window));
+    for (const auto& term : s.walk_loss_terms)
+      if (window < term.per_window.size()) ImGui::Text("%-13s %10.1f", term.name.c_str(), term.per_window[window]);
+    ImGui::TextDisabled("window %zu", window + 1);
+    ImGui::TreePop();
+  }
+}
+
 void rightPanel(StudioState& s, const StudioLayout& l) {
   ImGui::SetNextWindowPos(ImVec2(l.panel_x, 0));
   ImGui::SetNextWindowSize(ImVec2(l.panel_w, l.viewport_h));
-  ImGui::Begin("##panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+  // Scrolls (wheel or scrollbar) when the window is too short for every section (1024 x 600).
+  ImGui::Begin("##panel", nullptr, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                       ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
                                        ImGuiWindowFlags_NoBringToFrontOnFocus);
   const float w = ImGui::GetContentRegionAvail().x;
   ImGui::Text("LatentWalk Studio");
@@ -216,66 +303,46 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   const widgets::LatentMapEvents map_events = widgets::latentMap("map", view, ImVec2(w, map_h));
   if (map_events.picked >= 0) loadMapPoint(s, map_events.picked);
   if (ImGui::RadioButton("by stance", s.colour_by_stance)) s.colour_by_stance = true;
+  tooltip("Colour the map's poses by their stance (C toggles)");
   ImGui::SameLine();
   if (ImGui::RadioButton("stable / unstable", !s.colour_by_stance)) s.colour_by_stance = false;
+  tooltip("Colour the map's poses by the LP's label: green stable, red unstable (C toggles)");
   ImGui::SameLine(w - 86);
   ImGui::TextDisabled("%zu poses", s.map_points.size());
 
   sectionHeader("Activation maximisation");
   int space = s.am_space == AmSpace::Latent ? 0 : 1;
   ImGui::RadioButton("latent-AM", &space, 0);
+  tooltip("Recover by gradient steps on the latent code z (the paper's method; I toggles)");
   ImGui::SameLine();
   ImGui::RadioButton("input-AM", &space, 1);
+  tooltip("Recover by gradient steps on the input x itself (the paper's baseline; I toggles)");
   s.am_space = space == 0 ? AmSpace::Latent : AmSpace::Input;
-  ImGui::SameLine(w - 196);
+  // The buttons right-aligned beside the mode, or on their own line where the panel is narrow.
+  constexpr float kAmButtonsWidth = 196;
+  if (ImGui::GetItemRectMax().x - ImGui::GetWindowPos().x + 8 < w - kAmButtonsWidth) ImGui::SameLine(w - kAmButtonsWidth);
   if (ImGui::Button("Recover", ImVec2(64, 0))) startAm(s);
+  tooltip("Run AM from the current pose at 200 Hz (Space)");
   ImGui::SameLine();
   if (ImGui::Button("Reset", ImVec2(56, 0))) resetToNominal(s);
+  tooltip("Back to the nominal stance (R)");
   ImGui::SameLine();
   ImGui::PushStyleColor(ImGuiCol_Button, s.recording ? ImVec4(0.75f, 0.18f, 0.16f, 1) : ImGui::GetStyle().Colors[ImGuiCol_Button]);
   if (ImGui::Button(s.recording ? "Stop" : "Record", ImVec2(58, 0))) s.recording = !s.recording;
   ImGui::PopStyleColor();
+  tooltip("Start / stop recording the window to an MP4 (F9)");
 
   sectionHeader("Stance goal (adds a stance term to the AM loss)");
   widgets::StancePickerView sv;
   sv.goal = s.goal_stance;
   sv.predicted = s.predicted_stance;
-  const int picked = widgets::stancePicker("stances", sv, (w - 18) / 4.0f);
+  // One row of eight below 900 px of height, so that the walk and the live plots fit too.
+  const int columns = l.viewport_h < kTwoRowStancePickerMinHeight ? 8 : 4;
+  const int picked = widgets::stancePicker("stances", sv, (w - 6.0f * float(columns - 1)) / float(columns), columns);
   if (picked >= 0) setGoalStance(s, picked);
 
   // The walk section above the live plots: at 720 px they shrink, it stays in view.
-  if (s.walk) {
-    sectionHeader(s.walk_physics ? "Walk plan and its physics run" : "Walk plan (out/walk/trajectory.csv)");
-    if (ImGui::Checkbox("show", &s.show_walk)) s.camera_snap = true;
-    ImGui::SameLine();
-    if (s.walk_physics) {
-      if (ImGui::Checkbox("physics", &s.show_physics)) s.show_walk = true;
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Play the walk as the physics engine ran it (sim.csv): the robot where it went, its contacts and forces");
-      ImGui::SameLine();
-    }
-    const auto& tick = s.walk->ticks[std::size_t(s.walk_tick)];
-    const widgets::TimelineEvents te =
-        widgets::timeline("walk", s.walk_tick, int(s.walk->ticks.size()), tick.time - s.walk->ticks.front().time, s.walk_playing);
-    if (te.toggle_play) {
-      s.show_walk = true;
-      s.walk_playing = !s.walk_playing;
-      if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_tick = 0;
-      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
-    }
-    if (te.scrubbed_to >= 0) {
-      s.show_walk = true;
-      s.walk_tick = te.scrubbed_to;
-      s.walk_clock = s.walk->ticks[std::size_t(s.walk_tick)].time - s.walk->ticks.front().time;
-    }
-    // The plan's loss per term (metrics.json loss_terms) for the window of the shown tick.
-    if (!s.walk_loss_terms.empty() && ImGui::TreeNode("walk loss terms")) {
-      const std::size_t window = std::size_t(s.walk_tick / std::max(1, s.walk_ticks_per_window));
-      for (const auto& term : s.walk_loss_terms)
-        if (window < term.per_window.size()) ImGui::Text("%-13s %10.1f", term.name.c_str(), term.per_window[window]);
-      ImGui::TextDisabled("window %zu", window + 1);
-      ImGui::TreePop();
-    }
-  }
+  walkSection(s, w);
   sectionHeader("Live plots (robot time, last 3 s)");
   const float plot_h = std::clamp((l.viewport_h - ImGui::GetCursorPosY() - 16) / 3.0f - 5, 40.0f, 110.0f);
   widgets::PlotView pp;
@@ -334,11 +401,15 @@ std::string studioStateJson(const StudioState& s, int frame, int width, int heig
                 "{\"frame\":%d,\"t\":%.4f,\"width\":%d,\"height\":%d,\"show_help\":%s,\"dragging\":%s,\"am_running\":%s,"
                 "\"am_space\":\"%s\",\"am_starts\":%d,\"resets\":%d,\"p_stable\":%.6f,\"lp_stable\":%s,\"predicted_stance\":%d,"
                 "\"stance_goal\":%d,\"colour_by_stance\":%s,\"walk_shown\":%s,\"walk_playing\":%s,\"walk_tick\":%d,"
-                "\"recording\":%s,\"screenshots\":%d,\"camera_distance\":%.4f,\"fps\":%.2f,\"base_px\":[%.1f,%.1f]}",
+                "\"recording\":%s,\"screenshots\":%d,\"camera_distance\":%.4f,\"fps\":%.2f,\"base_px\":[%.1f,%.1f],"
+                "\"planning\":%s,\"job_progress\":%.3f,\"walks_planned\":%d,\"simulations\":%d,\"walk_ticks\":%d,"
+                "\"show_physics\":%s}",
                 frame, s.clock, width, height, flag(s.show_help), flag(s.dragging), flag(bool(s.am)),
                 s.am_space == AmSpace::Latent ? "latent" : "input", s.am_starts, s.resets, s.p_stable, flag(s.current.stable),
                 s.predicted_stance, s.goal_stance, flag(s.colour_by_stance), flag(s.show_walk), flag(s.walk_playing), s.walk_tick,
-                flag(s.recording), s.screenshots_taken, s.camera.distance, s.fps, base.x, base.y);
+                flag(s.recording), s.screenshots_taken, s.camera.distance, s.fps, base.x, base.y,
+                flag(s.job && s.job->kind == StudioJob::Kind::PlanWalk), studioJobProgress(s), s.walks_planned, s.simulations_run,
+                s.walk ? int(s.walk->ticks.size()) : 0, flag(s.show_physics && shownWalk(s) != (s.walk ? &*s.walk : nullptr)));
   return line;
 }
 

@@ -53,6 +53,7 @@ int studioKey(ScriptKey key) {
     case ScriptKey::Play: return kKeyPlay;
     case ScriptKey::Quit: return kKeyQuit;
     case ScriptKey::Recover: return kKeyRecover;
+    case ScriptKey::PlanWalk: return kKeyPlanWalk;
   }
   return 0;
 }
@@ -168,6 +169,15 @@ class HeadlessStudio {
   void play(const script::WaitAm& a) {
     for (int i = 0; i < a.max_frames && state_.am; ++i) frame();
   }
+  // Frames while the worker plans or simulates (a real window would keep drawing), then the
+  // rest of the job waited for: a script's next line sees its result however slow the build.
+  void play(const script::WaitPlan& a) {
+    for (int i = 0; i < a.max_frames && state_.job; ++i) frame();
+    if (state_.job) {
+      pollStudioJob(state_, true);
+      frame();
+    }
+  }
   void play(const script::Record& a) {
     state_.recording = a.start;
     if (!a.start) {
@@ -197,6 +207,14 @@ class HeadlessStudio {
       case What::Stance: ok = s.predicted_stance == int(a.value), wanted = "stance " + std::to_string(int(a.value)); break;
       case What::PStableAbove: ok = s.p_stable > a.value, wanted = "p-stable-above " + std::to_string(a.value); break;
       case What::PStableBelow: ok = s.p_stable < a.value, wanted = "p-stable-below " + std::to_string(a.value); break;
+      case What::PhysicsShown:
+        ok = s.walk && shownWalk(s) != &*s.walk, wanted = "physics-shown";
+        std::snprintf(observed, sizeof observed, "the timeline plays %s", s.walk ? (shownWalk(s) == &*s.walk ? "the plan" : "a physics run") : "nothing");
+        break;
+      case What::WalkTicks:
+        ok = s.walk && int(s.walk->ticks.size()) == int(a.value), wanted = "walk-ticks " + std::to_string(int(a.value));
+        std::snprintf(observed, sizeof observed, "the walk has %d ticks", s.walk ? int(s.walk->ticks.size()) : 0);
+        break;
     }
     if (ok) return;
     std::fprintf(stderr, "latentwalk: %s:%zu: expect %s failed: %s\n", origin_.c_str(), line_, wanted.c_str(), observed);

@@ -35,7 +35,7 @@ constexpr KeyBinding kKeys[] = {{GLFW_KEY_H, lw::app::kKeyHelp},       {GLFW_KEY
                                 {GLFW_KEY_F9, lw::app::kKeyRecord},      {GLFW_KEY_R, lw::app::kKeyReset},
                                 {GLFW_KEY_I, lw::app::kKeyAmSpace},      {GLFW_KEY_C, lw::app::kKeyColouring},
                                 {GLFW_KEY_T, lw::app::kKeyPlay},         {GLFW_KEY_ESCAPE, lw::app::kKeyQuit},
-                                {GLFW_KEY_SPACE, lw::app::kKeyRecover}};
+                                {GLFW_KEY_SPACE, lw::app::kKeyRecover},  {GLFW_KEY_W, lw::app::kKeyPlanWalk}};
 
 // Key presses as GLFW reports them, between two frames: a tap shorter than a frame is not lost
 // (polling glfwGetKey once a frame missed quick taps). Installed before Dear ImGui's callbacks,

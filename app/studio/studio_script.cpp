@@ -34,7 +34,7 @@ screenshot frame-4-recovered.png
 record stop
 )";
 
-constexpr std::array<std::pair<std::string_view, ScriptKey>, 11> kKeyNames{{{"H", ScriptKey::Help},
+constexpr std::array<std::pair<std::string_view, ScriptKey>, 12> kKeyNames{{{"H", ScriptKey::Help},
                                                                            {"F1", ScriptKey::Help},
                                                                            {"F12", ScriptKey::Screenshot},
                                                                            {"P", ScriptKey::Screenshot},
@@ -43,6 +43,7 @@ constexpr std::array<std::pair<std::string_view, ScriptKey>, 11> kKeyNames{{{"H"
                                                                            {"I", ScriptKey::AmSpace},
                                                                            {"C", ScriptKey::Colouring},
                                                                            {"T", ScriptKey::Play},
+                                                                           {"W", ScriptKey::PlanWalk},
                                                                            {"Space", ScriptKey::Recover},
                                                                            {"Esc", ScriptKey::Quit}}};
 
@@ -171,6 +172,10 @@ ScriptAction parseAction(LineArguments& a) {
     a.expect("wait-am [FRAMES]", 0, 1);
     return script::WaitAm{a.frames(0, kScriptDefaultWaitAmFrames)};
   }
+  if (cmd == "wait-plan") {
+    a.expect("wait-plan [FRAMES]", 0, 1);
+    return script::WaitPlan{a.frames(0, kScriptDefaultWaitAmFrames)};
+  }
   if (cmd == "record") {
     a.expect("record start|stop", 1, 1);
     if (a[0] != "start" && a[0] != "stop") a.failUsage("not " + quoted(a[0]));
@@ -185,17 +190,20 @@ ScriptAction parseAction(LineArguments& a) {
     return script::Screenshot{screenshotName(a)};
   }
   if (cmd == "expect") {
-    constexpr std::string_view kUsage = "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P";
+    constexpr std::string_view kUsage =
+        "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P|walk-ticks N|physics-shown";
     a.expect(kUsage, 1, 2);
     using What = script::Expect::What;
     const std::string_view what = a[0];
-    const bool takes_value = what == "stance" || what == "p-stable-above" || what == "p-stable-below";
+    const bool takes_value = what == "stance" || what == "p-stable-above" || what == "p-stable-below" || what == "walk-ticks";
     if (takes_value != (a.count() == 2)) a.failUsage(takes_value ? quoted(what) + " needs a value" : quoted(what) + " takes no value");
     if (what == "stable") return script::Expect{What::Stable};
     if (what == "unstable") return script::Expect{What::Unstable};
     if (what == "am-running") return script::Expect{What::AmRunning};
     if (what == "am-idle") return script::Expect{What::AmIdle};
+    if (what == "physics-shown") return script::Expect{What::PhysicsShown};
     if (what == "stance") return script::Expect{What::Stance, double(a.integer(1, "N", 0, kStances - 1))};
+    if (what == "walk-ticks") return script::Expect{What::WalkTicks, double(a.integer(1, "N", 0, std::numeric_limits<int>::max()))};
     if (what == "p-stable-above" || what == "p-stable-below") {
       const double p = a.real(1, "P", 1.0);
       if (p < 0) a.failUsage("P must be from 0 to 1, not " + quoted(a[1]));
@@ -203,7 +211,7 @@ ScriptAction parseAction(LineArguments& a) {
     }
     a.failUsage("unknown expectation " + quoted(what));
   }
-  a.fail("unknown command " + quoted(cmd) + " (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot expect)");
+  a.fail("unknown command " + quoted(cmd) + " (wait move down up click wheel drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
 }
 
 std::vector<std::string_view> words(std::string_view line) {

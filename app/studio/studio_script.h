@@ -11,14 +11,18 @@
 //   wheel STEPS                   turn the wheel, one frame
 //   drag X0 Y0 X1 Y1 [FRAMES]     press at (X0, Y0), move to (X1, Y1) in FRAMES frames (10)
 //   drag-body-m DX DY [FRAMES]    the same from the robot's base to base + (DX, DY) m in the world
-//   key NAME                      press H F1 F12 P F9 R I C T Space or Esc, one frame
+//   key NAME                      press H F1 F12 P F9 R I C T W Space or Esc, one frame
+//   wait-plan [FRAMES]            draw frames while a walk is planned or simulated, at most FRAMES
+//                                 (600), then wait for it to end
 //   wait-am [FRAMES]              draw frames while AM runs, at most FRAMES (600)
 //   record start|stop             start / stop the video recording
 //   pose STANCE [N]               reset to the Nth (0) stable test pose of a stance, one frame
 //   screenshot NAME.png           save (and compare) the window
 //   expect WHAT                   check the studio's state, no frame: stable | unstable (the LP's
 //                                 verdict on the pose shown), am-running | am-idle, stance N
-//                                 (the model's predicted stance), p-stable-above P | p-stable-below P;
+//                                 (the model's predicted stance), p-stable-above P | p-stable-below P,
+//                                 walk-ticks N (the timeline's walk has N ticks), physics-shown
+//                                 (the timeline plays a physics run);
 //                                 a failed expectation makes the run exit 1, naming the line
 #pragma once
 #include <cstddef>
@@ -42,7 +46,7 @@ struct ReplayScriptError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ScriptKey { Help, Screenshot, Record, Reset, AmSpace, Colouring, Play, Quit, Recover };
+enum class ScriptKey { Help, Screenshot, Record, Reset, AmSpace, Colouring, Play, Quit, Recover, PlanWalk };
 
 namespace script {
 struct Wait { int frames; };
@@ -54,17 +58,18 @@ struct Drag { double x0_px, y0_px, x1_px, y1_px; int frames; };
 struct DragBody { double dx_m, dy_m; int frames; };
 struct Key { ScriptKey key; };
 struct WaitAm { int max_frames; };
+struct WaitPlan { int max_frames; };
 struct Record { bool start; };
 struct Pose { int stance, nth; };
 struct Screenshot { std::string file_name; };
 struct Expect {
-  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow } what;
+  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow, WalkTicks, PhysicsShown } what;
   double value = 0;  // the stance, or the p_stable bound
 };
 }  // namespace script
 
 using ScriptAction = std::variant<script::Wait, script::Move, script::Button, script::Click, script::Wheel, script::Drag,
-                                  script::DragBody, script::Key, script::WaitAm, script::Record, script::Pose, script::Screenshot,
+                                  script::DragBody, script::Key, script::WaitAm, script::WaitPlan, script::Record, script::Pose, script::Screenshot,
                                   script::Expect>;
 
 struct ScriptEvent {

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "am_evaluation.h"
 #include "base_drag.h"
@@ -14,7 +16,9 @@
 #include "rigid_fit.h"
 #include "sampling.h"
 #include "stance.h"
+#include "atomic_file.h"
 #include "simulation_io.h"
+#include "simulation_setup.h"
 #include "walk_evaluation.h"
 
 namespace lw::app {
@@ -139,6 +143,12 @@ void loadStudio(StudioState& s) {
         throw std::runtime_error("'" + s.options.walk + "' is a walk of " + walk_robot + ", not " + s.robot.config.name);
       }
       s.walk_loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
+      if (s.walk) {
+        s.walk_source = s.options.walk;
+        s.walk_curve_p_stable.clear();
+        for (const TrajectoryTick& t : s.walk->ticks) s.walk_curve_p_stable.push_back(float(t.p_stable));
+        for (auto& bits : s.walk_curve_stance) bits.clear();  // trajectory.csv has no stance probabilities
+      }
       if (s.walk && std::filesystem::exists(s.options.simulation)) {
         s.walk_physics = simulationTrajectory(readSimulationCsv(s.options.simulation));
         if (s.walk_physics->ticks.size() != s.walk->ticks.size()) {
@@ -316,8 +326,145 @@ void amTick(StudioState& s) {
   }
 }
 
+namespace {
+struct JobCancelled {};  // thrown from the planner's progress callback to stop it
+
+// A worker yields the CPU to the frame loop and llvmpipe's threads: at the default priority
+// planning on one of two cores took the window from 28.6 to 20.3 fps (docs/experiments.md).
+void lowerThisThreadsPriority() { setpriority(PRIO_PROCESS, id_t(gettid()), kStudioWorkerNice); }
+}  // namespace
+
+void showWalk(StudioState& s, Trajectory walk, const std::string& source) {
+  s.walk = std::move(walk);
+  s.walk_source = source;
+  s.walk_physics.reset();
+  s.show_physics = false;
+  s.show_walk = true;
+  s.walk_playing = true;
+  s.walk_tick = 0;
+  s.walk_clock = 0;
+  s.camera_snap = true;
+}
+
+void startWalkPlanning(StudioState& s) {
+  if (!s.model) return showToast(s, "No model: a walk needs one (--model FILE)");
+  if (s.job) return showToast(s, "Busy: wait for the running job");
+  auto job = std::make_unique<StudioJob>();
+  job->kind = StudioJob::Kind::PlanWalk;
+  job->windows = std::clamp(s.plan_windows, 1, kStudioMaxPlanWindows);
+  WalkOptions options;
+  options.windows = job->windows;
+  options.threads = kStudioPlanThreads;
+  options.clearance = -1;
+  applyRobotToWalk(options, s.robot.config);
+  job->total = long(options.windows) * options.iterations;
+  StudioJob* j = job.get();
+  const LoadedRobot& robot = s.robot;
+  const TrainedModel& model = *s.model;
+  const std::string model_path = s.options.model_path.empty() ? defaultModelPath(robot.config.name) : s.options.model_path;
+  j->worker = std::thread([j, &robot, &model, options, model_path] {
+    lowerThisThreadsPriority();
+    try {
+      j->walk = planRobotWalk(robot, model, options, model_path, [j, &options](int window, int iteration) {
+        if (j->cancel) throw JobCancelled{};
+        j->done = long(window) * options.iterations + iteration;
+      });
+      char line[160];
+      std::snprintf(line, sizeof line, "Planned %d windows in %.1f s: %.0f mm, %s, %.0f %% LP-stable", options.windows,
+                    j->walk->plan.seconds, 1e3 * j->walk->geometry.distance,
+                    j->walk->geometry.stances_in_order ? "stances in order" : "stances NOT in order",
+                    100 * j->walk->geometry.stable_fraction_lp);
+      j->summary = line;
+    } catch (const JobCancelled&) {
+      j->error = "planning cancelled";
+    } catch (const std::exception& e) {
+      j->error = std::string("planning failed: ") + e.what();
+    }
+    j->finished = true;
+  });
+  s.job = std::move(job);
+  s.walk_playing = false;
+  showToast(s, "Planning a walk of " + std::to_string(options.windows) + " windows ...", 2.0);
+}
+
+void startWalkSimulation(StudioState& s) {
+  if (!s.walk) return showToast(s, "No walk to simulate: plan one (W) or pass --walk FILE");
+  if (s.job) return showToast(s, "Busy: wait for the running job");
+  auto job = std::make_unique<StudioJob>();
+  job->kind = StudioJob::Kind::Simulate;
+  StudioJob* j = job.get();
+  const LoadedRobot& robot = s.robot;
+  const SimulationOptions options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
+  j->worker = std::thread([j, &robot, options, walk = *s.walk] {
+    lowerThisThreadsPriority();
+    try {
+      const SimulationResult r = simulateTrajectory(robot.model, robot.config, walk, options);
+      j->physics = simulationTrajectory(r.rows);
+      char line[200];
+      std::snprintf(line, sizeof line, "Bullet: %s, %.0f mm (plan %.0f), slip max %.1f mm, %d contact breaks", r.fell ? "FELL" : "stayed up",
+                    1e3 * r.distance_m, 1e3 * r.plan_distance_m, 1e3 * r.slip_max_m, r.contact_breaks);
+      j->summary = line;
+    } catch (const std::exception& e) {
+      j->error = std::string("simulation failed: ") + e.what();
+    }
+    j->done = 1;
+    j->finished = true;
+  });
+  s.job = std::move(job);
+  showToast(s, "Tracking the walk in Bullet ...", 2.0);
+}
+
+double studioJobProgress(const StudioState& s) {
+  if (!s.job) return 0;
+  return std::clamp(double(s.job->done) / double(std::max(1L, s.job->total)), 0.0, 1.0);
+}
+
+void pollStudioJob(StudioState& s, bool wait) {
+  if (!s.job || (!wait && !s.job->finished)) return;
+  if (s.job->worker.joinable()) s.job->worker.join();
+  StudioJob& j = *s.job;
+  if (!j.error.empty()) {
+    showToast(s, j.error, 6.0);
+  } else if (j.kind == StudioJob::Kind::PlanWalk && j.walk) {
+    const PlannedWalk& w = *j.walk;
+    s.walk_loss_terms = lossTermSeries(w.plan);
+    s.walk_ticks_per_window = WalkOptions{}.ticks_per_window;
+    s.walk_curve_p_stable.clear();
+    for (auto& bits : s.walk_curve_stance) bits.clear();
+    for (const WalkTick& t : w.plan.ticks) {
+      s.walk_curve_p_stable.push_back(float(t.p_stable));
+      for (int b = 0; b < kStanceOutputs; ++b) s.walk_curve_stance[std::size_t(b)].push_back(float(t.stance_probability[std::size_t(b)]));
+    }
+    ++s.walks_planned;
+    // Kept beside the studio's other outputs, as `latentwalk walk` writes them.
+    std::string saved;
+    try {
+      const std::string dir = (s.options.out.empty() ? std::string("out/studio") : s.options.out) + "/walk";
+      ensureDirectory(dir);
+      writeTrajectoryCsv(dir + "/trajectory.csv", w.trajectory);
+      writeFileAtomically(dir + "/metrics.json", [&](std::ostream& out) { out << w.metrics.dump(2) << '\n'; }, false);
+      saved = "; saved to " + dir + "/";
+    } catch (const std::exception& e) {
+      saved = std::string("; not saved: ") + e.what();
+    }
+    showWalk(s, w.trajectory, "planned in the studio");
+    showToast(s, j.summary + saved, 6.0);
+  } else if (j.kind == StudioJob::Kind::Simulate && j.physics) {
+    s.walk_physics = std::move(j.physics);
+    s.show_physics = true;
+    s.show_walk = true;
+    s.walk_playing = true;
+    s.walk_tick = 0;
+    s.walk_clock = 0;
+    ++s.simulations_run;
+    showToast(s, j.summary, 6.0);
+  }
+  s.job.reset();
+}
+
 void advanceStudio(StudioState& s, double dt) {
   s.clock += dt;
+  pollStudioJob(s);
   if (s.am) {
     s.am_accumulator += dt * kStudioTickHz;
     int ticks = int(s.am_accumulator);

@@ -29,6 +29,17 @@ void amTick(StudioState& s);
 void advanceStudio(StudioState& s, double dt);
 void showToast(StudioState& s, const std::string& message, double seconds = 4.0);
 
+// A walk of s.plan_windows windows planned on a worker thread, then played; the shown walk
+// tracked in Bullet on a worker thread, then played as the physics run. Refused with a toast
+// without a model or a walk, or while a job runs.
+void startWalkPlanning(StudioState& s);
+void startWalkSimulation(StudioState& s);
+// Installs a finished job's result (called by advanceStudio); `wait` blocks until it finishes.
+void pollStudioJob(StudioState& s, bool wait = false);
+double studioJobProgress(const StudioState& s);  // 0..1, 0 without a job
+// Shows a walk on the timeline: its curves, tick 0, playing.
+void showWalk(StudioState& s, Trajectory walk, const std::string& source);
+
 struct DragTrialStats {
   int trials = 0, unstable = 0, recovered = 0;
   double mean_recovery_s = 0, max_recovery_s = 0;

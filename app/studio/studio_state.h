@@ -3,10 +3,13 @@
 // plots, the walk timeline and UI flags. Widgets only ever see parts of it.
 #pragma once
 #include <Eigen/Geometry>
+#include <array>
+#include <atomic>
 #include <deque>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "am_session.h"
@@ -16,6 +19,7 @@
 #include "robot_setup.h"
 #include "trajectory_io.h"
 #include "walk_planner.h"
+#include "walk_setup.h"
 #include "video_export.h"
 
 namespace lw::app {
@@ -27,6 +31,11 @@ inline constexpr double kStanceReachedProbability = 0.8;  // each stance bit wit
 inline constexpr double kStudioDoneProbability = 0.99;  // AM stops: LP stable and p_stable above this
 inline constexpr int kMapLandmarks = 600;                // kernel-PCA landmarks of the studio map
 inline constexpr int kMapPoints = 2500;                  // test poses drawn on the map
+inline constexpr int kStudioMaxPlanWindows = 20;         // the panel's window count goes up to this (40 steps)
+// The studio plans on one worker thread: the other core draws the window (>= 20 fps on llvmpipe
+// while planning, docs/experiments.md); the plan is the same whatever the thread count.
+inline constexpr int kStudioPlanThreads = 1;
+inline constexpr int kStudioWorkerNice = 10;  // the worker's nice value (0 is the window's)
 
 struct StudioOptions {
   RobotOptions robot;
@@ -58,7 +67,31 @@ struct StudioInput {
   double dt = 1.0 / 30.0;         // s of wall time since the last frame
 };
 
-enum StudioKey : int { kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit, kKeyRecover };
+enum StudioKey : int {
+  kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit, kKeyRecover, kKeyPlanWalk
+};
+
+// Work the studio does on a worker thread while the window stays interactive: planning a walk
+// (the wiring of `latentwalk walk`) or tracking the shown walk in Bullet (that of `latentwalk
+// simulate`). The frame loop polls it (pollStudioJob); destroying it cancels and joins.
+struct StudioJob {
+  enum class Kind { PlanWalk, Simulate } kind = Kind::PlanWalk;
+  std::thread worker;
+  std::atomic<long> done{0};
+  long total = 1;
+  std::atomic<bool> finished{false}, cancel{false};
+  int windows = 0;
+  std::optional<PlannedWalk> walk;    // PlanWalk's result
+  std::optional<Trajectory> physics;  // Simulate's result
+  std::string summary, error;
+  StudioJob() = default;
+  StudioJob(const StudioJob&) = delete;
+  StudioJob& operator=(const StudioJob&) = delete;
+  ~StudioJob() {
+    cancel = true;
+    if (worker.joinable()) worker.join();
+  }
+};
 
 struct StudioState {
   StudioOptions options;
@@ -112,6 +145,12 @@ struct StudioState {
   bool show_walk = false, walk_playing = false;
   int walk_tick = 0;
   double walk_clock = 0;
+  std::string walk_source;  // the file it came from, or "planned in the studio"
+  // The plan's curves along the timeline (p_stable; stance bits for a plan made here).
+  std::vector<float> walk_curve_p_stable;
+  std::array<std::vector<float>, 4> walk_curve_stance;
+  int plan_windows = 3;
+  int walks_planned = 0, simulations_run = 0;  // counted for the state log
   // View and UI.
   render::OrbitCamera camera;
   bool show_help = false;
@@ -127,6 +166,9 @@ struct StudioState {
   std::string video_path;
   int screenshots_taken = 0, recordings = 0;
   bool screenshot_requested = false;
+  // Last: destroyed first, so a worker still running is joined while the robot and the model
+  // it reads are alive.
+  std::unique_ptr<StudioJob> job;
 };
 
 // The walk the timeline plays: the physics run when it is asked for and matches the plan tick

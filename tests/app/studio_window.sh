@@ -2,8 +2,9 @@
 # The real window driven as a person drives it (issue "Studio"): latentwalk-studio under Xvfb,
 # real X input events from xdotool (XTEST), and assertions on the per-frame state log
 # (--state-log). A drag that makes the robot unstable, the release and latent-AM's recovery,
-# a tap (0 ms hold) of every key the help lists, a stance-goal click, the wheel and the
-# screenshot key. Run by ctest through xvfb-run:
+# a tap (0 ms hold) of every key the help lists, a stance-goal click, the wheel, the
+# screenshot key and a walk planned with W (its frame rate while planning is printed).
+# Run by ctest through xvfb-run:
 #   xvfb-run -a -s "-screen 0 1280x800x24" tests/app/studio_window.sh STUDIO DATASET WALK OUT
 set -uo pipefail
 studio=$1 data=$2 walk=$3 out=$4
@@ -41,7 +42,7 @@ xdotool mousemove 300 300 click 4 click 4 click 4
 wait_for "the wheel zooms in" 5 bash -c "awk -v a=\"\$(tail -n1 '$log' | sed -n 's/.*\"camera_distance\":\([0-9.]*\).*/\1/p')\" -v b=$d0 'BEGIN{exit !(a < b)}'"
 
 # A stance-goal click: the stance picker's cell of stance 1 (LH up) at 1280 x 720.
-xdotool mousemove 990 410 click 1
+xdotool mousemove 930 392 click 1
 wait_for "the click sets stance goal 1" 5 is stance_goal 1
 wait_for "AM drives the robot to stance 1" 20 bash -c "tail -n1 '$log' | grep -q '\"am_running\":false' && tail -n1 '$log' | grep -q '\"predicted_stance\":1,'"
 
@@ -101,6 +102,11 @@ n=$(field am_starts)
 tap space; wait_for "Space runs AM" 5 is am_starts $((n + 1))
 wait_for "AM from a stable pose ends" 20 is am_running false
 check_toggle t walk_playing true false
+# W plans a walk on a worker thread while the window keeps drawing; the plan then plays.
+n=$(field walks_planned)
+tap w; wait_for "W starts planning" 10 bash -c "tail -n1 '$log' | grep -q '\"planning\":true' || [ \$(tail -n1 '$log' | sed -n 's/.*\"walks_planned\":\([0-9]*\).*/\1/p') -gt $n ]"
+wait_for "the planned walk plays" 300 is walks_planned $((n + 1))
+grep '"planning":true' "$log" | sed -n 's/.*"fps":\([0-9.]*\).*/\1/p' | sort -n | awk '{v[NR]=$1} END {if (NR) printf "fps while planning: min %.1f, median %.1f over %d frames\n", v[1], v[int((NR+1)/2)], NR}'
 
 # Esc closes the window and the studio exits 0.
 xdotool mousemove 300 650

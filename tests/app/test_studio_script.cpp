@@ -63,9 +63,17 @@ TEST(StudioScript, CommittedScriptsParse) {
   const std::vector<ScriptEvent> goal = parseReplayScript(scriptFile("stance_goal.txt"), "stance_goal");
   ASSERT_EQ(goal.size(), 11u);
   const auto& click = std::get<script::Click>(goal[3].action);
-  EXPECT_DOUBLE_EQ(click.x_px, 990);
-  EXPECT_DOUBLE_EQ(click.y_px, 410);
+  EXPECT_DOUBLE_EQ(click.x_px, 930);
+  EXPECT_DOUBLE_EQ(click.y_px, 392);
   EXPECT_EQ(std::get<script::WaitAm>(goal[5].action).max_frames, 200);
+  // The live walk: W, then waits for the worker, then the walk's length and the physics run.
+  const std::vector<ScriptEvent> plan = parseReplayScript(scriptFile("plan_walk.txt"), "plan_walk");
+  ASSERT_EQ(plan.size(), 12u);
+  EXPECT_EQ(std::get<script::Key>(plan[1].action).key, ScriptKey::PlanWalk);
+  EXPECT_EQ(std::get<script::WaitPlan>(plan[2].action).max_frames, kScriptDefaultWaitAmFrames);
+  EXPECT_EQ(std::get<script::Expect>(plan[3].action).what, script::Expect::What::WalkTicks);
+  EXPECT_DOUBLE_EQ(std::get<script::Expect>(plan[3].action).value, 1200);
+  EXPECT_EQ(std::get<script::Expect>(plan[10].action).what, script::Expect::What::PhysicsShown);
   // The state the screenshots show is asserted, not only drawn.
   const auto& goal_reached = std::get<script::Expect>(goal[8].action);
   EXPECT_EQ(goal_reached.what, script::Expect::What::Stance);
@@ -123,9 +131,9 @@ TEST(StudioScript, ErrorNamesOriginLineUsageAndProblem) {
   EXPECT_EQ(errorOf("wait 2\n\nwait 10001\n"), "s.txt:3: wait [FRAMES]: FRAMES must be an integer from 1 to 10000, not '10001'");
   EXPECT_EQ(errorOf("move 1 nan"), "s.txt:1: move X Y: Y must be a number from -100000 to 100000, not 'nan'");
   EXPECT_EQ(errorOf("jump 3"),
-            "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am record pose screenshot expect)");
+            "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
   // The first bad line is reported, not a later one.
-  EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T Space Esc)");
+  EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T W Space Esc)");
 }
 
 TEST(StudioScript, CountsOutOfRangeAreRejected) {

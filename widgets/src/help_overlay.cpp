@@ -23,6 +23,7 @@ bool helpOverlay(const std::vector<Shortcut>& shortcuts, ImVec2 display) {
   }
   ImGui::Spacing();
   if (ImGui::Button("Close (H)")) open = false;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Close this help (H, F1 or the window's x)");
   ImGui::End();
   return open;
 }

@@ -1,5 +1,6 @@
 #include "stance_picker.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -28,12 +29,12 @@ void drawStanceDiagram(ImDrawList* dl, ImVec2 min, ImVec2 max, int stance, ImU32
   }
 }
 
-int stancePicker(const char* id, const StancePickerView& view, float cell_width) {
+int stancePicker(const char* id, const StancePickerView& view, float cell_width, int columns) {
   int clicked = -1;
   ImGui::PushID(id);
   const float cell_h = cell_width * 0.62f;
   for (int s = 0; s < lw::kStances; ++s) {
-    if (s % 4 != 0) ImGui::SameLine(0, 6);
+    if (s % std::max(1, columns) != 0) ImGui::SameLine(0, 6);
     ImGui::PushID(s);
     const ImVec2 p = ImGui::GetCursorScreenPos();
     if (ImGui::InvisibleButton("##stance", ImVec2(cell_width, cell_h + 16))) clicked = s;
@@ -51,7 +52,7 @@ int stancePicker(const char* id, const StancePickerView& view, float cell_width)
                 label);
     if (hovered) {
       const int swing = lw::swingLeg(s);
-      ImGui::SetTooltip("stance %d: %s\nclick: drive there with a stance term", s,
+      ImGui::SetTooltip("stance %d: %s\nclick: make it the goal of AM (adds a stance term to the loss)", s,
                         swing < 0 ? "four feet on the ground" : (std::string(lw::kLegNames[std::size_t(swing)]) + " in the air").c_str());
     }
     ImGui::PopID();

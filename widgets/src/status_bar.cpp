@@ -11,6 +11,7 @@ bool statusBar(const StatusBarView& view, ImVec2 pos, ImVec2 size) {
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
                    ImGuiWindowFlags_NoBringToFrontOnFocus);
   const bool help = ImGui::SmallButton("? help");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show or hide the shortcuts (H or F1)");
   ImGui::SameLine();
   ImGui::TextUnformatted(view.left.c_str());
   if (!view.warning.empty()) {
