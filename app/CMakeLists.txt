@@ -15,6 +15,7 @@ add_executable(latentwalk
   cli/cmd_evaluate.cpp
   cli/cmd_generate.cpp
   cli/cmd_render.cpp
+  cli/cmd_reproduce.cpp
   cli/cmd_simulate.cpp
   cli/cmd_train.cpp
   cli/cmd_walk.cpp

@@ -31,6 +31,9 @@ add_library(latentwalk_planner STATIC
   control/am_terms.cpp
   control/base_drag.cpp
   control/disturbance_rejection.cpp
+  control/geometric_input_am.cpp
+  control/rate_limited_motion.cpp
+  control/static_features.cpp
   walk/walk_evaluation.cpp
   walk/walk_planner.cpp
   walk/walk_terms.cpp

@@ -29,6 +29,10 @@ class Figure {
   void annotate(double x, double y, const std::string& text, Rgb colour);
   // Renders and writes the PNG atomically; throws std::runtime_error on failure.
   void save(const std::string& path) const;
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // The picture as rows of BGR bytes (height x width x 3).
+  std::vector<unsigned char> renderBgr() const;
 
  private:
   struct Series {
@@ -54,5 +58,8 @@ class Figure {
   std::vector<Series> series_;
   std::vector<Text> texts_;
 };
+
+// Several figures in one PNG, left to right (top-aligned), written atomically.
+void saveSideBySide(const std::vector<const Figure*>& figures, const std::string& path);
 
 }  // namespace lw::render

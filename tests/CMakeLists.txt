@@ -24,6 +24,7 @@ set(LATENTWALK_TEST_SOURCES
   control/test_activation_maximisation.cpp
   control/test_am_evaluation.cpp
   control/test_disturbance_rejection.cpp
+  control/test_reviewer_baselines.cpp
   control/test_wilson.cpp
   walk/test_walk.cpp
   walk/test_walk_terms.cpp
@@ -161,3 +162,8 @@ if(TARGET latentwalk_python)
   set_tests_properties(Python.Module PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 900
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATENTWALK_CLI=$<TARGET_FILE:latentwalk>;LATENTWALK_TEST_DATA=${CMAKE_BINARY_DIR}/test-data;LATENTWALK_TEST_OUT=${CMAKE_BINARY_DIR}/test-python")
 endif()
+# `latentwalk reproduce` end to end on a small run, its files checked against each other
+# (issue "Research-grade evaluation").
+add_test(NAME Reproduce.SmallRunReportAgreesWithPerSeedResults
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/reproduce.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-reproduce)
+set_tests_properties(Reproduce.SmallRunReportAgreesWithPerSeedResults PROPERTIES TIMEOUT 900)

@@ -31,10 +31,12 @@ struct EvaluateOptions {
   std::string optimiser = "normalised";
   double step = 0.01;
   double input_step = 0.01;
-  double stop = 0.999;
+  double stop = kEvaluationStopProbability;
   int ramp = 100;
   bool figures = true;
   bool timings = true;
+  bool baselines = true;
+  bool tradeoff = false;
 };
 
 AmOptimiser parseOptimiser(const std::string& name) {
@@ -51,7 +53,7 @@ std::string episodesCsv(const DisturbanceReport& r, const Dataset& data) {
   s << ",success_lp,success_predicted_contacts,kin_feasible,within_joint_limits,collision_free,max_joint_velocity,"
        "max_joint_acceleration,joint_change,com_shift,stance_foot_drift,hold_tick,final_p_stable\n";
   s.precision(7);
-  for (const MethodRun* run : {&r.latent_am, &r.input_am, &r.stance_prototype})
+  for (const MethodRun* run : methodRuns(r))
     for (std::size_t e = 0; e < run->outcomes.size(); ++e) {
       const EpisodeOutcome& o = run->outcomes[e];
       s << run->name << ',' << e << ',' << r.episode_rows[e] << ',' << data.stance(r.episode_rows[e]);
@@ -107,6 +109,7 @@ void runEvaluate(const EvaluateOptions& o) {
   d.am.threads = o.threads;
   d.input_am = d.am;
   d.input_am.step = o.input_step;
+  d.reviewer_baselines = o.baselines;
   std::printf("Evaluating %s on %d unstable test configurations of %s (%d ticks, %s steps of %.3g, stop at p > %.4g)\n",
               o.model.resolved(robot.config).c_str(), o.episodes, o.data.c_str(), o.steps, o.optimiser.c_str(), o.step, o.stop);
   std::fflush(stdout);
@@ -122,16 +125,23 @@ void runEvaluate(const EvaluateOptions& o) {
   results["seed"] = o.seed;
   results["optimiser"] = {{"name", o.optimiser}, {"step", o.step}, {"input_step", o.input_step}, {"stop_probability", o.stop},
                           {"offset_ramp_ticks", o.ramp}};
+  std::vector<TradeoffPoint> tradeoff;
+  if (o.tradeoff) {
+    std::fprintf(stderr, "  stop-threshold sweep ...\n");
+    tradeoff = tradeoffCurve(model, robot.model, robot.config, data, d, kTradeoffStops, report);
+    results["tradeoff"] = tradeoffJson(tradeoff);
+    writeFileAtomically(o.out + "/tradeoff.md", [&](std::ostream& s) { s << tradeoffMarkdown(tradeoff); }, false);
+  }
   // Wall-clock seconds are the one figure a seed cannot fix; without them the file is the same
   // byte for byte on every run with the same inputs.
   if (!o.timings)
-    for (const char* method : {"latent_am", "input_am", "stance_prototype"}) results[method].erase("seconds");
+    for (const MethodRun* run : methodRuns(report)) results[run->name].erase("seconds");
   writeFileAtomically(o.out + "/results.json", [&](std::ostream& s) { s << results.dump(2) << '\n'; }, false);
   writeFileAtomically(o.out + "/table1.md", [&](std::ostream& s) { s << tableOneMarkdown(results); }, false);
   writeFileAtomically(o.out + "/episodes.csv", [&](std::ostream& s) { s << episodesCsv(report, data); }, false);
   if (o.save_trajectories > 0) {
     ensureDirectory(o.out + "/trajectories");
-    for (const MethodRun* run : {&report.latent_am, &report.input_am, &report.stance_prototype})
+    for (const MethodRun* run : methodRuns(report))
       for (int e = 0; e < std::min<int>(o.save_trajectories, int(run->trajectories.size())); ++e) {
         char name[64];
         std::snprintf(name, sizeof name, "/trajectories/%s_%03d.csv", run->name.c_str(), e);
@@ -141,12 +151,19 @@ void runEvaluate(const EvaluateOptions& o) {
   }
   std::vector<std::string> figures;
   if (o.figures) figures = writeDisturbanceFigures(report, data, robot.config, o.out);
+  if (o.figures && o.tradeoff) {
+    writeTradeoffFigure(tradeoff, robot.config, o.out + "/fig7_tradeoff.png");
+    figures.push_back("fig7_tradeoff.png");
+  }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\n%s\n", tableOneMarkdown(results).c_str());
-  std::printf("Wrote %s/results.json, table1.md, episodes.csv%s", o.out.c_str(), o.save_trajectories ? ", trajectories/" : "");
+  if (o.tradeoff) std::printf("Stop-threshold sweep (tradeoff.md):\n\n%s\n", tradeoffMarkdown(tradeoff).c_str());
+  std::printf("Wrote %s/results.json, table1.md, episodes.csv%s%s", o.out.c_str(), o.tradeoff ? ", tradeoff.md" : "",
+              o.save_trajectories ? ", trajectories/" : "");
   for (const auto& f : figures) std::printf(", %s", f.c_str());
-  std::printf("\nTime: %.1f s (latent-AM %.1f s, input-AM %.1f s, prototype %.1f s)\n", total, report.latent_am.seconds,
-              report.input_am.seconds, report.stance_prototype.seconds);
+  std::printf("\nTime: %.1f s (", total);
+  for (const MethodRun* run : methodRuns(report)) std::printf("%s%s %.1f s", run == &report.latent_am ? "" : ", ", run->name.c_str(), run->seconds);
+  std::printf(")\n");
 }
 
 }  // namespace
@@ -170,6 +187,11 @@ void addEvaluateCommand(CLI::App& app) {
   cmd->add_option("--stop", o->stop, "Hold the code once p_stable exceeds this (0: never)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--ramp", o->ramp, "Ticks over which the start offset x0 - decode(z0) ramps out")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_flag("!--no-figures", o->figures, "Skip the PNG figures");
+  cmd->add_flag("!--no-baselines", o->baselines,
+                "Skip the reviewer's baselines (the prototype and the nearest stable pose at the speed limit, input-AM on q)");
+  cmd->add_flag("--tradeoff", o->tradeoff,
+                "Also sweep the stop threshold (0.95 ... 0.99999) of every AM method: tradeoff.md, results.json \"tradeoff\", "
+                "fig7_tradeoff.png");
   cmd->add_flag("!--no-timings", o->timings,
                 "Leave each method's wall-clock \"seconds\" out of results.json, so that the same seed gives the same bytes");
   o->robot.addFlags(*cmd);

@@ -1,5 +1,7 @@
 #include "disturbance_figures.h"
 
+#include <algorithm>
+
 #include "plot.h"
 
 namespace lw::app {
@@ -7,13 +9,29 @@ namespace {
 using render::Figure;
 using render::palette;
 
+// Short names for the figures' categories and legends.
+std::string methodLabel(const std::string& method) {
+  if (method == "latent_am") return "latent-AM";
+  if (method == "input_am") return "input-AM";
+  if (method == "stance_prototype") return "prototype (jump)";
+  if (method == "stance_prototype_limited") return "prototype (limited)";
+  if (method == "nearest_stable") return "nearest stable";
+  if (method == "input_am_geometric") return "input-AM on q";
+  return method;
+}
+
+// Wider with the reviewer baselines: six categories.
+double figureWidth(const DisturbanceReport& r) { return methodRuns(r).size() > 3 ? 1500 : 1100; }
+
 void methodDistributionFigure(const DisturbanceReport& r, const RobotConfig& config, bool acceleration, const std::string& path) {
-  Figure fig(1100, 700, acceleration ? "Max joint acceleration per episode (Fig. 5)" : "Max joint velocity per episode (Fig. 4)",
+  Figure fig(int(figureWidth(r)), 700, acceleration ? "Max joint acceleration per episode (Fig. 5)" : "Max joint velocity per episode (Fig. 4)",
              "method", acceleration ? "max |d2q/dt2| over the trajectory (rad/s^2, log scale)" : "max |dq/dt| over the trajectory (rad/s, log scale)");
-  fig.setCategories({"latent-AM", "input-AM", "stance prototype"});
+  std::vector<std::string> names;
+  for (const MethodRun* run : methodRuns(r)) names.push_back(methodLabel(run->name));
+  fig.setCategories(names);
   fig.setLogY(true);
   int category = 0;
-  for (const MethodRun* run : {&r.latent_am, &r.input_am, &r.stance_prototype}) {
+  for (const MethodRun* run : methodRuns(r)) {
     std::vector<double> values;
     for (const auto& o : run->outcomes) values.push_back(std::max(acceleration ? o.max_joint_acceleration : o.max_joint_velocity, 1e-3));
     fig.stripBox(category, values, palette()[std::size_t(category)], "", 7);
@@ -65,6 +83,40 @@ void latentMapFigure(const DisturbanceReport& r, const Dataset& data, bool by_st
   fig.save(path);
 }
 }  // namespace
+
+void writeTradeoffFigure(const std::vector<TradeoffPoint>& points, const RobotConfig& config, const std::string& path) {
+  const std::string y_label = "success (%): large dots margin 31, small 0";
+  Figure by_change(900, 640, "Success against joint change (" + config.display_name + ")",
+                   "median joint change from x0 (rad, 2-norm)", y_label);
+  Figure by_time(900, 640, "Success against time to stable", "median time to stable (s)", y_label);
+  // The legend sits top right: the x axis runs on past the data to keep it off the points.
+  double max_change = 0, max_time = 0;
+  for (const TradeoffPoint& p : points) max_change = std::max(max_change, p.joint_change_median_rad), max_time = std::max(max_time, p.time_to_stable_median_s);
+  by_change.setXRange(0, 1.7 * std::max(max_change, 1e-3));
+  by_time.setXRange(0, 1.7 * std::max(max_time, 1e-3));
+  for (Figure* f : {&by_change, &by_time}) f->setYRange(0, 105);
+  std::vector<std::string> methods;
+  for (const TradeoffPoint& p : points)
+    if (std::find(methods.begin(), methods.end(), p.method) == methods.end()) methods.push_back(p.method);
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    std::vector<double> change, time, s0, s31;
+    for (const TradeoffPoint& p : points)
+      if (p.method == methods[m]) {
+        change.push_back(p.joint_change_median_rad);
+        time.push_back(p.time_to_stable_median_s);
+        s0.push_back(100 * p.success_0);
+        s31.push_back(100 * p.success_31);
+      }
+    const auto colour = palette()[m % palette().size()];
+    const std::string label = methodLabel(methods[m]);
+    for (auto [f, x] : {std::pair{&by_change, &change}, std::pair{&by_time, &time}}) {
+      if (x->size() > 1) f->line(*x, s31, colour, 2.5, label, true);
+      else f->scatter(*x, s31, colour, 9, label);
+      f->scatter(*x, s0, colour, 4);
+    }
+  }
+  render::saveSideBySide({&by_change, &by_time}, path);
+}
 
 std::vector<std::string> writeDisturbanceFigures(const DisturbanceReport& report, const Dataset& data,
                                                  const RobotConfig& config, const std::string& out_dir) {

@@ -233,7 +233,7 @@ py::dict judgeEpisodes(const PyRobot& robot, const py::handle& trajectories, con
 constexpr const char* kAmArguments = R"(
 x0: (51,) or (N, 51) unstable start states. steps: ticks at 200 Hz (300 = 1.5 s).
 step: the step per tick (normalised: |dz| per tick). stop: hold once p_stable exceeds it
-(<= 0: never). ramp: ticks over which the offset x0 - decode(z0) fades (latent-AM).
+(<= 0: never; the default is `latentwalk evaluate`'s). ramp: ticks over which the offset x0 - decode(z0) fades (latent-AM).
 optimiser: 'normalised', 'plain' or 'adam'. stance_goal: None, or a stance 0..7 whose
 stance term joins the stability term. threads: episodes are split over this many threads
 (as in `latentwalk evaluate --threads`; the split changes the last bits of the results).
@@ -315,17 +315,17 @@ States x are (N, 51) or (51,) float64 in SI units (Robot.feature_names); codes z
                            const std::string& optimiser, const py::object& stance_goal, int threads) {
         const py::dict result = runAm(mo, x0, "latent", steps, step, stop, ramp, optimiser, stance_goal, threads);
         return py::object(result["x"]);
-      }, "x0"_a, "steps"_a = 300, "step"_a = 0.01, "stop"_a = 0.999, "ramp"_a = 100, "optimiser"_a = "normalised",
+      }, "x0"_a, "steps"_a = 300, "step"_a = 0.01, "stop"_a = kEvaluationStopProbability, "ramp"_a = 100, "optimiser"_a = "normalised",
          "stance_goal"_a = py::none(), "threads"_a = 2,
          (std::string("Latent-AM (Eq. 4): the commanded states (steps + 1, 51), or (N, steps + 1, 51); [0] is x0.\n") + kAmArguments).c_str())
       .def("input_am", [](const PyModel& mo, const py::handle& x0, int steps, double step, double stop, const std::string& optimiser,
                           const py::object& stance_goal, int threads) {
         const py::dict result = runAm(mo, x0, "input", steps, step, stop, 0, optimiser, stance_goal, threads);
         return py::object(result["x"]);
-      }, "x0"_a, "steps"_a = 300, "step"_a = 0.01, "stop"_a = 0.999, "optimiser"_a = "normalised", "stance_goal"_a = py::none(),
+      }, "x0"_a, "steps"_a = 300, "step"_a = 0.01, "stop"_a = kEvaluationStopProbability, "optimiser"_a = "normalised", "stance_goal"_a = py::none(),
          "threads"_a = 2,
          (std::string("Input-AM (the paper's baseline): gradient steps on the standardised x itself; shapes as latent_am.\n") + kAmArguments).c_str())
-      .def("am", &runAm, "x0"_a, "space"_a = "latent", "steps"_a = 300, "step"_a = 0.01, "stop"_a = 0.999, "ramp"_a = 100,
+      .def("am", &runAm, "x0"_a, "space"_a = "latent", "steps"_a = 300, "step"_a = 0.01, "stop"_a = kEvaluationStopProbability, "ramp"_a = 100,
            "optimiser"_a = "normalised", "stance_goal"_a = py::none(), "threads"_a = 2,
            (std::string("Activation maximisation with everything it records: a dict with 'x' (steps + 1, 51), 'p_stable' "
                         "(steps + 1,), 'stance_probability' (steps + 1, 4) and 'hold_tick' (first held tick, -1 if never), with a "

@@ -148,6 +148,9 @@ py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::strin
     columns[py::str(table.columns[c])] = toArray(v);
   }
   out["columns"] = columns;
+  // The columns at the top level too (sim["slip_LF"]), where no sim.json figure has the name.
+  for (auto item : columns)
+    if (!out.contains(item.first)) out[item.first] = item.second;
   return out;
 }
 
@@ -181,7 +184,8 @@ engine: 'bullet' or 'mujoco'. tracking: 'stance' (anchored feet, plan forces, ba
 or 'joint' (PD on every joint). dt: physics step, s. settle: seconds standing first.
 Returns a dict: sim.json's figures (fell, distance_m, slip_median_m, slip_max_m,
 contact_breaks, attitude_error_max_rad, real_time_factor, stance_phases_per_leg, ...) and
-"columns": sim.csv's columns as arrays (tick, t, base_x, ..., contact_LF, slip_LF, ...).
+sim.csv's columns as arrays (tick, t, base_x, ..., contact_LF, slip_LF, ...), both at the top
+level and in "columns".
 Releases the GIL.)");
 }
 

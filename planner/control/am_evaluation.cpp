@@ -105,6 +105,20 @@ EpisodeOutcome evaluateTrajectory(EvaluationContext& ctx, const std::vector<Feat
   for (std::size_t m = 0; m < kSuccessMargins.size(); ++m)
     o.success_by_margin[m] = comInSupportPolygon(feet, contact0, com, gravity, kSuccessMargins[m]);
   o.success_lp = stableByLp(ctx, qf, gravity, contact0);
+  // Time to stable: back from the end to the last tick outside (a held state repeats: judged once).
+  bool inside = false;
+  for (std::size_t t = commanded.size(); t-- > 0;) {
+    const bool same = t + 1 < commanded.size() && jointsOf(commanded[t]) == jointsOf(commanded[t + 1]) &&
+                      gravityOf(commanded[t]) == gravityOf(commanded[t + 1]);
+    if (!same) {
+      const JointVector qt = jointsOf(commanded[t]);
+      FootPositions feet_t;
+      forwardKinematics(ctx.model, qt, feet_t);
+      inside = comInSupportPolygon(feet_t, contact0, centerOfMass(ctx.model, qt), gravityOf(commanded[t]), 0.0);
+    }
+    if (!inside) break;
+    o.stable_tick = int(t);
+  }
   if (predicted) {
     const ContactSet grounded = groundedContacts(*predicted, feet, gravity);
     o.success_predicted_contacts = comInSupportPolygon(feet, grounded, com, gravity, 0.0);

@@ -14,6 +14,9 @@ namespace lw {
 
 inline constexpr std::array<double, 6> kSuccessMargins{0.0, 0.07, 0.13, 0.19, 0.25, 0.31};
 inline constexpr std::array<const char*, 6> kSuccessMarginNames{"0", "7", "13", "19", "25", "31"};
+// The paper's feasibility threshold (its Table I, ANYmal B), rad/s: results.json's
+// dyn_feasible_12, whatever the robot's own limit.
+inline constexpr double kPaperVelocityLimit = 12.0;
 // A predicted contact foot counts only within this distance of the others' plane (METHOD.md).
 inline constexpr double kPredictedContactTolerance = 0.02;
 
@@ -36,6 +39,9 @@ struct EpisodeOutcome {
   double stance_foot_drift = 0;       // largest rigid-fit residual of the contact feet, m
   double final_p_stable = 0;
   int hold_tick = -1;
+  // First tick from which the CoM stays inside the support polygon of the start's contact
+  // feet (margin 0) to the end; -1 when the last state is outside.
+  int stable_tick = -1;
 };
 
 struct EvaluationContext {

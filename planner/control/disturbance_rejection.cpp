@@ -6,6 +6,10 @@
 #include <numeric>
 #include <sstream>
 
+#include "geometric_input_am.h"
+#include "rate_limited_motion.h"
+#include "worker_pool.h"
+
 namespace lw {
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -48,6 +52,7 @@ void evaluateRun(MethodRun& run, const RobotModel& robot, const RobotConfig& con
   std::vector<const std::vector<FeatureVector>*> ptrs;
   for (const auto& t : run.trajectories) ptrs.push_back(&t);
   run.outcomes = evaluateTrajectories(robot, config, ptrs, contact0, predicted, threads, tick_hz);
+  run.tick_hz = tick_hz;
   for (std::size_t i = 0; i < run.outcomes.size(); ++i)
     if (!run.p_stable[i].empty()) run.outcomes[i].final_p_stable = run.p_stable[i].back();
 }
@@ -80,6 +85,62 @@ void runStancePrototype(const Dataset& data, const std::vector<int>& rows, const
   }
   evaluateRun(proto, robot, config, contact0, proto_predicted, o.am.threads, o.am.tick_hz);
   proto.seconds = seconds(t0);
+}
+
+// A target pose per episode reached at the feasibility speed (rate_limited_motion.h); an
+// episode without a target (-1 row) holds its start.
+void runRateLimited(const char* name, const std::vector<FeatureVector>& targets, const std::vector<bool>& has_target,
+                    const std::vector<FeatureVector>& x0, const std::vector<ContactSet>& contact0, const RobotModel& robot,
+                    const RobotConfig& config, const DisturbanceOptions& o, MethodRun& run) {
+  const auto t0 = Clock::now();
+  run.name = name;
+  run.trajectories.assign(x0.size(), {});
+  run.p_stable.assign(x0.size(), {});
+  const int n = int(x0.size()), threads = std::max(1, std::min(o.am.threads, n));
+  auto work = [&](int first) {
+    for (int e = first; e < n; e += threads)
+      run.trajectories[std::size_t(e)] =
+          has_target[std::size_t(e)]
+              ? rateLimitedMotion(robot, config, x0[std::size_t(e)], targets[std::size_t(e)], contact0[std::size_t(e)],
+                                  config.velocity_limit_paper, o.am.tick_hz, o.am.ticks)
+              : std::vector<FeatureVector>(std::size_t(o.am.ticks) + 1, x0[std::size_t(e)]);
+  };
+  WorkerPool(threads).run(work);
+  // Judged on the start's contact set, as the prototype is: the motion keeps it.
+  std::vector<std::optional<ContactSet>> predicted(contact0.begin(), contact0.end());
+  evaluateRun(run, robot, config, contact0, predicted, o.am.threads, o.am.tick_hz);
+  run.seconds = seconds(t0);
+}
+
+void runReviewerBaselines(const TrainedModel& model, const Dataset& data, const std::vector<int>& rows, const std::vector<FeatureVector>& x0,
+                          const std::vector<ContactSet>& contact0, const RobotModel& robot, const RobotConfig& config,
+                          const DisturbanceOptions& o, const std::vector<AmTerm>& terms, DisturbanceReport& report) {
+  const auto prototypes = stancePrototypes(data);
+  std::vector<FeatureVector> targets;
+  for (int row : rows) targets.push_back(prototypes[std::size_t(data.stance(row))]);
+  runRateLimited("stance_prototype_limited", targets, std::vector<bool>(rows.size(), true), x0, contact0, robot, config, o,
+                 report.stance_prototype_limited);
+  const std::vector<int> nearest = nearestStableRows(data, x0, contact0, o.am.threads);
+  std::vector<bool> found;
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    found.push_back(nearest[e] >= 0);
+    targets[e] = nearest[e] >= 0 ? data.features(nearest[e]) : x0[e];
+  }
+  runRateLimited("nearest_stable", targets, found, x0, contact0, robot, config, o, report.nearest_stable);
+
+  const auto t0 = Clock::now();
+  std::vector<AmEpisode> episodes = runGeometricInputAm(model, robot, config, x0, contact0, terms, o.input_am);
+  std::vector<std::optional<ContactSet>> predicted;
+  std::vector<int> hold;
+  for (const auto& e : episodes) {
+    predicted.push_back(predictedContacts(e.stance_probability.back()));
+    hold.push_back(e.hold_tick);
+  }
+  MethodRun& run = report.input_am_geometric;
+  run = fromEpisodes("input_am_geometric", episodes);
+  evaluateRun(run, robot, config, contact0, predicted, o.am.threads, o.am.tick_hz);
+  for (std::size_t i = 0; i < hold.size(); ++i) run.outcomes[i].hold_tick = hold[i];
+  run.seconds = seconds(t0);
 }
 
 // Posterior variance per unit over the test split and latent-AM's motion per unit (from z0 to
@@ -198,6 +259,10 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
   runMethod("input_am", AmSpace::Input, o.input_am, report.input_am);
   say("stance prototype");
   runStancePrototype(data, unstable, x0, contact0, robot, config, o, report.stance_prototype);
+  if (o.reviewer_baselines) {
+    say("reviewer baselines (rate-limited prototype, nearest stable pose, geometric input-AM)");
+    runReviewerBaselines(model, data, unstable, x0, contact0, robot, config, o, terms, report);
+  }
 
   say("latent variance and kernel-PCA map");
   std::vector<int> test_rows;
@@ -206,6 +271,13 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
   const Eigen::MatrixXd test_means = latentStatistics(model, test_rows, data, z0, zf, report);
   fitLatentMap(model, data, test_rows, test_means, o, report);
   return report;
+}
+
+std::vector<const MethodRun*> methodRuns(const DisturbanceReport& r) {
+  std::vector<const MethodRun*> runs{&r.latent_am, &r.input_am, &r.stance_prototype};
+  for (const MethodRun* run : {&r.stance_prototype_limited, &r.nearest_stable, &r.input_am_geometric})
+    if (!run->outcomes.empty()) runs.push_back(run);
+  return runs;
 }
 
 nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) {
@@ -223,6 +295,8 @@ nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) 
   const double v12 = config.velocity_limit_paper, v75 = config.velocity_limit_urdf;
   j["dyn_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) { return o.max_joint_velocity <= v12; });
   j["dyn_feasible_urdf"] = proportion(out, [v75](const EpisodeOutcome& o) { return o.max_joint_velocity <= v75; });
+  // The paper's own threshold, whatever the robot's (its Table I is at 12 rad/s).
+  j["dyn_feasible_12"] = proportion(out, [](const EpisodeOutcome& o) { return o.max_joint_velocity <= kPaperVelocityLimit; });
   j["success_and_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) {
     return o.success_by_margin[0] && o.kinematically_feasible() && o.max_joint_velocity <= v12;
   });
@@ -239,6 +313,13 @@ nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) 
   j["max_joint_velocity_max"] = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
   j["max_joint_acceleration_median"] = median(acc);
   j["joint_change_median"] = median(change);
+  j["joint_change_median_rad"] = median(change);
+  std::vector<double> to_stable;
+  for (const auto& o : out)
+    if (o.stable_tick >= 0) to_stable.push_back(o.stable_tick / run.tick_hz);
+  // Over the episodes that end inside the support polygon (margin 0); their count beside it.
+  j["time_to_stable_median_s"] = median(to_stable);
+  j["time_to_stable_episodes"] = to_stable.size();
   j["com_shift_median"] = median(shift);
   j["stance_foot_drift_median"] = median(drift);
   j["held_fraction"] = out.empty() ? 0.0 : double(hold.size()) / double(out.size());
@@ -252,9 +333,7 @@ nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig&
   nlohmann::json j;
   j["episodes"] = r.episode_rows.size();
   j["steps"] = r.latent_am.trajectories.empty() ? 0 : r.latent_am.trajectories.front().size() - 1;
-  j["latent_am"] = summariseMethod(r.latent_am, config);
-  j["input_am"] = summariseMethod(r.input_am, config);
-  j["stance_prototype"] = summariseMethod(r.stance_prototype, config);
+  for (const MethodRun* run : methodRuns(r)) j[run->name] = summariseMethod(*run, config);
   std::vector<int> active;
   for (std::size_t u = 0; u < r.posterior_variance.size(); ++u)
     if (r.posterior_variance[u] < 0.5) active.push_back(int(u));
@@ -274,6 +353,22 @@ nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig&
   return j;
 }
 
+namespace {
+// The methods results.json holds, in the tables' order, with their column titles.
+std::vector<std::pair<std::string, std::string>> tableMethods(const nlohmann::json& r) {
+  std::vector<std::pair<std::string, std::string>> all{{"latent_am", "latent-AM"},
+                                                       {"input_am", "input-AM"},
+                                                       {"stance_prototype", "stance prototype (one-tick jump)"},
+                                                       {"stance_prototype_limited", "stance prototype at the speed limit"},
+                                                       {"nearest_stable", "nearest stable pose at the speed limit"},
+                                                       {"input_am_geometric", "input-AM on q (poses)"}};
+  std::vector<std::pair<std::string, std::string>> present;
+  for (const auto& m : all)
+    if (r.contains(m.first)) present.push_back(m);
+  return present;
+}
+}  // namespace
+
 std::string tableOneMarkdown(const nlohmann::json& r) {
   auto cell = [](const nlohmann::json& w) {
     char buf[64];
@@ -286,26 +381,36 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
     std::snprintf(buf, sizeof buf, "%.1f", 100 * p);
     return std::string(buf);
   };
+  const auto methods = tableMethods(r);
   std::ostringstream s;
   s << "# Table I: successful trajectories (%), 95 % Wilson intervals\n\n";
   if (r.contains("robot")) s << "Robot: " << r["robot"].get<std::string>() << " (the paper's columns are ANYmal B's, at 12 rad/s). ";
   s << "Episodes: " << r["latent_am"]["episodes"] << " unstable test configurations, " << r["steps"] << " ticks at 200 Hz. "
-    << "Success: the CoM of the final decoded pose, projected along its gravity, inside the support polygon of the "
-       "contact feet at x0 shrunk to (1 - margin) of its area.\n\n";
-  s << "| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper, ANYmal B) | input-AM (paper, ANYmal B) |\n";
-  s << "|---|---|---|---|---|---|\n";
+    << "Success: the CoM of the final commanded pose, projected along its gravity, inside the support polygon of the "
+       "contact feet at x0 shrunk to (1 - margin) of its area. The speed-limited baselines move at the feasibility "
+       "limit with the standing feet held by IK; input-AM on q steps the joint angles only and recomputes feet, forces "
+       "and torques from them.\n\n";
+  auto header = [&](const char* first) {
+    s << "| " << first << " |";
+    for (const auto& m : methods) s << " " << m.second << " |";
+    s << " latent-AM (paper, ANYmal B) | input-AM (paper, ANYmal B) |\n|---|";
+    for (std::size_t i = 0; i < methods.size() + 2; ++i) s << "---|";
+    s << "\n";
+  };
+  header("margin %");
   for (const char* m : kSuccessMarginNames) {
-    s << "| " << m << " | " << cell(r["latent_am"]["success_by_margin"][m]) << " | " << cell(r["input_am"]["success_by_margin"][m])
-      << " | " << cell(r["stance_prototype"]["success_by_margin"][m]) << " | "
-      << paper(r["paper"]["latent_am"]["success_by_margin"][m]) << " | " << paper(r["paper"]["input_am"]["success_by_margin"][m])
+    s << "| " << m << " |";
+    for (const auto& method : methods) s << " " << cell(r[method.first]["success_by_margin"][m]) << " |";
+    s << " " << paper(r["paper"]["latent_am"]["success_by_margin"][m]) << " | " << paper(r["paper"]["input_am"]["success_by_margin"][m])
       << " |\n";
   }
-  auto row = [&](const char* label, const char* key, const std::string& paper_latent, const std::string& paper_input) {
-    s << "| " << label << " | " << cell(r["latent_am"][key]) << " | " << cell(r["input_am"][key]) << " | "
-      << cell(r["stance_prototype"][key]) << " | " << paper_latent << " | " << paper_input << " |\n";
+  auto row = [&](const std::string& label, const char* key, const std::string& paper_latent, const std::string& paper_input) {
+    s << "| " << label << " |";
+    for (const auto& method : methods) s << " " << cell(r[method.first][key]) << " |";
+    s << " " << paper_latent << " | " << paper_input << " |\n";
   };
-  s << "\n| figure | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper, ANYmal B) | input-AM (paper, ANYmal B) |\n";
-  s << "|---|---|---|---|---|---|\n";
+  s << "\n";
+  header("figure");
   row("success by the full LP", "success_lp", "-", "-");
   row("success, model's own contact set", "success_predicted_contacts", "-", "-");
   row("kinematically feasible", "kin_feasible", "-", "-");
@@ -315,15 +420,102 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
   row(feasible_label, "dyn_feasible", "100.0", "59.3");
   row(urdf_label, "dyn_feasible_urdf", "-", "-");
   row("successful and feasible", "success_and_feasible", "94.6", "25.9");
-  char buf[256];
-  s << "\n| median | latent-AM | input-AM | stance prototype |\n|---|---|---|---|\n";
+  char buf[128];
+  s << "\n| median |";
+  for (const auto& m : methods) s << " " << m.second << " |";
+  s << "\n|---|";
+  for (std::size_t i = 0; i < methods.size(); ++i) s << "---|";
+  s << "\n";
   for (auto [label, key] : {std::pair{"max joint velocity (rad/s)", "max_joint_velocity_median"},
                             std::pair{"max joint acceleration (rad/s^2)", "max_joint_acceleration_median"},
                             std::pair{"joint change from x0 (rad, 2-norm)", "joint_change_median"},
+                            std::pair{"time to stable (s, episodes ending stable)", "time_to_stable_median_s"},
                             std::pair{"CoM shift relative to the feet (m)", "com_shift_median"},
                             std::pair{"stance-foot drift (m)", "stance_foot_drift_median"}}) {
-    std::snprintf(buf, sizeof buf, "| %s | %.4g | %.4g | %.4g |\n", label, r["latent_am"][key].get<double>(),
-                  r["input_am"][key].get<double>(), r["stance_prototype"][key].get<double>());
+    s << "| " << label << " |";
+    for (const auto& m : methods) {
+      std::snprintf(buf, sizeof buf, " %.4g |", r[m.first][key].get<double>());
+      s << buf;
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
+                                         const Dataset& data, const DisturbanceOptions& o, const std::vector<double>& stops,
+                                         const DisturbanceReport& report) {
+  std::vector<FeatureVector> x0;
+  std::vector<ContactSet> contact0;
+  for (int row : report.episode_rows) {
+    x0.push_back(data.features(row));
+    ContactSet c;
+    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
+    contact0.push_back(c);
+  }
+  const std::vector<AmTerm> terms{stabilityTerm()};
+  auto point = [&](const MethodRun& run, double stop) {
+    const nlohmann::json j = summariseMethod(run, config);
+    TradeoffPoint p;
+    p.method = run.name;
+    p.stop_probability = stop;
+    p.success_0 = j["success_by_margin"]["0"]["p"];
+    p.success_31 = j["success_by_margin"]["31"]["p"];
+    p.joint_change_median_rad = j["joint_change_median_rad"];
+    p.time_to_stable_median_s = j["time_to_stable_median_s"];
+    return p;
+  };
+  std::vector<TradeoffPoint> points;
+  for (double stop : stops) {
+    for (const auto& [name, space] : {std::pair{"latent_am", AmSpace::Latent}, std::pair{"input_am", AmSpace::Input}}) {
+      AmOptions am = space == AmSpace::Latent ? o.am : o.input_am;
+      am.stop_probability = stop;
+      std::vector<AmEpisode> episodes = runActivationMaximisation(model, space, x0, terms, am);
+      std::vector<std::optional<ContactSet>> predicted;
+      for (const auto& e : episodes) predicted.push_back(predictedContacts(e.stance_probability.back()));
+      MethodRun run = fromEpisodes(name, episodes);
+      evaluateRun(run, robot, config, contact0, predicted, am.threads, am.tick_hz);
+      points.push_back(point(run, stop));
+    }
+    if (o.reviewer_baselines) {
+      AmOptions am = o.input_am;
+      am.stop_probability = stop;
+      std::vector<AmEpisode> episodes = runGeometricInputAm(model, robot, config, x0, contact0, terms, am);
+      std::vector<std::optional<ContactSet>> predicted;
+      for (const auto& e : episodes) predicted.push_back(predictedContacts(e.stance_probability.back()));
+      MethodRun run = fromEpisodes("input_am_geometric", episodes);
+      evaluateRun(run, robot, config, contact0, predicted, am.threads, am.tick_hz);
+      points.push_back(point(run, stop));
+    }
+  }
+  // The motion baselines have no threshold: one point each.
+  for (const MethodRun* run : {&report.stance_prototype, &report.stance_prototype_limited, &report.nearest_stable})
+    if (!run->outcomes.empty()) points.push_back(point(*run, -1));
+  return points;
+}
+
+nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const TradeoffPoint& p : points) {
+    nlohmann::json e = {{"success_0", p.success_0}, {"success_31", p.success_31}, {"joint_change_median_rad", p.joint_change_median_rad},
+                        {"time_to_stable_median_s", p.time_to_stable_median_s}};
+    if (p.stop_probability >= 0) e["stop_probability"] = p.stop_probability;
+    j[p.method].push_back(e);
+  }
+  return j;
+}
+
+std::string tradeoffMarkdown(const std::vector<TradeoffPoint>& points) {
+  std::ostringstream s;
+  s << "| method | stop at p_stable > | success, margin 0 % | success, margin 31 % | median joint change (rad) | median time to stable (s) |\n"
+       "|---|---|---|---|---|---|\n";
+  char buf[256];
+  for (const TradeoffPoint& p : points) {
+    char stop[32];
+    if (p.stop_probability >= 0) std::snprintf(stop, sizeof stop, "%g", p.stop_probability);
+    else std::snprintf(stop, sizeof stop, "-");
+    std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.1f | %.3f | %.3f |\n", p.method.c_str(), stop, 100 * p.success_0, 100 * p.success_31,
+                  p.joint_change_median_rad, p.time_to_stable_median_s);
     s << buf;
   }
   return s.str();

@@ -12,13 +12,39 @@
 
 namespace lw {
 
+// The stop threshold of the experiment (`latentwalk evaluate`, `reproduce`): hold once p_stable
+// exceeds it. METHOD.md's 0.999 gave latent-AM 94.1 +- 4.7 % at margin 31 % over five training
+// seeds; 0.9999 gives 97.2 +- 2.8 % at 0.06 rad more joint change (docs/experiments.md,
+// "Research-grade evaluation"). The studio's live AM keeps AmOptions' own default.
+inline constexpr double kEvaluationStopProbability = 0.9999;
+inline AmOptions evaluationAmOptions() {
+  AmOptions o;
+  o.stop_probability = kEvaluationStopProbability;
+  return o;
+}
+
 struct DisturbanceOptions {
   int episodes = 1000;
   std::uint64_t seed = 1;
-  AmOptions am;  // am.ticks is the number of steps
-  AmOptions input_am;
+  AmOptions am = evaluationAmOptions();  // am.ticks is the number of steps
+  AmOptions input_am = evaluationAmOptions();
   int kpca_landmarks = 2000;
   bool keep_trajectories = true;
+  // The baselines a reviewer asks for (the Research-grade evaluation issue): the stance
+  // prototype and the nearest stable training pose reached at the feasibility speed
+  // (RobotConfig::velocity_limit_paper, 12 rad/s for ANYmal), and input-AM on the joint angles.
+  bool reviewer_baselines = true;
+};
+
+// The stop thresholds of the trade-off curve (the issue's five).
+inline const std::vector<double> kTradeoffStops{0.95, 0.99, 0.999, 0.9999, 0.99999};
+
+// A method's place on the trade-off curve at one stop threshold.
+struct TradeoffPoint {
+  std::string method;
+  double stop_probability = 0;  // < 0: the method has no threshold (the motion baselines)
+  double success_0 = 0, success_31 = 0;
+  double joint_change_median_rad = 0, time_to_stable_median_s = 0;
 };
 
 struct MethodRun {
@@ -27,11 +53,13 @@ struct MethodRun {
   std::vector<std::vector<double>> p_stable;             // the method's own prediction per tick
   std::vector<EpisodeOutcome> outcomes;
   double seconds = 0;
+  double tick_hz = 200.0;  // of the trajectories
 };
 
 struct DisturbanceReport {
   std::vector<int> episode_rows;  // dataset rows of the unstable starts
   MethodRun latent_am, input_am, stance_prototype;
+  MethodRun stance_prototype_limited, nearest_stable, input_am_geometric;  // empty without reviewer_baselines
   std::vector<double> posterior_variance;  // mean over the test split, per latent unit
   std::vector<double> latent_motion;       // mean |z_final - z0| per unit (latent-AM)
   double motion_fraction_in_active_units = 0;
@@ -49,6 +77,18 @@ std::vector<int> pickEpisodeRows(const Dataset& data, const DisturbanceOptions& 
 DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
                                           const Dataset& data, const DisturbanceOptions& options,
                                           const std::function<void(const std::string&)>& stage = {});
+
+// Every method run, in the tables' order (the reviewer baselines only where they ran).
+std::vector<const MethodRun*> methodRuns(const DisturbanceReport& report);
+
+// Success at margins 0 and 31 %, median joint change and median time to stable of every AM
+// method at each stop threshold (latent-AM, input-AM, geometric input-AM), beside the motion
+// baselines' single points, on the report's episodes.
+std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
+                                         const Dataset& data, const DisturbanceOptions& options, const std::vector<double>& stops,
+                                         const DisturbanceReport& report);
+nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points);
+std::string tradeoffMarkdown(const std::vector<TradeoffPoint>& points);
 
 nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config);
 nlohmann::json disturbanceResults(const DisturbanceReport& report, const RobotConfig& config);

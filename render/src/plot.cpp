@@ -99,7 +99,36 @@ void putTextCentred(cv::Mat& img, const std::string& text, cv::Point centre, dou
 }
 }  // namespace
 
+namespace {
+void writePngAtomically(const cv::Mat& img, const std::string& path) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", img, png)) throw std::runtime_error("cannot encode PNG for '" + path + "'");
+  writeFileAtomically(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); });
+}
+}  // namespace
+
 void Figure::save(const std::string& path) const {
+  const std::vector<unsigned char> pixels = renderBgr();
+  writePngAtomically(cv::Mat(height_, width_, CV_8UC3, const_cast<unsigned char*>(pixels.data())), path);
+}
+
+void saveSideBySide(const std::vector<const Figure*>& figures, const std::string& path) {
+  std::vector<cv::Mat> panels;
+  std::vector<std::vector<unsigned char>> pixels;
+  int height = 0;
+  for (const Figure* f : figures) height = std::max(height, f->height());
+  for (const Figure* f : figures) {
+    pixels.push_back(f->renderBgr());
+    cv::Mat panel(height, f->width(), CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::Mat(f->height(), f->width(), CV_8UC3, pixels.back().data()).copyTo(panel(cv::Rect(0, 0, f->width(), f->height())));
+    panels.push_back(panel);
+  }
+  cv::Mat row;
+  cv::hconcat(panels, row);
+  writePngAtomically(row, path);
+}
+
+std::vector<unsigned char> Figure::renderBgr() const {
   cv::Mat img(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
   const int left = 110, right = 40, top = 70, bottom = 90;
   const cv::Rect area(left, top, width_ - left - right, height_ - top - bottom);
@@ -239,9 +268,7 @@ void Figure::save(const std::string& path) const {
       cv::putText(img, labelled[i]->label, {x0 + 38, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", img, png)) throw std::runtime_error("cannot encode PNG for '" + path + "'");
-  writeFileAtomically(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); });
+  return std::vector<unsigned char>(img.data, img.data + img.total() * img.elemSize());
 }
 
 }  // namespace lw::render

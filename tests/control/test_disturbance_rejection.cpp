@@ -32,7 +32,7 @@ const DisturbanceReport& report() {
 // The results without the wall-clock "seconds" of each method, the one field that may differ
 // between two identical runs.
 nlohmann::json withoutTimes(nlohmann::json j) {
-  for (const char* method : {"latent_am", "input_am", "stance_prototype"}) j[method].erase("seconds");
+  for (const MethodRun* run : methodRuns(report())) j[run->name].erase("seconds");
   return j;
 }
 
@@ -120,7 +120,8 @@ TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
   nlohmann::json j = disturbanceResults(report(), test::robotConfig());
   j["steps"] = kTicks;  // as app/cmd_evaluate.cpp adds before writing table1.md
   const std::string table = tableOneMarkdown(j);
-  EXPECT_NE(table.find("| margin % | latent-AM (ours) | input-AM (ours) | stance prototype (ours) | latent-AM (paper, ANYmal B) | "
+  EXPECT_NE(table.find("| margin % | latent-AM | input-AM | stance prototype (one-tick jump) | stance prototype at the speed limit | "
+                       "nearest stable pose at the speed limit | input-AM on q (poses) | latent-AM (paper, ANYmal B) | "
                        "input-AM (paper, ANYmal B) |"),
             std::string::npos);
   for (const char* m : kSuccessMarginNames) {

@@ -169,6 +169,7 @@ def test_simulate_is_the_cli_simulate(robot, plan, walk_dir, engine):
     assert set(csv) == set(sim["columns"])
     for name, column in csv.items():
         np.testing.assert_allclose(sim["columns"][name], column, rtol=1e-8, atol=1e-9, err_msg=name)
+    np.testing.assert_array_equal(sim["slip_LF"], sim["columns"]["slip_LF"])
     assert not sim["fell"] and sim["slip_max_m"] < 0.015
 
 

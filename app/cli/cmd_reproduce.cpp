@@ -1,0 +1,322 @@
+// `latentwalk reproduce`: the paper's experiments over several training seeds in one command
+// (the Research-grade evaluation issue): one dataset, N models (seeds 1..N), each evaluated
+// (Table I with the reviewer baselines), walking and tracked in Bullet; the stop-threshold
+// sweep on seed 1; report.md (every table with mean, sd and per-seed values, the figures) and
+// results_seeds.json. Wiring of the same functions the other commands run.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "disturbance_figures.h"
+#include "interrupt.h"
+#include "model_file.h"
+#include "progress_bar.h"
+#include "robot_setup.h"
+#include "simulation_setup.h"
+#include "walk_setup.h"
+
+namespace lw::app {
+namespace {
+
+struct ReproduceOptions {
+  RobotOptions robot;
+  std::string out = "out/report";
+  int seeds = 3;
+  int samples = 88000;
+  int episodes = 1000;
+  int epochs = 25;
+  int walk_windows = 3;
+  int threads = 2;
+  bool tradeoff = true;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct MeanSd {
+  double mean = 0, sd = 0;
+};
+MeanSd meanSd(const std::vector<double>& v) {
+  MeanSd m;
+  if (v.empty()) return m;
+  for (double x : v) m.mean += x / double(v.size());
+  if (v.size() > 1) {
+    double ss = 0;
+    for (double x : v) ss += (x - m.mean) * (x - m.mean);
+    m.sd = std::sqrt(ss / double(v.size() - 1));  // sample standard deviation
+  }
+  return m;
+}
+
+nlohmann::json summary(const std::vector<double>& v) {
+  const MeanSd m = meanSd(v);
+  return {{"mean", m.mean}, {"sd", m.sd}, {"per_seed", v}};
+}
+
+// "97.3 +- 1.2 (96.0, 98.1, ...)" in percent, or in the unit given.
+std::string cell(const std::vector<double>& v, double scale, const char* format = "%.1f") {
+  const MeanSd m = meanSd(v);
+  char buf[64];
+  std::string s;
+  std::snprintf(buf, sizeof buf, format, scale * m.mean);
+  s += buf;
+  s += " ± ";
+  std::snprintf(buf, sizeof buf, format, scale * m.sd);
+  s += buf;
+  s += " (";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, format, scale * v[i]);
+    s += (i ? ", " : "") + std::string(buf);
+  }
+  return s + ")";
+}
+
+const std::vector<std::pair<std::string, std::string>> kMethods{{"latent_am", "latent-AM"},
+                                                                {"input_am", "input-AM"},
+                                                                {"input_am_geometric", "input-AM on q (poses)"},
+                                                                {"stance_prototype", "stance prototype (one-tick jump)"},
+                                                                {"stance_prototype_limited", "stance prototype at the speed limit"},
+                                                                {"nearest_stable", "nearest stable pose at the speed limit"}};
+
+void runReproduce(const ReproduceOptions& o) {
+  const auto start = Clock::now();
+  LoadedRobot robot = loadRobot(o.robot);
+  ensureDirectory(o.out);
+  std::printf("Reproducing on %s: %d samples, %d seeds x (%d epochs, %d episodes, a %d-window walk in Bullet), %d threads -> %s\n",
+              robot.config.display_name.c_str(), o.samples, o.seeds, o.epochs, o.episodes, o.walk_windows, o.threads, o.out.c_str());
+  std::fflush(stdout);
+
+  // 1. The dataset (seed 1, as `latentwalk generate`).
+  GenerationOptions g;
+  g.samples = o.samples;
+  g.threads = o.threads;
+  g.cancel = &interruptRequested();
+  {
+    ProgressBar bar("dataset", o.samples, "samples");
+    g.progress = [&](int done, int) { bar.update(done); };
+    const Dataset data = generateDataset(robot.model, robot.config, g);
+    bar.finish();
+    writeDataset(o.out + "/dataset.lwds", data);
+  }
+  const Dataset data = readDataset(o.out + "/dataset.lwds");
+
+  nlohmann::json per_seed = nlohmann::json::array();
+  std::vector<TradeoffPoint> tradeoff;
+  std::vector<std::string> figures;
+  for (int seed = 1; seed <= o.seeds; ++seed) {
+    const std::string dir = o.out + "/seed_" + std::to_string(seed);
+    ensureDirectory(dir);
+    // 2. Train.
+    const auto t_train = Clock::now();
+    TrainOptions train;
+    train.seed = std::uint64_t(seed);
+    train.epochs = o.epochs;
+    train.threads = o.threads;
+    train.cancel = &interruptRequested();
+    std::unique_ptr<ProgressBar> bar;
+    int epoch = 1;
+    train.on_batch = [&](int done, int batches, const LatentLoss& loss) {
+      if (!bar) bar = std::make_unique<ProgressBar>("seed " + std::to_string(seed) + " epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), batches, "batches");
+      char status[64];
+      std::snprintf(status, sizeof status, "loss %.4f", loss.total);
+      bar->update(done, status);
+    };
+    const TrainedModel model = trainModels(data, robot.config.hash, train, [&](const EpochReport&) {
+      if (bar) bar->finish();
+      bar.reset();
+      ++epoch;
+    });
+    writeModel(dir + "/model.lwmodel", model);
+    const double train_s = since(t_train);
+    // 3. Evaluate (Table I with the reviewer baselines); the sweep and the figures on seed 1.
+    const auto t_eval = Clock::now();
+    DisturbanceOptions d;
+    d.episodes = o.episodes;
+    d.seed = 1;  // the same episodes for every model
+    d.am.threads = o.threads;
+    d.input_am = d.am;
+    std::fprintf(stderr, "  seed %d: evaluating ...\n", seed);
+    const DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d);
+    nlohmann::json results = disturbanceResults(report, robot.config);
+    results["model"] = dir + "/model.lwmodel";
+    results["seed"] = seed;
+    if (seed == 1) {
+      figures = writeDisturbanceFigures(report, data, robot.config, o.out);
+      if (o.tradeoff) {
+        std::fprintf(stderr, "  seed 1: stop-threshold sweep ...\n");
+        tradeoff = tradeoffCurve(model, robot.model, robot.config, data, d, kTradeoffStops, report);
+        results["tradeoff"] = tradeoffJson(tradeoff);
+        writeTradeoffFigure(tradeoff, robot.config, o.out + "/fig7_tradeoff.png");
+        figures.push_back("fig7_tradeoff.png");
+      }
+    }
+    writeFileAtomically(dir + "/results.json", [&](std::ostream& s) { s << results.dump(2) << '\n'; }, false);
+    writeFileAtomically(dir + "/table1.md", [&](std::ostream& s) { s << tableOneMarkdown(results); }, false);
+    const double eval_s = since(t_eval);
+    // 4. Walk and its Bullet check.
+    const auto t_walk = Clock::now();
+    WalkOptions w;
+    w.windows = o.walk_windows;
+    w.threads = o.threads;
+    w.clearance = -1;
+    applyRobotToWalk(w, robot.config);
+    const PlannedWalk walk = planRobotWalk(robot, model, w, dir + "/model.lwmodel");
+    ensureDirectory(dir + "/walk");
+    writeTrajectoryCsv(dir + "/walk/trajectory.csv", walk.trajectory);
+    writeFileAtomically(dir + "/walk/metrics.json", [&](std::ostream& s) { s << walk.metrics.dump(2) << '\n'; }, false);
+    const SimulationOptions sim_options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
+    const SimulationResult sim = simulateTrajectory(robot.model, robot.config, walk.trajectory, sim_options);
+    const nlohmann::json sim_json = simulationJson(sim, sim_options, dir + "/walk/trajectory.csv", robot.config);
+    writeFileAtomically(dir + "/walk/sim.json", [&](std::ostream& s) { s << sim_json.dump(2) << '\n'; }, false);
+    const double walk_s = since(t_walk);
+    std::printf("  seed %d: trained in %.0f s (stability AUC %.4f), evaluated in %.0f s (latent-AM %.1f / %.1f %% at margins 0 / 31), "
+                "walk %.0f mm %s, Bullet %s, slip max %.1f mm (%.0f s)\n",
+                seed, train_s, evaluateHeldOut(model, data).latent_stability_auc, eval_s,
+                100 * results["latent_am"]["success_by_margin"]["0"]["p"].get<double>(),
+                100 * results["latent_am"]["success_by_margin"]["31"]["p"].get<double>(), 1e3 * walk.geometry.distance,
+                walk.geometry.stances_in_order ? "stances in order" : "stances NOT in order", sim.fell ? "FELL" : "stayed up",
+                1e3 * sim.slip_max_m, walk_s);
+    std::fflush(stdout);
+    per_seed.push_back({{"seed", seed}, {"results", results}, {"walk", walk.metrics}, {"simulation", sim_json},
+                        {"seconds", {{"train", train_s}, {"evaluate", eval_s}, {"walk_and_simulate", walk_s}}}});
+  }
+
+  // 5. Across seeds.
+  nlohmann::json summary_json;
+  std::vector<int> seeds;
+  for (int s = 1; s <= o.seeds; ++s) seeds.push_back(s);
+  summary_json["seeds"] = seeds;
+  summary_json["robot"] = robot.config.name;
+  summary_json["episodes"] = o.episodes;
+  summary_json["samples"] = o.samples;
+  summary_json["epochs"] = o.epochs;
+  auto series = [&](const std::string& method, const std::function<double(const nlohmann::json&)>& get) {
+    std::vector<double> v;
+    for (const auto& s : per_seed) v.push_back(get(s["results"][method]));
+    return v;
+  };
+  std::ostringstream md;
+  md << "# LatentWalk: reproduction over " << o.seeds << " training seeds\n\n"
+     << "Robot " << robot.config.display_name << "; one dataset of " << o.samples << " samples (seed 1); models trained with seeds 1.."
+     << o.seeds << " (" << o.epochs << " epochs each); the same " << o.episodes
+     << " unstable test configurations for every model; 300 ticks at 200 Hz. Cells: mean ± standard deviation over seeds, "
+        "then the per-seed values. The paper's figures (ANYmal B) beside ours.\n\n";
+  md << "## Success by support-polygon margin (%)\n\n| method | margin 0 | margin 31 | dynamically feasible (12 rad/s) | successful and feasible |\n|---|---|---|---|---|\n";
+  for (const auto& [method, label] : kMethods) {
+    if (!per_seed[0]["results"].contains(method)) continue;
+    nlohmann::json m;
+    nlohmann::json margins;
+    for (const char* margin : kSuccessMarginNames)
+      margins[margin] = summary(series(method, [margin](const nlohmann::json& r) { return r["success_by_margin"][margin]["p"].get<double>(); }));
+    m["success_by_margin"] = margins;
+    const auto feasible = series(method, [](const nlohmann::json& r) { return r["dyn_feasible_12"]["p"].get<double>(); });
+    const auto both = series(method, [](const nlohmann::json& r) { return r["success_and_feasible"]["p"].get<double>(); });
+    m["dyn_feasible_12"] = summary(feasible);
+    m["success_and_feasible"] = summary(both);
+    m["joint_change_median_rad"] = summary(series(method, [](const nlohmann::json& r) { return r["joint_change_median_rad"].get<double>(); }));
+    m["time_to_stable_median_s"] = summary(series(method, [](const nlohmann::json& r) { return r["time_to_stable_median_s"].get<double>(); }));
+    summary_json[method] = m;
+    md << "| " << label << " | " << cell(series(method, [](const nlohmann::json& r) { return r["success_by_margin"]["0"]["p"].get<double>(); }), 100)
+       << " | " << cell(series(method, [](const nlohmann::json& r) { return r["success_by_margin"]["31"]["p"].get<double>(); }), 100) << " | "
+       << cell(feasible, 100) << " | " << cell(both, 100) << " |\n";
+  }
+  md << "| latent-AM (paper) | 94.6 | 92.6 | 100.0 | 94.6 |\n| input-AM (paper) | 62.6 | 52.0 | 59.3 | 25.9 |\n\n";
+  md << "All margins, per method (mean ± sd over seeds, %):\n\n| method |";
+  for (const char* margin : kSuccessMarginNames) md << " " << margin << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < kSuccessMargins.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& [method, label] : kMethods) {
+    if (!summary_json.contains(method)) continue;
+    md << "| " << label << " |";
+    for (const char* margin : kSuccessMarginNames) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, " %.1f ± %.1f |", 100 * summary_json[method]["success_by_margin"][margin]["mean"].get<double>(),
+                    100 * summary_json[method]["success_by_margin"][margin]["sd"].get<double>());
+      md << buf;
+    }
+    md << "\n";
+  }
+  md << "\n## Motion (medians per seed, then mean ± sd)\n\n| method | joint change (rad) | time to stable (s) |\n|---|---|---|\n";
+  for (const auto& [method, label] : kMethods) {
+    if (!summary_json.contains(method)) continue;
+    md << "| " << label << " | " << cell(summary_json[method]["joint_change_median_rad"]["per_seed"].get<std::vector<double>>(), 1, "%.3f") << " | "
+       << cell(summary_json[method]["time_to_stable_median_s"]["per_seed"].get<std::vector<double>>(), 1, "%.3f") << " |\n";
+  }
+  // Walks.
+  auto walk_series = [&](const char* part, const char* key) {
+    std::vector<double> v;
+    for (const auto& s : per_seed) v.push_back(s[part][key].get<double>());
+    return v;
+  };
+  std::vector<double> in_order, fell;
+  for (const auto& s : per_seed) {
+    in_order.push_back(s["walk"]["stances_in_order"].get<bool>() ? 1.0 : 0.0);
+    fell.push_back(s["simulation"]["fell"].get<bool>() ? 1.0 : 0.0);
+  }
+  summary_json["walk"] = {{"distance_m", summary(walk_series("walk", "distance_m"))},
+                          {"stable_fraction_lp", summary(walk_series("walk", "stable_fraction_lp"))},
+                          {"stances_in_order", summary(in_order)},
+                          {"max_joint_velocity", summary(walk_series("walk", "max_joint_velocity"))}};
+  summary_json["simulation"] = {{"fell", summary(fell)},
+                                {"distance_m", summary(walk_series("simulation", "distance_m"))},
+                                {"slip_median_m", summary(walk_series("simulation", "slip_median_m"))},
+                                {"slip_max_m", summary(walk_series("simulation", "slip_max_m"))},
+                                {"contact_breaks", summary(walk_series("simulation", "contact_breaks"))},
+                                {"attitude_error_max_rad", summary(walk_series("simulation", "attitude_error_max_rad"))}};
+  md << "\n## The walk (" << o.walk_windows << " windows) and its Bullet check, per seed\n\n| figure | mean ± sd (per seed) |\n|---|---|\n"
+     << "| stances visited in order (fraction of seeds) | " << cell(in_order, 1, "%.2f") << " |\n"
+     << "| planned distance (mm) | " << cell(walk_series("walk", "distance_m"), 1e3, "%.0f") << " |\n"
+     << "| LP-stable ticks (%) | " << cell(walk_series("walk", "stable_fraction_lp"), 100) << " |\n"
+     << "| max joint velocity (rad/s) | " << cell(walk_series("walk", "max_joint_velocity"), 1, "%.2f") << " |\n"
+     << "| fell in Bullet (fraction of seeds) | " << cell(fell, 1, "%.2f") << " |\n"
+     << "| distance in Bullet (mm) | " << cell(walk_series("simulation", "distance_m"), 1e3, "%.0f") << " |\n"
+     << "| slip per stance phase, median (mm) | " << cell(walk_series("simulation", "slip_median_m"), 1e3) << " |\n"
+     << "| slip per stance phase, max (mm) | " << cell(walk_series("simulation", "slip_max_m"), 1e3) << " |\n"
+     << "| contact breaks | " << cell(walk_series("simulation", "contact_breaks"), 1, "%.0f") << " |\n"
+     << "| attitude error, max (rad) | " << cell(walk_series("simulation", "attitude_error_max_rad"), 1, "%.3f") << " |\n";
+  if (!tradeoff.empty()) md << "\n## The trade-off of the stop threshold (seed 1)\n\n" << tradeoffMarkdown(tradeoff) << "\n";
+  md << "\n## Figures (seed 1)\n\n";
+  for (const std::string& f : figures) md << "![" << f << "](" << f << ")\n\n";
+  // A plain reading of the table: does a baseline beat latent-AM on success and feasibility together?
+  md << "## Reading\n\n";
+  const double latent31 = summary_json["latent_am"]["success_by_margin"]["31"]["mean"];
+  for (const auto& [method, label] : kMethods) {
+    if (method == "latent_am" || !summary_json.contains(method)) continue;
+    const double s31 = summary_json[method]["success_by_margin"]["31"]["mean"], feasible = summary_json[method]["dyn_feasible_12"]["mean"];
+    if (s31 > latent31 && feasible >= summary_json["latent_am"]["dyn_feasible_12"]["mean"].get<double>())
+      md << "- **" << label << " beats latent-AM** on success at margin 31 % (" << 100 * s31 << " against " << 100 * latent31
+         << " %) at equal or better feasibility (" << 100 * feasible << " % at 12 rad/s).\n";
+  }
+  md << "- Time: " << std::lround(since(start)) << " s on " << o.threads << " threads.\n";
+  summary_json["per_seed"] = per_seed;
+  summary_json["seconds"] = since(start);
+  writeFileAtomically(o.out + "/results_seeds.json", [&](std::ostream& s) { s << summary_json.dump(2) << '\n'; }, false);
+  writeFileAtomically(o.out + "/report.md", [&](std::ostream& s) { s << md.str(); }, false);
+  std::printf("Wrote %s/report.md and results_seeds.json in %.0f s\n", o.out.c_str(), since(start));
+}
+
+}  // namespace
+
+void addReproduceCommand(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* cmd = app.add_subcommand("reproduce", "Every experiment over several training seeds: report.md and results_seeds.json");
+  cmd->add_option("--seeds", o->seeds, "Training seeds 1..N")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_option("--samples", o->samples, "Dataset samples (seed 1)")->capture_default_str()->check(CLI::Range(1000, 10000000));
+  cmd->add_option("--episodes", o->episodes, "Unstable test configurations per model")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--epochs", o->epochs, "Training epochs per model")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--windows", o->walk_windows, "Walk windows per model")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--threads", o->threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_flag("!--no-tradeoff", o->tradeoff, "Skip the stop-threshold sweep on seed 1");
+  o->robot.addFlags(*cmd);
+  cmd->callback([o] { runReproduce(*o); });
+}
+
+}  // namespace lw::app
