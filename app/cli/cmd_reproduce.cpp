@@ -42,9 +42,13 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 struct MeanSd {
   double mean = 0, sd = 0;
 };
-MeanSd meanSd(const std::vector<double>& v) {
+// Over the finite values (a seed whose figure is undefined, NaN, is left out).
+MeanSd meanSd(const std::vector<double>& all) {
+  std::vector<double> v;
+  for (double x : all)
+    if (std::isfinite(x)) v.push_back(x);
   MeanSd m;
-  if (v.empty()) return m;
+  if (v.empty()) return {std::nan(""), std::nan("")};
   for (double x : v) m.mean += x / double(v.size());
   if (v.size() > 1) {
     double ss = 0;
@@ -53,6 +57,9 @@ MeanSd meanSd(const std::vector<double>& v) {
   }
   return m;
 }
+
+// A figure of results.json; null (no episode ended stable, say) is NaN.
+double number(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
 nlohmann::json summary(const std::vector<double>& v) {
   const MeanSd m = meanSd(v);
@@ -220,7 +227,7 @@ void runReproduce(const ReproduceOptions& o) {
     m["dyn_feasible_12"] = summary(feasible);
     m["success_and_feasible"] = summary(both);
     m["joint_change_median_rad"] = summary(series(method, [](const nlohmann::json& r) { return r["joint_change_median_rad"].get<double>(); }));
-    m["time_to_stable_median_s"] = summary(series(method, [](const nlohmann::json& r) { return r["time_to_stable_median_s"].get<double>(); }));
+    m["time_to_stable_median_s"] = summary(series(method, [](const nlohmann::json& r) { return number(r["time_to_stable_median_s"]); }));
     summary_json[method] = m;
     md << "| " << label << " | " << cell(series(method, [](const nlohmann::json& r) { return r["success_by_margin"]["0"]["p"].get<double>(); }), 100)
        << " | " << cell(series(method, [](const nlohmann::json& r) { return r["success_by_margin"]["31"]["p"].get<double>(); }), 100) << " | "
@@ -247,7 +254,7 @@ void runReproduce(const ReproduceOptions& o) {
   for (const auto& [method, label] : kMethods) {
     if (!summary_json.contains(method)) continue;
     md << "| " << label << " | " << cell(summary_json[method]["joint_change_median_rad"]["per_seed"].get<std::vector<double>>(), 1, "%.3f") << " | "
-       << cell(summary_json[method]["time_to_stable_median_s"]["per_seed"].get<std::vector<double>>(), 1, "%.3f") << " |\n";
+       << cell(series(method, [](const nlohmann::json& r) { return number(r["time_to_stable_median_s"]); }), 1, "%.3f") << " |\n";
   }
   // Walks.
   auto walk_series = [&](const char* part, const char* key) {
@@ -290,9 +297,14 @@ void runReproduce(const ReproduceOptions& o) {
   for (const auto& [method, label] : kMethods) {
     if (method == "latent_am" || !summary_json.contains(method)) continue;
     const double s31 = summary_json[method]["success_by_margin"]["31"]["mean"], feasible = summary_json[method]["dyn_feasible_12"]["mean"];
-    if (s31 > latent31 && feasible >= summary_json["latent_am"]["dyn_feasible_12"]["mean"].get<double>())
-      md << "- **" << label << " beats latent-AM** on success at margin 31 % (" << 100 * s31 << " against " << 100 * latent31
-         << " %) at equal or better feasibility (" << 100 * feasible << " % at 12 rad/s).\n";
+    if (s31 > latent31 && feasible >= summary_json["latent_am"]["dyn_feasible_12"]["mean"].get<double>()) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "- **%s beats latent-AM** on success at margin 31 %% (%.1f against %.1f %%) at equal or better feasibility "
+                    "(%.1f %% at 12 rad/s).\n",
+                    label.c_str(), 100 * s31, 100 * latent31, 100 * feasible);
+      md << line;
+    }
   }
   md << "- Time: " << std::lround(since(start)) << " s on " << o.threads << " threads.\n";
   summary_json["per_seed"] = per_seed;

@@ -1,6 +1,7 @@
 #include "disturbance_figures.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "plot.h"
 
@@ -101,7 +102,7 @@ void writeTradeoffFigure(const std::vector<TradeoffPoint>& points, const RobotCo
   for (std::size_t m = 0; m < methods.size(); ++m) {
     std::vector<double> change, time, s0, s31;
     for (const TradeoffPoint& p : points)
-      if (p.method == methods[m]) {
+      if (p.method == methods[m] && std::isfinite(p.time_to_stable_median_s)) {
         change.push_back(p.joint_change_median_rad);
         time.push_back(p.time_to_stable_median_s);
         s0.push_back(100 * p.success_0);

@@ -19,6 +19,7 @@ namespace {
 using namespace pybind11::literals;
 
 PyModel makeModel(const std::string& path, const py::object& robot_arg) {
+  if (!robot_arg.is_none() && !py::isinstance<PyRobot>(robot_arg)) throw py::value_error("robot: expected a latentwalk.Robot or None");
   PyRobot robot = robot_arg.is_none() ? PyRobot{std::make_shared<const app::LoadedRobot>(app::loadRobot({}))} : robot_arg.cast<PyRobot>();
   app::ModelOptions options;
   options.path = path;
@@ -75,11 +76,16 @@ AmOptimiser optimiserOf(const std::string& name) {
 py::dict runAm(const PyModel& m, const py::handle& x0_in, const std::string& space, int steps, double step, double stop,
                int ramp, const std::string& optimiser, const py::object& stance_goal, int threads) {
   const Rows x0 = rowsOf(x0_in, kFeatureDim, "x0");
+  if (x0.values.rows() == 0) throw py::value_error("x0: expected at least one state, got (0, 51)");
   if (space != "latent" && space != "input") throw py::value_error("space: expected 'latent' or 'input', got '" + space + "'");
   if (steps < 0 || steps > 1000000) throw py::value_error("steps: expected 0..1000000");
   if (!(step > 0) || !std::isfinite(step)) throw py::value_error("step: expected a positive number");
   if (ramp < 0) throw py::value_error("ramp: expected >= 0 ticks");
-  if (threads < 1) throw py::value_error("threads: expected at least 1");
+  if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
+  // Every commanded state is kept (and copied into numpy): about 1.2 KB each.
+  if (double(x0.values.rows()) * double(steps + 1) > kMaxAmStates)
+    throw py::value_error("x0 and steps: " + std::to_string(x0.values.rows()) + " episodes of " + std::to_string(steps + 1) +
+                          " states is more than " + std::to_string(long(kMaxAmStates)) + " states; split the batch");
   AmOptions o;
   o.optimiser = optimiserOf(optimiser);
   o.step = step;
@@ -89,6 +95,7 @@ py::dict runAm(const PyModel& m, const py::handle& x0_in, const std::string& spa
   o.threads = threads;
   std::vector<AmTerm> terms{stabilityTerm()};
   if (!stance_goal.is_none()) {
+    if (!py::isinstance<py::int_>(stance_goal)) throw py::value_error("stance_goal: expected None or a stance 0..7");
     const int s = stance_goal.cast<int>();
     if (s < 0 || s >= kStances) throw py::value_error("stance_goal: expected 0..7");
     terms.push_back(stanceTerm(s));
@@ -163,7 +170,7 @@ py::dict judgeEpisodes(const PyRobot& robot, const py::handle& trajectories, con
   if (!(a.ndim() == 3 || single) || a.shape(a.ndim() - 1) != kFeatureDim || a.shape(a.ndim() - 2) < 1)
     throw py::value_error("trajectories: expected shape (N, T, 51) or (T, 51)");
   const py::ssize_t n = single ? 1 : a.shape(0), t = a.shape(a.ndim() - 2);
-  if (threads < 1) throw py::value_error("threads: expected at least 1");
+  if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
   std::vector<std::vector<FeatureVector>> states(static_cast<std::size_t>(n));
   bool finite = true;
   {
@@ -173,10 +180,10 @@ py::dict judgeEpisodes(const PyRobot& robot, const py::handle& trajectories, con
       std::vector<FeatureVector>& episode = states[std::size_t(e)];
       episode.resize(std::size_t(t));
       for (py::ssize_t k = 0; k < t; ++k) episode[std::size_t(k)] = Eigen::Map<const FeatureVector>(data + (e * t + k) * kFeatureDim);
-      for (const FeatureVector& f : episode) finite = finite && f.allFinite();
+      for (const FeatureVector& f : episode) finite = finite && f.allFinite() && f.segment<3>(kGroupGravity).norm() > 0;
     }
   }
-  if (!finite) throw py::value_error("trajectories: NaN or inf in the states");
+  if (!finite) throw py::value_error("trajectories: NaN or inf in the states, or a state without gravity (g = 0)");
   const auto contact_rows = boolRowsOf(contact0_in, kLegs, "contact0", int(n));
   std::vector<ContactSet> contact0(static_cast<std::size_t>(n));
   for (std::size_t e = 0; e < contact0.size(); ++e)

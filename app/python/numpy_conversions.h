@@ -16,6 +16,10 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 // An (N, cols) or (cols,) array (anything numpy converts to float64) as N rows; `single` says
 // the input had one dimension, so the result drops the batch axis again. NaN and inf are
 // refused unless allow_non_finite.
+// Bounds that keep a call from exhausting the machine (the command line's own limits).
+inline constexpr int kMaxThreads = 256;
+inline constexpr double kMaxAmStates = 4e6;  // episodes x (steps + 1) of one AM call
+
 struct Rows {
   RowMatrix values;
   bool single = false;

@@ -218,7 +218,7 @@ stable, stance, split and contact are small copies):
 
   m.def("generate", [](const PyRobot& robot, int samples, std::uint64_t seed, int threads, double test_fraction) {
     if (samples < 1) throw py::value_error("samples: expected at least 1");
-    if (threads < 1) throw py::value_error("threads: expected at least 1");
+    if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
     if (!(test_fraction >= 0 && test_fraction < 1)) throw py::value_error("test_fraction: expected 0 <= f < 1");
     GenerationOptions o;
     o.samples = samples;

@@ -47,7 +47,7 @@ void addTrajectoryArrays(const Trajectory& traj, py::dict& out) {
 py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads, const py::dict& weights) {
   if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
   if (iterations < 1) throw py::value_error("iterations: expected at least 1");
-  if (threads < 1) throw py::value_error("threads: expected at least 1");
+  if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
   WalkOptions o;
   o.windows = windows;
   o.iterations = iterations;
@@ -55,6 +55,7 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
   o.clearance = -1;
   for (const auto& [key, value] : weights) {
     const std::string name = key.cast<std::string>();
+    if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value)) throw py::value_error(name + ": expected a number");
     const double w = value.cast<double>();
     if (!(w >= 0) || !std::isfinite(w)) throw py::value_error(name + ": expected a weight >= 0");
     bool found = false;
@@ -105,6 +106,8 @@ Trajectory trajectoryOf(const PyRobot& robot, const py::handle& plan, double tic
   }
   const Rows x = rowsOf(states, kFeatureDim, "x");
   if (x.values.rows() < 2) throw py::value_error("x: expected at least 2 ticks");
+  for (Eigen::Index i = 0; i < x.values.rows(); ++i)
+    if (x.values.row(i).segment<3>(kGroupGravity).norm() <= 0) throw py::value_error("x: row " + std::to_string(i) + " has no gravity (g = 0)");
   WalkPlan walk;
   std::vector<FeatureVector> xs;
   for (Eigen::Index i = 0; i < x.values.rows(); ++i) {

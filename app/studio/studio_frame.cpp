@@ -230,10 +230,8 @@ void walkSection(StudioState& s, float w) {
       std::snprintf(label, sizeof label, "tracking in Bullet ...");
     ImGui::ProgressBar(planning ? float(studioJobProgress(s)) : float(std::fmod(0.5 * s.clock, 1.0)), ImVec2(w - 70, 0), label);
     ImGui::SameLine();
-    ImGui::BeginDisabled(!planning);
     if (ImGui::Button("Cancel")) s.job->cancel = true;
-    tooltip("Stop planning (the shown walk stays)");
-    ImGui::EndDisabled();
+    tooltip(planning ? "Stop planning (the shown walk stays)" : "Stop the Bullet run (the shown walk stays)");
   }
   if (!s.walk) return;
   if (ImGui::Checkbox("show", &s.show_walk)) s.camera_snap = true;

@@ -394,7 +394,8 @@ void startWalkSimulation(StudioState& s) {
   job->kind = StudioJob::Kind::Simulate;
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
-  const SimulationOptions options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
+  SimulationOptions options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
+  options.cancel = &j->cancel;  // Cancel, or quitting, stops the run between two ticks
   j->worker = std::thread([j, &robot, options, walk = *s.walk] {
     lowerThisThreadsPriority();
     try {
@@ -404,6 +405,8 @@ void startWalkSimulation(StudioState& s) {
       std::snprintf(line, sizeof line, "Bullet: %s, %.0f mm (plan %.0f), slip max %.1f mm, %d contact breaks", r.fell ? "FELL" : "stayed up",
                     1e3 * r.distance_m, 1e3 * r.plan_distance_m, 1e3 * r.slip_max_m, r.contact_breaks);
       j->summary = line;
+    } catch (const SimulationCancelled&) {
+      j->error = "simulation cancelled";
     } catch (const std::exception& e) {
       j->error = std::string("simulation failed: ") + e.what();
     }
@@ -439,10 +442,15 @@ void pollStudioJob(StudioState& s, bool wait) {
     // Kept beside the studio's other outputs, as `latentwalk walk` writes them.
     std::string saved;
     try {
-      const std::string dir = (s.options.out.empty() ? std::string("out/studio") : s.options.out) + "/walk";
-      ensureDirectory(dir);
-      writeTrajectoryCsv(dir + "/trajectory.csv", w.trajectory);
-      writeFileAtomically(dir + "/metrics.json", [&](std::ostream& out) { out << w.metrics.dump(2) << '\n'; }, false);
+      // The pair written into a fresh folder that then replaces the old one: never a new
+      // trajectory beside an old walk's metrics.
+      const std::string dir = (s.options.out.empty() ? std::string("out/studio") : s.options.out) + "/walk", staging = dir + ".tmp";
+      std::filesystem::remove_all(staging);
+      ensureDirectory(staging);
+      writeTrajectoryCsv(staging + "/trajectory.csv", w.trajectory);
+      writeFileAtomically(staging + "/metrics.json", [&](std::ostream& out) { out << w.metrics.dump(2) << '\n'; }, false);
+      std::filesystem::remove_all(dir);
+      std::filesystem::rename(staging, dir);
       saved = "; saved to " + dir + "/";
     } catch (const std::exception& e) {
       saved = std::string("; not saved: ") + e.what();

@@ -102,7 +102,7 @@ void runRateLimited(const char* name, const std::vector<FeatureVector>& targets,
       run.trajectories[std::size_t(e)] =
           has_target[std::size_t(e)]
               ? rateLimitedMotion(robot, config, x0[std::size_t(e)], targets[std::size_t(e)], contact0[std::size_t(e)],
-                                  config.velocity_limit_paper, o.am.tick_hz, o.am.ticks)
+                                  kPaperVelocityLimit, o.am.tick_hz, o.am.ticks)
               : std::vector<FeatureVector>(std::size_t(o.am.ticks) + 1, x0[std::size_t(e)]);
   };
   WorkerPool(threads).run(work);
@@ -318,7 +318,7 @@ nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) 
   for (const auto& o : out)
     if (o.stable_tick >= 0) to_stable.push_back(o.stable_tick / run.tick_hz);
   // Over the episodes that end inside the support polygon (margin 0); their count beside it.
-  j["time_to_stable_median_s"] = median(to_stable);
+  j["time_to_stable_median_s"] = to_stable.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(to_stable));
   j["time_to_stable_episodes"] = to_stable.size();
   j["com_shift_median"] = median(shift);
   j["stance_foot_drift_median"] = median(drift);
@@ -434,6 +434,10 @@ std::string tableOneMarkdown(const nlohmann::json& r) {
                             std::pair{"stance-foot drift (m)", "stance_foot_drift_median"}}) {
     s << "| " << label << " |";
     for (const auto& m : methods) {
+      if (r[m.first][key].is_null()) {
+        s << " - |";  // no episode ended stable
+        continue;
+      }
       std::snprintf(buf, sizeof buf, " %.4g |", r[m.first][key].get<double>());
       s << buf;
     }
@@ -462,7 +466,7 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
     p.success_0 = j["success_by_margin"]["0"]["p"];
     p.success_31 = j["success_by_margin"]["31"]["p"];
     p.joint_change_median_rad = j["joint_change_median_rad"];
-    p.time_to_stable_median_s = j["time_to_stable_median_s"];
+    p.time_to_stable_median_s = j["time_to_stable_median_s"].is_null() ? std::nan("") : j["time_to_stable_median_s"].get<double>();
     return p;
   };
   std::vector<TradeoffPoint> points;
@@ -514,8 +518,11 @@ std::string tradeoffMarkdown(const std::vector<TradeoffPoint>& points) {
     char stop[32];
     if (p.stop_probability >= 0) std::snprintf(stop, sizeof stop, "%g", p.stop_probability);
     else std::snprintf(stop, sizeof stop, "-");
-    std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.1f | %.3f | %.3f |\n", p.method.c_str(), stop, 100 * p.success_0, 100 * p.success_31,
-                  p.joint_change_median_rad, p.time_to_stable_median_s);
+    char to_stable[32];
+    if (std::isfinite(p.time_to_stable_median_s)) std::snprintf(to_stable, sizeof to_stable, "%.3f", p.time_to_stable_median_s);
+    else std::snprintf(to_stable, sizeof to_stable, "-");
+    std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.1f | %.3f | %s |\n", p.method.c_str(), stop, 100 * p.success_0, 100 * p.success_31,
+                  p.joint_change_median_rad, to_stable);
     s << buf;
   }
   return s.str();

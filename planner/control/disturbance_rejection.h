@@ -31,8 +31,8 @@ struct DisturbanceOptions {
   int kpca_landmarks = 2000;
   bool keep_trajectories = true;
   // The baselines a reviewer asks for (the Research-grade evaluation issue): the stance
-  // prototype and the nearest stable training pose reached at the feasibility speed
-  // (RobotConfig::velocity_limit_paper, 12 rad/s for ANYmal), and input-AM on the joint angles.
+  // prototype and the nearest stable training pose reached at the paper's 12 rad/s
+  // (kPaperVelocityLimit, whatever the robot's own limit), and input-AM on the joint angles.
   bool reviewer_baselines = true;
 };
 
@@ -44,7 +44,8 @@ struct TradeoffPoint {
   std::string method;
   double stop_probability = 0;  // < 0: the method has no threshold (the motion baselines)
   double success_0 = 0, success_31 = 0;
-  double joint_change_median_rad = 0, time_to_stable_median_s = 0;
+  double joint_change_median_rad = 0;
+  double time_to_stable_median_s = 0;  // NaN when no episode ended stable (null in JSON)
 };
 
 struct MethodRun {

@@ -13,8 +13,9 @@
 
 namespace lw {
 
-// Same options (step is in standardised q units per tick, normalised as AmOptimiser says;
-// stop_probability holds the episode) and the same records as runActivationMaximisation.
+// Same options (step is in standardised q units per tick: plain gradient descent for PlainGd,
+// normalised steps otherwise, Adam included; stop_probability holds the episode) and the same
+// records as runActivationMaximisation.
 std::vector<AmEpisode> runGeometricInputAm(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
                                            const std::vector<FeatureVector>& x0, const std::vector<ContactSet>& contact0,
                                            const std::vector<AmTerm>& terms, const AmOptions& options);

@@ -50,15 +50,18 @@ std::vector<FeatureVector> rateLimitedMotion(const RobotModel& model, const Robo
   const Eigen::Isometry3d base_motion = fitRigidTransform(feet_target, feet0, contact).transform;
   // Enough ticks for the joint-space distance at the speed limit, then more while IK's curve
   // is faster than the straight line somewhere.
+  // Only the first `ticks` poses are ever commanded; a path that jumps (IK changing branch or
+  // out of reach) cannot be slowed below the limit, so the length is capped.
   const double step = max_joint_velocity / tick_hz;
-  int n = std::max(1, int(std::ceil((q_target - q0).cwiseAbs().maxCoeff() / step)));
+  const int max_n = std::max(1, 4 * ticks);
+  int n = std::clamp(int(std::ceil((q_target - q0).cwiseAbs().maxCoeff() / step)), 1, max_n);
   std::vector<JointVector> qs;
   for (int attempt = 0; attempt < 12; ++attempt) {
     qs.assign(1, q0);
-    for (int t = 1; t <= n; ++t) qs.push_back(poseAt(model, q0, q_target, feet0, contact, base_motion, double(t) / n));
+    for (int t = 1; t <= std::min(n, ticks); ++t) qs.push_back(poseAt(model, q0, q_target, feet0, contact, base_motion, double(t) / n));
     const double v = maxJointVelocity(qs, tick_hz);
-    if (v <= max_joint_velocity) break;
-    n = int(std::ceil(n * std::min(4.0, 1.02 * v / max_joint_velocity)));
+    if (v <= max_joint_velocity || n == max_n) break;
+    n = std::min(max_n, int(std::ceil(n * std::min(4.0, 1.02 * v / max_joint_velocity))));
   }
   std::vector<FeatureVector> out;
   out.reserve(std::size_t(ticks) + 1);

@@ -229,6 +229,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   record(0, m.foot_normal_force_n, m.foot_force_in_world);
 
   for (std::size_t k = 1; k < ticks.size(); ++k) {
+    if (options.cancel && *options.cancel) throw SimulationCancelled();
     const double span = ticks[k].time - ticks[k - 1].time;
     const long steps = std::max(1L, std::lround(span / options.dt_s));
     Eigen::Vector4d normal_sum = Eigen::Vector4d::Zero();

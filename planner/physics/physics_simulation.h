@@ -5,6 +5,8 @@
 // engine's contact forces and contacts, and slip as physics defines it. Not a planner and not a
 // renderer.
 #pragma once
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,13 @@ struct SimulationOptions {
   // ground pushes it with more than contact_on_n and lifts when that falls under contact_off_n.
   double contact_on_n = 20;
   double contact_off_n = 5;
+  // Set from another thread to stop a run between two ticks (simulateTrajectory throws
+  // SimulationCancelled); the studio's Simulate uses it.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct SimulationCancelled : std::runtime_error {
+  SimulationCancelled() : std::runtime_error("simulation cancelled") {}
 };
 
 // The options with the robot's own tracking numbers (RobotConfig::tracking): joint PD gains of
