@@ -116,7 +116,7 @@ if(XVFB_RUN)
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" bash ${CMAKE_CURRENT_SOURCE_DIR}/app/studio_window.sh
               $<TARGET_FILE:latentwalk-studio> ${CMAKE_BINARY_DIR}/test-data/dataset.lwds ${CMAKE_BINARY_DIR}/test-data/walk/trajectory.csv
               ${CMAKE_BINARY_DIR}/test-studio-window)
-    set_tests_properties(StudioWindowDrivenByXdotool PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 300
+    set_tests_properties(StudioWindowDrivenByXdotool PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 900
       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
 endif()

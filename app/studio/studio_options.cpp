@@ -12,6 +12,8 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_option("--width", o.width, "Window width in pixels")->capture_default_str()->check(CLI::Range(320, 4096));
   cmd.add_option("--height", o.height, "Window height in pixels")->capture_default_str()->check(CLI::Range(240, 4096));
   cmd.add_option("--frames", o.frames, "Stop after N frames (0: until closed or the script ends)")->check(CLI::Range(0, 100000000));
+  cmd.add_option("--plan-windows", o.plan_windows, "Windows of a walk planned in the studio (W, Plan walk), until the panel changes it")
+      ->capture_default_str()->check(CLI::Range(1, kStudioMaxPlanWindows));
   cmd.add_flag("--headless", o.headless, "Draw off-screen (OSMesa) even when a display is present");
   cmd.add_flag("--primitives", o.primitives, "Draw the URDF collision primitives instead of the meshes");
   cmd.add_flag("--auto-perturb", o.auto_perturb, "Drag the robot unstable again whenever AM has recovered (AM runs nearly all the time; for measuring fps)");

@@ -161,6 +161,7 @@ void loadStudio(StudioState& s) {
       s.walk_message = e.what();
     }
   }
+  s.plan_windows = s.options.plan_windows;
   const double framing = render::framingScale(s.robot.config);
   s.camera = render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3 * framing));
   s.camera.distance = 2.0 * framing;

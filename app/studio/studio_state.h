@@ -47,6 +47,7 @@ struct StudioOptions {
   std::string out;  // empty: out/studio (window) or out/demo (headless demo)
   int width = 1280, height = 720;
   int frames = 0;  // 0: until closed / script end
+  int plan_windows = 3;  // the walk W plans, until the panel changes it
   bool headless = false;
   bool primitives = false;
   bool auto_perturb = false;  // drag the robot unstable whenever AM is done, for measuring fps with AM live

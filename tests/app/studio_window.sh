@@ -29,7 +29,8 @@ is() { [ "$(field "$1")" = "$2" ]; }
 later_than() { [ "$(frame)" -gt "$1" ] 2>/dev/null; }
 tap() { xdotool key --delay 0 "$1"; }
 
-"$studio" --data "$data" --walk "$walk" --out "$out" --state-log "$log" --width 1280 --height 720 > "$out/stdout.txt" 2>&1 &
+# One window for W's walk: the sanitizer build plans 3 windows in minutes.
+"$studio" --data "$data" --walk "$walk" --out "$out" --state-log "$log" --width 1280 --height 720 --plan-windows 1 > "$out/stdout.txt" 2>&1 &
 pid=$!
 wait_for "the window draws frames" 180 bash -c "[ -s '$log' ] && [ \$(tail -n1 '$log' | sed -n 's/.*\"frame\":\([0-9]*\).*/\1/p') -gt 20 ]"
 read -r bx by < <(last | sed -n 's/.*"base_px":\[\([-0-9.]*\),\([-0-9.]*\)\].*/\1 \2/p')
