@@ -72,7 +72,7 @@ TEST(StudioScript, CommittedScriptsParse) {
   EXPECT_EQ(std::get<script::Key>(plan[1].action).key, ScriptKey::PlanWalk);
   EXPECT_EQ(std::get<script::WaitPlan>(plan[2].action).max_frames, kScriptDefaultWaitAmFrames);
   EXPECT_EQ(std::get<script::Expect>(plan[3].action).what, script::Expect::What::WalkTicks);
-  EXPECT_DOUBLE_EQ(std::get<script::Expect>(plan[3].action).value, 1200);
+  EXPECT_DOUBLE_EQ(std::get<script::Expect>(plan[3].action).value, 400);
   EXPECT_EQ(std::get<script::Expect>(plan[10].action).what, script::Expect::What::PhysicsShown);
   // The state the screenshots show is asserted, not only drawn.
   const auto& goal_reached = std::get<script::Expect>(goal[8].action);
