@@ -57,6 +57,16 @@ void evaluateRun(MethodRun& run, const RobotModel& robot, const RobotConfig& con
     if (!run.p_stable[i].empty()) run.outcomes[i].final_p_stable = run.p_stable[i].back();
 }
 
+// The start states and contact sets of the episodes' dataset rows.
+void episodeStarts(const Dataset& data, const std::vector<int>& rows, std::vector<FeatureVector>& x0, std::vector<ContactSet>& contact0) {
+  for (int row : rows) {
+    x0.push_back(data.features(row));
+    ContactSet c;
+    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
+    contact0.push_back(c);
+  }
+}
+
 MethodRun fromEpisodes(const std::string& name, std::vector<AmEpisode>& episodes) {
   MethodRun run;
   run.name = name;
@@ -226,12 +236,7 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
   report.episode_rows = unstable;
   std::vector<FeatureVector> x0;
   std::vector<ContactSet> contact0;
-  for (int row : unstable) {
-    x0.push_back(data.features(row));
-    ContactSet c;
-    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
-    contact0.push_back(c);
-  }
+  episodeStarts(data, unstable, x0, contact0);
   const std::vector<AmTerm> terms{stabilityTerm()};
 
   // Latent-AM and input-AM: the same episodes, the same judge, the model's own final contacts.
@@ -451,12 +456,7 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
                                          const DisturbanceReport& report) {
   std::vector<FeatureVector> x0;
   std::vector<ContactSet> contact0;
-  for (int row : report.episode_rows) {
-    x0.push_back(data.features(row));
-    ContactSet c;
-    for (int leg = 0; leg < kLegs; ++leg) c[leg] = data.row(row)[kColContact + leg] != 0.0;
-    contact0.push_back(c);
-  }
+  episodeStarts(data, report.episode_rows, x0, contact0);
   const std::vector<AmTerm> terms{stabilityTerm()};
   auto point = [&](const MethodRun& run, double stop) {
     const nlohmann::json j = summariseMethod(run, config);
@@ -473,6 +473,12 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
   for (double stop : stops) {
     for (const auto& [name, space] : {std::pair{"latent_am", AmSpace::Latent}, std::pair{"input_am", AmSpace::Input}}) {
       AmOptions am = space == AmSpace::Latent ? o.am : o.input_am;
+      // The report ran this threshold already.
+      const MethodRun& done = space == AmSpace::Latent ? report.latent_am : report.input_am;
+      if (stop == am.stop_probability && !done.outcomes.empty()) {
+        points.push_back(point(done, stop));
+        continue;
+      }
       am.stop_probability = stop;
       std::vector<AmEpisode> episodes = runActivationMaximisation(model, space, x0, terms, am);
       std::vector<std::optional<ContactSet>> predicted;
@@ -481,7 +487,9 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
       evaluateRun(run, robot, config, contact0, predicted, am.threads, am.tick_hz);
       points.push_back(point(run, stop));
     }
-    if (o.reviewer_baselines) {
+    if (o.reviewer_baselines && stop == o.input_am.stop_probability && !report.input_am_geometric.outcomes.empty()) {
+      points.push_back(point(report.input_am_geometric, stop));
+    } else if (o.reviewer_baselines) {
       AmOptions am = o.input_am;
       am.stop_probability = stop;
       std::vector<AmEpisode> episodes = runGeometricInputAm(model, robot, config, x0, contact0, terms, am);
