@@ -22,6 +22,13 @@ add_library(latentwalk_warnings INTERFACE)
 # AVX-512 intrinsics Eigen uses: those stay warnings only.
 target_compile_options(latentwalk_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
   $<$<BOOL:${LATENTWALK_WERROR}>:-Werror -Wno-error=stringop-overflow -Wno-error=restrict -Wno-error=array-bounds -Wno-error=maybe-uninitialized>)
+# setup.sh and .ci/run build in unity mode (CMAKE_UNITY_BUILD=ON: a target's sources compiled in
+# batches of 8, its headers parsed once per batch; a fresh build takes about half the time). In a
+# batch every .cpp is an included file, so GCC's warning on anonymous-namespace members of types
+# that could be shared between files fires on what is private to one file: it is off there.
+if(CMAKE_UNITY_BUILD)
+  target_compile_options(latentwalk_warnings INTERFACE -Wno-subobject-linkage)
+endif()
 if(LATENTWALK_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
   add_link_options(-fsanitize=address,undefined)

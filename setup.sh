@@ -28,7 +28,7 @@ fi
 jobs=$(nproc 2>/dev/null || echo 2)
 case "$mode" in
   main)
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON > /dev/null
     cmake --build build -j "$jobs"
     lw=./build/latentwalk
     echo "== 1/6 dataset (paper IV-A)"
@@ -45,7 +45,7 @@ case "$mode" in
     if $lw studio --help > /dev/null 2>&1; then $lw studio --data out/dataset.lwds --out out/demo; fi
     ;;
   test)
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLATENTWALK_WERROR=ON > /dev/null
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DLATENTWALK_WERROR=ON > /dev/null
     cmake --build build -j "$jobs"
     ctest --test-dir build --output-on-failure -j "$jobs"
     ;;

@@ -49,6 +49,9 @@ target_link_libraries(latentwalk_studio_script PRIVATE Eigen3::Eigen latentwalk_
 add_library(latentwalk_studio_core STATIC studio/studio_capture.cpp studio/studio_frame.cpp studio/studio_headless.cpp
   studio/studio_options.cpp studio/studio_session.cpp)
 target_include_directories(latentwalk_studio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+# The headless studio (OSMesa) stays an object of its own, so that the window, which links GL
+# and never OSMesa, does not pull it from the archive in a unity build.
+set_source_files_properties(studio/studio_headless.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(latentwalk_studio_core PUBLIC latentwalk_app_common latentwalk_widgets latentwalk_render latentwalk_planner CLI11::CLI11
   PRIVATE latentwalk_studio_script latentwalk_warnings)
 target_sources(latentwalk PRIVATE cli/cmd_studio.cpp $<TARGET_OBJECTS:latentwalk_imgui_gl3>)

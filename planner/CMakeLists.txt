@@ -48,6 +48,12 @@ add_library(latentwalk_planner STATIC
 # Position-independent so that the Python module (app/python/, a shared object) can link it;
 # no semantic interposition, so calls inside the library inline as they would in an executable.
 set_target_properties(latentwalk_planner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Never in unity batches in the reference build: with functions of other files inlined, GCC
+# contracts other products and sums into FMAs, the rounding moves and the Release digests of
+# whole outputs (the default walk's trajectory.csv) with it. The sanitizer build checks no digest.
+if(NOT LATENTWALK_SANITIZE)
+  set_target_properties(latentwalk_planner PROPERTIES UNITY_BUILD OFF)
+endif()
 target_compile_options(latentwalk_planner PRIVATE -fno-semantic-interposition)
 set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics)
 foreach(room ${LATENTWALK_PLANNER_ROOMS})

@@ -71,12 +71,13 @@ add_test(NAME StudioTestWalk COMMAND latentwalk walk --out ${CMAKE_BINARY_DIR}/t
 set_tests_properties(StudioTestWalk PROPERTIES FIXTURES_SETUP studio_walk)
 # No walk is loaded (a missing --walk file) unless a script needs one: the pictures do not
 # depend on what out/ holds.
-# plan_walk plans one window: three took six minutes under the sanitizers.
+# plan_walk plans one window of 20 iterations: three windows of 200 took six minutes under the
+# sanitizers.
 foreach(script start dragged recovered stance_goal plan_walk)
   add_test(NAME StudioScreenshot.${script}
     COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/${script}.txt
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots
-            --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --plan-windows 1 --out ${CMAKE_BINARY_DIR}/test-studio/${script})
+            --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --plan-windows 1 --plan-iterations 20 --out ${CMAKE_BINARY_DIR}/test-studio/${script})
   set_tests_properties(StudioScreenshot.${script} PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 600)
 endforeach()
 # The layout at the smallest and the largest window the studio supports, with the walk loaded

@@ -32,6 +32,7 @@ struct ReproduceOptions {
   int episodes = 1000;
   int epochs = 25;
   int walk_windows = 3;
+  int walk_iterations = WalkOptions{}.iterations;
   int threads = 2;
   bool tradeoff = true;
 };
@@ -95,8 +96,9 @@ void runReproduce(const ReproduceOptions& o) {
   const auto start = Clock::now();
   LoadedRobot robot = loadRobot(o.robot);
   ensureDirectory(o.out);
-  std::printf("Reproducing on %s: %d samples, %d seeds x (%d epochs, %d episodes, a %d-window walk in Bullet), %d threads -> %s\n",
-              robot.config.display_name.c_str(), o.samples, o.seeds, o.epochs, o.episodes, o.walk_windows, o.threads, o.out.c_str());
+  std::printf("Reproducing on %s: %d samples, %d seeds x (%d epochs, %d episodes, a %d-window walk of %d iterations per window in Bullet), %d threads -> %s\n",
+              robot.config.display_name.c_str(), o.samples, o.seeds, o.epochs, o.episodes, o.walk_windows, o.walk_iterations, o.threads,
+              o.out.c_str());
   std::fflush(stdout);
 
   // 1. The dataset (seed 1, as `latentwalk generate`).
@@ -170,6 +172,7 @@ void runReproduce(const ReproduceOptions& o) {
     const auto t_walk = Clock::now();
     WalkOptions w;
     w.windows = o.walk_windows;
+    w.iterations = o.walk_iterations;
     w.threads = o.threads;
     w.clearance = -1;
     applyRobotToWalk(w, robot.config);
@@ -277,7 +280,7 @@ void runReproduce(const ReproduceOptions& o) {
                                 {"slip_max_m", summary(walk_series("simulation", "slip_max_m"))},
                                 {"contact_breaks", summary(walk_series("simulation", "contact_breaks"))},
                                 {"attitude_error_max_rad", summary(walk_series("simulation", "attitude_error_max_rad"))}};
-  md << "\n## The walk (" << o.walk_windows << " windows) and its Bullet check, per seed\n\n| figure | mean ± sd (per seed) |\n|---|---|\n"
+  md << "\n## The walk (" << o.walk_windows << " windows, " << o.walk_iterations << " iterations each) and its Bullet check, per seed\n\n| figure | mean ± sd (per seed) |\n|---|---|\n"
      << "| stances visited in order (fraction of seeds) | " << cell(in_order, 1, "%.2f") << " |\n"
      << "| planned distance (mm) | " << cell(walk_series("walk", "distance_m"), 1e3, "%.0f") << " |\n"
      << "| LP-stable ticks (%) | " << cell(walk_series("walk", "stable_fraction_lp"), 100) << " |\n"
@@ -325,6 +328,7 @@ void addReproduceCommand(CLI::App& app) {
   cmd->add_option("--episodes", o->episodes, "Unstable test configurations per model")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--epochs", o->epochs, "Training epochs per model")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--windows", o->walk_windows, "Walk windows per model")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--iterations", o->walk_iterations, "Walk optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--threads", o->threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_flag("!--no-tradeoff", o->tradeoff, "Skip the stop-threshold sweep on seed 1");
   o->robot.addFlags(*cmd);

@@ -14,6 +14,8 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_option("--frames", o.frames, "Stop after N frames (0: until closed or the script ends)")->check(CLI::Range(0, 100000000));
   cmd.add_option("--plan-windows", o.plan_windows, "Windows of a walk planned in the studio (W, Plan walk), until the panel changes it")
       ->capture_default_str()->check(CLI::Range(1, kStudioMaxPlanWindows));
+  cmd.add_option("--plan-iterations", o.plan_iterations, "Optimiser iterations per window of that walk (default: the walk's own, as `latentwalk walk`)")
+      ->check(CLI::Range(1, 100000));
   cmd.add_flag("--headless", o.headless, "Draw off-screen (OSMesa) even when a display is present");
   cmd.add_flag("--primitives", o.primitives, "Draw the URDF collision primitives instead of the meshes");
   cmd.add_flag("--auto-perturb", o.auto_perturb, "Drag the robot unstable again whenever AM has recovered (AM runs nearly all the time; for measuring fps)");

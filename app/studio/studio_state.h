@@ -48,6 +48,7 @@ struct StudioOptions {
   int width = 1280, height = 720;
   int frames = 0;  // 0: until closed / script end
   int plan_windows = 3;  // the walk W plans, until the panel changes it
+  int plan_iterations = 0;  // optimiser iterations per window of that walk (0: the walk's default)
   bool headless = false;
   bool primitives = false;
   bool auto_perturb = false;  // drag the robot unstable whenever AM is done, for measuring fps with AM live

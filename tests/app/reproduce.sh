@@ -1,6 +1,6 @@
 #!/bin/bash
 # `latentwalk reproduce` on a small run (issue "Research-grade evaluation"): 2 seeds of a
-# 4,000-sample dataset, 1 epoch, 20 episodes, one-window walks (small enough for the sanitizer
+# 4,000-sample dataset, 1 epoch, 20 episodes, one-window walks of 20 iterations (small enough for the sanitizer
 # build: 40 episodes and 3 windows took 5.5 minutes there); then results_seeds.json and report.md checked:
 # every method with mean, sd and per-seed values that agree with the per-seed results.json,
 # the figures the report embeds exist, the speed-limited baselines feasible by construction.
@@ -8,7 +8,7 @@
 set -euo pipefail
 lw=$1 out=$2
 rm -rf "$out"
-"$lw" reproduce --seeds 2 --samples 4000 --episodes 20 --epochs 1 --windows 1 --out "$out" > "$out.log" 2>&1 || { tail -5 "$out.log"; exit 1; }
+"$lw" reproduce --seeds 2 --samples 4000 --episodes 20 --epochs 1 --windows 1 --iterations 20 --out "$out" > "$out.log" 2>&1 || { tail -5 "$out.log"; exit 1; }
 /usr/bin/python3 - "$out" <<'PY'
 import json, math, os, re, sys
 out = sys.argv[1]

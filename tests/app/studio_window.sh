@@ -29,8 +29,9 @@ is() { [ "$(field "$1")" = "$2" ]; }
 later_than() { [ "$(frame)" -gt "$1" ] 2>/dev/null; }
 tap() { xdotool key --delay 0 "$1"; }
 
-# One window for W's walk: the sanitizer build plans 3 windows in minutes.
-"$studio" --data "$data" --walk "$walk" --out "$out" --state-log "$log" --width 1280 --height 720 --plan-windows 1 > "$out/stdout.txt" 2>&1 &
+# One window of 20 iterations for W's walk: under the sanitizers, with other tests beside it,
+# one window of 200 took over 5 minutes (CI).
+"$studio" --data "$data" --walk "$walk" --out "$out" --state-log "$log" --width 1280 --height 720 --plan-windows 1 --plan-iterations 20 > "$out/stdout.txt" 2>&1 &
 pid=$!
 wait_for "the window draws frames" 180 bash -c "[ -s '$log' ] && [ \$(tail -n1 '$log' | sed -n 's/.*\"frame\":\([0-9]*\).*/\1/p') -gt 20 ]"
 read -r bx by < <(last | sed -n 's/.*"base_px":\[\([-0-9.]*\),\([-0-9.]*\)\].*/\1 \2/p')

@@ -10,15 +10,15 @@
 
 namespace lw {
 namespace {
-constexpr int kEpisodes = 30;
-constexpr int kTicks = 40;
+constexpr int kRejectionEpisodes = 30;
+constexpr int kRejectionTicks = 40;
 
 DisturbanceOptions smallOptions() {
   DisturbanceOptions o;
-  o.episodes = kEpisodes;
+  o.episodes = kRejectionEpisodes;
   o.seed = 7;
-  o.am.ticks = kTicks;
-  o.input_am.ticks = kTicks;
+  o.am.ticks = kRejectionTicks;
+  o.input_am.ticks = kRejectionTicks;
   o.kpca_landmarks = 200;
   return o;
 }
@@ -61,7 +61,7 @@ TEST(DisturbanceRejection, ResultsHaveTheRightShape) {
   const nlohmann::json j = disturbanceResults(report(), test::robotConfig());
   for (const char* method : {"latent_am", "input_am", "stance_prototype"}) {
     SCOPED_TRACE(method);
-    EXPECT_EQ(j[method]["episodes"].get<int>(), kEpisodes);
+    EXPECT_EQ(j[method]["episodes"].get<int>(), kRejectionEpisodes);
     ASSERT_EQ(j[method]["success_by_margin"].size(), kSuccessMargins.size());
     auto check = [](const nlohmann::json& w) {
       const double p = w["p"].get<double>(), lo = w["lo"].get<double>(), hi = w["hi"].get<double>();
@@ -73,7 +73,7 @@ TEST(DisturbanceRejection, ResultsHaveTheRightShape) {
       EXPECT_LT(hi - lo, 0.5);  // 30 episodes: the 95 % interval is narrower than that
       EXPECT_GE(lo, 0.0);
       EXPECT_LE(hi, 1.0);
-      EXPECT_EQ(w["n"].get<int>(), kEpisodes);
+      EXPECT_EQ(w["n"].get<int>(), kRejectionEpisodes);
     };
     double previous = 2.0;
     for (const char* m : kSuccessMarginNames) {
@@ -90,14 +90,14 @@ TEST(DisturbanceRejection, ResultsHaveTheRightShape) {
       check(j[method][key]);
     }
   }
-  EXPECT_EQ(report().episode_rows.size(), std::size_t(kEpisodes));
+  EXPECT_EQ(report().episode_rows.size(), std::size_t(kRejectionEpisodes));
   for (int row : report().episode_rows) {
     EXPECT_TRUE(test::smallDataset().isTest(row)) << row;
     EXPECT_FALSE(test::smallDataset().stable(row)) << row;
   }
-  EXPECT_EQ(report().latent_am.trajectories.size(), std::size_t(kEpisodes));
+  EXPECT_EQ(report().latent_am.trajectories.size(), std::size_t(kRejectionEpisodes));
   for (std::size_t e = 0; e < report().latent_am.trajectories.size(); ++e) {
-    ASSERT_EQ(report().latent_am.trajectories[e].size(), std::size_t(kTicks + 1));
+    ASSERT_EQ(report().latent_am.trajectories[e].size(), std::size_t(kRejectionTicks + 1));
     EXPECT_EQ(report().latent_am.trajectories[e][0], test::smallDataset().features(report().episode_rows[e]));
   }
   EXPECT_EQ(j["kernel_pca"]["landmarks"].get<int>(), 200);
@@ -118,7 +118,7 @@ TEST(DisturbanceRejection, MoreEpisodesThanUnstableRowsThrows) {
 
 TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
   nlohmann::json j = disturbanceResults(report(), test::robotConfig());
-  j["steps"] = kTicks;  // as app/cmd_evaluate.cpp adds before writing table1.md
+  j["steps"] = kRejectionTicks;  // as app/cmd_evaluate.cpp adds before writing table1.md
   const std::string table = tableOneMarkdown(j);
   EXPECT_NE(table.find("| margin % | latent-AM | input-AM | stance prototype (one-tick jump) | stance prototype at the speed limit | "
                        "nearest stable pose at the speed limit | input-AM on q (poses) | latent-AM (paper, ANYmal B) | "
@@ -133,7 +133,7 @@ TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
   // The paper's figures appear in the rows (94.6 at margin 0, 52.0 for input-AM at 31).
   EXPECT_NE(table.find("| 94.6 | 62.6 |"), std::string::npos);
   EXPECT_NE(table.find("| 92.6 | 52.0 |"), std::string::npos);
-  EXPECT_NE(table.find(std::to_string(kEpisodes) + " unstable test configurations, 40 ticks"), std::string::npos);
+  EXPECT_NE(table.find(std::to_string(kRejectionEpisodes) + " unstable test configurations, 40 ticks"), std::string::npos);
 }
 
 // Regression: disturbanceResults() once left out the number of ticks that tableOneMarkdown()

@@ -11,7 +11,7 @@
 
 namespace lw {
 namespace {
-FeatureVector nominalFeatures() {
+FeatureVector walkNominalFeatures() {
   SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
   SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
   return features(*nominalSnapshot(ctx));
@@ -22,7 +22,7 @@ FeatureVector nominalFeatures() {
 void expectWindowGradientMatches(const WalkOptions& o, std::uint64_t seed) {
   const TrainedModel& model = test::smallModel();
   Rng rng(seed);
-  const FeatureVector start = nominalFeatures();
+  const FeatureVector start = walkNominalFeatures();
   nn::Matrix<float> z = encodeMean(model.latent, nn::Matrix<float>(model.standardizer.apply(start).cast<float>())).replicate(1, o.ticks_per_window);
   for (int c = 0; c < z.cols(); ++c)
     for (int r = 0; r < z.rows(); ++r) z(r, c) += float(0.1 * rng.normal());
@@ -73,7 +73,7 @@ TEST(Walk, WindowLossIsTheSameOnOneAndTwoThreadsAndWithAReusedWorkspace) {
   // depend on the split, nor on buffers a workspace kept from an earlier call.
   WalkOptions o;
   o.ticks_per_window = 80;
-  const FeatureVector start = nominalFeatures();
+  const FeatureVector start = walkNominalFeatures();
   const TrainedModel& model = test::smallModel();
   Rng rng(11);
   nn::Matrix<float> z = encodeMean(model.latent, nn::Matrix<float>(model.standardizer.apply(start).cast<float>())).replicate(1, 80);
@@ -101,7 +101,7 @@ TEST(Walk, SamePlanTwice) {
   o.windows = 1;
   o.ticks_per_window = 40;
   o.iterations = 5;
-  const FeatureVector start = nominalFeatures();
+  const FeatureVector start = walkNominalFeatures();
   const WalkPlan a = planWalk(test::smallModel(), test::robotModel(), start, o);
   const WalkPlan b = planWalk(test::smallModel(), test::robotModel(), start, o);
   ASSERT_EQ(a.ticks.size(), 40u);
@@ -113,7 +113,7 @@ TEST(Walk, SamePlanTwice) {
 TEST(Walk, JudgeSeesALiftedFootAndKeepsTheBaseStill) {
   // The nominal pose, then LF lifted by 60 mm (IK), then put down again: stances 0 3 4.
   const RobotModel& m = test::robotModel();
-  FeatureVector x = nominalFeatures();
+  FeatureVector x = walkNominalFeatures();
   std::vector<FeatureVector> states(30, x);
   for (int t = 10; t < 20; ++t) {
     FootPositions feet;
@@ -136,7 +136,7 @@ TEST(Walk, JudgeMeasuresAStepForward) {
   // LF lifted by 60 mm, moved 50 mm forward in the air and put down: a 50 mm step, no travel yet
   // (three feet still hold the base where it was).
   const RobotModel& m = test::robotModel();
-  const FeatureVector x = nominalFeatures();
+  const FeatureVector x = walkNominalFeatures();
   std::vector<FeatureVector> states(30, x);
   FootPositions feet;
   forwardKinematics(m, x.head<kJoints>(), feet);

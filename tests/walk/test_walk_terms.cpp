@@ -15,11 +15,11 @@
 
 namespace lw {
 namespace {
-constexpr int kTicks = 80;  // four transitions of 20 ticks
+constexpr int kTermTicks = 80;  // four transitions of 20 ticks
 
 WalkOptions termOptions() {
   WalkOptions o;
-  o.ticks_per_window = kTicks;
+  o.ticks_per_window = kTermTicks;
   o.contact_ramp_ticks = 5;
   o.clearance = 0.2;  // above what the decoded-like motion reaches, so the clearance hinge is active
   return o;
@@ -34,15 +34,15 @@ WalkWindowInputs randomInputs(std::uint64_t seed, bool last_window = false) {
   JointVector amplitude, phase, frequency;
   for (int j = 0; j < kJoints; ++j) amplitude[j] = 0.1 * rng.normal(), phase[j] = 6.28 * rng.uniform01(), frequency[j] = 1 + 3 * rng.uniform01();
   WalkWindowInputs in;
-  in.schedule = WalkSchedule{kTicks, 2, last_window};
+  in.schedule = WalkSchedule{kTermTicks, 2, last_window};
   auto qOf = [&](int t) {
     JointVector q = q0;
-    for (int j = 0; j < kJoints; ++j) q[j] += amplitude[j] * std::sin(frequency[j] * 6.28 * t / kTicks + phase[j]);
+    for (int j = 0; j < kJoints; ++j) q[j] += amplitude[j] * std::sin(frequency[j] * 6.28 * t / kTermTicks + phase[j]);
     return q;
   };
   in.q_before_1 = qOf(-1);
   in.q_before_2 = qOf(-2);
-  for (int t = 0; t < kTicks; ++t) {
+  for (int t = 0; t < kTermTicks; ++t) {
     in.q.push_back(qOf(t));
     in.up.push_back(Eigen::Vector3d(0.05 * std::sin(0.1 * t), 0.03, 1.0).normalized());
     in.stability_logit.push_back(rng.normal());
@@ -86,7 +86,7 @@ void expectTermGradientMatches(const WalkTerm& term, std::uint64_t seed, const s
     WalkWindowInputs up = in, down = in;
     double analytic = 0;
     const double h = 1e-6;
-    for (int t = 0; t < kTicks; ++t) {
+    for (int t = 0; t < kTermTicks; ++t) {
       const std::size_t i = std::size_t(t);
       if (!frozen.count(t)) {
         JointVector d;
