@@ -81,6 +81,8 @@ void addSimulateCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--base-smoothing", o->sim.stance.base_smoothing_ticks, "stance tracking: ticks either side of the plan's base average")
       ->capture_default_str()->check(CLI::Range(0, 400));
+  cmd->add_option("--attitude-smoothing", o->sim.stance.attitude_smoothing_ticks, "stance tracking: ticks either side of the plan's base attitude average")
+      ->capture_default_str()->check(CLI::Range(0, 400));
   cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")
       ->capture_default_str()->check(CLI::Range(1, 400));
   cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();

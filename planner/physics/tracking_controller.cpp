@@ -85,7 +85,7 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
                                        const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward)
     : model_(model), config_(config), plan_(plan), mode_(mode), gains_(gains), joint_pd_(joint_pd), gravity_feedforward_(gravity_feedforward) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
-  if (gains.base_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0)
+  if (gains.base_smoothing_ticks < 0 || gains.attitude_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0)
     throw std::invalid_argument("stance tracking: smoothing and lift search must be >= 0 ticks, the load ramp >= 1");
   // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
   // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
@@ -157,19 +157,19 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     Eigen::Vector4d orientation = Eigen::Vector4d::Zero();
     const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
-    int count = 0;
     // Symmetric windows, narrowing at the ends: the first and last poses stay the plan's.
     const int half = std::min({gains.base_smoothing_ticks, k, n - 1 - k});
-    for (int t = k - half; t <= k + half; ++t, ++count) {
-      const Snapshot& s = plan.ticks[std::size_t(t)].state;
-      position += s.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]);
-      Eigen::Quaterniond q = s.base_orientation_in_world.normalized();
+    for (int t = k - half; t <= k + half; ++t)
+      position += plan.ticks[std::size_t(t)].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]);
+    const int attitude_half = std::min({gains.attitude_smoothing_ticks, k, n - 1 - k});
+    for (int t = k - attitude_half; t <= k + attitude_half; ++t) {
+      Eigen::Quaterniond q = plan.ticks[std::size_t(t)].state.base_orientation_in_world.normalized();
       if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
       orientation += q.coeffs();
     }
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.translation() = position / count;
-    pose.linear() = Eigen::Quaterniond(orientation / count).normalized().toRotationMatrix();
+    pose.translation() = position / (2 * half + 1);
+    pose.linear() = Eigen::Quaterniond(orientation / (2 * attitude_half + 1)).normalized().toRotationMatrix();
     smoothed_base_[std::size_t(k)] = pose;
   }
 }

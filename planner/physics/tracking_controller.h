@@ -31,6 +31,8 @@ struct StanceTrackingGains {
   // The plan's base (a rigid fit to the feet in contact) jumps where the fitted set of feet
   // changes; the reference is its centred moving average over this many ticks either side.
   int base_smoothing_ticks = 40;
+  // Its attitude: the same average over this many ticks either side.
+  int attitude_smoothing_ticks = 40;
   bool attitude_from_gravity = false;  // measured: 0.046 rad off the plan against 0.028 with the rigid fit
   double force_regularisation = 1e-3;  // relative weight of small corrections in the distribution
   // A standing foot's share of the load ramps from 0 after touch-down and down to 0 before
@@ -62,6 +64,9 @@ class TrackingController {
   bool planStanding(int k, int leg) const { return standing_[std::size_t(k)][std::size_t(leg)]; }
   // The plan's base pose at tick k in the engine's world (offset to the engine's start).
   Eigen::Isometry3d planBase(int k) const;
+  // The smoothed plan base that the stance reference follows at tick k (the plan's world, its
+  // height over the plan's own ground).
+  const Eigen::Isometry3d& smoothedPlanBase(int k) const { return smoothed_base_[std::size_t(k)]; }
 
  private:
   JointVector referenceAt(int k);

@@ -155,6 +155,39 @@ TEST_P(Engines, HeldTrajectoryIsTrackedWithoutFalling) {
   }
 }
 
+// The reference's attitude is averaged over its own window, the position over the base's: a
+// step in the plan's pitch is followed sharply with a short attitude window while the position
+// average stays what it was.
+TEST(PhysicsSimulation, AttitudeHasItsOwnSmoothingWindow) {
+  Trajectory plan = heldPose(nominal(), 201, 200.0);
+  for (int k = 0; k <= 200; ++k) {
+    Snapshot& s = plan.ticks[std::size_t(k)].state;
+    s.base_orientation_in_world = Eigen::Quaterniond::Identity();
+    if (k < 100) continue;
+    s.base_orientation_in_world = Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY()));
+    s.base_position_in_world.x() += 0.01;
+  }
+  const auto pitchAt = [](const TrackingController& c, int k) {
+    const Eigen::Matrix3d r = c.smoothedPlanBase(k).linear();
+    return std::asin(-r(2, 0));
+  };
+  StanceTrackingGains sharp;
+  sharp.attitude_smoothing_ticks = 0;
+  StanceTrackingGains soft;
+  soft.attitude_smoothing_ticks = 10;
+  const TrackingController a(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, sharp);
+  const TrackingController b(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, soft);
+  const double pitch0 = 0;
+  EXPECT_NEAR(pitchAt(a, 99) - pitch0, 0.0, 1e-9);
+  EXPECT_NEAR(pitchAt(a, 100) - pitch0, 0.02, 1e-9);
+  EXPECT_NEAR(pitchAt(b, 100) - pitch0, 0.02 * 11 / 21, 1e-4);  // 11 of the 21 ticks pitched
+  EXPECT_NEAR(pitchAt(b, 89) - pitch0, 0.0, 1e-9);
+  EXPECT_NEAR(pitchAt(b, 111) - pitch0, 0.02, 1e-9);
+  for (int k : {60, 100, 140})  // the position window (40 ticks) is the same in both
+    EXPECT_NEAR((a.smoothedPlanBase(k).translation() - b.smoothedPlanBase(k).translation()).norm(), 0.0, 1e-12) << k;
+  EXPECT_NEAR(a.smoothedPlanBase(100).translation().x() - a.smoothedPlanBase(50).translation().x(), 0.01 * 41 / 81, 1e-9);
+}
+
 INSTANTIATE_TEST_SUITE_P(PhysicsSimulation, Engines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco),
                          engineParamName);
 
