@@ -67,21 +67,18 @@ nlohmann::json summary(const std::vector<double>& v) {
   return {{"mean", m.mean}, {"sd", m.sd}, {"per_seed", v}};
 }
 
-// "97.3 +- 1.2 (96.0, 98.1, ...)" in percent, or in the unit given.
+// "97.3 +- 1.2 (96.0, 98.1, ...)" in percent, or in the unit given; a figure a seed does not
+// have (no episode ended stable, say) reads "n/a", and is left out of the mean and sd.
 std::string cell(const std::vector<double>& v, double scale, const char* format = "%.1f") {
+  const auto text = [&](double x) {
+    if (!std::isfinite(x)) return std::string("n/a");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, scale * x);
+    return std::string(buf);
+  };
   const MeanSd m = meanSd(v);
-  char buf[64];
-  std::string s;
-  std::snprintf(buf, sizeof buf, format, scale * m.mean);
-  s += buf;
-  s += " ± ";
-  std::snprintf(buf, sizeof buf, format, scale * m.sd);
-  s += buf;
-  s += " (";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    std::snprintf(buf, sizeof buf, format, scale * v[i]);
-    s += (i ? ", " : "") + std::string(buf);
-  }
+  std::string s = text(m.mean) + " ± " + text(m.sd) + " (";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + text(v[i]);
   return s + ")";
 }
 

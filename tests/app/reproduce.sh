@@ -31,6 +31,7 @@ for m in ["stance_prototype_limited", "nearest_stable"]:
 assert s["stance_prototype"]["dyn_feasible_12"]["mean"] < 0.5
 assert "tradeoff" in per_seed[0] and len(per_seed[0]["tradeoff"]["latent_am"]) == 5
 report = open(os.path.join(out, "report.md")).read()
+assert not re.search(r"\b(nan|inf)\b", report, re.I), "a figure a seed lacks must read n/a, not nan"
 figures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report)
 assert "fig7_tradeoff.png" in figures, figures
 for f in figures:
