@@ -209,7 +209,7 @@ void walkSection(StudioState& s, float w) {
   const bool busy = bool(s.job);
   ImGui::BeginDisabled(busy);
   ImGui::SetNextItemWidth(std::min(150.0f, w * 0.35f));
-  ImGui::SliderInt("##windows", &s.plan_windows, 1, kStudioMaxPlanWindows, "%d windows");
+  ImGui::SliderInt("##windows", &s.plan_windows, 1, kStudioMaxPlanWindows, s.plan_windows == 1 ? "%d window" : "%d windows");
   tooltip("Windows of the walk to plan: 400 ticks (2 s, two steps) each");
   ImGui::SameLine();
   if (ImGui::Button("Plan walk")) startWalkPlanning(s);
