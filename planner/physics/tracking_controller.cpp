@@ -143,12 +143,16 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
       if (standing_[std::size_t(k)][std::size_t(leg)]) sum += (base * Eigen::Vector3d(feet.col(leg))).z(), ++count;
     ground[std::size_t(k)] = count > 0 ? sum / count - model.foot_radius : (k > 0 ? ground[std::size_t(k - 1)] : 0.0);
   }
+  // Symmetric windows that hold the first and last poses beyond the ends. (Windows narrowing to
+  // the ends, which kept the first and last poses the plan's, had the last ticks follow the raw
+  // plan's surges: the 10-window walk's largest slide, 18.5 mm, came in its last 25 ticks.)
+  const auto tickAt = [&](int t) { return std::size_t(std::clamp(t, 0, n - 1)); };
   {
     const std::vector<double> raw = ground;
     for (int k = 0; k < n; ++k) {
-      const int half = std::min({gains.base_smoothing_ticks, k, n - 1 - k});
+      const int half = gains.base_smoothing_ticks;
       double sum = 0;
-      for (int t = k - half; t <= k + half; ++t) sum += raw[std::size_t(t)];
+      for (int t = k - half; t <= k + half; ++t) sum += raw[tickAt(t)];
       ground[std::size_t(k)] = sum / (2 * half + 1);
     }
   }
@@ -157,13 +161,12 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     Eigen::Vector4d orientation = Eigen::Vector4d::Zero();
     const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
-    // Symmetric windows, narrowing at the ends: the first and last poses stay the plan's.
-    const int half = std::min({gains.base_smoothing_ticks, k, n - 1 - k});
+    const int half = gains.base_smoothing_ticks;
     for (int t = k - half; t <= k + half; ++t)
-      position += plan.ticks[std::size_t(t)].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]);
-    const int attitude_half = std::min({gains.attitude_smoothing_ticks, k, n - 1 - k});
+      position += plan.ticks[tickAt(t)].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]);
+    const int attitude_half = gains.attitude_smoothing_ticks;
     for (int t = k - attitude_half; t <= k + attitude_half; ++t) {
-      Eigen::Quaterniond q = plan.ticks[std::size_t(t)].state.base_orientation_in_world.normalized();
+      Eigen::Quaterniond q = plan.ticks[tickAt(t)].state.base_orientation_in_world.normalized();
       if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
       orientation += q.coeffs();
     }

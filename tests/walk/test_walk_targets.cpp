@@ -79,8 +79,9 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
 
   // Physics (the Physics issue): the stance-aware controller in both engines. Targets met
   // today: no fall, slip per stance phase (median <= 3 mm, max <= 15 mm), distance within 10 %,
-  // heading and sideways drift; the attitude (0.024 rad) and contact breaks (4-11) are short of
-  // the issue's 0.02 rad and 0, and are held where they stand (docs/experiments.md).
+  // heading and sideways drift; the attitude (0.024 rad) and contact breaks (4 in Bullet, 7 in
+  // MuJoCo) are short of the issue's 0.02 rad and 0, and are held where they stand
+  // (docs/experiments.md).
   const Trajectory trajectory = walkTrajectory(robot, config, plan, g, o.tick_hz);
   for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
     SimulationOptions options;
@@ -95,7 +96,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_LE(std::abs(sim.heading_change_rad), 0.05) << name;
     EXPECT_LE(std::abs(sim.lateral_drift_m), 0.05) << name;
     EXPECT_LE(sim.attitude_error_max_rad, 0.03) << name;
-    EXPECT_LE(sim.contact_breaks, 15) << name;
+    EXPECT_LE(sim.contact_breaks, 10) << name;
     EXPECT_GE(sim.stance_phases.size(), 12u) << name << ": every foot stands at least three times";
     // The earlier joint-only tracking on the same plan, for the difference.
     options.tracking = TrackingMode::JointPd;
