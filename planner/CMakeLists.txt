@@ -53,9 +53,10 @@ set_target_properties(latentwalk_planner PROPERTIES POSITION_INDEPENDENT_CODE ON
 # whole outputs (the default walk's trajectory.csv) with it. The sanitizer build checks no digest.
 if(NOT LATENTWALK_SANITIZE)
   set_target_properties(latentwalk_planner PROPERTIES UNITY_BUILD OFF)
-else()
+elseif(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
   # .ci/run builds the sanitizer build at -O1 for compile time; the planner, where the tests
-  # spend their time, stays at -O2 (Eigen's expressions are slow without inlining).
+  # spend their time, stays at -O2 (Eigen's expressions are slow without inlining). A Debug
+  # sanitizer build stays unoptimised throughout.
   target_compile_options(latentwalk_planner PRIVATE -O2)
 endif()
 target_compile_options(latentwalk_planner PRIVATE -fno-semantic-interposition)

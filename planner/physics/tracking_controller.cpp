@@ -143,36 +143,35 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
       if (standing_[std::size_t(k)][std::size_t(leg)]) sum += (base * Eigen::Vector3d(feet.col(leg))).z(), ++count;
     ground[std::size_t(k)] = count > 0 ? sum / count - model.foot_radius : (k > 0 ? ground[std::size_t(k - 1)] : 0.0);
   }
-  // Symmetric windows that hold the first and last poses beyond the ends. (Windows narrowing to
-  // the ends, which kept the first and last poses the plan's, had the last ticks follow the raw
-  // plan's surges: the 10-window walk's largest slide, 18.5 mm, came in its last 25 ticks.)
-  const auto tickAt = [&](int t) { return std::size_t(std::clamp(t, 0, n - 1)); };
+  // Centred averages over tick windows that hold the first and last poses beyond the ends.
+  // (Windows narrowing to the ends, which kept the first and last poses the plan's, had the last
+  // ticks follow the raw plan's surges: the 10-window walk's largest slide, 18.5 mm, came in its
+  // last 25 ticks.)
+  const auto centredMean = [n](int k, int half, auto&& value) {
+    decltype(value(std::size_t(0))) sum = value(std::size_t(std::clamp(k - half, 0, n - 1)));
+    for (int t = k - half + 1; t <= k + half; ++t) sum += value(std::size_t(std::clamp(t, 0, n - 1)));
+    return sum;
+  };
   {
     const std::vector<double> raw = ground;
-    for (int k = 0; k < n; ++k) {
-      const int half = gains.base_smoothing_ticks;
-      double sum = 0;
-      for (int t = k - half; t <= k + half; ++t) sum += raw[tickAt(t)];
-      ground[std::size_t(k)] = sum / (2 * half + 1);
-    }
+    for (int k = 0; k < n; ++k)
+      ground[std::size_t(k)] = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) { return raw[t]; }) /
+                               (2 * gains.base_smoothing_ticks + 1);
   }
   smoothed_base_.resize(std::size_t(n));
   for (int k = 0; k < n; ++k) {
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();
-    Eigen::Vector4d orientation = Eigen::Vector4d::Zero();
     const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
-    const int half = gains.base_smoothing_ticks;
-    for (int t = k - half; t <= k + half; ++t)
-      position += plan.ticks[tickAt(t)].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]);
-    const int attitude_half = gains.attitude_smoothing_ticks;
-    for (int t = k - attitude_half; t <= k + attitude_half; ++t) {
-      Eigen::Quaterniond q = plan.ticks[tickAt(t)].state.base_orientation_in_world.normalized();
+    const Eigen::Vector3d position = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) {
+      return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]));
+    });
+    const Eigen::Vector4d orientation = centredMean(k, gains.attitude_smoothing_ticks, [&](std::size_t t) {
+      Eigen::Quaterniond q = plan.ticks[t].state.base_orientation_in_world.normalized();
       if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
-      orientation += q.coeffs();
-    }
+      return Eigen::Vector4d(q.coeffs());
+    });
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.translation() = position / (2 * half + 1);
-    pose.linear() = Eigen::Quaterniond(orientation / (2 * attitude_half + 1)).normalized().toRotationMatrix();
+    pose.translation() = position / (2 * gains.base_smoothing_ticks + 1);
+    pose.linear() = Eigen::Quaterniond(orientation / (2 * gains.attitude_smoothing_ticks + 1)).normalized().toRotationMatrix();
     smoothed_base_[std::size_t(k)] = pose;
   }
 }

@@ -177,12 +177,11 @@ TEST(PhysicsSimulation, AttitudeHasItsOwnSmoothingWindow) {
   soft.attitude_smoothing_ticks = 10;
   const TrackingController a(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, sharp);
   const TrackingController b(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, soft);
-  const double pitch0 = 0;
-  EXPECT_NEAR(pitchAt(a, 99) - pitch0, 0.0, 1e-9);
-  EXPECT_NEAR(pitchAt(a, 100) - pitch0, 0.02, 1e-9);
-  EXPECT_NEAR(pitchAt(b, 100) - pitch0, 0.02 * 11 / 21, 1e-4);  // 11 of the 21 ticks pitched
-  EXPECT_NEAR(pitchAt(b, 89) - pitch0, 0.0, 1e-9);
-  EXPECT_NEAR(pitchAt(b, 111) - pitch0, 0.02, 1e-9);
+  EXPECT_NEAR(pitchAt(a, 99), 0.0, 1e-9);
+  EXPECT_NEAR(pitchAt(a, 100), 0.02, 1e-9);
+  EXPECT_NEAR(pitchAt(b, 100), 0.02 * 11 / 21, 1e-4);  // 11 of the 21 ticks pitched
+  EXPECT_NEAR(pitchAt(b, 89), 0.0, 1e-9);
+  EXPECT_NEAR(pitchAt(b, 111), 0.02, 1e-9);
   for (int k : {60, 100, 140})  // the position window (40 ticks) is the same in both
     EXPECT_NEAR((a.smoothedPlanBase(k).translation() - b.smoothedPlanBase(k).translation()).norm(), 0.0, 1e-12) << k;
   EXPECT_NEAR(a.smoothedPlanBase(100).translation().x() - a.smoothedPlanBase(50).translation().x(), 0.01 * 41 / 81, 1e-9);
