@@ -172,6 +172,7 @@ void runReproduce(const ReproduceOptions& o) {
     w.iterations = o.walk_iterations;
     w.threads = o.threads;
     w.clearance = -1;
+    w.support_weight = -1;
     applyRobotToWalk(w, robot.config);
     const PlannedWalk walk = planRobotWalk(robot, model, w, dir + "/model.lwmodel");
     ensureDirectory(dir + "/walk");

@@ -85,6 +85,9 @@ void addSimulateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 400));
   cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")
       ->capture_default_str()->check(CLI::Range(1, 400));
+  cmd->add_option("--min-normal-load", o->sim.stance.min_normal_load,
+                  "stance tracking: least normal force the force distribution leaves a fully loaded standing foot, as a share of the robot's weight")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.25));
   cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);

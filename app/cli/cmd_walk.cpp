@@ -76,13 +76,22 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
   addWeight("--sway-weight", o->walk.sway_weight, "Weight on the base's acceleration over the ground");
   addWeight("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid");
+  o->walk.support_weight = -1;  // from the robot config unless given
+  cmd->add_option("--support-weight", o->walk.support_weight,
+                  "Weight on the centre of mass inside the three standing feet while the fourth swings or shifts its load "
+                  "(default: the robot config's walk_support_weight; 3e4, Go1 0)")
+      ->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--support-margin", o->walk.support_margin,
+                  "How far inside the standing feet's triangle the support term wants the centre of mass, m")
+      ->check(CLI::Range(0.0, 0.2))
+      ->capture_default_str();
   o->walk.clearance = -1;  // from the robot config unless given
   cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m (default: half the robot config's highest swing height; ANYmal C 0.06)")
       ->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
-  cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip, clearance, footprint or sway terms)");
+  cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip, clearance, footprint, sway or support terms)");
   o->robot.addFlags(*cmd);
   std::string terms = "\nLoss terms of a window (summed; each --<term>-weight, 0 switches a term off; metrics.json\n"
                       "loss_terms has each term's value per window):\n";

@@ -14,7 +14,8 @@
 namespace lw::app {
 
 // Fills what comes from the robot config: step length, nominal foot x and, where
-// options.clearance < 0, the clearance (half the config's highest swing height). `plain`
+// options.clearance < 0, the clearance (half the config's highest swing height), and where
+// options.support_weight < 0, the config's walk_support_weight. `plain`
 // switches off every term beyond the paper's.
 void applyRobotToWalk(WalkOptions& options, const RobotConfig& config, bool plain = false);
 

@@ -53,6 +53,7 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
   o.iterations = iterations;
   o.threads = threads;
   o.clearance = -1;
+  o.support_weight = -1;
   for (const auto& [key, value] : weights) {
     const std::string name = key.cast<std::string>();
     if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value)) throw py::value_error(name + ": expected a number");
@@ -71,6 +72,7 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
     else if (name == "clearance_weight") o.clearance_weight = w;
     else if (name == "footprint_weight") o.footprint_weight = w;
     else if (name == "sway_weight") o.sway_weight = w;
+    else if (name == "support_weight") o.support_weight = w;
     else throw py::value_error("walk weight '" + name + "' is not settable from Python");
   }
   app::applyRobotToWalk(o, m.robot.config());

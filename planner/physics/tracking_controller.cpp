@@ -289,10 +289,36 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
     share.segment<3>(3 * i).setConstant(w);
     f0.segment<3>(3 * i) = w * (plan_rotation * s.lambda_in_base.col(leg));
   }
-  const Grasp GW = G * share.asDiagonal();
-  const Eigen::Matrix<double, 6, 6> A = GW * G.transpose();
-  const double eps = gains_.force_regularisation * A.trace() / 6.0;
-  const Forces f = f0 + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench - G * f0);
+  // A standing foot whose normal force the solve leaves under its minimum is held at the minimum
+  // and the wrench solved again over the rest (an active set, at most once per foot): clipping
+  // after the solve instead left the wrench short by the difference, and a foot whose share the
+  // centre of mass barely calls for lost contact.
+  const double min_normal_n = gains_.min_normal_load * model_.total_mass * config_.gravity;
+  std::array<bool, kLegs> held{};
+  Forces f(3 * n);
+  for (int pass = 0; pass <= n; ++pass) {
+    Grasp Gf = G;
+    Forces wrench_free = wrench - G * f0, f0_free = f0;
+    Forces fixed = Forces::Zero(3 * n);
+    for (int i = 0; i < n; ++i)
+      if (held[std::size_t(i)]) {
+        // The held foot's normal force is fixed; its tangential force stays free.
+        const double fz_min = min_normal_n * load_share_[std::size_t(k)][std::size_t(standing[std::size_t(i)])];
+        fixed(3 * i + 2) = fz_min - f0(3 * i + 2);
+        Gf.col(3 * i + 2).setZero();
+      }
+    wrench_free -= G * fixed;
+    const Grasp GW = Gf * share.asDiagonal();
+    const Eigen::Matrix<double, 6, 6> A = GW * Gf.transpose();
+    const double eps = gains_.force_regularisation * A.trace() / 6.0;
+    f = f0_free + fixed + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench_free);
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      const double fz_min = min_normal_n * load_share_[std::size_t(k)][std::size_t(standing[std::size_t(i)])];
+      if (!held[std::size_t(i)] && f(3 * i + 2) < fz_min - 1e-9) held[std::size_t(i)] = changed = true;
+    }
+    if (!changed) break;
+  }
 
   // Inside the friction cone, with a minimum load.
   const double mu = gains_.friction_margin * config_.friction_coefficient;
@@ -300,7 +326,7 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   for (int i = 0; i < n; ++i) {
     const int leg = standing[std::size_t(i)];
     Eigen::Vector3d fi = f.segment<3>(3 * i);
-    fi.z() = std::max(fi.z(), gains_.min_normal_force_n * load_share_[std::size_t(k)][std::size_t(leg)]);
+    fi.z() = std::max(fi.z(), min_normal_n * load_share_[std::size_t(k)][std::size_t(leg)]);
     const double tangential = fi.head<2>().norm();
     if (tangential > mu * fi.z()) fi.head<2>() *= mu * fi.z() / tangential;
     forces_in_base.col(leg) = rotation.transpose() * fi;

@@ -32,14 +32,19 @@ struct StanceTrackingGains {
   // changes; the reference is its centred moving average over this many ticks either side.
   int base_smoothing_ticks = 40;
   // Its attitude: the same average over this many ticks either side.
-  int attitude_smoothing_ticks = 40;
+  int attitude_smoothing_ticks = 15;
   bool attitude_from_gravity = false;  // measured: 0.046 rad off the plan against 0.028 with the rigid fit
   double force_regularisation = 1e-3;  // relative weight of small corrections in the distribution
   // A standing foot's share of the load ramps from 0 after touch-down and down to 0 before
   // lift-off over this many ticks, so that no foot lifts loaded or lands with a jolt.
   int load_ramp_ticks = 30;
   double friction_margin = 0.8;        // use this share of the config's friction coefficient
-  double min_normal_force_n = 10;      // a fully loaded standing foot keeps at least this (scaled by its load share)
+  // A fully loaded standing foot keeps at least this share of the robot's weight (scaled by its
+  // load share): the force distribution holds it there and solves the wrench over the others.
+  // ANYmal C: 0.03 is 14.7 N. (10 N clipped after the solve left the wrench short; 0.08 took the
+  // default walk's last break in Bullet away but slid 55 mm late in the 50-window walk:
+  // docs/experiments.md.)
+  double min_normal_load = 0.03;
   // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
   // in which it already rises (above standing_height_m over the others' ground, up to
   // lift_search_ticks before the judge's lift at 20 mm).

@@ -54,4 +54,18 @@ Eigen::Vector3d centerOfMass(const RobotModel& model, const JointVector& q) {
   return centerOfMass(model, poses);
 }
 
+Eigen::Matrix<double, 3, kJoints> centerOfMassJacobian(const RobotModel& model, const BodyPoses& poses_in_base) {
+  Eigen::Matrix<double, 3, kJoints> jacobian;
+  for (int j = 0; j < kJoints; ++j) {
+    const Eigen::Isometry3d& joint_frame = poses_in_base[std::size_t(1 + j)];
+    const Eigen::Vector3d axis = joint_frame.linear() * model.joints[std::size_t(j)].axis;
+    const int last_body_of_leg = 1 + kJointsPerLeg * (j / kJointsPerLeg) + kJointsPerLeg - 1;
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    for (int b = 1 + j; b <= last_body_of_leg; ++b)
+      moment += model.body_mass[std::size_t(b)] * (poses_in_base[std::size_t(b)] * model.body_com[std::size_t(b)] - joint_frame.translation());
+    jacobian.col(j) = axis.cross(moment) / model.total_mass;
+  }
+  return jacobian;
+}
+
 }  // namespace lw

@@ -18,6 +18,9 @@ void bodyPoses(const RobotModel& model, const JointVector& q, BodyPoses& poses_i
 // Whole-body CoM in the base frame from the URDF inertials.
 Eigen::Vector3d centerOfMass(const RobotModel& model, const BodyPoses& poses_in_base);
 Eigen::Vector3d centerOfMass(const RobotModel& model, const JointVector& q);
+// d CoM / d q (3 x 12, base frame) at the body poses of q: each joint moves the bodies below it
+// about its axis, sum over those bodies of m_b / M axis_j x (c_b - o_j).
+Eigen::Matrix<double, 3, kJoints> centerOfMassJacobian(const RobotModel& model, const BodyPoses& poses_in_base);
 // KFE joint origin of a leg in the base frame (for the knee-height check).
 inline Eigen::Vector3d kneePosition(const BodyPoses& poses_in_base, int leg) {
   return poses_in_base[1 + kJointsPerLeg * leg + 2].translation();

@@ -16,4 +16,9 @@ struct RigidFit {
 // three points the rotation is left at identity (translation only).
 RigidFit fitRigidTransform(const FootPositions& from, const FootPositions& to, const ContactSet& use);
 
+// The same with a weight per point (>= 0; 0 leaves a point out): weighted centroids and
+// cross-covariance. Rotation only with three or more points of positive weight. The residual is
+// the weighted RMS. Weights of 0 and 1 give the unweighted fit exactly.
+RigidFit fitRigidTransform(const FootPositions& from, const FootPositions& to, const Eigen::Vector4d& weights);
+
 }  // namespace lw

@@ -147,6 +147,7 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
         throw RobotConfigError(origin + ": 'swing_heights' entries must be numbers in [0, 0.5]");
       c.swing_heights.push_back(h.get<double>());
     }
+    if (root.contains("walk_support_weight")) c.walk_support_weight = number(root, "walk_support_weight", origin, 0.0, 1e9);
     const json& tracking = entry(root, "tracking", origin);
     if (!tracking.is_object()) throw RobotConfigError(origin + ": 'tracking' must be an object");
     const std::string where = origin + " tracking";

@@ -40,6 +40,10 @@ struct TrackingConfig {
 };
 
 struct RobotConfig {
+  // The walk planner's support term weight for this robot (WalkOptions::support_weight where a
+  // caller leaves it < 0). Optional in the config ("walk_support_weight", default 3e4) and not
+  // in the hash: it shapes plans, not datasets or models.
+  double walk_support_weight = 3e4;
   std::string name = "anymal_c";               // the config's file stem, --robot NAME
   std::string display_name = "ANYmal C";       // titles and captions
   std::string description_package = "anymal_c_simple_description";  // folder searched for

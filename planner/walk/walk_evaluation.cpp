@@ -20,10 +20,11 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
   int stance = 0;
   g.stances_visited.push_back(0);
   std::vector<FootPositions> feet(static_cast<std::size_t>(n));
+  std::vector<std::array<double, kLegs>> heights(static_cast<std::size_t>(n));
   for (int t = 0; t < n; ++t) {
     forwardKinematics(model, states[std::size_t(t)].head<kJoints>(), feet[std::size_t(t)]);
     const Eigen::Vector3d gravity = states[std::size_t(t)].segment<3>(kGroupGravity);
-    const auto h = footHeightsAboveGround(feet[std::size_t(t)], gravity);
+    const auto h = heights[std::size_t(t)] = footHeightsAboveGround(feet[std::size_t(t)], gravity);
     g.foot_height.push_back(*std::max_element(h.begin(), h.end()));
     for (int leg = 0; leg < kLegs; ++leg) {
       if (contact[leg] && h[std::size_t(leg)] > hyst.lift_height) {
@@ -51,6 +52,28 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
   for (std::size_t i = 0; i < g.stances_visited.size(); ++i)
     if (g.stances_visited[i] != int(i % kStances)) g.stances_in_order = false;
 
+  // Each foot's weight in the base fit: ramps after touch-down and before lift-off (the walk's
+  // first and last contact phases count as long), times how far it is from rising to its lift.
+  std::vector<Eigen::Vector4d> fit_weight(static_cast<std::size_t>(n), Eigen::Vector4d::Ones());
+  if (hyst.fit_ramp_ticks > 0) {
+    const double ramp = hyst.fit_ramp_ticks;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      int since = 1000000;
+      for (int t = 0; t < n; ++t) {
+        const bool c = g.contact[std::size_t(t)][leg];
+        since = c ? (t > 0 && !g.contact[std::size_t(t - 1)][leg] ? 0 : since + 1) : 0;
+        const double rise = std::clamp(1.0 - heights[std::size_t(t)][std::size_t(leg)] / hyst.lift_height, 0.0, 1.0);
+        fit_weight[std::size_t(t)][leg] = c ? std::min(1.0, (since + 1) / ramp) * rise : 0.0;
+      }
+      int until = 1000000;
+      for (int t = n - 1; t >= 0; --t) {
+        const bool c = g.contact[std::size_t(t)][leg];
+        until = c ? (t + 1 < n && !g.contact[std::size_t(t + 1)][leg] ? 0 : until + 1) : 0;
+        fit_weight[std::size_t(t)][leg] *= std::min(1.0, (until + 1) / ramp);
+      }
+    }
+  }
+
   // World motion: level the first pose on the ground, then fit the base to anchored feet.
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   {
@@ -70,12 +93,20 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
     for (int leg = 0; leg < kLegs; ++leg) use[leg] = use[leg] && anchored[leg];
     int count = 0;
     for (bool c : use) count += c;
-    if (count >= 3) base = fitRigidTransform(feet[std::size_t(t)], anchors, use).transform;
+    Eigen::Vector4d weight = Eigen::Vector4d::Zero();
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (use[leg]) weight[leg] = hyst.fit_ramp_ticks > 0 ? std::max(fit_weight[std::size_t(t)][leg], 1e-3) : 1.0;
+    if (count >= 3) base = fitRigidTransform(feet[std::size_t(t)], anchors, weight).transform;
     for (int leg = 0; leg < kLegs; ++leg) {
       const Eigen::Vector3d world = base * feet[std::size_t(t)].col(leg);
       if (g.contact[std::size_t(t)][leg] && !anchored[leg]) {
         g.step_lengths.push_back(world.x() - anchors(0, leg));
-        anchors.col(leg) = world;  // touch-down: the foot stays here
+        // Touch-down: the foot stays here, on the flat ground (z = foot radius). Anchoring it
+        // where the plan's world put it chained each fit's small tilt into the next: over 50
+        // windows the plan's own world had climbed to a 0.23 rad slope, its feet 0.7 m up,
+        // while its feet stayed within 0.016 rad of level in the base frame.
+        anchors.col(leg) = world;
+        anchors(2, leg) = config.foot_radius;
         anchored[leg] = true;
       } else if (!g.contact[std::size_t(t)][leg]) {
         if (anchored[leg]) anchors.col(leg) = world;  // lift-off: remembered for the step length

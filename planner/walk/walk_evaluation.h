@@ -1,7 +1,7 @@
 // Judging a planned walk by its decoded geometry, never by the predicted stance (METHOD.md):
 // contact by hysteresis (a foot lifts above 20 mm over the ground of the others, touches down
 // below 5 mm), the stance sequence that follows from it, the world motion from a rigid fit of
-// the base to the feet in contact, LP stability per tick, joint speeds, slip and travel.
+// the base to the feet in contact (weighed by how firmly each stands), LP stability per tick, joint speeds, slip and travel.
 #pragma once
 #include <vector>
 
@@ -15,6 +15,12 @@ namespace lw {
 struct ContactHysteresis {
   double lift_height = 0.020;       // m above the plane of the other feet
   double touchdown_height = 0.005;  // m
+  // The base's rigid fit weighs each foot in contact by how firmly it stands: the weight ramps
+  // from 0 to 1 over fit_ramp_ticks after touch-down and back to 0 before lift-off, and falls
+  // linearly to 0 as the foot rises to lift_height. (With every foot in contact weighed fully,
+  // the fitted base jumped by up to 0.028 rad in one tick where the set of feet changed, and
+  // tilted with a foot rising towards its lift.) 0 ticks: the unweighted fit.
+  int fit_ramp_ticks = 30;
 };
 
 struct WalkGeometry {

@@ -207,12 +207,69 @@ WalkTerm walkSwayTerm() {
   return term;
 }
 
+WalkTerm walkSupportTerm(const WalkOptions& o) {
+  WalkTerm term{"support",
+                "centre of mass at least --support-margin inside the triangle of the three feet that carry the robot while the "
+                "fourth swings or shifts its load (m^2)",
+                0, true, {}};
+  const double margin = o.support_margin;
+  term.evaluate = [margin](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const auto& cw = w.contact_weight[std::size_t(t)];
+      const FootPositions& p = w.feet[std::size_t(t)];
+      const Eigen::Vector3d& com = w.com[std::size_t(t)];
+      for (int free_leg = 0; free_leg < kLegs; ++free_leg) {
+        const double fade = 1.0 - cw[std::size_t(free_leg)];
+        if (fade <= 0) continue;
+        std::array<int, 3> tri{};
+        int n = 0;
+        bool others_stand = true;
+        for (int leg = 0; leg < kLegs; ++leg)
+          if (leg != free_leg) tri[std::size_t(n++)] = leg, others_stand = others_stand && cw[std::size_t(leg)] > 0;
+        if (!others_stand) continue;
+        // The ground is the plane of the three feet (the robot stands on flat ground; their plane
+        // is the decoded gravity's to about 0.01 rad). For each edge (a, b) with third foot c:
+        // the distance of the centre of mass's projection onto that plane from the edge's line,
+        // positive towards c: with e = b - a, f = c - a, u = com - a,
+        //   d = ((e.e)(f.u) - (e.u)(e.f)) / (|e| |e x f|).
+        for (int i = 0; i < 3; ++i) {
+          const int a = tri[std::size_t(i)], b = tri[std::size_t((i + 1) % 3)], c = tri[std::size_t((i + 2) % 3)];
+          const Eigen::Vector3d e = p.col(b) - p.col(a), f = p.col(c) - p.col(a), u = com - p.col(a);
+          const double ee = e.dot(e), eu = e.dot(u), ef = e.dot(f), fu = f.dot(u);
+          const double le = std::sqrt(ee), area = e.cross(f).norm();
+          if (le < 1e-9 || area < 1e-12) continue;
+          const double numerator = ee * fu - eu * ef, denominator = le * area;
+          const double d = numerator / denominator;
+          const double shortfall = margin - d;
+          if (shortfall <= 0) continue;
+          value += weight * fade * shortfall * shortfall;
+          const double dvalue = -2 * weight * fade * shortfall;  // d value / d d
+          const Eigen::Vector3d dn_du = ee * f - ef * e, dn_df = ee * u - eu * e, dn_de = 2 * fu * e - ef * u - eu * f;
+          const Eigen::Vector3d darea_de = (f.dot(f) * e - ef * f) / area, darea_df = (ee * f - ef * e) / area;
+          const Eigen::Vector3d dden_de = area * e / le + le * darea_de, dden_df = le * darea_df;
+          const Eigen::Vector3d dd_du = dn_du / denominator;
+          const Eigen::Vector3d dd_de = dn_de / denominator - numerator * dden_de / (denominator * denominator);
+          const Eigen::Vector3d dd_df = dn_df / denominator - numerator * dden_df / (denominator * denominator);
+          g.com[std::size_t(t)] += dvalue * dd_du;
+          g.feet[std::size_t(t)][std::size_t(b)] += dvalue * dd_de;
+          g.feet[std::size_t(t)][std::size_t(c)] += dvalue * dd_df;
+          g.feet[std::size_t(t)][std::size_t(a)] -= dvalue * (dd_du + dd_de + dd_df);
+        }
+      }
+    }
+    return value;
+  };
+  return term;
+}
+
 std::vector<WalkTerm> walkTerms(const WalkOptions& o) {
   std::vector<WalkTerm> terms = {walkVelocityTerm(),       walkAccelerationTerm(), walkStabilityTerm(),
                                  walkStanceTerm(),         walkGroundTerm(),       walkClearanceTerm(o),
-                                 walkSlipTerm(o),          walkFootprintTerm(o),   walkSwayTerm()};
-  const double weights[] = {o.velocity_weight, o.acceleration_weight, o.stability_weight, o.stance_weight, o.ground_weight,
-                            o.clearance_weight, o.slip_weight, o.footprint_weight, o.sway_weight};
+                                 walkSlipTerm(o),          walkFootprintTerm(o),   walkSwayTerm(),
+                                 walkSupportTerm(o)};
+  const double weights[] = {o.velocity_weight,  o.acceleration_weight, o.stability_weight, o.stance_weight, o.ground_weight,
+                            o.clearance_weight, o.slip_weight,         o.footprint_weight, o.sway_weight,  o.support_weight};
   for (std::size_t i = 0; i < terms.size(); ++i) terms[i].weight = weights[i];
   return terms;
 }

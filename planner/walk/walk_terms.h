@@ -27,9 +27,9 @@ struct WalkTermValue {
   double value = 0;  // weighted; 0 for a term switched off
 };
 
-// The nine terms of the default walk with the weights (and parameters) of `options`, in the
+// The ten terms of the default walk with the weights (and parameters) of `options`, in the
 // order they are summed: velocity, acceleration, stability, stance, ground, clearance, slip,
-// footprint, sway.
+// footprint, sway, support.
 std::vector<WalkTerm> walkTerms(const WalkOptions& options);
 
 // The terms one by one (the weights are the caller's; parameters come from `options`).
@@ -42,6 +42,7 @@ WalkTerm walkClearanceTerm(const WalkOptions& options);
 WalkTerm walkSlipTerm(const WalkOptions& options);
 WalkTerm walkFootprintTerm(const WalkOptions& options);
 WalkTerm walkSwayTerm();
+WalkTerm walkSupportTerm(const WalkOptions& options);
 
 // Sums the enabled terms (weight > 0) over one window; `values` gets one entry per term (0 for
 // the switched-off ones), in the order of `terms`.

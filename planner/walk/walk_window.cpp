@@ -104,6 +104,7 @@ double WalkWindow::meanContactHeight(int t) const {
 WalkGradient::WalkGradient(int ticks)
     : q(std::size_t(ticks), JointVector::Zero()),
       feet(std::size_t(ticks)),
+      com(std::size_t(ticks), Eigen::Vector3d::Zero()),
       stability_logit(std::size_t(ticks), 0.0),
       stance_logits(std::size_t(ticks), std::array<double, kStanceOutputs>{}) {
   for (auto& per_tick : feet)
@@ -116,6 +117,11 @@ void WalkGradient::applyFootGradients(const WalkWindow& window) {
     for (int leg = 0; leg < kLegs; ++leg) {
       q[t].segment<3>(kJointsPerLeg * leg) += window.jacobians[t][std::size_t(leg)].transpose() * feet[t][std::size_t(leg)];
       feet[t][std::size_t(leg)].setZero();
+    }
+  for (std::size_t t = 0; t < com.size(); ++t)
+    if (!com[t].isZero()) {
+      q[t] += window.com_jacobian[t].transpose() * com[t];
+      com[t].setZero();
     }
 }
 
@@ -144,7 +150,15 @@ WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs in, const Wa
   if (with_feet) {
     w.feet.resize(std::size_t(n));
     w.jacobians.resize(std::size_t(n));
-    for (int t = 0; t < n; ++t) forwardKinematics(robot, w.q[std::size_t(t)], w.feet[std::size_t(t)], &w.jacobians[std::size_t(t)]);
+    w.com.resize(std::size_t(n));
+    w.com_jacobian.resize(std::size_t(n));
+    BodyPoses poses;
+    for (int t = 0; t < n; ++t) {
+      forwardKinematics(robot, w.q[std::size_t(t)], w.feet[std::size_t(t)], &w.jacobians[std::size_t(t)]);
+      bodyPoses(robot, w.q[std::size_t(t)], poses);
+      w.com[std::size_t(t)] = centerOfMass(robot, poses);
+      w.com_jacobian[std::size_t(t)] = centerOfMassJacobian(robot, poses);
+    }
   }
   return w;
 }

@@ -59,6 +59,8 @@ struct WalkWindow {
   std::vector<Eigen::Vector3d> up;
   std::vector<FootPositions> feet;
   std::vector<LegJacobians> jacobians;
+  std::vector<Eigen::Vector3d> com;                             // whole-body centre of mass, base frame
+  std::vector<Eigen::Matrix<double, 3, kJoints>> com_jacobian;  // d com / d q
 
   // q at tick t, where t = -1 and -2 are the two ticks before the window.
   const JointVector& qAt(int t) const { return t >= 0 ? q[std::size_t(t)] : (t == -1 ? q_before_1 : q_before_2); }
@@ -66,15 +68,17 @@ struct WalkWindow {
   double meanContactHeight(int t) const;
 };
 
-// The gradient a term adds to: with respect to q per tick, to the feet per tick (mapped onto q
-// through the Jacobians by applyFootGradients) and to the predictors' logits.
+// The gradient a term adds to: with respect to q per tick, to the feet and the centre of mass
+// per tick (mapped onto q through their Jacobians by applyFootGradients) and to the predictors'
+// logits.
 struct WalkGradient {
   explicit WalkGradient(int ticks = 0);
   std::vector<JointVector> q;
   std::vector<std::array<Eigen::Vector3d, kLegs>> feet;
+  std::vector<Eigen::Vector3d> com;
   std::vector<double> stability_logit;
   std::vector<std::array<double, kStanceOutputs>> stance_logits;
-  // Adds J^T d_feet into q and clears the feet part.
+  // Adds J^T d_feet and J_com^T d_com into q and clears the feet and centre-of-mass parts.
   void applyFootGradients(const WalkWindow& window);
 };
 

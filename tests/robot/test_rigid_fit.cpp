@@ -94,13 +94,38 @@ TEST(RigidFit, TwoPointsTranslateOnly) {
   const FootPositions from = feet(rng);
   const Eigen::Vector3d shift(0.1, -0.2, 0.3);
   const FootPositions to = from.colwise() + shift;
-  const RigidFit fit = fitRigidTransform(from, to, {true, false, false, true});
+  const RigidFit fit = fitRigidTransform(from, to, ContactSet{true, false, false, true});
   EXPECT_TRUE(fit.transform.linear().isIdentity(1e-15));
   EXPECT_LT((fit.transform.translation() - shift).norm(), 1e-12);
   EXPECT_LT(fit.rms_residual, 1e-12);
-  const RigidFit none = fitRigidTransform(from, to, {false, false, false, false});
+  const RigidFit none = fitRigidTransform(from, to, ContactSet{false, false, false, false});
   EXPECT_TRUE(none.transform.matrix().isIdentity(0));
   EXPECT_EQ(none.rms_residual, 0.0);
+}
+
+TEST(RigidFit, WeightsOfZeroAndOneAreTheUnweightedFitAndASmallWeightPullsLess) {
+  Rng rng(26);
+  const FootPositions from = feet(rng);
+  FootPositions to = from;
+  to.col(3) += Eigen::Vector3d(0.0, 0.0, 0.05);  // one foot 5 cm off: the fit tilts towards it
+  const ContactSet use{true, true, false, true};
+  const RigidFit binary = fitRigidTransform(from, to, use);
+  const RigidFit unit = fitRigidTransform(from, to, Eigen::Vector4d(1, 1, 0, 1));
+  EXPECT_TRUE(binary.transform.matrix() == unit.transform.matrix());  // bit for bit
+  EXPECT_EQ(binary.rms_residual, unit.rms_residual);
+  // Scaling every weight changes nothing.
+  const RigidFit scaled = fitRigidTransform(from, to, Eigen::Vector4d(3, 3, 0, 3));
+  EXPECT_TRUE(scaled.transform.matrix().isApprox(unit.transform.matrix(), 1e-12));
+  // The off foot with a small weight among four: the fit follows the other three more closely.
+  const Eigen::Vector4d all_full(1, 1, 1, 1), off_light(1, 1, 1, 0.05);
+  const RigidFit full = fitRigidTransform(from, to, all_full), light = fitRigidTransform(from, to, off_light);
+  auto errorOnTheGoodFeet = [&](const RigidFit& f) {
+    double e = 0;
+    for (int leg = 0; leg < 3; ++leg) e += (f.transform * Eigen::Vector3d(from.col(leg)) - Eigen::Vector3d(to.col(leg))).norm();
+    return e;
+  };
+  EXPECT_LT(errorOnTheGoodFeet(light), 0.2 * errorOnTheGoodFeet(full));
+  EXPECT_GT(errorOnTheGoodFeet(full), 1e-3);
 }
 
 }  // namespace lw

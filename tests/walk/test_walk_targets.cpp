@@ -49,8 +49,8 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   EXPECT_GE(g.distance, 0.15);
 
   // The plan itself, byte for byte: trajectory.csv as `latentwalk walk` writes it, against the
-  // digest of the last intended change (the ground term's gradient fixed for unequal contact weights,
-  // Shape issue; the refactor into terms before it kept the bytes). Only the
+  // digest of the last intended change (Physics issue: the support term in the loss, the base fit
+  // weighing each foot by how firmly it stands, touch-downs anchored on the flat ground). Only the
   // Release build (-O3 -march=x86-64-v3) rounds like the reference; other builds skip this part.
   const std::string csv = (std::filesystem::temp_directory_path() / ("latentwalk-walk-digest-" + std::to_string(getpid()) + ".csv")).string();
   writeTrajectoryCsv(csv, walkTrajectory(robot, config, plan, g, o.tick_hz));
@@ -59,10 +59,10 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   std::filesystem::remove(csv);
   ASSERT_GT(bytes.size(), 100000u);
 #ifdef LATENTWALK_REFERENCE_BUILD
-  EXPECT_EQ(fnv1a64(bytes), 0x9183bfeb3dabeb5dull) << "the default walk's trajectory.csv changed: if intended, move the digest "
+  EXPECT_EQ(fnv1a64(bytes), 0x7e31bef58d00d007ull) << "the default walk's trajectory.csv changed: if intended, move the digest "
                                                       "and say why in docs/experiments.md";
   // The loss per window of that plan.
-  const double loss_before[] = {13729.147273307932, 13350.78258298398, 12579.870001025925};
+  const double loss_before[] = {13728.668575390404, 13321.481720484335, 12581.507503247518};
   ASSERT_EQ(plan.loss_per_window.size(), 3u);
   for (int w = 0; w < 3; ++w) EXPECT_NEAR(plan.loss_per_window[std::size_t(w)], loss_before[w], 1e-12 * loss_before[w]) << "window " << w;
 #endif
@@ -77,12 +77,17 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_NEAR(sum, plan.loss_per_window[w], 1e-9 * sum);
   }
 
-  // Physics (the Physics issue): the stance-aware controller in both engines. Targets met
-  // today: no fall, slip per stance phase (median <= 3 mm, max <= 15 mm), distance within 10 %,
-  // heading and sideways drift; the attitude (0.024 rad) and contact breaks (4 in Bullet, 7 in
-  // MuJoCo) are short of the issue's 0.02 rad and 0, and are held where they stand
-  // (docs/experiments.md).
+  // Physics (the Physics issue): the stance-aware controller in both engines. The issue's
+  // targets: no fall, slip per stance phase (median <= 3 mm, max <= 15 mm), distance within 10 %,
+  // heading and sideways drift, the attitude within 0.02 rad of the plan's (0.016 in both
+  // engines); contact breaks (1 in Bullet, 1 in MuJoCo) are short of the issue's 0 and are held
+  // where they stand (docs/experiments.md).
   const Trajectory trajectory = walkTrajectory(robot, config, plan, g, o.tick_hz);
+  std::size_t plan_phases = 0;  // the plan's own contact phases: each foot's first, then every touch-down
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (std::size_t t = 0; t < g.contact.size(); ++t)
+      plan_phases += g.contact[t][leg] && (t == 0 || !g.contact[t - 1][leg]);
+  ASSERT_EQ(plan_phases, 10u);
   for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
     SimulationOptions options;
     options.engine = engine;
@@ -95,9 +100,9 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_NEAR(sim.plan_distance_m, g.distance, 1e-9) << name;
     EXPECT_LE(std::abs(sim.heading_change_rad), 0.05) << name;
     EXPECT_LE(std::abs(sim.lateral_drift_m), 0.05) << name;
-    EXPECT_LE(sim.attitude_error_max_rad, 0.03) << name;
-    EXPECT_LE(sim.contact_breaks, 10) << name;
-    EXPECT_GE(sim.stance_phases.size(), 12u) << name << ": every foot stands at least three times";
+    EXPECT_LE(sim.attitude_error_max_rad, 0.02) << name;
+    EXPECT_LE(sim.contact_breaks, 2) << name;
+    EXPECT_GE(sim.stance_phases.size(), plan_phases) << name << ": every contact phase of the plan stands in the engine";
     // The earlier joint-only tracking on the same plan, for the difference.
     options.tracking = TrackingMode::JointPd;
     const SimulationResult joint = simulateTrajectory(robot, config, trajectory, options);

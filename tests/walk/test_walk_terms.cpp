@@ -119,6 +119,40 @@ TEST(WalkTerms, FootprintGradientMatchesFiniteDifferences) {
   expectTermGradientMatches(walkFootprintTerm(termOptions()), 9, {}, true);  // the last window's end hold
 }
 TEST(WalkTerms, SwayGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkSwayTerm(), 10); }
+TEST(WalkTerms, SupportGradientMatchesFiniteDifferences) {
+  WalkOptions o = termOptions();
+  o.support_margin = 0.2;  // deep enough that the hinge is active on the test window's swings and ramps
+  expectTermGradientMatches(walkSupportTerm(o), 11);
+}
+
+TEST(WalkTerms, SupportIsZeroWithTheCentreOfMassDeepInsideAndGrowsAsItLeaves) {
+  // One tick, RH swinging: LF RF LH stand on a plane, the centre of mass moved towards the
+  // RF-LH diagonal and beyond it.
+  WalkWindow w;
+  w.ticks = 1;
+  w.has_feet = true;
+  w.contact_weight = {{1.0, 1.0, 1.0, 0.0}};
+  FootPositions feet;
+  feet << 0.4, 0.4, -0.4, -0.4, 0.3, -0.3, 0.3, -0.3, -0.5, -0.5, -0.5, -0.2;
+  w.feet = {feet};
+  WalkOptions o;
+  o.support_margin = 0.03;
+  const WalkTerm term = walkSupportTerm(o);
+  auto valueAt = [&](double toward_diagonal) {
+    // The diagonal RF-LH passes through the origin; LF is at +(0.4, 0.3).
+    w.com = {Eigen::Vector3d(0.4, 0.3, 0.0) * (1.0 - toward_diagonal)};
+    WalkGradient g(1);
+    return term.evaluate(w, 1.0, g);
+  };
+  EXPECT_EQ(valueAt(0.5), 0.0);  // 0.12 m from the diagonal
+  const double near = valueAt(0.95), on = valueAt(1.0), beyond = valueAt(1.1);
+  EXPECT_GT(near, 0.0);
+  EXPECT_GT(on, near);
+  EXPECT_GT(beyond, on);
+  EXPECT_NEAR(on, 0.03 * 0.03, 1e-12);  // on the diagonal: the whole margin short on that edge alone
+  w.contact_weight = {{1.0, 1.0, 1.0, 1.0}};  // all four fully loaded: nothing to ask
+  EXPECT_EQ(valueAt(1.0), 0.0);
+}
 
 TEST(WalkTerms, SlipGradientMatchesFiniteDifferencesAwayFromItsAnchors) {
   // The anchors are a stop-gradient by design: the ticks they are read from stay fixed.
@@ -160,16 +194,17 @@ TEST(WalkTerms, TheWindowHoldsSwingsRampsAndFullContacts) {
   EXPECT_GT(full, 100);
 }
 
-TEST(WalkTerms, TheDefaultTermsAreNineInOrderWithTheOptionsWeights) {
+TEST(WalkTerms, TheDefaultTermsAreTenInOrderWithTheOptionsWeights) {
   WalkOptions o;
   o.sway_weight = 7;
   const auto terms = walkTerms(o);
   std::vector<std::string> names;
   for (const auto& t : terms) names.push_back(t.name);
   EXPECT_EQ(names, (std::vector<std::string>{"velocity", "acceleration", "stability", "stance", "ground", "clearance", "slip",
-                                             "footprint", "sway"}));
+                                             "footprint", "sway", "support"}));
   EXPECT_EQ(terms[0].weight, o.velocity_weight);
   EXPECT_EQ(terms[8].weight, 7.0);
+  EXPECT_EQ(terms[9].weight, o.support_weight);
   for (const auto& t : terms) EXPECT_FALSE(t.description.empty()) << t.name;
 }
 
