@@ -152,6 +152,34 @@ TEST(Walk, JudgeMeasuresAStepForward) {
   EXPECT_NEAR(g.distance, 0.0, 1e-6);
 }
 
+TEST(Walk, JudgeStandsTheWalkOnFlatGround) {
+  // LF lifted by 60 mm and put down 4 mm higher (in the base frame) than it started, under the
+  // 5 mm touch-down height: on flat ground the base must tilt so that all four feet stand at
+  // z = foot radius. (Anchoring the touch-down where the plan's world had the foot kept the base
+  // level and the ground stepped up 4 mm; over a long walk such steps tilted the plan's world.)
+  const RobotModel& m = test::robotModel();
+  const RobotConfig& config = test::robotConfig();
+  const FeatureVector x = walkNominalFeatures();
+  std::vector<FeatureVector> states(40, x);
+  FootPositions feet;
+  forwardKinematics(m, x.head<kJoints>(), feet);
+  for (int t = 10; t < 40; ++t) {
+    FootPositions moved = feet;
+    moved(2, LF) += t < 20 ? 0.06 : 0.004;
+    states[std::size_t(t)].head<kJoints>() = *inverseKinematics(m, moved);
+  }
+  const WalkGeometry g = judgeWalk(m, config, states, 200.0);
+  ASSERT_TRUE(g.contact[39][LF]);
+  const Eigen::Isometry3d& base = g.base_in_world[39];
+  FootPositions last;
+  forwardKinematics(m, states[39].head<kJoints>(), last);
+  for (int leg = 0; leg < kLegs; ++leg) EXPECT_NEAR((base * Eigen::Vector3d(last.col(leg))).z(), config.foot_radius, 0.0025) << leg;
+  const double tilt = std::acos(std::clamp(base.linear()(2, 2), -1.0, 1.0));
+  EXPECT_GT(tilt, 1e-3);
+  const double tilt_before = std::acos(std::clamp(g.base_in_world[5].linear()(2, 2), -1.0, 1.0));
+  EXPECT_LT(tilt_before, 1e-6);
+}
+
 TEST(Walk, FootprintTargetFollowsTheStances) {
   WalkOptions o;
   o.hold_fraction = 0.4;
