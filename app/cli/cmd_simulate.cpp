@@ -85,6 +85,12 @@ void addSimulateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 400));
   cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")
       ->capture_default_str()->check(CLI::Range(1, 400));
+  cmd->add_option("--standing-height", o->sim.stance.standing_height_m,
+                  "stance tracking: a plan foot about to lift stands until it rises this far above the others' ground, m")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.02));
+  cmd->add_option("--lift-search", o->sim.stance.lift_search_ticks,
+                  "stance tracking: how many ticks before the plan's lift (20 mm up) a rising foot may stop standing")
+      ->capture_default_str()->check(CLI::Range(0, 400));
   cmd->add_option("--min-normal-load", o->sim.stance.min_normal_load,
                   "stance tracking: least normal force the force distribution leaves a fully loaded standing foot, as a share of the robot's weight")
       ->capture_default_str()->check(CLI::Range(0.0, 0.25));
