@@ -16,8 +16,9 @@ namespace lw {
 namespace {
 
 // Contact solver iterations per step; Bullet's default of 10 leaves the standing force sum a
-// few per cent off while the contacts settle.
-constexpr int kSolverIterations = 50;
+// few per cent off while the contacts settle. 30 (from 50) gave the same default walk to the
+// printed digit (the 50-window walk: 60 contact breaks against 59) in two thirds of the time.
+constexpr int kSolverIterations = 30;
 constexpr double kRobotFriction = 1.0;  // Bullet multiplies it with the ground's mu
 
 btVector3 toBullet(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
