@@ -51,15 +51,9 @@ JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig
                                       const Eigen::Matrix3d& base_rotation_in_world, const ContactForces& forces_in_base) {
   const Eigen::Vector3d gravity_in_base = base_rotation_in_world.transpose() * Eigen::Vector3d(0, 0, -config.gravity);
   JointVector tau = staticJointTorques(k.jacobians, forces_in_base);
-  // The legs' own weight: tau_j -= sum over the bodies j moves of m_b g . (axis_j x (c_b - o_j)).
-  for (int j = 0; j < kJoints; ++j) {
-    const Eigen::Vector3d axis = k.poses[std::size_t(1 + j)].linear() * model.joints[std::size_t(j)].axis;
-    const Eigen::Vector3d origin = k.poses[std::size_t(1 + j)].translation();
-    const int last_body_of_leg = 1 + kJointsPerLeg * (j / kJointsPerLeg) + 2;
-    for (int b = 1 + j; b <= last_body_of_leg; ++b)
-      tau[j] -= model.body_mass[std::size_t(b)] *
-                gravity_in_base.dot(axis.cross(k.poses[std::size_t(b)] * model.body_com[std::size_t(b)] - origin));
-  }
+  // The legs' own weight: tau_j -= sum over the bodies j moves of m_b g . (axis_j x (c_b - o_j)),
+  // which is M g . (d CoM / d q_j).
+  tau -= model.total_mass * centerOfMassJacobian(model, k.poses).transpose() * gravity_in_base;
   return tau;
 }
 }  // namespace
@@ -294,29 +288,27 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   // after the solve instead left the wrench short by the difference, and a foot whose share the
   // centre of mass barely calls for lost contact.
   const double min_normal_n = gains_.min_normal_load * model_.total_mass * config_.gravity;
+  std::array<double, kLegs> fz_min{};
+  for (int i = 0; i < n; ++i) fz_min[std::size_t(i)] = min_normal_n * load_share_[std::size_t(k)][std::size_t(standing[std::size_t(i)])];
   std::array<bool, kLegs> held{};
   Forces f(3 * n);
   for (int pass = 0; pass <= n; ++pass) {
+    // A held foot's normal force is fixed (its tangential force stays free): its column leaves
+    // the solve and its fixed part leaves the wrench.
     Grasp Gf = G;
-    Forces wrench_free = wrench - G * f0, f0_free = f0;
     Forces fixed = Forces::Zero(3 * n);
     for (int i = 0; i < n; ++i)
       if (held[std::size_t(i)]) {
-        // The held foot's normal force is fixed; its tangential force stays free.
-        const double fz_min = min_normal_n * load_share_[std::size_t(k)][std::size_t(standing[std::size_t(i)])];
-        fixed(3 * i + 2) = fz_min - f0(3 * i + 2);
+        fixed(3 * i + 2) = fz_min[std::size_t(i)] - f0(3 * i + 2);
         Gf.col(3 * i + 2).setZero();
       }
-    wrench_free -= G * fixed;
     const Grasp GW = Gf * share.asDiagonal();
     const Eigen::Matrix<double, 6, 6> A = GW * Gf.transpose();
     const double eps = gains_.force_regularisation * A.trace() / 6.0;
-    f = f0_free + fixed + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench_free);
+    f = f0 + fixed + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench - G * (f0 + fixed));
     bool changed = false;
-    for (int i = 0; i < n; ++i) {
-      const double fz_min = min_normal_n * load_share_[std::size_t(k)][std::size_t(standing[std::size_t(i)])];
-      if (!held[std::size_t(i)] && f(3 * i + 2) < fz_min - 1e-9) held[std::size_t(i)] = changed = true;
-    }
+    for (int i = 0; i < n; ++i)
+      if (!held[std::size_t(i)] && f(3 * i + 2) < fz_min[std::size_t(i)] - 1e-9) held[std::size_t(i)] = changed = true;
     if (!changed) break;
   }
 
@@ -326,7 +318,7 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   for (int i = 0; i < n; ++i) {
     const int leg = standing[std::size_t(i)];
     Eigen::Vector3d fi = f.segment<3>(3 * i);
-    fi.z() = std::max(fi.z(), min_normal_n * load_share_[std::size_t(k)][std::size_t(leg)]);
+    fi.z() = std::max(fi.z(), fz_min[std::size_t(i)]);
     const double tangential = fi.head<2>().norm();
     if (tangential > mu * fi.z()) fi.head<2>() *= mu * fi.z() / tangential;
     forces_in_base.col(leg) = rotation.transpose() * fi;

@@ -95,7 +95,7 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
     for (bool c : use) count += c;
     Eigen::Vector4d weight = Eigen::Vector4d::Zero();
     for (int leg = 0; leg < kLegs; ++leg)
-      if (use[leg]) weight[leg] = hyst.fit_ramp_ticks > 0 ? std::max(fit_weight[std::size_t(t)][leg], 1e-3) : 1.0;
+      if (use[leg]) weight[leg] = std::max(fit_weight[std::size_t(t)][leg], 1e-3);  // all 1 without ramps
     if (count >= 3) base = fitRigidTransform(feet[std::size_t(t)], anchors, weight).transform;
     for (int leg = 0; leg < kLegs; ++leg) {
       const Eigen::Vector3d world = base * feet[std::size_t(t)].col(leg);
