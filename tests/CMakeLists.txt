@@ -151,6 +151,11 @@ foreach(target dataset model trajectory robot_config replay_script)
   endif()
   add_test(NAME FuzzCorpus.${target} COMMAND fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
 endforeach()
+# `latentwalk bench` times the walk's physics in both engines (figures in JSON, not asserted).
+add_test(NAME Bench.TimesThePhysicsOfTheWalk
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/bench.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-data/walk/trajectory.csv
+          ${CMAKE_BINARY_DIR}/test-bench)
+set_tests_properties(Bench.TimesThePhysicsOfTheWalk PROPERTIES FIXTURES_REQUIRED studio_walk TIMEOUT 300)
 # The command line's error paths: exit 2 for a bad flag, 1 for a bad file, one error line, no
 # output left behind (issue "Tests").
 add_test(NAME Cli.ErrorPathsAndExitCodes

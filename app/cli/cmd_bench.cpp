@@ -9,6 +9,8 @@
 
 #include "atomic_file.h"
 #include "commands.h"
+#include "physics_simulation.h"
+#include "trajectory_io.h"
 #include "inverse_kinematics.h"
 #include "kinematics.h"
 #include "model_setup.h"
@@ -26,7 +28,30 @@ struct BenchOptions {
   ModelOptions model;
   int repeats = 200;
   std::string json;
+  std::string trajectory = "out/walk/trajectory.csv";  // simulated in both engines when it exists
+  int simulate_repeats = 5;
 };
+
+struct SimulationSpeed {
+  std::string engine;
+  double real_time_factor_median = 0, real_time_factor_min = 0, step_us_median = 0;
+};
+
+// The walk simulated `repeats` times in one engine with simulate's defaults (stance tracking):
+// real time factors, median and lowest, and the median wall time per physics step.
+SimulationSpeed timeSimulation(const LoadedRobot& robot, const Trajectory& trajectory, PhysicsEngineKind engine, int repeats) {
+  SimulationOptions options = simulationOptionsFor(robot.config);
+  options.engine = engine;
+  std::vector<double> factors, step_us;
+  for (int r = 0; r < repeats; ++r) {
+    const SimulationResult result = simulateTrajectory(robot.model, robot.config, trajectory, options);
+    factors.push_back(result.realTimeFactor());
+    step_us.push_back(1e6 * result.wall_seconds / (result.simulated_seconds / options.dt_s));
+  }
+  std::sort(factors.begin(), factors.end());
+  std::sort(step_us.begin(), step_us.end());
+  return {engineName(engine), factors[factors.size() / 2], factors.front(), step_us[step_us.size() / 2]};
+}
 
 struct Timing {
   std::string name;
@@ -153,9 +178,28 @@ void runBench(const BenchOptions& o) {
               "(paper: 0.72 ms network on a laptop GPU vs 6.56 ms feasible region, 9.1x)\n",
               predictor_us, lp_us, lp_us / predictor_us);
   std::printf("Batch of 1000: %.0f us (%.2f us per configuration)\n", batch_us, batch_us / 1000);
+  // Physics (the Physics issue's target: Bullet at 20 x real time or more).
+  nlohmann::json simulation = nlohmann::json::array();
+  if (!o.trajectory.empty() && std::ifstream(o.trajectory).good()) {
+    const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
+    std::printf("\nSimulating %s (%zu ticks), %d runs per engine, stance tracking:\n", o.trajectory.c_str(), trajectory.ticks.size(),
+                o.simulate_repeats);
+    std::printf("%-10s %22s %22s %16s   %s\n", "engine", "x real time (median)", "x real time (lowest)", "us per step", "target");
+    for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
+      const SimulationSpeed speed = timeSimulation(robot, trajectory, engine, o.simulate_repeats);
+      const char* target = engine == PhysicsEngineKind::Bullet ? ">= 20 x" : "";
+      std::printf("%-10s %22.1f %22.1f %16.1f   %s\n", speed.engine.c_str(), speed.real_time_factor_median, speed.real_time_factor_min,
+                  speed.step_us_median, target);
+      simulation.push_back({{"engine", speed.engine}, {"real_time_factor_median", speed.real_time_factor_median},
+                            {"real_time_factor_min", speed.real_time_factor_min}, {"step_us_median", speed.step_us_median},
+                            {"target", target}});
+    }
+  } else if (!o.trajectory.empty()) {
+    std::printf("\nNo walk at %s: run `latentwalk walk` to time the physics too.\n", o.trajectory.c_str());
+  }
   if (!o.json.empty()) {
     nlohmann::json j{{"predictor_us", predictor_us}, {"predictor_batch1000_us", batch_us}, {"lp_us", lp_us},
-                     {"ratio", lp_us / predictor_us}, {"benchmarks", out}};
+                     {"ratio", lp_us / predictor_us}, {"benchmarks", out}, {"simulation", simulation}};
     writeFileAtomically(o.json, [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
   }
 }
@@ -164,9 +208,14 @@ void runBench(const BenchOptions& o) {
 
 void addBenchCommand(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
-  CLI::App* cmd = app.add_subcommand("bench", "Measure the speed of kinematics, statics, the stability LP and sampling");
+  CLI::App* cmd = app.add_subcommand("bench", "Measure the speed of kinematics, statics, the stability LP, sampling and the physics");
   cmd->add_option("--repeats", options->repeats, "Timed batches per benchmark")->capture_default_str()->check(CLI::Range(5, 100000));
-  cmd->add_option("--json", options->json, "Also write the figures as JSON (predictor_us, predictor_batch1000_us, lp_us, ratio)");
+  cmd->add_option("--json", options->json,
+                  "Also write the figures as JSON (predictor_us, predictor_batch1000_us, lp_us, ratio, simulation)");
+  cmd->add_option("--trajectory", options->trajectory,
+                  "Walk to simulate in Bullet and MuJoCo for the physics speed (skipped when the file is missing; '' skips it)")
+      ->capture_default_str();
+  cmd->add_option("--simulate-repeats", options->simulate_repeats, "Simulations per engine")->capture_default_str()->check(CLI::Range(1, 100));
   options->robot.addFlags(*cmd);
   options->model.addFlags(*cmd);
   cmd->callback([options] { runBench(*options); });

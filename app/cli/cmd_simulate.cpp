@@ -94,6 +94,14 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--min-normal-load", o->sim.stance.min_normal_load,
                   "stance tracking: least normal force the force distribution leaves a fully loaded standing foot, as a share of the robot's weight")
       ->capture_default_str()->check(CLI::Range(0.0, 0.25));
+  cmd->add_option("--support-margin", o->sim.stance.support_margin_m,
+                  "stance tracking: while a foot is unloaded, the base reference keeps the plan's centre of mass this far (m) inside the other feet's triangle (0: off)")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.1));
+  cmd->add_option("--support-shift", o->sim.stance.support_shift_ticks,
+                  "stance tracking: ticks either side over which that shift is held and then averaged")
+      ->capture_default_str()->check(CLI::Range(0, 200));
+  cmd->add_flag("--least-load-counts-pd", o->sim.stance.least_load_counts_pd,
+               "stance tracking: a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force");
   cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);

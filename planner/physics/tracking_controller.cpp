@@ -27,6 +27,23 @@ Eigen::Isometry3d planBaseRaw(const Snapshot& s) {
   return t;
 }
 
+// The least horizontal shift d that puts com + d at least `margin` inside every half-plane
+// (inward normal n, a point a on its edge): cyclic projections, which settle in a few passes for
+// the one or two triangles of a walk's transition (and stop where they cannot all hold).
+Eigen::Vector2d shiftInside(const Eigen::Vector2d& com, const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& half_planes,
+                            double margin) {
+  Eigen::Vector2d d = Eigen::Vector2d::Zero();
+  for (int pass = 0; pass < 20; ++pass) {
+    bool moved = false;
+    for (const auto& [normal, point] : half_planes) {
+      const double short_by = margin - normal.dot(com + d - point);
+      if (short_by > 1e-9) d += short_by * normal, moved = true;
+    }
+    if (!moved) break;
+  }
+  return d;
+}
+
 Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double alpha) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = Eigen::Quaterniond(a.linear()).slerp(alpha, Eigen::Quaterniond(b.linear())).toRotationMatrix();
@@ -79,8 +96,10 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
                                        const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward)
     : model_(model), config_(config), plan_(plan), mode_(mode), gains_(gains), joint_pd_(joint_pd), gravity_feedforward_(gravity_feedforward) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
-  if (gains.base_smoothing_ticks < 0 || gains.attitude_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0)
-    throw std::invalid_argument("stance tracking: smoothing and lift search must be >= 0 ticks, the load ramp >= 1");
+  if (gains.base_smoothing_ticks < 0 || gains.attitude_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0 ||
+      gains.support_shift_ticks < 0)
+    throw std::invalid_argument("stance tracking: smoothing, lift search and support shift must be >= 0 ticks, the load ramp >= 1");
+  if (!(gains.support_margin_m >= 0)) throw std::invalid_argument("stance tracking: the support margin must be >= 0 m");
   // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
   // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
   const int n = int(plan.ticks.size());
@@ -168,6 +187,51 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
     pose.linear() = Eigen::Quaterniond(orientation / (2 * gains.attitude_smoothing_ticks + 1)).normalized().toRotationMatrix();
     smoothed_base_[std::size_t(k)] = pose;
   }
+  computeSupportShift();
+}
+
+void TrackingController::computeSupportShift() {
+  const int n = int(plan_.ticks.size());
+  support_shift_.assign(std::size_t(n), Eigen::Vector3d::Zero());
+  const int hold = gains_.support_shift_ticks;
+  if (!(gains_.support_margin_m > 0)) return;
+  // Asked for per tick: the plan's centre of mass under the smoothed base (which the reference
+  // follows), against the triangles of the plan's feet in its own world.
+  std::vector<Eigen::Vector2d> asked(std::size_t(n), Eigen::Vector2d::Zero());
+  for (int k = 0; k < n; ++k) {
+    const Snapshot& s = plan_.ticks[std::size_t(k)].state;
+    const Eigen::Vector2d com = (smoothed_base_[std::size_t(k)] * centerOfMass(model_, s.q)).head<2>();
+    const Eigen::Isometry3d base = planBaseRaw(s);
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> half_planes;
+    for (int unloaded = 0; unloaded < kLegs; ++unloaded) {
+      if (load_share_[std::size_t(k)][std::size_t(unloaded)] >= 1.0) continue;
+      std::vector<Eigen::Vector2d> corners;
+      for (int leg = 0; leg < kLegs; ++leg)
+        if (leg != unloaded && standing_[std::size_t(k)][std::size_t(leg)])
+          corners.push_back((base * Eigen::Vector3d(plan_feet_[std::size_t(k)].col(leg))).head<2>());
+      if (corners.size() != 3) continue;
+      const Eigen::Vector2d centre = (corners[0] + corners[1] + corners[2]) / 3;
+      for (int e = 0; e < 3; ++e) {
+        const Eigen::Vector2d a = corners[std::size_t(e)], edge = corners[std::size_t((e + 1) % 3)] - a;
+        if (edge.norm() < 1e-6) continue;
+        Eigen::Vector2d normal(-edge.y(), edge.x());
+        normal.normalize();
+        if (normal.dot(centre - a) < 0) normal = -normal;
+        half_planes.emplace_back(normal, a);
+      }
+    }
+    if (!half_planes.empty()) asked[std::size_t(k)] = shiftInside(com, half_planes, gains_.support_margin_m);
+  }
+  // Held: the largest shift asked for within `hold` ticks; then a centred average as long.
+  std::vector<Eigen::Vector2d> held(std::size_t(n), Eigen::Vector2d::Zero());
+  for (int k = 0; k < n; ++k)
+    for (int t = std::max(0, k - hold); t <= std::min(n - 1, k + hold); ++t)
+      if (asked[std::size_t(t)].squaredNorm() > held[std::size_t(k)].squaredNorm()) held[std::size_t(k)] = asked[std::size_t(t)];
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int t = k - hold; t <= k + hold; ++t) sum += held[std::size_t(std::clamp(t, 0, n - 1))];
+    support_shift_[std::size_t(k)].head<2>() = sum / (2 * hold + 1);
+  }
 }
 
 Eigen::Isometry3d TrackingController::planBase(int k) const {
@@ -239,13 +303,14 @@ Eigen::Isometry3d TrackingController::baseReference(int k) const {
   const double yaw = std::atan2(heading_source(1, 0), heading_source(0, 0)) - std::atan2(tilt(1, 0), tilt(0, 0));
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
-  base.translation() = smoothed_base_[std::size_t(k)].translation() + reference_offset_;
+  base.translation() = smoothed_base_[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_;
   if (!gains_.attitude_from_gravity) base.linear() = smoothed_base_[std::size_t(k)].linear();
   return base;
 }
 
 JointVector TrackingController::feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
-                                            const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k) {
+                                            const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k,
+                                            const JointVector& pd) {
   const Snapshot& s = plan_.ticks[std::size_t(k)].state;
   const Eigen::Matrix3d& rotation = m.base_in_world.linear();
   std::vector<int> standing;
@@ -289,7 +354,16 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   // centre of mass barely calls for lost contact.
   const double min_normal_n = gains_.min_normal_load * model_.total_mass * config_.gravity;
   std::array<double, kLegs> fz_min{};
-  for (int i = 0; i < n; ++i) fz_min[std::size_t(i)] = min_normal_n * load_share_[std::size_t(k)][std::size_t(standing[std::size_t(i)])];
+  for (int i = 0; i < n; ++i) {
+    const int leg = standing[std::size_t(i)];
+    double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
+    const Eigen::Matrix3d jt = kinematics.jacobians[std::size_t(leg)].transpose();
+    if (gains_.least_load_counts_pd && std::abs(jt.determinant()) > 1e-6) {
+      const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(Eigen::Vector3d(pd.segment<3>(kJointsPerLeg * leg)));
+      pd_pull = std::max(0.0, -(rotation * f_pd).z());
+    }
+    fz_min[std::size_t(i)] = (min_normal_n + pd_pull) * load_share_[std::size_t(k)][std::size_t(leg)];
+  }
   std::array<bool, kLegs> held{};
   Forces f(3 * n);
   for (int pass = 0; pass <= n; ++pass) {
@@ -355,13 +429,13 @@ JointVector TrackingController::torques(int k, double alpha, const MeasuredState
   const Eigen::Isometry3d base_ref = interpolate(base_a, base_b, alpha);
   const Eigen::Vector3d v_ref = k > 0 ? Eigen::Vector3d((base_b.translation() - base_a.translation()) / span) : Eigen::Vector3d::Zero();
   const Eigen::Vector3d omega_ref = k > 0 ? Eigen::Vector3d(rotationError(base_b.linear(), base_a.linear()) / span) : Eigen::Vector3d::Zero();
-  JointVector tau = feedforward(m.q, m, base_ref, v_ref, omega_ref, k);
+  JointVector pd;
   for (int leg = 0; leg < kLegs; ++leg) {
     const JointPdGains& g = planStanding(k, leg) ? gains_.standing_joint : gains_.joint;
     const auto j = Eigen::seqN(kJointsPerLeg * leg, kJointsPerLeg);
-    tau(j) += g.kp_nm_per_rad * (q_target(j) - m.q(j)) + g.kd_nm_s_per_rad * (qd_target(j) - m.qd(j));
+    pd(j) = g.kp_nm_per_rad * (q_target(j) - m.q(j)) + g.kd_nm_s_per_rad * (qd_target(j) - m.qd(j));
   }
-  return tau;
+  return feedforward(m.q, m, base_ref, v_ref, omega_ref, k, pd) + pd;
 }
 
 }  // namespace lw

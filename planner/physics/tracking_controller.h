@@ -50,6 +50,21 @@ struct StanceTrackingGains {
   // lift_search_ticks before the judge's lift at 20 mm).
   double standing_height_m = 0.002;
   int lift_search_ticks = 40;
+  // While a foot sheds its load, swings or takes it up, the base reference can move the plan's
+  // centre of mass at least this far inside each edge of the other three feet's triangle (0:
+  // off, the default). The plan's support term keeps 30 mm from where its schedule fades a
+  // contact, but the decoded foot may rise earlier, with the centre of mass on the diagonal.
+  // 0.01 took the default walk's last break away in Bullet, not in MuJoCo, and doubled the
+  // 50-window walk's largest slide in Bullet (docs/experiments.md, "The last break").
+  double support_margin_m = 0;
+  // The shift is held this many ticks either side of where it is asked for and then averaged
+  // over as many, so that it is in place before the foot sheds its load.
+  int support_shift_ticks = 45;
+  // Whether a standing foot's least load also makes up for the share of its normal force that
+  // the standing leg's joint PD pulls away (measured: 10-15 N on the foot diagonal to a lifting
+  // one). With support_margin_m 0.01 the default walk had no break in either engine, but the
+  // 50-window walk slid 42 mm in Bullet where its plan degrades.
+  bool least_load_counts_pd = false;
 };
 
 class TrackingController {
@@ -72,12 +87,16 @@ class TrackingController {
   // The smoothed plan base that the stance reference follows at tick k (the plan's world, its
   // height over the plan's own ground).
   const Eigen::Isometry3d& smoothedPlanBase(int k) const { return smoothed_base_[std::size_t(k)]; }
+  // The horizontal shift of the base reference at tick k that keeps the centre of mass inside
+  // the support triangle while a foot is unloaded (StanceTrackingGains::support_margin_m).
+  const Eigen::Vector3d& supportShift(int k) const { return support_shift_[std::size_t(k)]; }
 
  private:
   JointVector referenceAt(int k);
   Eigen::Isometry3d baseReference(int k) const;
+  void computeSupportShift();
   JointVector feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
-                          const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k);
+                          const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k, const JointVector& pd);
 
   const RobotModel& model_;
   const RobotConfig& config_;
@@ -91,6 +110,7 @@ class TrackingController {
   std::vector<FootPositions> plan_feet_;  // the plan's feet per tick, base frame
   std::vector<JointVector> gravity_feedforward_per_tick_;  // JointPd with gravity feed-forward only
   std::vector<Eigen::Isometry3d> smoothed_base_;  // the plan's base pose per tick, smoothed
+  std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
   std::vector<std::array<double, kLegs>> load_share_;  // 0..1 per standing foot (the ramps), 0 in the air
   Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();       // plan base -> engine world
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world

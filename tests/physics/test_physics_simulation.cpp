@@ -187,6 +187,51 @@ TEST(PhysicsSimulation, AttitudeHasItsOwnSmoothingWindow) {
   EXPECT_NEAR(a.smoothedPlanBase(100).translation().x() - a.smoothedPlanBase(50).translation().x(), 0.01 * 41 / 81, 1e-9);
 }
 
+// With a support margin the base reference moves the centre of mass into the triangle of the
+// other feet while one foot is unloaded (here RH, whose triangle has the nominal pose's centre of
+// mass near its RF-LH edge), and leaves the base where it was far from the transition.
+TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
+  const Snapshot s = nominal();
+  Trajectory plan = heldPose(s, 500, 200.0);
+  constexpr int kLiftedLeg = 3, kLift = 250, kLand = 290;
+  for (int k = kLift; k < kLand; ++k) plan.ticks[std::size_t(k)].state.contact[kLiftedLeg] = false;
+  StanceTrackingGains off;
+  StanceTrackingGains on;
+  on.support_margin_m = 0.02;
+  const TrackingController plain(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, off);
+  const TrackingController shifted(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, on);
+
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  base.translation() = s.base_position_in_world;
+  FootPositions feet;
+  forwardKinematics(test::robotModel(), s.q, feet);
+  std::vector<Eigen::Vector2d> corners;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (leg != kLiftedLeg) corners.push_back((base * Eigen::Vector3d(feet.col(leg))).head<2>());
+  const Eigen::Vector2d com = (base * centerOfMass(test::robotModel(), s.q)).head<2>();
+  const auto leastInside = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d centre = (corners[0] + corners[1] + corners[2]) / 3;
+    double least = 1e9;
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector2d a = corners[std::size_t(e)], edge = corners[std::size_t((e + 1) % 3)] - a;
+      Eigen::Vector2d normal = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+      if (normal.dot(centre - a) < 0) normal = -normal;
+      least = std::min(least, normal.dot(p - a));
+    }
+    return least;
+  };
+  ASSERT_LT(leastInside(com), 0.02);  // the test means something only if the pose needs the shift
+  for (int k : {0, 100, 270, 499}) EXPECT_EQ(plain.supportShift(k).norm(), 0.0) << k;
+  for (int k : {0, 100, 499}) EXPECT_EQ(shifted.supportShift(k).norm(), 0.0) << k;
+  for (int k : {kLift, 270, kLand - 1}) {
+    const Eigen::Vector3d shift = shifted.supportShift(k);
+    EXPECT_EQ(shift.z(), 0.0);
+    EXPECT_GT(leastInside(com + shift.head<2>()), 0.02 - 1e-9) << k;
+    EXPECT_LT(shift.norm(), 0.02 - leastInside(com) + 1e-9) << k;  // no further than it must
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(PhysicsSimulation, Engines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco),
                          engineParamName);
 

@@ -1,0 +1,21 @@
+#!/bin/bash
+# `latentwalk bench` times the physics of a walk in both engines and writes the figures to JSON;
+# a missing walk is skipped with a line that says so. Usage: bench.sh LATENTWALK WALK_CSV OUT_DIR
+set -euo pipefail
+lw=$1 walk=$2 out=$3
+rm -rf "$out" && mkdir -p "$out"
+"$lw" bench --repeats 5 --simulate-repeats 1 --trajectory "$walk" --json "$out/bench.json" > "$out/stdout.txt"
+grep -q '^bullet ' "$out/stdout.txt" || { echo "no Bullet row in the table"; exit 1; }
+grep -q '^mujoco ' "$out/stdout.txt" || { echo "no MuJoCo row in the table"; exit 1; }
+for engine in bullet mujoco; do
+  # each engine's entry carries a positive real time factor and step time
+  row=$(tr -d '\n ' < "$out/bench.json" | grep -o "{[^{}]*\"engine\":\"$engine\"[^{}]*}") || { echo "no $engine entry in bench.json"; exit 1; }
+  for key in real_time_factor_median real_time_factor_min step_us_median; do
+    value=$(echo "$row" | grep -o "\"$key\":[0-9.eE+-]*" | cut -d: -f2)
+    awk -v v="$value" 'BEGIN { exit !(v > 0) }' || { echo "$engine $key is '$value', not positive"; exit 1; }
+  done
+done
+"$lw" bench --repeats 5 --trajectory "$out/none.csv" > "$out/skipped.txt"
+grep -q "No walk at $out/none.csv" "$out/skipped.txt" || { echo "a missing walk is not reported"; exit 1; }
+if grep -q '^bullet ' "$out/skipped.txt"; then echo "a missing walk was timed"; exit 1; fi
+echo "bench: physics timed in both engines, a missing walk skipped"
