@@ -54,8 +54,8 @@ struct StanceTrackingGains {
   // centre of mass at least this far inside each edge of the other three feet's triangle (0:
   // off, the default). The plan's support term keeps 30 mm from where its schedule fades a
   // contact, but the decoded foot may rise earlier, with the centre of mass on the diagonal.
-  // 0.01 took the default walk's last break away in Bullet, not in MuJoCo, and doubled the
-  // 50-window walk's largest slide in Bullet (docs/experiments.md, "The last break").
+  // 0.01 took the default walk's last break away in Bullet, not in MuJoCo, and made the 50-window
+  // walk's largest slide in Bullet 22.7 mm against 6.6 (docs/experiments.md, "The last break").
   double support_margin_m = 0;
   // The shift is held this many ticks either side of where it is asked for and then averaged
   // over as many, so that it is in place before the foot sheds its load.
