@@ -16,9 +16,10 @@ namespace lw {
 namespace {
 
 // Contact solver iterations per step; Bullet's default of 10 leaves the standing force sum a
-// few per cent off while the contacts settle. 30 (from 50) gave the same default walk to the
-// printed digit (the 50-window walk: 60 contact breaks against 59) in two thirds of the time.
-constexpr int kSolverIterations = 30;
+// few per cent off while the contacts settle. 30 (from 50), then 20, gave the same default walk
+// to the printed digit (the 50-window walk: 59, 60, then 62 contact breaks, the largest slide
+// 6.6-6.7 mm); 20 runs 11-14 % faster than 30 (`latentwalk bench`).
+constexpr int kSolverIterations = 20;
 constexpr double kRobotFriction = 1.0;  // Bullet multiplies it with the ground's mu
 
 btVector3 toBullet(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
