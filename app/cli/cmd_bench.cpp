@@ -9,16 +9,16 @@
 
 #include "atomic_file.h"
 #include "commands.h"
-#include "physics_simulation.h"
-#include "trajectory_io.h"
 #include "inverse_kinematics.h"
 #include "kinematics.h"
 #include "model_setup.h"
+#include "physics_simulation.h"
 #include "stability_predictor.h"
 #include "robot_setup.h"
 #include "sampling.h"
 #include "stability_lp.h"
 #include "statics.h"
+#include "trajectory_io.h"
 
 namespace lw::app {
 namespace {

@@ -11,6 +11,7 @@
 #include "kinematics.h"
 #include "stance.h"
 #include "statics.h"
+#include "support_polygon.h"
 
 namespace lw {
 namespace {
@@ -205,19 +206,18 @@ void TrackingController::computeSupportShift() {
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> half_planes;
     for (int unloaded = 0; unloaded < kLegs; ++unloaded) {
       if (load_share_[std::size_t(k)][std::size_t(unloaded)] >= 1.0) continue;
-      std::vector<Eigen::Vector2d> corners;
+      Polygon2d corners;
       for (int leg = 0; leg < kLegs; ++leg)
         if (leg != unloaded && standing_[std::size_t(k)][std::size_t(leg)])
           corners.push_back((base * Eigen::Vector3d(plan_feet_[std::size_t(k)].col(leg))).head<2>());
       if (corners.size() != 3) continue;
-      const Eigen::Vector2d centre = (corners[0] + corners[1] + corners[2]) / 3;
-      for (int e = 0; e < 3; ++e) {
-        const Eigen::Vector2d a = corners[std::size_t(e)], edge = corners[std::size_t((e + 1) % 3)] - a;
+      const Polygon2d triangle = convexHull(corners);  // counter-clockwise: the inside is left of each edge
+      if (triangle.size() != 3) continue;
+      for (std::size_t e = 0; e < 3; ++e) {
+        const Eigen::Vector2d& a = triangle[e];
+        const Eigen::Vector2d edge = triangle[(e + 1) % 3] - a;
         if (edge.norm() < 1e-6) continue;
-        Eigen::Vector2d normal(-edge.y(), edge.x());
-        normal.normalize();
-        if (normal.dot(centre - a) < 0) normal = -normal;
-        half_planes.emplace_back(normal, a);
+        half_planes.emplace_back(Eigen::Vector2d(-edge.y(), edge.x()).normalized(), a);
       }
     }
     if (!half_planes.empty()) asked[std::size_t(k)] = shiftInside(com, half_planes, gains_.support_margin_m);
@@ -357,10 +357,12 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   for (int i = 0; i < n; ++i) {
     const int leg = standing[std::size_t(i)];
     double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
-    const Eigen::Matrix3d jt = kinematics.jacobians[std::size_t(leg)].transpose();
-    if (gains_.least_load_counts_pd && std::abs(jt.determinant()) > 1e-6) {
-      const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(Eigen::Vector3d(pd.segment<3>(kJointsPerLeg * leg)));
-      pd_pull = std::max(0.0, -(rotation * f_pd).z());
+    if (gains_.least_load_counts_pd) {
+      const Eigen::Matrix3d jt = kinematics.jacobians[std::size_t(leg)].transpose();
+      if (std::abs(jt.determinant()) > 1e-6) {
+        const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(Eigen::Vector3d(pd.segment<3>(kJointsPerLeg * leg)));
+        pd_pull = std::max(0.0, -(rotation * f_pd).z());
+      }
     }
     fz_min[std::size_t(i)] = (min_normal_n + pd_pull) * load_share_[std::size_t(k)][std::size_t(leg)];
   }

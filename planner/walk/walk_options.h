@@ -34,8 +34,9 @@ struct WalkOptions {
   double footprint_weight = 3e4;
   double sway_weight = 3e4;          // on the base's acceleration over the ground (contact feet, m per tick^2)
   // The centre of mass over the three feet that stand while the fourth swings or shifts its load:
-  // its projection onto their plane at least support_margin inside each edge of their triangle, weighted by how far the fourth foot's contact has faded (so a tracker can unload a
-  // foot before it lifts and load it after it lands without tipping onto a diagonal).
+  // its projection onto their plane at least support_margin inside each edge of their triangle,
+  // weighted by how far the fourth foot's contact has faded (so a tracker can unload a foot
+  // before it lifts and load it after it lands without tipping onto a diagonal).
   double support_weight = 3e4;       // on the squared shortfall, m^2
   double support_margin = 0.03;      // m
   double step_length = 0.14;         // m per foot per gait cycle (assets/robots/<robot>.json)
