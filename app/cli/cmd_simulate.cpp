@@ -100,8 +100,14 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--support-shift", o->sim.stance.support_shift_ticks,
                   "stance tracking: ticks either side over which that shift is held and then averaged")
       ->capture_default_str()->check(CLI::Range(0, 200));
-  cmd->add_flag("--least-load-counts-pd", o->sim.stance.least_load_counts_pd,
-               "stance tracking: a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force");
+  cmd->add_flag("--least-load-counts-pd,!--no-least-load-counts-pd", o->sim.stance.least_load_counts_pd,
+               "stance tracking: a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force (default on)");
+  cmd->add_option("--foot-placement", o->sim.stance.foot_placement_gain,
+                  "stance tracking: share of a swing foot's lift-off error (against the plan) corrected by its touch-down (0: off)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--touchdown-speed", o->sim.stance.touchdown_speed_mps,
+                  "stance tracking: a foot set down above the ground is lowered at most this fast, m/s (0: at once)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);

@@ -144,6 +144,15 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
       share = std::min(share, std::min(1.0, (until + 1) / ramp));
     }
   }
+  swing_progress_.assign(std::size_t(n), {});
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int k = 0; k < n;) {
+      if (standing_[std::size_t(k)][std::size_t(leg)]) { ++k; continue; }
+      int end = k;
+      while (end < n && !standing_[std::size_t(end)][std::size_t(leg)]) ++end;
+      for (int t = k; t < end; ++t) swing_progress_[std::size_t(t)][std::size_t(leg)] = double(t - k + 1) / double(end - k + 1);
+      k = end;
+    }
   // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
   // its own world, the engine's ground stays at z = 0, so the reference height is the plan's
   // height above its own ground.
@@ -269,6 +278,10 @@ JointVector TrackingController::referenceAt(int k) {
         anchored_[std::size_t(leg)] = true;
       }
       target[std::size_t(leg)] = anchor_.col(leg);
+      if (gains_.touchdown_speed_mps > 0 && k > 0) {
+        const double step = gains_.touchdown_speed_mps * (plan_.ticks[std::size_t(k)].time - plan_.ticks[std::size_t(k - 1)].time);
+        target[std::size_t(leg)].z() = std::max(anchor_(2, leg), foot_target_(2, leg) - step);
+      }
       lift_anchor_.col(leg) = anchor_.col(leg);
       plan_lift_foot_.col(leg) = plan_foot_world;
       has_lift_anchor_[std::size_t(leg)] = has_target[std::size_t(leg)] = true;
@@ -280,10 +293,18 @@ JointVector TrackingController::referenceAt(int k) {
       // Along the ground the plan's displacement; up, the plan's height over the ground of its
       // other feet (a long plan's own world drifts up or down, the engine's ground is flat).
       target[std::size_t(leg)] = lift_anchor_.col(leg) + (plan_foot_world - plan_lift_foot_.col(leg));
+      if (gains_.foot_placement_gain > 0) {
+        // Blended in over the swing (smoothstep): the lift-off's error, horizontal only.
+        const double p = swing_progress_[std::size_t(k)][std::size_t(leg)], blend = p * p * (3 - 2 * p);
+        const Eigen::Vector3d error = plan_lift_foot_.col(leg) + base_offset_ - lift_anchor_.col(leg);
+        target[std::size_t(leg)].head<2>() += gains_.foot_placement_gain * blend * error.head<2>();
+      }
       target[std::size_t(leg)].z() = model_.foot_radius + std::max(0.0, plan_height_[std::size_t(k)][std::size_t(leg)]);
       has_target[std::size_t(leg)] = true;
     }
   }
+  for (int leg = 0; leg < kLegs; ++leg)
+    foot_target_.col(leg) = has_target[std::size_t(leg)] ? target[std::size_t(leg)] : Eigen::Vector3d(last_measured_->feet_in_world.col(leg));
   base_reference_ = baseReference(k);
   const Eigen::Isometry3d base_inverse = base_reference_.inverse();
   for (int leg = 0; leg < kLegs; ++leg)

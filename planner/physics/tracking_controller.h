@@ -3,12 +3,15 @@
 //    the engine, the base follows the plan's rigid fit (smoothed, its height over the plan's own
 //    ground, offset to where the engine started),
 //    standing legs' joints come from inverse kinematics of the anchored feet seen from that
-//    base, swing legs follow the decoded plan;
+//    base, swing legs follow the decoded plan, each step placed back towards the plan's foot,
+//    and a foot set down above the ground lowered onto it at a bounded speed;
 //  - feed-forward torques from contact forces, tau = g(q) - J^T f (f: the plan's own lambda
 //    plus a correction), with joint PD on top;
 //  - base position and attitude feedback through the standing feet's forces: the wrench that
 //    PD on the base pose asks for, distributed over the standing feet by regularised least
-//    squares and kept inside the friction cone.
+//    squares and kept inside the friction cone, each standing foot kept above a least load
+//    (which makes up for what its leg's joint PD pulls away), and the base reference shifted to
+//    keep the centre of mass inside the support triangle while a foot is unloaded.
 // The plain mode (TrackingMode::JointPd) is the earlier tracking of every decoded joint angle by
 // PD alone, kept so that the two can be compared. Engine-agnostic: it reads MeasuredState only.
 #pragma once
@@ -41,30 +44,34 @@ struct StanceTrackingGains {
   double friction_margin = 0.8;        // use this share of the config's friction coefficient
   // A fully loaded standing foot keeps at least this share of the robot's weight (scaled by its
   // load share): the force distribution holds it there and solves the wrench over the others.
-  // ANYmal C: 0.03 is 14.7 N. (10 N clipped after the solve left the wrench short; 0.08 took the
-  // default walk's last break in Bullet away but slid 55 mm late in the 50-window walk:
-  // docs/experiments.md.)
-  double min_normal_load = 0.03;
+  // ANYmal C: 0.04 is 19.6 N. (10 N clipped after the solve left the wrench short; 0.035 left
+  // one break in MuJoCo: docs/experiments.md, "Foot placement".)
+  double min_normal_load = 0.04;
   // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
   // in which it already rises (above standing_height_m over the others' ground, up to
   // lift_search_ticks before the judge's lift at 20 mm).
   double standing_height_m = 0.002;
   int lift_search_ticks = 40;
-  // While a foot sheds its load, swings or takes it up, the base reference can move the plan's
+  // While a foot sheds its load, swings or takes it up, the base reference moves the plan's
   // centre of mass at least this far inside each edge of the other three feet's triangle (0:
-  // off, the default). The plan's support term keeps 30 mm from where its schedule fades a
-  // contact, but the decoded foot may rise earlier, with the centre of mass on the diagonal.
-  // 0.01 took the default walk's last break away in Bullet, not in MuJoCo, and made the 50-window
-  // walk's largest slide in Bullet 22.7 mm against 6.6 (docs/experiments.md, "The last break").
-  double support_margin_m = 0;
+  // off). The plan's support term keeps 30 mm from where its schedule fades a contact, but the
+  // decoded foot may rise earlier, with the centre of mass on the diagonal.
+  double support_margin_m = 0.01;
   // The shift is held this many ticks either side of where it is asked for and then averaged
   // over as many, so that it is in place before the foot sheds its load.
   int support_shift_ticks = 45;
   // Whether a standing foot's least load also makes up for the share of its normal force that
   // the standing leg's joint PD pulls away (measured: 10-15 N on the foot diagonal to a lifting
-  // one). With support_margin_m 0.01 the default walk had no break in either engine, but the
-  // 50-window walk slid 42 mm in Bullet where its plan degrades.
-  bool least_load_counts_pd = false;
+  // one).
+  bool least_load_counts_pd = true;
+  // Foot placement: a swing foot lands this share of the way from where its lift-off displacement
+  // would put it to where the plan has it (in the engine's world), the correction blended in over
+  // the swing. 0: each step keeps its lift-off's error, and the errors add up (50 windows: the
+  // feet 34 mm to the side of the plan's by the end, the centre of mass out of the triangle).
+  double foot_placement_gain = 0.5;
+  // A foot the plan sets down while it is still above the ground (up to 6 mm) is lowered onto it
+  // at most this fast (m/s), not in one tick, where it bounced off (0: at once).
+  double touchdown_speed_mps = 0.2;
 };
 
 class TrackingController {
@@ -90,6 +97,9 @@ class TrackingController {
   // The horizontal shift of the base reference at tick k that keeps the centre of mass inside
   // the support triangle while a foot is unloaded (StanceTrackingGains::support_margin_m).
   const Eigen::Vector3d& supportShift(int k) const { return support_shift_[std::size_t(k)]; }
+  // Where the reference of the last tick computed puts each foot (world): the anchor of a
+  // standing foot, the swing of one in the air.
+  const FootPositions& footTargets() const { return foot_target_; }
 
  private:
   JointVector referenceAt(int k);
@@ -112,12 +122,14 @@ class TrackingController {
   std::vector<Eigen::Isometry3d> smoothed_base_;  // the plan's base pose per tick, smoothed
   std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
   std::vector<std::array<double, kLegs>> load_share_;  // 0..1 per standing foot (the ramps), 0 in the air
+  std::vector<std::array<double, kLegs>> swing_progress_;  // 0..1 from lift-off to touch-down, 0 standing
   Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();       // plan base -> engine world
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
   FootPositions lift_anchor_ = FootPositions::Zero(), plan_lift_foot_ = FootPositions::Zero();  // world, at the last standing tick
   std::array<bool, kLegs> has_lift_anchor_{};
+  FootPositions foot_target_ = FootPositions::Zero();  // world, the last reference's
   int reference_tick_ = -1;
   JointVector reference_ = JointVector::Zero(), previous_reference_ = JointVector::Zero();
   Eigen::Isometry3d base_reference_ = Eigen::Isometry3d::Identity(), previous_base_reference_ = Eigen::Isometry3d::Identity();

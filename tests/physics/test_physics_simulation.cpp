@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "inverse_kinematics.h"
 #include "kinematics.h"
 #include "physics_simulation.h"
 #include "sampling.h"
@@ -196,6 +197,7 @@ TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
   constexpr int kLiftedLeg = 3, kLift = 250, kLand = 290;
   for (int k = kLift; k < kLand; ++k) plan.ticks[std::size_t(k)].state.contact[kLiftedLeg] = false;
   StanceTrackingGains off;
+  off.support_margin_m = 0;
   StanceTrackingGains on;
   on.support_margin_m = 0.02;
   const TrackingController plain(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, off);
@@ -230,6 +232,70 @@ TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
     EXPECT_GT(leastInside(com + shift.head<2>()), 0.02 - 1e-9) << k;
     EXPECT_LT(shift.norm(), 0.02 - leastInside(com) + 1e-9) << k;  // no further than it must
   }
+}
+
+// A swing foot that lifted off 10 mm to the side of the plan's foot lands the foot-placement
+// gain's share of the way back to the plan's; a foot the plan sets down 10 mm above the ground
+// is lowered onto it at the touch-down speed, not in one tick.
+TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
+  const RobotModel& robot = test::robotModel();
+  const Snapshot s = nominal();
+  constexpr double kHz = 200, kRaise = 0.01, kOff = 0.01;
+  Trajectory plan = heldPose(s, 140, kHz);
+  constexpr int kLeg = 3, kLift = 50, kLand = 90;  // RH in the air for ticks 50-89, 10 mm up
+  FootPositions feet;
+  forwardKinematics(robot, s.q, feet);
+  const Eigen::Vector3d up_in_base = -s.gravity_force_in_base.normalized();
+  const auto raised = inverseKinematicsLeg(robot, kLeg, Eigen::Vector3d(feet.col(kLeg)) + kRaise * up_in_base);
+  ASSERT_TRUE(raised);
+  for (int k = kLift; k < kLand; ++k) {
+    plan.ticks[std::size_t(k)].state.contact[kLeg] = false;
+    plan.ticks[std::size_t(k)].state.q.segment<3>(kJointsPerLeg * kLeg) = *raised;
+  }
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  base.translation() = s.base_position_in_world;
+  MeasuredState m;  // the engine holds the plan's pose, but with RH 10 mm to the left of the plan's foot
+  m.q = s.q;
+  m.base_in_world = base;
+  for (int leg = 0; leg < kLegs; ++leg) m.feet_in_world.col(leg) = base * Eigen::Vector3d(feet.col(leg));
+  m.feet_in_world.row(2).setConstant(robot.foot_radius);
+  const Eigen::Vector2d plan_foot = m.feet_in_world.col(kLeg).head<2>();
+  m.feet_in_world(1, kLeg) += kOff;
+
+  // The target of RH per tick, for a foot-placement gain and a touch-down speed.
+  const auto targets = [&](double gain, double speed) {
+    StanceTrackingGains g;
+    g.foot_placement_gain = gain;
+    g.touchdown_speed_mps = speed;
+    TrackingController c(robot, test::robotConfig(), plan, TrackingMode::Stance, g);
+    c.start(m);
+    std::vector<Eigen::Vector3d> out{c.footTargets().col(kLeg)};
+    for (int k = 1; k < int(plan.ticks.size()); ++k) {
+      c.torques(k, 1.0, m);
+      out.push_back(c.footTargets().col(kLeg));
+    }
+    return out;
+  };
+  const auto none = targets(0, 0), half = targets(0.5, 0), full = targets(1, 0), soft = targets(0.5, 0.2);
+  // Lift-off: where the engine has the foot, whatever the gain.
+  for (const auto* t : {&none, &half, &full}) EXPECT_NEAR(((*t)[kLift] - Eigen::Vector3d(m.feet_in_world.col(kLeg))).head<2>().norm(), 0.0, 1e-3);
+  // The last tick in the air: 0, 1/2 and all of the 10 mm taken back (smoothstep at 40 / 41).
+  const double blend = [] { const double p = 40.0 / 41.0; return p * p * (3 - 2 * p); }();
+  EXPECT_NEAR(none[kLand - 1].y() - plan_foot.y(), kOff, 1e-9);
+  EXPECT_NEAR(half[kLand - 1].y() - plan_foot.y(), kOff * (1 - 0.5 * blend), 1e-9);
+  EXPECT_NEAR(full[kLand - 1].y() - plan_foot.y(), kOff * (1 - blend), 1e-9);
+  EXPECT_NEAR(full[kLand - 1].x(), plan_foot.x(), 1e-9);  // only the error is corrected
+  // Half way through the swing, half of the correction (smoothstep at 21 / 41, just past 1/2).
+  EXPECT_GT(kOff - (full[70].y() - plan_foot.y()), 0.45 * kOff);
+  EXPECT_LT(kOff - (full[70].y() - plan_foot.y()), 0.6 * kOff);
+  // Touch-down: the swing is 10 mm up; at once it is on the ground, at 0.2 m/s it comes down 1 mm a tick.
+  EXPECT_NEAR(none[kLand - 1].z(), robot.foot_radius + kRaise, 1e-4);
+  EXPECT_NEAR(none[kLand].z(), robot.foot_radius, 1e-12);
+  for (int k = kLand; k < kLand + 12; ++k)
+    EXPECT_NEAR(soft[std::size_t(k)].z(), std::max(robot.foot_radius, soft[std::size_t(k - 1)].z() - 0.2 / kHz), 1e-12) << k;
+  EXPECT_GT(soft[kLand + 5].z(), robot.foot_radius + 0.003);
+  EXPECT_NEAR(soft[kLand + 12].z(), robot.foot_radius, 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(PhysicsSimulation, Engines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco),

@@ -80,8 +80,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   // Physics (the Physics issue): the stance-aware controller in both engines. The issue's
   // targets: no fall, slip per stance phase (median <= 3 mm, max <= 15 mm), distance within 10 %,
   // heading and sideways drift, the attitude within 0.02 rad of the plan's (0.016 in both
-  // engines); contact breaks (1 in Bullet, 1 in MuJoCo) are short of the issue's 0 and are held
-  // where they stand (docs/experiments.md).
+  // engines), and no contact break (in the Release build, which rounds like the reference).
   const Trajectory trajectory = walkTrajectory(robot, config, plan, g, o.tick_hz);
   std::size_t plan_phases = 0;  // the plan's own contact phases: each foot's first, then every touch-down
   for (int leg = 0; leg < kLegs; ++leg)
@@ -101,7 +100,11 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_LE(std::abs(sim.heading_change_rad), 0.05) << name;
     EXPECT_LE(std::abs(sim.lateral_drift_m), 0.05) << name;
     EXPECT_LE(sim.attitude_error_max_rad, 0.02) << name;
+#ifdef LATENTWALK_REFERENCE_BUILD
+    EXPECT_EQ(sim.contact_breaks, 0) << name;
+#else
     EXPECT_LE(sim.contact_breaks, 2) << name;
+#endif
     EXPECT_GE(sim.stance_phases.size(), plan_phases) << name << ": every contact phase of the plan stands in the engine";
     // The earlier joint-only tracking on the same plan, for the difference.
     options.tracking = TrackingMode::JointPd;
@@ -110,22 +113,20 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_LE(joint.tracking_rms_rad, 0.05) << name;
     EXPECT_LT(sim.attitude_error_max_rad, 0.5 * joint.attitude_error_max_rad) << name;
     EXPECT_LT(sim.contact_breaks, joint.contact_breaks) << name;
-    // The opt-in tracker options against the last break (docs/experiments.md, "The last break"):
-    // the centre of mass shifted into the support triangle and the standing PD's pull counted in
-    // the least load take it away in both engines, within the other targets.
-    SimulationOptions against_breaks;
-    against_breaks.engine = engine;
-    against_breaks.stance.support_margin_m = 0.01;
-    against_breaks.stance.least_load_counts_pd = true;
-    const SimulationResult no_break = simulateTrajectory(robot, config, trajectory, against_breaks);
-    EXPECT_FALSE(no_break.fell) << name;
-    EXPECT_LE(no_break.slip_max_m, 0.015) << name;
-    EXPECT_LE(no_break.attitude_error_max_rad, 0.02) << name;
-    EXPECT_NEAR(no_break.distance_m, g.distance, 0.10 * g.distance) << name;
+    // Without the support shift, the PD's share of the least load, foot placement and the soft
+    // touch-down (and with the earlier least load), the last break comes back (1 in each engine;
+    // docs/experiments.md, "The last break").
+    SimulationOptions earlier;
+    earlier.engine = engine;
+    earlier.stance.support_margin_m = 0;
+    earlier.stance.least_load_counts_pd = false;
+    earlier.stance.foot_placement_gain = 0;
+    earlier.stance.touchdown_speed_mps = 0;
+    earlier.stance.min_normal_load = 0.03;
+    const SimulationResult before = simulateTrajectory(robot, config, trajectory, earlier);
+    EXPECT_FALSE(before.fell) << name;
 #ifdef LATENTWALK_REFERENCE_BUILD
-    EXPECT_EQ(no_break.contact_breaks, 0) << name;
-#else
-    EXPECT_LE(no_break.contact_breaks, sim.contact_breaks + 1) << name;
+    EXPECT_GT(before.contact_breaks, sim.contact_breaks) << name;
 #endif
   }
   // Bullet's sliding under joint-only tracking (116 mm in one stance phase before) is gone.
