@@ -101,6 +101,10 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
       gains.support_shift_ticks < 0)
     throw std::invalid_argument("stance tracking: smoothing, lift search and support shift must be >= 0 ticks, the load ramp >= 1");
   if (!(gains.support_margin_m >= 0)) throw std::invalid_argument("stance tracking: the support margin must be >= 0 m");
+  if (!(gains.min_normal_load >= 0)) throw std::invalid_argument("stance tracking: the least normal load must be >= 0");
+  if (!(gains.foot_placement_gain >= 0 && gains.foot_placement_gain <= 1))
+    throw std::invalid_argument("stance tracking: the foot placement gain must be in [0, 1]");
+  if (!(gains.touchdown_speed_mps >= 0)) throw std::invalid_argument("stance tracking: the touch-down speed must be >= 0 m/s");
   // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
   // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
   const int n = int(plan.ticks.size());
@@ -252,7 +256,8 @@ Eigen::Isometry3d TrackingController::planBase(int k) const {
 void TrackingController::start(const MeasuredState& m) {
   base_offset_ = m.base_in_world.translation() - plan_.ticks.front().state.base_position_in_world;
   reference_offset_ = m.base_in_world.translation() - smoothed_base_.front().translation();
-  for (int leg = 0; leg < kLegs; ++leg) anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = false;
+  for (int leg = 0; leg < kLegs; ++leg)
+    anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = false;
   last_measured_ = &m;
   reference_tick_ = -1;
   reference_ = previous_reference_ = referenceAt(0);
@@ -278,8 +283,11 @@ JointVector TrackingController::referenceAt(int k) {
         anchored_[std::size_t(leg)] = true;
       }
       target[std::size_t(leg)] = anchor_.col(leg);
-      if (gains_.touchdown_speed_mps > 0 && k > 0) {
-        const double step = gains_.touchdown_speed_mps * (plan_.ticks[std::size_t(k)].time - plan_.ticks[std::size_t(k - 1)].time);
+      // Lowered from the last tick's target, if it had one (a foot in the air since the first tick
+      // has none, and goes to the ground at once).
+      if (gains_.touchdown_speed_mps > 0 && k > 0 && has_foot_target_[std::size_t(leg)]) {
+        const double dt = std::max(0.0, plan_.ticks[std::size_t(k)].time - plan_.ticks[std::size_t(k - 1)].time);
+        const double step = gains_.touchdown_speed_mps * dt;
         target[std::size_t(leg)].z() = std::max(anchor_(2, leg), foot_target_(2, leg) - step);
       }
       lift_anchor_.col(leg) = anchor_.col(leg);
@@ -296,6 +304,9 @@ JointVector TrackingController::referenceAt(int k) {
       if (gains_.foot_placement_gain > 0) {
         // Blended in over the swing (smoothstep): the lift-off's error, horizontal only.
         const double p = swing_progress_[std::size_t(k)][std::size_t(leg)], blend = p * p * (3 - 2 * p);
+        // The plan's raw base and feet map to the engine's world by base_offset_ (the base
+        // reference, a smoothed base, by reference_offset_: the two differ by the smoothing at the
+        // first tick, about 5 mm along the walk for the default one).
         const Eigen::Vector3d error = plan_lift_foot_.col(leg) + base_offset_ - lift_anchor_.col(leg);
         target[std::size_t(leg)].head<2>() += gains_.foot_placement_gain * blend * error.head<2>();
       }
@@ -305,6 +316,7 @@ JointVector TrackingController::referenceAt(int k) {
   }
   for (int leg = 0; leg < kLegs; ++leg)
     foot_target_.col(leg) = has_target[std::size_t(leg)] ? target[std::size_t(leg)] : Eigen::Vector3d(last_measured_->feet_in_world.col(leg));
+  has_foot_target_ = has_target;
   base_reference_ = baseReference(k);
   const Eigen::Isometry3d base_inverse = base_reference_.inverse();
   for (int leg = 0; leg < kLegs; ++leg)

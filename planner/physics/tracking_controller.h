@@ -44,8 +44,9 @@ struct StanceTrackingGains {
   double friction_margin = 0.8;        // use this share of the config's friction coefficient
   // A fully loaded standing foot keeps at least this share of the robot's weight (scaled by its
   // load share): the force distribution holds it there and solves the wrench over the others.
-  // ANYmal C: 0.04 is 19.6 N. (10 N clipped after the solve left the wrench short; 0.035 left
-  // one break in MuJoCo: docs/experiments.md, "Foot placement".)
+  // ANYmal C: 0.04 is 19.6 N. (10 N clipped after the solve left the wrench short; 0.03 had
+  // 4 MuJoCo breaks over 10 windows against 1, and 90 over 50 against 44: docs/experiments.md,
+  // "Foot placement".)
   double min_normal_load = 0.04;
   // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
   // in which it already rises (above standing_height_m over the others' ground, up to
@@ -67,7 +68,7 @@ struct StanceTrackingGains {
   // Foot placement: a swing foot lands this share of the way from where its lift-off displacement
   // would put it to where the plan has it (in the engine's world), the correction blended in over
   // the swing. 0: each step keeps its lift-off's error, and the errors add up (50 windows: the
-  // feet 34 mm to the side of the plan's by the end, the centre of mass out of the triangle).
+  // feet 34-68 mm to the side of the plan's by the end, the centre of mass out of the triangle).
   double foot_placement_gain = 0.5;
   // A foot the plan sets down while it is still above the ground (up to 6 mm) is lowered onto it
   // at most this fast (m/s), not in one tick, where it bounced off (0: at once).
@@ -97,8 +98,9 @@ class TrackingController {
   // The horizontal shift of the base reference at tick k that keeps the centre of mass inside
   // the support triangle while a foot is unloaded (StanceTrackingGains::support_margin_m).
   const Eigen::Vector3d& supportShift(int k) const { return support_shift_[std::size_t(k)]; }
-  // Where the reference of the last tick computed puts each foot (world): the anchor of a
-  // standing foot, the swing of one in the air.
+  // Where the stance reference of the last tick computed puts each foot (world): the anchor of
+  // a standing foot (above it while a touch-down is lowered), the swing of one in the air, the
+  // measured foot of one with no target yet. Not updated in JointPd mode.
   const FootPositions& footTargets() const { return foot_target_; }
 
  private:
@@ -130,6 +132,7 @@ class TrackingController {
   FootPositions lift_anchor_ = FootPositions::Zero(), plan_lift_foot_ = FootPositions::Zero();  // world, at the last standing tick
   std::array<bool, kLegs> has_lift_anchor_{};
   FootPositions foot_target_ = FootPositions::Zero();  // world, the last reference's
+  std::array<bool, kLegs> has_foot_target_{};
   int reference_tick_ = -1;
   JointVector reference_ = JointVector::Zero(), previous_reference_ = JointVector::Zero();
   Eigen::Isometry3d base_reference_ = Eigen::Isometry3d::Identity(), previous_base_reference_ = Eigen::Isometry3d::Identity();

@@ -35,6 +35,8 @@ expect 2 "latentwalk: error:" -- generate --samples -5
 expect 2 "latentwalk: error:" -- walk --windows 0
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --engine ode
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --tracking none
+expect 2 "latentwalk: error: --foot-placement" -- simulate --trajectory "$work/short.csv" --foot-placement 2
+expect 2 "latentwalk: error: --touchdown-speed" -- simulate --trajectory "$work/short.csv" --touchdown-speed -1
 expect 2 "latentwalk: error:" -- render --trajectory a.csv --simulation b.csv
 expect 1 "latentwalk: error: .*nonexistent" -- simulate --trajectory "$work/nonexistent.csv" --out "$work/sim1"
 expect 1 "latentwalk: error: .*short.csv" -- simulate --trajectory "$work/short.csv" --out "$work/sim2"

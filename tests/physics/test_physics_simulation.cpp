@@ -255,10 +255,14 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
   base.translation() = s.base_position_in_world;
-  MeasuredState m;  // the engine holds the plan's pose, but with RH 10 mm to the left of the plan's foot
+  // The engine holds the plan's pose 5 cm ahead and 3 cm to the right of the plan's world (the
+  // plan maps to the engine by that offset), but with RH 10 mm to the left of the plan's foot.
+  const Eigen::Vector3d world_offset(0.05, -0.03, 0);
+  MeasuredState m;
   m.q = s.q;
   m.base_in_world = base;
-  for (int leg = 0; leg < kLegs; ++leg) m.feet_in_world.col(leg) = base * Eigen::Vector3d(feet.col(leg));
+  m.base_in_world.translation() += world_offset;
+  for (int leg = 0; leg < kLegs; ++leg) m.feet_in_world.col(leg) = m.base_in_world * Eigen::Vector3d(feet.col(leg));
   m.feet_in_world.row(2).setConstant(robot.foot_radius);
   const Eigen::Vector2d plan_foot = m.feet_in_world.col(kLeg).head<2>();
   m.feet_in_world(1, kLeg) += kOff;
@@ -296,6 +300,13 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
     EXPECT_NEAR(soft[std::size_t(k)].z(), std::max(robot.foot_radius, soft[std::size_t(k - 1)].z() - 0.2 / kHz), 1e-12) << k;
   EXPECT_GT(soft[kLand + 5].z(), robot.foot_radius + 0.003);
   EXPECT_NEAR(soft[kLand + 12].z(), robot.foot_radius, 1e-12);
+  // Out of range: refused.
+  StanceTrackingGains bad;
+  bad.foot_placement_gain = 1.5;
+  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, TrackingMode::Stance, bad), std::invalid_argument);
+  bad = StanceTrackingGains{};
+  bad.touchdown_speed_mps = -0.1;
+  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, TrackingMode::Stance, bad), std::invalid_argument);
 }
 
 INSTANTIATE_TEST_SUITE_P(PhysicsSimulation, Engines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco),
