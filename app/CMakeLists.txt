@@ -4,7 +4,7 @@
 #   common/  what both executables share: robot and model lookup, allocator tuning
 #   python/  the Python module `latentwalk` (pybind11), built into build/python/
 add_library(latentwalk_app_common STATIC common/allocator_tuning.cpp common/model_setup.cpp common/robot_setup.cpp
-  common/simulation_setup.cpp common/walk_setup.cpp)
+  common/simulation_setup.cpp common/walk_setup.cpp common/push_report.cpp)
 target_include_directories(latentwalk_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner nlohmann_json::nlohmann_json PRIVATE latentwalk_warnings)
 # Position-independent: the Python module links it (see planner/CMakeLists.txt).
@@ -14,6 +14,7 @@ add_executable(latentwalk
   cli/cmd_bench.cpp
   cli/cmd_evaluate.cpp
   cli/cmd_generate.cpp
+  cli/cmd_push.cpp
   cli/cmd_render.cpp
   cli/cmd_reproduce.cpp
   cli/cmd_simulate.cpp
@@ -22,6 +23,7 @@ add_executable(latentwalk
   cli/disturbance_figures.cpp
   cli/interrupt.cpp
   cli/progress_bar.cpp
+  cli/push_figures.cpp
 )
 target_include_directories(latentwalk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/studio)
 target_link_libraries(latentwalk PRIVATE latentwalk_app_common latentwalk_render_offscreen latentwalk_render latentwalk_planner latentwalk_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
 # planner: everything without graphics, one library in rooms by concept. Dependencies point
 # one way (tests/planner_layering.sh checks it): util <- robot <- stability <- data <- learning <-
-# control and walk; physics uses robot, stability and data. Headers are included by name
+# control and walk; physics uses robot, stability and data; closed_loop (controllers in the loop
+# around the physics) uses all of them. Headers are included by name
 # ("walk_planner.h"), every room being on the include path.
 add_library(latentwalk_planner STATIC
   util/atomic_file.cpp
@@ -44,6 +45,12 @@ add_library(latentwalk_planner STATIC
   physics/physics_simulation.cpp
   physics/simulation_io.cpp
   physics/tracking_controller.cpp
+  physics/wrench_distribution.cpp
+  physics/model_mismatch.cpp
+  closed_loop/feedback_controllers.cpp
+  closed_loop/observation.cpp
+  closed_loop/posture_tracker.cpp
+  closed_loop/push_recovery.cpp
 )
 # Position-independent so that the Python module (app/python/, a shared object) can link it;
 # no semantic interposition, so calls inside the library inline as they would in an executable.
@@ -60,7 +67,7 @@ elseif(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
   target_compile_options(latentwalk_planner PRIVATE -O2)
 endif()
 target_compile_options(latentwalk_planner PRIVATE -fno-semantic-interposition)
-set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics)
+set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk physics closed_loop)
 foreach(room ${LATENTWALK_PLANNER_ROOMS})
   target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${room})
 endforeach()

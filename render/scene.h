@@ -20,6 +20,9 @@ struct SceneOverlays {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> forces;  // origin, force (N), world
   std::vector<Eigen::Vector3d> foot_targets;                        // world
   std::vector<Eigen::Vector3d> trail;                               // world, oldest first
+  // A push on the body (a closed-loop run's): drawn as a red arrow ending at push_at (world).
+  Eigen::Vector3d push_at = Eigen::Vector3d::Zero();
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  // N, world; zero: none
 };
 
 struct Scene {

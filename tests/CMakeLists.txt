@@ -30,6 +30,9 @@ set(LATENTWALK_TEST_SOURCES
   walk/test_walk_terms.cpp
   walk/test_walk_targets.cpp
   physics/test_physics_simulation.cpp
+  physics/test_wrench_distribution.cpp
+  physics/test_model_mismatch.cpp
+  closed_loop/test_push_recovery.cpp
   util/test_worker_pool.cpp
   app/test_studio_script.cpp
 )
@@ -161,6 +164,10 @@ set_tests_properties(Bench.TimesThePhysicsOfTheWalk PROPERTIES FIXTURES_REQUIRED
 add_test(NAME Cli.ErrorPathsAndExitCodes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_errors.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-cli-errors)
 set_tests_properties(Cli.ErrorPathsAndExitCodes PROPERTIES TIMEOUT 300)
+# `latentwalk push` on a small sweep and its shards merged (issue "Closed loop").
+add_test(NAME Cli.PushRecoveryAndMergedShards
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/push.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-push)
+set_tests_properties(Cli.PushRecoveryAndMergedShards PROPERTIES TIMEOUT 600)
 # The Python module (issue "Python"): pytest, every function against the command-line tool's
 # own outputs on the same seeds, bad input, the GIL released.
 if(TARGET latentwalk_python)

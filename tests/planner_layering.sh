@@ -17,6 +17,7 @@ declare -A allowed=(
   [control]="util robot stability data learning control"
   [walk]="util robot stability data learning walk"
   [physics]="util robot stability data physics"
+  [closed_loop]="util robot stability data learning control physics closed_loop"
 )
 
 # Which room owns each header.

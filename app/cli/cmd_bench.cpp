@@ -13,6 +13,7 @@
 #include "kinematics.h"
 #include "model_setup.h"
 #include "physics_simulation.h"
+#include "push_recovery.h"
 #include "stability_predictor.h"
 #include "robot_setup.h"
 #include "sampling.h"
@@ -74,6 +75,38 @@ Timing timeIt(const std::string& name, int repeats, int batch, const std::functi
 }
 
 volatile double g_sink = 0;  // keeps the optimiser from dropping benchmarked work
+
+// The closed loop (the Closed loop issue): one control tick of each AM controller on an observed
+// state (AM always engaged: stop at p_stable 1), and push trials' physics against real time.
+std::vector<Timing> closedLoopTimings(const LoadedRobot& robot, const TrainedModel& trained, const Snapshot& standing, int repeats,
+                                      std::vector<std::pair<std::string, double>>& real_time_factors) {
+  const ControllerContext context{robot.model, robot.config, &trained, nullptr};
+  std::vector<Timing> timings;
+  for (const auto& [method, steps] : {std::pair{"latent_am", 1}, {"latent_am", 5}, {"input_am", 1}}) {
+    FeedbackOptions options;
+    options.stop_probability = 1.0;
+    options.am_steps_per_tick = steps;
+    auto controller = makeFeedbackController(method, context, options);
+    controller->reset(standing);
+    timings.push_back(timeIt(std::string("closed loop: ") + method + " tick, " + std::to_string(steps) + " AM step(s)", repeats, 20,
+                             [&](int) { g_sink = g_sink + controller->update(standing, 0.005).posture[0]; },
+                             steps == 1 && std::string(method) == "latent_am" ? "<= 500 us" : ""));
+  }
+  for (const char* method : {"hold", "latent_am"})
+    for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
+      PushTrial trial;
+      trial.method = method;
+      trial.engine = engine;
+      trial.impulse_mps = 0.5;
+      PushOptions options;
+      const auto t0 = std::chrono::steady_clock::now();
+      runPushTrial(context, standing, trial, options);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      real_time_factors.emplace_back(std::string(method) + " (" + engineName(engine) + ")",
+                                     (options.settle_s + options.duration_s + options.after_s) / wall);
+    }
+  return timings;
+}
 
 void runBench(const BenchOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
@@ -166,6 +199,10 @@ void runBench(const BenchOptions& o) {
   timings.push_back(timeIt("predictor: batch of 1000, 2 threads", std::max(20, o.repeats / 4), 1,
                            [&](int) { g_sink = g_sink + predictor.probabilities(batch, pool)[0]; }, "<= 2000 us"));
   const double lp_us = timings[4].median_us, predictor_us = timings[timings.size() - 3].median_us;
+  const double batch_us = timings.back().median_us;
+  std::vector<std::pair<std::string, double>> push_real_time;
+  for (Timing& t : closedLoopTimings(robot, trained, *nominalSnapshot(ctx), std::max(20, o.repeats / 4), push_real_time))
+    timings.push_back(std::move(t));
 
   std::printf("%-40s %12s %12s   %s\n", "benchmark (one thread unless stated)", "median us", "p90 us", "target");
   nlohmann::json out = nlohmann::json::array();
@@ -173,11 +210,17 @@ void runBench(const BenchOptions& o) {
     std::printf("%-40s %12.3f %12.3f   %s\n", t.name.c_str(), t.median_us, t.p90_us, t.target.c_str());
     out.push_back({{"name", t.name}, {"median_us", t.median_us}, {"p90_us", t.p90_us}, {"target", t.target}});
   }
-  const double batch_us = timings.back().median_us;
   std::printf("\nStability check, one configuration: predictor %.2f us vs LP %.2f us, ratio %.1fx "
               "(paper: 0.72 ms network on a laptop GPU vs 6.56 ms feasible region, 9.1x)\n",
               predictor_us, lp_us, lp_us / predictor_us);
   std::printf("Batch of 1000: %.0f us (%.2f us per configuration)\n", batch_us, batch_us / 1000);
+  std::printf("\nPush trials (settle, push and 3 s after, with the controller), x real time:");
+  nlohmann::json push_json = nlohmann::json::object();
+  for (const auto& [name, factor] : push_real_time) {
+    std::printf("  %s %.1f", name.c_str(), factor);
+    push_json[name] = factor;
+  }
+  std::printf("   (target >= 10 x)\n");
   // Physics (the Physics issue's target: Bullet at 20 x real time or more).
   nlohmann::json simulation = nlohmann::json::array();
   if (!o.trajectory.empty() && std::ifstream(o.trajectory).good()) {
@@ -199,7 +242,8 @@ void runBench(const BenchOptions& o) {
   }
   if (!o.json.empty()) {
     nlohmann::json j{{"predictor_us", predictor_us}, {"predictor_batch1000_us", batch_us}, {"lp_us", lp_us},
-                     {"ratio", lp_us / predictor_us}, {"benchmarks", out}, {"simulation", simulation}};
+                     {"ratio", lp_us / predictor_us}, {"benchmarks", out}, {"simulation", simulation},
+                     {"push_real_time_factor", push_json}};
     writeFileAtomically(o.json, [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
   }
 }

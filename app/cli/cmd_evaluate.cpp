@@ -94,9 +94,7 @@ Trajectory episodeTrajectory(const RobotModel& model, const RobotConfig& config,
 void runEvaluate(const EvaluateOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config);
-  const Dataset data = readDataset(o.data);
-  if (data.config_hash != robot.config.hash)
-    throw DatasetError("'" + o.data + "' was generated for another robot config; regenerate it with `latentwalk generate`");
+  const Dataset data = loadDatasetFor(o.data, robot.config);
   ensureDirectory(o.out);
   DisturbanceOptions d;
   d.episodes = o.episodes;

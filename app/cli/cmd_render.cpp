@@ -98,18 +98,25 @@ void runRender(const RenderOptions& o) {
     render::Scene scene = render::sceneFromSnapshot(robot.model, tick.state, scene_options);
     trail.push_back(Eigen::Vector3d(scene.overlays.com.x(), scene.overlays.com.y(), 0.004));
     scene.overlays.trail = trail;
+    if (!o.simulation.empty() && sim_rows[i].push_force_in_world.squaredNorm() > 0) {
+      scene.overlays.push_at = scene.overlays.com;
+      scene.overlays.push_force = sim_rows[i].push_force_in_world;
+    }
     if (o.follow) camera.target = Eigen::Vector3d(tick.state.base_position_in_world.x(), tick.state.base_position_in_world.y(), 0.3 * framing);
     else camera.target = Eigen::Vector3d(start.x(), start.y(), 0.3 * framing);
     renderer.draw(scene, camera, 0, 0, o.width, o.height);
     cv::Mat img = context.readBgr();
     if (!o.simulation.empty()) {
       const SimulationRow& row = sim_rows[i];
-      char caption[200];
+      char caption[256];
       std::snprintf(caption, sizeof caption, "%s run   tick %d   t = %.3f s   contact %c%c%c%c (LF RF LH RH)", engine.c_str(), tick.tick,
                     tick.time, row.contact[0] ? 'x' : '-', row.contact[1] ? 'x' : '-', row.contact[2] ? 'x' : '-', row.contact[3] ? 'x' : '-');
       drawCaption(img, caption, 0);
-      std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces",
-                    1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3]);
+      const double push_n = row.push_force_in_world.norm();
+      char push[48] = "";
+      if (push_n > 0) std::snprintf(push, sizeof push, "   red: push %.0f N", push_n);
+      std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces%s",
+                    1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3], push);
       drawCaption(img, caption, 1);
     } else if (!o.trajectory.empty()) {
       char caption[160];

@@ -3,6 +3,7 @@
 // issue); sim.csv and sim.json.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
@@ -22,12 +23,16 @@ struct SimulateCliOptions {
   std::string out = "out/simulate";
   SimulationOptions sim;
   SimulationChoices choices;  // engine, tracking, feed-forward and the gains given on the command line
+  std::optional<std::uint64_t> randomize;
+  double latency_ms = 0;
 };
 
 void runSimulate(SimulateCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
   o.sim = simulationOptions(robot.config, o.choices, o.sim);
+  if (o.randomize) o.sim.mismatch = drawModelMismatch(*o.randomize);
+  o.sim.latency_s = 1e-3 * o.latency_ms;
   ensureDirectory(o.out);
   std::printf("Simulating %s in %s: %zu ticks, dt %.4g s, %s tracking (Kp %.4g, Kd %.4g), settle %.3g s\n", o.trajectory.c_str(),
               o.choices.engine.c_str(), trajectory.ticks.size(), o.sim.dt_s, o.choices.tracking == "joint" ? "joint-PD" : "stance-aware",
@@ -109,6 +114,10 @@ void addSimulateCommand(CLI::App& app) {
                   "stance tracking: a foot set down above the ground is lowered at most this fast, m/s (0: at once)")
       ->capture_default_str()->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
+  cmd->add_option("--randomize", o->randomize,
+                  "Model mismatch drawn from this seed: each body's mass +-15 % and CoM +-1 cm, the ground's friction in [0.4, 1], each motor's strength +-10 % (the tracker keeps the nominal robot)");
+  cmd->add_option("--latency-ms", o->latency_ms, "The tracker sees the base, feet and contact forces this late, ms (its joints at once)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);
   cmd->callback([o] { runSimulate(*o); });

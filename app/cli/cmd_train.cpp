@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "model_file.h"
+#include "model_setup.h"
 #include "progress_bar.h"
 #include "robot_setup.h"
 
@@ -48,9 +49,7 @@ std::string logCsv(const std::vector<EpochReport>& log) {
 
 void runTrain(TrainCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
-  Dataset data = readDataset(o.data);
-  if (data.config_hash != robot.config.hash)
-    throw DatasetError("'" + o.data + "' was generated for another robot config; regenerate it with `latentwalk generate`");
+  Dataset data = loadDatasetFor(o.data, robot.config);
   ensureDirectory(std::filesystem::path(o.out).parent_path().string());
   int train_rows = 0;
   for (int i = 0; i < data.rows; ++i) train_rows += !data.isTest(i);

@@ -11,6 +11,7 @@ void addEvaluateCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addWalkCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
+void addPushCommand(CLI::App& app);  // push recovery in physics, and merge of its shards
 void addReproduceCommand(CLI::App& app);  // every experiment over N training seeds
 void addStudioCommand(CLI::App& app);  // studio window, or headless replay and demo
 

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   lw::app::addWalkCommand(app);
   lw::app::addRenderCommand(app);
   lw::app::addSimulateCommand(app);
+  lw::app::addPushCommand(app);
   lw::app::addReproduceCommand(app);
   lw::app::addBenchCommand(app);
   lw::app::addStudioCommand(app);

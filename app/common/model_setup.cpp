@@ -10,4 +10,11 @@ TrainedModel loadModel(const ModelOptions& options, const RobotConfig& robot) {
   return readModel(options.resolved(robot), robot.hash);
 }
 
+Dataset loadDatasetFor(const std::string& path, const RobotConfig& robot) {
+  Dataset data = readDataset(path);
+  if (data.config_hash != robot.hash)
+    throw DatasetError("'" + path + "' was generated for another robot config; regenerate it with `latentwalk generate`");
+  return data;
+}
+
 }  // namespace lw::app

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "dataset.h"
 #include "model_file.h"
 #include "robot_config.h"
 
@@ -17,5 +18,9 @@ struct ModelOptions {
 
 // The model, refused with one line when it was trained for another robot config.
 TrainedModel loadModel(const ModelOptions& options, const RobotConfig& robot);
+
+// The dataset at `path`, refused with one line (DatasetError) when it was generated for another
+// robot config.
+Dataset loadDatasetFor(const std::string& path, const RobotConfig& robot);
 
 }  // namespace lw::app

@@ -21,6 +21,16 @@ SimulationOptions simulationOptions(const RobotConfig& config, const SimulationC
   return o;
 }
 
+nlohmann::json modelMismatchJson(const ModelMismatch& m, const RobotConfig& config) {
+  nlohmann::json bodies = nlohmann::json::array();
+  for (int b = 0; b < kBodies; ++b)
+    bodies.push_back({{"mass_scale", m.mass_scale[std::size_t(b)]},
+                      {"com_shift_m", {m.com_shift[std::size_t(b)].x(), m.com_shift[std::size_t(b)].y(), m.com_shift[std::size_t(b)].z()}}});
+  std::vector<double> strength(m.motor_strength.data(), m.motor_strength.data() + kJoints);
+  return {{"seed", m.seed}, {"friction_coefficient", m.friction_coefficient}, {"nominal_friction_coefficient", config.friction_coefficient},
+          {"motor_strength", strength}, {"bodies", bodies}};
+}
+
 nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions& o, const std::string& trajectory,
                               const RobotConfig& config) {
   const bool joint = o.tracking == TrackingMode::JointPd;
@@ -81,6 +91,9 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
                             {"foot_placement_gain", g.foot_placement_gain},
                             {"touchdown_speed_mps", g.touchdown_speed_mps}};
   }
+  // Only where they were asked for: a default run's sim.json stays as it was.
+  if (o.mismatch) j["model_mismatch"] = modelMismatchJson(*o.mismatch, config);
+  if (o.latency_s > 0) j["latency_s"] = o.latency_s;
   j["dt"] = o.dt_s;
   j["settle_seconds"] = o.settle_seconds;
   j["gravity_feedforward"] = o.gravity_feedforward;

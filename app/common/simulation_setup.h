@@ -22,6 +22,9 @@ struct SimulationChoices {
 // Throws std::invalid_argument naming an unknown engine or tracking mode.
 SimulationOptions simulationOptions(const RobotConfig& config, const SimulationChoices& choices, SimulationOptions base);
 
+// What a model-mismatch draw changed (sim.json, push's results.json).
+nlohmann::json modelMismatchJson(const ModelMismatch& mismatch, const RobotConfig& config);
+
 // sim.json: the run's figures, per-leg stance phases and the options it ran with.
 nlohmann::json simulationJson(const SimulationResult& result, const SimulationOptions& options, const std::string& trajectory,
                               const RobotConfig& config);

@@ -13,7 +13,8 @@ pybind11_add_module(latentwalk_python MODULE NO_EXTRAS
   numpy_conversions.cpp
   robot_bindings.cpp
   model_bindings.cpp
-  walk_bindings.cpp)
+  walk_bindings.cpp
+  push_bindings.cpp)
 target_link_libraries(latentwalk_python PRIVATE latentwalk_app_common latentwalk_planner latentwalk_warnings nlohmann_json::nlohmann_json)
 set_target_properties(latentwalk_python PROPERTIES OUTPUT_NAME latentwalk LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 set(LATENTWALK_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "python3 the module is built for")

@@ -38,5 +38,6 @@ void bindRobot(py::module_& m);
 void bindDataset(py::module_& m);
 void bindModel(py::module_& m);
 void bindWalk(py::module_& m);
+void bindPush(py::module_& m);
 
 }  // namespace lw::python

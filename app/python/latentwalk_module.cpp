@@ -51,5 +51,6 @@ gravity (N) in the base frame, in Robot.feature_names order. Long calls release 
   bindDataset(m);
   bindModel(m);
   bindWalk(m);
+  bindPush(m);
   m.attr("__version__") = "0.1.0";
 }

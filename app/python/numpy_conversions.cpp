@@ -73,4 +73,6 @@ py::array_t<double> toArray(const RowMatrix& m, bool single) {
 
 py::array_t<double> toArray(const std::vector<double>& values) { return toArray(values.data(), {py::ssize_t(values.size())}); }
 
+py::object fromJson(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
 }  // namespace lw::python

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,8 @@ py::array_t<double> toArray(const double* data, const std::vector<py::ssize_t>& 
 py::array_t<double> toArray(const RowMatrix& m, bool single);
 // A 1-D array of the values.
 py::array_t<double> toArray(const std::vector<double>& values);
+
+// A JSON record (results.json, sim.json) as the Python objects json.loads makes of it.
+py::object fromJson(const nlohmann::json& j);
 
 }  // namespace lw::python

@@ -3,9 +3,12 @@
 // metrics.json's and sim.json's figures and the files' columns as numpy arrays.
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "bindings.h"
 #include "csv_table.h"
 #include "numpy_conversions.h"
+#include "push_recovery.h"
 #include "simulation_io.h"
 #include "simulation_setup.h"
 #include "walk_setup.h"
@@ -14,8 +17,6 @@ namespace lw::python {
 namespace {
 
 using namespace pybind11::literals;
-
-py::object fromJson(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 // The trajectory's columns, as trajectory.csv holds them, into `out`.
 void addTrajectoryArrays(const Trajectory& traj, py::dict& out) {
@@ -122,29 +123,9 @@ Trajectory trajectoryOf(const PyRobot& robot, const py::handle& plan, double tic
   return parseTrajectoryCsv(trajectoryCsv(walkTrajectory(robot.model(), robot.config(), walk, g, tick_hz)), "the plan's states");
 }
 
-py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::string& engine, const std::string& tracking, double dt,
-                  double settle, bool feedforward, double tick_hz) {
-  if (!(dt >= 1e-5 && dt <= 0.05)) throw py::value_error("dt: expected 1e-5..0.05 s");
-  if (!(settle >= 0 && settle <= 60)) throw py::value_error("settle: expected 0..60 s");
-  if (!(tick_hz > 0)) throw py::value_error("tick_hz: expected > 0");
-  const Trajectory traj = trajectoryOf(robot, plan, tick_hz);
-  app::SimulationChoices choices;
-  choices.engine = engine;
-  choices.tracking = tracking;
-  choices.feedforward = feedforward;
-  SimulationOptions base;
-  base.dt_s = dt;
-  base.settle_seconds = settle;
-  const SimulationOptions options = app::simulationOptions(robot.config(), choices, base);
-  SimulationResult r;
-  std::string csv;
-  {
-    py::gil_scoped_release release;
-    r = simulateTrajectory(robot.model(), robot.config(), traj, options);
-    csv = simulationCsv(r);
-  }
-  py::dict out = fromJson(app::simulationJson(r, options, py::isinstance<py::str>(plan) ? plan.cast<std::string>() : "", robot.config()));
-  const CsvTable table = parseCsvTable(csv, "sim.csv");
+// sim.csv's columns as arrays, in `out["columns"]` and (where no figure has the name) at the top.
+void addSimulationColumns(const SimulationResult& r, py::dict& out) {
+  const CsvTable table = parseCsvTable(simulationCsv(r), "sim.csv");
   py::dict columns;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     std::vector<double> v;
@@ -156,6 +137,100 @@ py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::strin
   // The columns at the top level too (sim["slip_LF"]), where no sim.json figure has the name.
   for (auto item : columns)
     if (!out.contains(item.first)) out[item.first] = item.second;
+}
+
+// A closed-loop run (the Closed loop issue): the robot standing on `plan` (None: the nominal
+// stance; else one state x, its contacts the feet with a normal force), pushed as `push` says,
+// caught by `controller`; one row per control tick.
+py::dict simulateClosedLoop(const PyRobot& robot, const py::handle& plan, const std::string& engine, double dt, double settle,
+                            const std::string& controller, const py::object& push, const py::object& model,
+                            const std::optional<std::uint64_t>& randomize, double latency_ms) {
+  const FeedbackControllerEntry* entry = findFeedbackController(controller);
+  if (!entry) throw py::value_error("controller: unknown '" + controller + "' (latent_am, hold, input_am, nearest_stable)");
+  if (entry->needs_dataset) throw py::value_error("controller: " + controller + " needs a dataset; use push_trials(dataset=...)");
+  if (entry->needs_model && model.is_none()) throw py::value_error("controller: " + controller + " needs model=lw.Model()");
+  const PyModel* trained = model.is_none() ? nullptr : &model.cast<const PyModel&>();
+  if (trained && trained->robot.config().hash != robot.config().hash) throw py::value_error("model: trained for another robot");
+  PushTrial trial;
+  trial.method = controller;
+  const auto kind = engineFromName(engine);
+  if (!kind) throw py::value_error("engine: expected 'bullet' or 'mujoco'");
+  trial.engine = *kind;
+  PushOptions o;
+  o.dt_s = dt;
+  o.settle_s = settle;
+  o.record = true;
+  o.randomize_seed = randomize;
+  o.latency_s = 1e-3 * latency_ms;
+  if (!push.is_none()) {
+    const py::tuple p = py::reinterpret_borrow<py::tuple>(py::tuple(push));
+    if (p.size() < 2 || p.size() > 3) throw py::value_error("push: expected (impulse_mps, direction_rad[, duration_s])");
+    trial.impulse_mps = p[0].cast<double>();
+    trial.direction_rad = p[1].cast<double>();
+    if (p.size() == 3) o.duration_s = p[2].cast<double>();
+    if (!(trial.impulse_mps >= 0)) throw py::value_error("push: the impulse must be >= 0 m/s");
+  }
+  try {
+    validatePushOptions(o);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  Snapshot start;
+  if (plan.is_none()) {
+    start = pushStartPoses(robot.model(), robot.config(), nullptr, 1, 1).front();
+  } else {
+    const Rows x = rowsOf(plan, kFeatureDim, "plan");
+    if (!x.single) throw py::value_error("plan: a closed-loop run starts from one state x (51,) or None");
+    const FeatureVector xs = x.values.row(0).transpose();
+    ContactSet contact{};
+    for (int leg = 0; leg < kLegs; ++leg) contact[std::size_t(leg)] = xs[kGroupLambda + 3 * leg + 2] > 1.0;
+    start = snapshotFromFeatures(robot.model(), robot.config(), xs, contact, 0, Eigen::Isometry3d::Identity());
+  }
+  const ControllerContext context{robot.model(), robot.config(), trained ? trained->trained.get() : nullptr, nullptr};
+  PushTrialResult r;
+  {
+    py::gil_scoped_release release;
+    r = runPushTrial(context, start, trial, o);
+  }
+  py::dict out("controller"_a = controller, "engine"_a = engine, "fell"_a = r.fell, "stable"_a = r.stable, "success"_a = r.success(),
+               "time_to_stable_s"_a = r.time_to_stable_s, "steps"_a = r.steps, "max_joint_velocity_rad_s"_a = r.max_joint_velocity_rad_s,
+               "slip_max_m"_a = r.slip_max_m);
+  if (r.mismatch) out["model_mismatch"] = fromJson(app::modelMismatchJson(*r.mismatch, robot.config()));
+  SimulationResult sim;
+  sim.rows = r.rows;
+  if (!sim.rows.empty()) addSimulationColumns(sim, out);
+  return out;
+}
+
+py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::string& engine, const std::string& tracking, double dt,
+                  double settle, bool feedforward, double tick_hz, const py::object& controller, const py::object& push,
+                  const py::object& model, const std::optional<std::uint64_t>& randomize, double latency_ms) {
+  if (!(dt >= 1e-5 && dt <= 0.05)) throw py::value_error("dt: expected 1e-5..0.05 s");
+  if (!(settle >= 0 && settle <= 60)) throw py::value_error("settle: expected 0..60 s");
+  if (!(tick_hz > 0)) throw py::value_error("tick_hz: expected > 0");
+  if (!(latency_ms >= 0 && latency_ms <= 1000)) throw py::value_error("latency_ms: expected 0..1000");
+  if (!controller.is_none())
+    return simulateClosedLoop(robot, plan, engine, dt, settle, controller.cast<std::string>(), push, model, randomize, latency_ms);
+  if (!push.is_none()) throw py::value_error("push: a push needs a controller (controller='hold', 'latent_am', ...)");
+  if (plan.is_none()) throw py::value_error("plan: expected states x (T, 51), plan_walk's dict or a trajectory CSV");
+  const Trajectory traj = trajectoryOf(robot, plan, tick_hz);
+  app::SimulationChoices choices;
+  choices.engine = engine;
+  choices.tracking = tracking;
+  choices.feedforward = feedforward;
+  SimulationOptions base;
+  base.dt_s = dt;
+  base.settle_seconds = settle;
+  SimulationOptions options = app::simulationOptions(robot.config(), choices, base);
+  if (randomize) options.mismatch = drawModelMismatch(*randomize);
+  options.latency_s = 1e-3 * latency_ms;
+  SimulationResult r;
+  {
+    py::gil_scoped_release release;
+    r = simulateTrajectory(robot.model(), robot.config(), traj, options);
+  }
+  py::dict out = fromJson(app::simulationJson(r, options, py::isinstance<py::str>(plan) ? plan.cast<std::string>() : "", robot.config()));
+  addSimulationColumns(r, out);
   return out;
 }
 
@@ -180,8 +255,9 @@ slip_median_m, loss_terms, ...) and trajectory.csv's columns as arrays: t (T,) s
 x (T, 51), p_stable (T,), stance_probability (T, 4), stance_target (T, 4), contact (T, 4)
 bool, stance (T,) int, base_position (T, 3) m and base_orientation (T, 4) w x y z, world.
 Releases the GIL.)");
-  m.def("simulate", &simulate, "robot"_a, "plan"_a, "engine"_a = "bullet", "tracking"_a = "stance", "dt"_a = 1e-3, "settle"_a = 0.5,
-        "feedforward"_a = false, "tick_hz"_a = 200.0,
+  m.def("simulate", &simulate, "robot"_a, "plan"_a = py::none(), "engine"_a = "bullet", "tracking"_a = "stance", "dt"_a = 1e-3, "settle"_a = 0.5,
+        "feedforward"_a = false, "tick_hz"_a = 200.0, "controller"_a = py::none(), "push"_a = py::none(), "model"_a = py::none(),
+        "randomize"_a = py::none(), "latency_ms"_a = 0.0,
         R"(Tracks a plan in physics as `latentwalk simulate` does (the Physics issue).
 
 plan: states x (T, 51) at tick_hz (plan_walk's "x"), plan_walk's dict, or a trajectory CSV path.
@@ -191,6 +267,13 @@ Returns a dict: sim.json's figures (fell, distance_m, slip_median_m, slip_max_m,
 contact_breaks, attitude_error_max_rad, real_time_factor, stance_phases_per_leg, ...) and
 sim.csv's columns as arrays (tick, t, base_x, ..., contact_LF, slip_LF, ...), both at the top
 level and in "columns".
+randomize: a seed of model mismatch (masses, CoMs, friction, motors); latency_ms: the tracker
+sees the base and contacts this late.
+Closed loop (the Closed loop issue): controller='latent_am' | 'hold' | 'input_am' (model=lw.Model()
+for the AM ones) stands the robot on plan (one state x, or None for the nominal stance), pushes
+it with push=(impulse_mps, direction_rad[, duration_s]) and returns the trial's figures (fell,
+stable, success, time_to_stable_s, steps, ...) with sim.csv's columns per control tick
+(push_fx.., p_stable, base_vx..).
 Releases the GIL.)");
 }
 

@@ -26,6 +26,11 @@ int CsvTable::column(const std::string& name) const {
   return int(it - columns.begin());
 }
 
+int CsvTable::findColumn(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? -1 : int(it - columns.begin());
+}
+
 CsvTable parseCsvTable(const std::string& text, const std::string& origin) {
   CsvTable table;
   table.origin = origin;

@@ -18,6 +18,8 @@ struct CsvTable {
   std::vector<std::vector<double>> rows;
   // The index of a column; throws CsvError naming the file when it is missing.
   int column(const std::string& name) const;
+  // The index of a column, or -1 (for columns later versions of a file added).
+  int findColumn(const std::string& name) const;
 };
 
 CsvTable parseCsvTable(const std::string& text, const std::string& origin);

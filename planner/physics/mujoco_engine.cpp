@@ -162,6 +162,10 @@ class MujocoEngine final : public PhysicsEngine {
     clearApplied();
     foot_force_.setZero();
   }
+  // xfrc_applied acts at the body's centre of mass; body 1 is the base (body 0 is the world).
+  void setBaseForce(const Eigen::Vector3d& force_in_world) override {
+    for (int i = 0; i < 3; ++i) data_->xfrc_applied[6 * 1 + i] = force_in_world[i];
+  }
 
   MeasuredState state() const override {
     MeasuredState m;

@@ -20,7 +20,8 @@ std::optional<PhysicsEngineKind> engineFromName(const std::string& name) {
 void PhysicsEngine::stepTorques(const JointVector& torque_nm) {
   if (!torque_nm.allFinite()) throw std::runtime_error("a joint torque is not finite: the controller diverged");
   for (int j = 0; j < kJoints; ++j) applied_[j] = std::clamp(torque_nm[j], -torque_limit_nm_[j], torque_limit_nm_[j]);
-  advance(applied_);
+  if (strength_set_) advance(applied_.cwiseProduct(motor_strength_));
+  else advance(applied_);
 }
 
 void PhysicsEngine::step(const JointVector& q_target, const JointVector& qd_target, const JointVector& feedforward_nm,

@@ -52,13 +52,19 @@ class PhysicsEngine {
   // Teleports the robot: URDF base frame pose, joint angles, all velocities zero.
   virtual void setState(const JointVector& q, const Eigen::Isometry3d& base_in_world) = 0;
   virtual MeasuredState state() const = 0;
+  // A force on the base at its centre of mass (world, N), applied at every step from the next
+  // on until it is set again (a push); setState clears it.
+  virtual void setBaseForce(const Eigen::Vector3d& force_in_world) = 0;
 
   // One step with these joint torques, clamped to the config's torque limit.
   void stepTorques(const JointVector& torque_nm);
   // One step of joint PD: tau = kp (q_target - q) + kd (qd_target - qd) + feedforward, clamped.
   void step(const JointVector& q_target, const JointVector& qd_target, const JointVector& feedforward_nm, const JointPdGains& gains);
-  // The torques applied in the last step (after clamping).
+  // The torques applied in the last step (after clamping), as commanded.
   const JointVector& appliedTorques() const { return applied_; }
+  // Each motor delivers this share of the torque commanded (model_mismatch.h; 1: exact). The
+  // applied torques above stay the commanded ones: a controller does not see its motors' strength.
+  void setMotorStrength(const JointVector& strength) { motor_strength_ = strength, strength_set_ = (strength.array() != 1.0).any(); }
 
  protected:
   explicit PhysicsEngine(const RobotConfig& config) {
@@ -72,6 +78,8 @@ class PhysicsEngine {
  private:
   JointVector torque_limit_nm_;
   JointVector applied_ = JointVector::Zero();
+  JointVector motor_strength_ = JointVector::Ones();
+  bool strength_set_ = false;
 };
 
 // One robot on a ground plane with config.friction_coefficient, gravity config.gravity, no

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "contact_tracker.h"
 #include "kinematics.h"
 
 namespace lw {
@@ -25,50 +26,6 @@ double percentile(std::vector<double> v, double p) {
   const std::size_t lo = std::size_t(std::floor(at)), hi = std::min(v.size() - 1, lo + 1);
   return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
 }
-
-// The engine's contact by force with hysteresis, and the slide of each foot's contact point over
-// the ground while it lasts, integrated step by step from the foot centre's motion and the
-// shank's rotation (finite differences over one step).
-class ContactTracker {
- public:
-  ContactTracker(double radius, double on_n, double off_n) : radius_(radius), on_n_(on_n), off_n_(off_n) {}
-
-  void reset(const MeasuredState& m) {
-    previous_ = m;
-    for (int leg = 0; leg < kLegs; ++leg) {
-      contact_[std::size_t(leg)] = m.foot_normal_force_n[leg] > on_n_;
-      slip_[leg] = 0;
-    }
-  }
-
-  // After each step (its time step is the states' own); `phase_ended(leg, slip)` when a contact phase ends.
-  template <class PhaseEnded>
-  void update(const MeasuredState& m, PhaseEnded&& phase_ended) {
-    for (int leg = 0; leg < kLegs; ++leg) {
-      const bool was = contact_[std::size_t(leg)];
-      const double fz = m.foot_normal_force_n[leg];
-      const bool now = was ? fz > off_n_ : fz > on_n_;
-      if (was && now) {
-        slip_[leg] += contactPointSlide(previous_, m, leg, radius_);
-      }
-      if (was && !now) {
-        phase_ended(leg, slip_[leg]);
-        slip_[leg] = 0;
-      }
-      contact_[std::size_t(leg)] = now;
-    }
-    previous_ = m;
-  }
-
-  const std::array<bool, kLegs>& contact() const { return contact_; }
-  const Eigen::Vector4d& slip() const { return slip_; }
-
- private:
-  double radius_, on_n_, off_n_;
-  MeasuredState previous_;
-  std::array<bool, kLegs> contact_{};
-  Eigen::Vector4d slip_ = Eigen::Vector4d::Zero();
-};
 
 void summarise(SimulationResult& r, const Trajectory& trajectory) {
   const auto& rows = r.rows;
@@ -174,7 +131,10 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
     throw std::invalid_argument("the contact hysteresis needs on > off >= 0 N");
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const std::unique_ptr<PhysicsEngine> engine = makePhysicsEngine(options.engine, model, config, options.dt_s);
+  if (!(options.latency_s >= 0) || options.latency_s > 1) throw std::invalid_argument("the latency must be in [0, 1] s");
+  const std::unique_ptr<PhysicsEngine> engine = options.mismatch
+                                                    ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s)
+                                                    : makePhysicsEngine(options.engine, model, config, options.dt_s);
   TrackingController controller(model, config, trajectory, options.tracking, options.stance, options.gains, options.gravity_feedforward);
   SimulationResult result;
   result.engine = engineName(options.engine);
@@ -195,11 +155,22 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   MeasuredState m = engine->state();
   const Eigen::Vector3d settle_start = m.base_in_world.translation();
   watch(m);
-  controller.start(m);
+  // What the tracker sees: the state itself, or (with latency) its base and feet some steps late.
+  LatencyBuffer latency(int(std::lround(options.latency_s / options.dt_s)));
+  const bool delayed = latency.delaySteps() > 0;
+  MeasuredState seen = m;
+  auto observe = [&] {
+    if (!delayed) return;
+    latency.push(m, engine->appliedTorques());
+    seen = latency.delayedWithJointsOf(m);
+  };
+  observe();
+  controller.start(delayed ? seen : m);
   const long settle_steps = std::lround(options.settle_seconds / options.dt_s);
   for (long s = 0; s < settle_steps; ++s) {
-    engine->stepTorques(controller.torques(0, 1.0, m));
+    engine->stepTorques(controller.torques(0, 1.0, delayed ? seen : m));
     m = engine->state();
+    observe();
     watch(m);
   }
   result.settle_drift_m = (m.base_in_world.translation() - settle_start).norm();
@@ -235,8 +206,9 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
     Eigen::Vector4d normal_sum = Eigen::Vector4d::Zero();
     FootPositions force_sum = FootPositions::Zero();
     for (long s = 1; s <= steps; ++s) {
-      engine->stepTorques(controller.torques(int(k), double(s) / double(steps), m));
+      engine->stepTorques(controller.torques(int(k), double(s) / double(steps), delayed ? seen : m));
       m = engine->state();
+      observe();
       normal_sum += m.foot_normal_force_n;
       force_sum += m.foot_force_in_world;
       watch(m);

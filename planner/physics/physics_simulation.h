@@ -6,10 +6,13 @@
 // renderer.
 #pragma once
 #include <atomic>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "contact_tracker.h"
+#include "model_mismatch.h"
 #include "physics_engine.h"
 #include "robot_config.h"
 #include "robot_model.h"
@@ -39,6 +42,10 @@ struct SimulationOptions {
   // ground pushes it with more than contact_on_n and lifts when that falls under contact_off_n.
   double contact_on_n = 20;
   double contact_off_n = 5;
+  // Model mismatch: the engine simulates this robot, the tracker knows the nominal one.
+  std::optional<ModelMismatch> mismatch;
+  // The tracker sees the base, feet and contact forces this late (its joints at once).
+  double latency_s = 0;
   // Set from another thread to stop a run between two ticks (simulateTrajectory throws
   // SimulationCancelled); the studio's Simulate uses it.
   const std::atomic<bool>* cancel = nullptr;
@@ -64,6 +71,10 @@ struct SimulationRow {
   Eigen::Vector4d slip_m = Eigen::Vector4d::Zero();                    // slid so far in the current contact phase
   std::array<bool, kLegs> plan_standing{};
   Eigen::Isometry3d plan_base_in_world = Eigen::Isometry3d::Identity();  // offset to the engine's start
+  // A closed-loop run's (push trials): the force on the base (world) and the controller's own
+  // p_stable of the observed state (-1: none). A plan's run leaves them zero and -1.
+  Eigen::Vector3d push_force_in_world = Eigen::Vector3d::Zero();
+  double p_stable = -1;
 };
 
 // One contact phase of one foot in the engine.
@@ -95,11 +106,6 @@ struct SimulationResult {
   double realTimeFactor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0; }
 };
 
-// How far the material point of a foot sphere at its contact (straight below the centre) slid
-// over the ground from one step to the next: |horizontal part of v_centre + omega x (-r z)| dt,
-// with the centre's velocity and the shank's angular velocity by finite differences. A sphere
-// rolling without slipping slides 0.
-double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius);
 
 // Starts the robot on the ground at the first tick, settles standing on that pose, then tracks
 // the plan (times from the trajectory's t). Slip, per contact phase of the engine: the integral

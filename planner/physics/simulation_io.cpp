@@ -22,6 +22,7 @@ std::string simulationCsv(const SimulationResult& r) {
   s << ",plan_base_x,plan_base_y,plan_base_z,plan_base_qw,plan_base_qx,plan_base_qy,plan_base_qz";
   for (const char* axis : {"x", "y", "z"})
     for (const char* leg : kLegNames) s << ",force_" << axis << '_' << leg;
+  s << ",push_fx,push_fy,push_fz,p_stable,base_vx,base_vy,base_vz";
   s << '\n';
   s.precision(9);
   for (const SimulationRow& row : r.rows) {
@@ -43,6 +44,9 @@ std::string simulationCsv(const SimulationResult& r) {
     s << ',' << pp.x() << ',' << pp.y() << ',' << pp.z() << ',' << pq.w() << ',' << pq.x() << ',' << pq.y() << ',' << pq.z();
     for (int axis = 0; axis < 3; ++axis)
       for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_force_in_world(axis, leg);
+    for (int axis = 0; axis < 3; ++axis) s << ',' << row.push_force_in_world[axis];
+    s << ',' << row.p_stable;
+    for (int axis = 0; axis < 3; ++axis) s << ',' << m.base_velocity_in_world[axis];
     s << '\n';
   }
   return s.str();
@@ -76,6 +80,10 @@ std::vector<SimulationRow> readSimulationCsv(const std::string& path) {
     standing[std::size_t(leg)] = table.column("plan_standing_" + name);
   }
   const int tick = table.column("tick"), time = table.column("t");
+  // Columns a closed-loop run added (older files have none of them).
+  const std::array<int, 3> push = {table.findColumn("push_fx"), table.findColumn("push_fy"), table.findColumn("push_fz")};
+  const std::array<int, 3> velocity = {table.findColumn("base_vx"), table.findColumn("base_vy"), table.findColumn("base_vz")};
+  const int p_stable = table.findColumn("p_stable");
   auto toPose = [](const std::vector<double>& row, const std::vector<int>& c, const std::string& where) {
     Eigen::Quaterniond r(row[std::size_t(c[3])], row[std::size_t(c[4])], row[std::size_t(c[5])], row[std::size_t(c[6])]);
     const double norm = r.norm();
@@ -111,6 +119,11 @@ std::vector<SimulationRow> readSimulationCsv(const std::string& path) {
       row.slip_m[leg] = v[std::size_t(slip[std::size_t(leg)])];
       row.plan_standing[std::size_t(leg)] = v[std::size_t(standing[std::size_t(leg)])] != 0;
     }
+    for (int a = 0; a < 3; ++a) {
+      if (push[std::size_t(a)] >= 0) row.push_force_in_world[a] = v[std::size_t(push[std::size_t(a)])];
+      if (velocity[std::size_t(a)] >= 0) row.measured.base_velocity_in_world[a] = v[std::size_t(velocity[std::size_t(a)])];
+    }
+    if (p_stable >= 0) row.p_stable = v[std::size_t(p_stable)];
     row.measured.time_s = row.time_s;
     row.measured.foot_force_in_world = row.mean_foot_force_in_world;
     row.measured.foot_normal_force_n = row.mean_foot_normal_force_n;

@@ -12,15 +12,10 @@
 #include "stance.h"
 #include "statics.h"
 #include "support_polygon.h"
+#include "wrench_distribution.h"
 
 namespace lw {
 namespace {
-// The rotation vector taking `from` to `to` (world frame): log(to * from^T).
-Eigen::Vector3d rotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from) {
-  const Eigen::AngleAxisd aa(to * from.transpose());
-  return aa.angle() * aa.axis();
-}
-
 Eigen::Isometry3d planBaseRaw(const Snapshot& s) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
@@ -79,6 +74,14 @@ JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig
 JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
                                       const Eigen::Matrix3d& base_rotation_in_world, const ContactForces& forces_in_base) {
   return contactFeedforwardTorques(model, config, PoseKinematics(model, q), base_rotation_in_world, forces_in_base);
+}
+
+double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
+                         const Eigen::Vector3d& pd_torque_nm) {
+  const Eigen::Matrix3d jt = leg_jacobian_in_base.transpose();
+  if (!(std::abs(jt.determinant()) > 1e-6)) return 0;
+  const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(pd_torque_nm);
+  return std::max(0.0, -(base_rotation_in_world * f_pd).z());
 }
 
 JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
@@ -354,84 +357,32 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
 
   // The wrench PD on the base pose asks for, about the CoM, world frame.
   const Eigen::Vector3d com = m.base_in_world * centerOfMass(model_, kinematics.poses);
-  const Eigen::Vector3d accel = gains_.base_position_kp * (base_ref.translation() - m.base_in_world.translation()) +
-                                gains_.base_position_kd * (v_ref - m.base_velocity_in_world);
-  const Eigen::Vector3d alpha = gains_.base_attitude_kp * rotationError(base_ref.linear(), rotation) +
-                                gains_.base_attitude_kd * (omega_ref - m.base_angular_velocity_in_world);
-  Eigen::Matrix<double, 6, 1> wrench;
-  wrench.head<3>() = model_.total_mass * (accel + Eigen::Vector3d(0, 0, config_.gravity));
-  wrench.tail<3>() = rotation * model_.body_inertia[0] * rotation.transpose() * alpha;
+  const BasePdGains base_gains{gains_.base_position_kp, gains_.base_position_kd, gains_.base_attitude_kp, gains_.base_attitude_kd};
+  const Wrench wrench = basePoseWrench(model_, config_, base_gains, m.base_in_world, m.base_velocity_in_world,
+                                       m.base_angular_velocity_in_world, base_ref, v_ref, omega_ref);
 
-  // Distribute it over the standing feet near the plan's own forces, each weighted by its load
-  // share w (weighted least squares): f = f0 + W G^T (G W G^T + eps I)^-1 (wrench - G f0),
-  // f0 = w f_plan. A foot about to lift (w -> 0) is unloaded before it goes.
-  const int n = int(standing.size());
-  using Grasp = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kLegs>;
-  using Forces = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kLegs, 1>;
-  Grasp G(6, 3 * n);
-  Forces f0(3 * n), share(3 * n);
+  // Distributed over the standing feet near the plan's own forces, each weighted by its load
+  // share w: f0 = w f_plan, so a foot about to lift (w -> 0) is unloaded before it goes. A fully
+  // loaded standing foot keeps the least load (plus what its leg's joint PD pulls away), scaled
+  // by its share: a foot whose share the centre of mass barely calls for lost contact without.
   const FootPositions& feet = kinematics.feet;
   const Eigen::Matrix3d plan_rotation = base_ref.linear();
-  for (int i = 0; i < n; ++i) {
-    const int leg = standing[std::size_t(i)];
-    const Eigen::Vector3d r = m.base_in_world * Eigen::Vector3d(feet.col(leg)) - com;
-    G.block<3, 3>(0, 3 * i).setIdentity();
-    G.block<3, 3>(3, 3 * i) = crossProductMatrix(r);
-    const double w = std::max(1e-3, load_share_[std::size_t(k)][std::size_t(leg)]);
-    share.segment<3>(3 * i).setConstant(w);
-    f0.segment<3>(3 * i) = w * (plan_rotation * s.lambda_in_base.col(leg));
-  }
-  // A standing foot whose normal force the solve leaves under its minimum is held at the minimum
-  // and the wrench solved again over the rest (an active set, at most once per foot): clipping
-  // after the solve instead left the wrench short by the difference, and a foot whose share the
-  // centre of mass barely calls for lost contact.
   const double min_normal_n = gains_.min_normal_load * model_.total_mass * config_.gravity;
-  std::array<double, kLegs> fz_min{};
-  for (int i = 0; i < n; ++i) {
-    const int leg = standing[std::size_t(i)];
+  std::vector<WrenchFoot> wrench_feet;
+  for (const int leg : standing) {
+    WrenchFoot foot;
+    foot.lever_m = m.base_in_world * Eigen::Vector3d(feet.col(leg)) - com;
+    foot.weight = std::max(1e-3, load_share_[std::size_t(k)][std::size_t(leg)]);
+    foot.nominal_n = foot.weight * (plan_rotation * s.lambda_in_base.col(leg));
     double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
-    if (gains_.least_load_counts_pd) {
-      const Eigen::Matrix3d jt = kinematics.jacobians[std::size_t(leg)].transpose();
-      if (std::abs(jt.determinant()) > 1e-6) {
-        const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(Eigen::Vector3d(pd.segment<3>(kJointsPerLeg * leg)));
-        pd_pull = std::max(0.0, -(rotation * f_pd).z());
-      }
-    }
-    fz_min[std::size_t(i)] = (min_normal_n + pd_pull) * load_share_[std::size_t(k)][std::size_t(leg)];
+    if (gains_.least_load_counts_pd) pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, pd.segment<3>(kJointsPerLeg * leg));
+    foot.least_normal_n = (min_normal_n + pd_pull) * load_share_[std::size_t(k)][std::size_t(leg)];
+    wrench_feet.push_back(foot);
   }
-  std::array<bool, kLegs> held{};
-  Forces f(3 * n);
-  for (int pass = 0; pass <= n; ++pass) {
-    // A held foot's normal force is fixed (its tangential force stays free): its column leaves
-    // the solve and its fixed part leaves the wrench.
-    Grasp Gf = G;
-    Forces fixed = Forces::Zero(3 * n);
-    for (int i = 0; i < n; ++i)
-      if (held[std::size_t(i)]) {
-        fixed(3 * i + 2) = fz_min[std::size_t(i)] - f0(3 * i + 2);
-        Gf.col(3 * i + 2).setZero();
-      }
-    const Grasp GW = Gf * share.asDiagonal();
-    const Eigen::Matrix<double, 6, 6> A = GW * Gf.transpose();
-    const double eps = gains_.force_regularisation * A.trace() / 6.0;
-    f = f0 + fixed + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench - G * (f0 + fixed));
-    bool changed = false;
-    for (int i = 0; i < n; ++i)
-      if (!held[std::size_t(i)] && f(3 * i + 2) < fz_min[std::size_t(i)] - 1e-9) held[std::size_t(i)] = changed = true;
-    if (!changed) break;
-  }
-
-  // Inside the friction cone, with a minimum load.
-  const double mu = gains_.friction_margin * config_.friction_coefficient;
+  const std::vector<Eigen::Vector3d> forces =
+      distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient});
   ContactForces forces_in_base = ContactForces::Zero();
-  for (int i = 0; i < n; ++i) {
-    const int leg = standing[std::size_t(i)];
-    Eigen::Vector3d fi = f.segment<3>(3 * i);
-    fi.z() = std::max(fi.z(), fz_min[std::size_t(i)]);
-    const double tangential = fi.head<2>().norm();
-    if (tangential > mu * fi.z()) fi.head<2>() *= mu * fi.z() / tangential;
-    forces_in_base.col(leg) = rotation.transpose() * fi;
-  }
+  for (std::size_t i = 0; i < standing.size(); ++i) forces_in_base.col(standing[i]) = rotation.transpose() * forces[i];
   return contactFeedforwardTorques(model_, config_, kinematics, rotation, forces_in_base);
 }
 

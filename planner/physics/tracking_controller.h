@@ -144,6 +144,11 @@ class TrackingController {
 JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
                                       const Eigen::Matrix3d& base_rotation_in_world, const ContactForces& forces_in_base);
 
+// How far a standing leg's joint PD torques (pd_torque_nm, its three joints) pull its foot's normal
+// force down (N, >= 0; 0 at a singular leg): the normal part of -J^-T tau_pd in the world.
+double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
+                         const Eigen::Vector3d& pd_torque_nm);
+
 // Joint torques that hold pose q still with the base at orientation `base_in_world` on the
 // feet in `contact`: minimum-norm contact forces (statics.h) plus the legs' own weight.
 JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,

@@ -15,6 +15,10 @@ for engine in bullet mujoco; do
     awk -v v="$value" 'BEGIN { exit !(v > 0) }' || { echo "$engine $key is '$value', not positive"; exit 1; }
   done
 done
+# the closed loop: a control tick of latent-AM timed, and push trials against real time
+grep -q '^closed loop: latent_am tick, 1 AM step' "$out/stdout.txt" || { echo "no closed-loop latent-AM row"; exit 1; }
+factor=$(tr -d '\n ' < "$out/bench.json" | grep -o '"latent_am(bullet)":[0-9.eE+-]*' | cut -d: -f2)
+awk -v v="$factor" 'BEGIN { exit !(v > 0) }' || { echo "latent_am (bullet) push real time factor is '$factor'"; exit 1; }
 "$lw" bench --repeats 5 --trajectory "$out/none.csv" > "$out/skipped.txt"
 grep -q "No walk at $out/none.csv" "$out/skipped.txt" || { echo "a missing walk is not reported"; exit 1; }
 if grep -q '^bullet ' "$out/skipped.txt"; then echo "a missing walk was timed"; exit 1; fi

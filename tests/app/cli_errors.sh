@@ -38,6 +38,15 @@ expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --track
 expect 2 "latentwalk: error: --foot-placement" -- simulate --trajectory "$work/short.csv" --foot-placement 2
 expect 2 "latentwalk: error: --touchdown-speed" -- simulate --trajectory "$work/short.csv" --touchdown-speed -1
 expect 2 "latentwalk: error:" -- render --trajectory a.csv --simulation b.csv
+expect 2 "latentwalk: error: --impulses" -- push --impulses 0.5,-1 --out "$work/push1"
+expect 2 "latentwalk: error: .*duration" -- push --duration -0.1 --out "$work/push2"
+expect 2 "latentwalk: error: --methods.*teleport" -- push --methods hold,teleport --out "$work/push3"
+expect 2 "latentwalk: error: --directions" -- push --directions 0 --out "$work/push4"
+expect 2 "latentwalk: error: .*control rate" -- push --control-hz 5000 --out "$work/push5"
+expect 2 "latentwalk: error: --shard" -- push --shard 3/2 --out "$work/push6"
+expect 2 "latentwalk: error: --shard" -- push --shard one --out "$work/push7"
+expect 1 "latentwalk: error: .*missing.*generate" -- push --starts 2 --methods hold --data "$work/nonexistent.lwds" --out "$work/push8"
+expect 2 "latentwalk: error:" -- merge "$work/nonexistent-dir"
 expect 1 "latentwalk: error: .*nonexistent" -- simulate --trajectory "$work/nonexistent.csv" --out "$work/sim1"
 expect 1 "latentwalk: error: .*short.csv" -- simulate --trajectory "$work/short.csv" --out "$work/sim2"
 expect 1 "latentwalk: error: .*garbage.csv" -- render --simulation "$work/garbage.csv" --out "$work/render1" --frame 0

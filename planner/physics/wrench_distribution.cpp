@@ -1,0 +1,81 @@
+#include "wrench_distribution.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <array>
+
+#include "statics.h"
+
+namespace lw {
+
+Eigen::Vector3d rotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from) {
+  const Eigen::AngleAxisd aa(to * from.transpose());
+  return aa.angle() * aa.axis();
+}
+
+Wrench basePoseWrench(const RobotModel& model, const RobotConfig& config, const BasePdGains& gains, const Eigen::Isometry3d& base_in_world,
+                      const Eigen::Vector3d& base_velocity, const Eigen::Vector3d& base_angular_velocity,
+                      const Eigen::Isometry3d& base_ref, const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref) {
+  const Eigen::Matrix3d& rotation = base_in_world.linear();
+  const Eigen::Vector3d accel = gains.position_kp * (base_ref.translation() - base_in_world.translation()) +
+                                gains.position_kd * (v_ref - base_velocity);
+  const Eigen::Vector3d alpha = gains.attitude_kp * rotationError(base_ref.linear(), rotation) +
+                                gains.attitude_kd * (omega_ref - base_angular_velocity);
+  Wrench wrench;
+  wrench.head<3>() = model.total_mass * (accel + Eigen::Vector3d(0, 0, config.gravity));
+  wrench.tail<3>() = rotation * model.body_inertia[0] * rotation.transpose() * alpha;
+  return wrench;
+}
+
+std::vector<Eigen::Vector3d> distributeWrench(const Wrench& wrench, const std::vector<WrenchFoot>& feet,
+                                              const WrenchDistributionOptions& options) {
+  const int n = int(feet.size());
+  if (n == 0) return {};
+  using Grasp = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kLegs>;
+  using Forces = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kLegs, 1>;
+  Grasp G(6, 3 * n);
+  Forces f0(3 * n), share(3 * n);
+  for (int i = 0; i < n; ++i) {
+    const WrenchFoot& foot = feet[std::size_t(i)];
+    G.block<3, 3>(0, 3 * i).setIdentity();
+    G.block<3, 3>(3, 3 * i) = crossProductMatrix(foot.lever_m);
+    share.segment<3>(3 * i).setConstant(foot.weight);
+    f0.segment<3>(3 * i) = foot.nominal_n;
+  }
+  // A foot whose normal force the solve leaves under its least load is held there and the wrench
+  // solved again over the rest (an active set, at most once per foot): clipping after the solve
+  // instead left the wrench short by the difference.
+  std::vector<bool> held(std::size_t(n), false);
+  Forces f(3 * n);
+  for (int pass = 0; pass <= n; ++pass) {
+    // A held foot's normal force is fixed (its tangential force stays free): its column leaves
+    // the solve and its fixed part leaves the wrench.
+    Grasp Gf = G;
+    Forces fixed = Forces::Zero(3 * n);
+    for (int i = 0; i < n; ++i)
+      if (held[std::size_t(i)]) {
+        fixed(3 * i + 2) = feet[std::size_t(i)].least_normal_n - f0(3 * i + 2);
+        Gf.col(3 * i + 2).setZero();
+      }
+    const Grasp GW = Gf * share.asDiagonal();
+    const Eigen::Matrix<double, 6, 6> A = GW * Gf.transpose();
+    const double eps = options.regularisation * A.trace() / 6.0;
+    f = f0 + fixed + GW.transpose() * (A + eps * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(wrench - G * (f0 + fixed));
+    bool changed = false;
+    for (int i = 0; i < n; ++i)
+      if (!held[std::size_t(i)] && f(3 * i + 2) < feet[std::size_t(i)].least_normal_n - 1e-9) held[std::size_t(i)] = changed = true;
+    if (!changed) break;
+  }
+  std::vector<Eigen::Vector3d> forces(static_cast<std::size_t>(n));
+  const double mu = options.friction_coefficient;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d fi = f.segment<3>(3 * i);
+    fi.z() = std::max(fi.z(), feet[std::size_t(i)].least_normal_n);
+    const double tangential = fi.head<2>().norm();
+    if (tangential > mu * fi.z()) fi.head<2>() *= mu * fi.z() / tangential;
+    forces[std::size_t(i)] = fi;
+  }
+  return forces;
+}
+
+}  // namespace lw

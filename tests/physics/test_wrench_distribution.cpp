@@ -1,0 +1,110 @@
+// The force distribution of the stance-aware trackers on its own (wrench_distribution.h): a
+// wrench the feet can make comes back exactly, every force stays in its friction cone and above
+// its least load, and a wrench the feet cannot make degrades as documented.
+#include <gtest/gtest.h>
+
+#include "statics.h"
+#include "test_support.h"
+#include "wrench_distribution.h"
+
+namespace lw {
+namespace {
+
+// Four feet of a standing ANYmal-sized robot around its CoM, each carrying a quarter of 500 N.
+std::vector<WrenchFoot> fourStandingFeet(double least_n = 0) {
+  std::vector<WrenchFoot> feet;
+  for (const auto& [x, y] : {std::pair{0.36, 0.28}, {0.36, -0.28}, {-0.36, 0.28}, {-0.36, -0.28}}) {
+    WrenchFoot f;
+    f.lever_m = Eigen::Vector3d(x, y, -0.5);
+    f.nominal_n = Eigen::Vector3d(0, 0, 125);
+    f.least_normal_n = least_n;
+    feet.push_back(f);
+  }
+  return feet;
+}
+
+Wrench netGroundWrench(const std::vector<WrenchFoot>& feet, const std::vector<Eigen::Vector3d>& forces) {
+  Wrench w = Wrench::Zero();
+  for (std::size_t i = 0; i < feet.size(); ++i) {
+    w.head<3>() += forces[i];
+    w.tail<3>() += feet[i].lever_m.cross(forces[i]);
+  }
+  return w;
+}
+
+TEST(WrenchDistribution, ReproducesAFeasibleWrenchExactly) {
+  const std::vector<WrenchFoot> feet = fourStandingFeet();
+  Wrench asked;
+  asked << 40, -25, 520, 8, -12, 3;  // a push and a twist, well inside the cones
+  const auto forces = distributeWrench(asked, feet, {0.0, 0.8});
+  ASSERT_EQ(forces.size(), 4u);
+  EXPECT_LT((netGroundWrench(feet, forces) - asked).norm(), 1e-9);
+  // The default regularisation trades a little of the wrench for smaller corrections.
+  const auto regularised = distributeWrench(asked, feet, {1e-3, 0.8});
+  EXPECT_LT((netGroundWrench(feet, regularised) - asked).norm(), 0.01 * asked.norm());
+  EXPECT_GT((netGroundWrench(feet, regularised) - asked).norm(), 1e-9);
+}
+
+TEST(WrenchDistribution, TheNominalForcesComeBackWhenTheyMakeTheWrench) {
+  const std::vector<WrenchFoot> feet = fourStandingFeet();
+  Wrench asked = Wrench::Zero();
+  asked(2) = 500;
+  for (const Eigen::Vector3d& f : distributeWrench(asked, feet, {0.0, 0.8})) EXPECT_LT((f - Eigen::Vector3d(0, 0, 125)).norm(), 1e-9);
+}
+
+TEST(WrenchDistribution, KeepsEveryForceInItsConeAndAboveItsLeastLoad) {
+  const double mu = 0.4, least = 20;
+  const std::vector<WrenchFoot> feet = fourStandingFeet(least);
+  // A large sideways push with a roll moment that would unload the left feet.
+  Wrench asked;
+  asked << 0, 350, 500, -120, 0, 0;
+  const auto forces = distributeWrench(asked, feet, {1e-3, mu});
+  for (const Eigen::Vector3d& f : forces) {
+    EXPECT_GE(f.z(), least - 1e-9);
+    EXPECT_LE(f.head<2>().norm(), mu * f.z() + 1e-9);
+  }
+  // The unclipped solve needs more friction than the cones hold: the sideways force comes back short.
+  EXPECT_LT(netGroundWrench(feet, forces)(1), 350 - 1);
+}
+
+TEST(WrenchDistribution, HoldsAFootAtItsLeastLoadAndSolvesTheRestOverTheOthers) {
+  // A nose-down pitch moment that asks the hind feet to pull (about y, a foot at x = +0.36 with
+  // f_z up makes -0.36 f_z): they are held at their least load, the front feet carry the rest of
+  // the weight, and the weight is still carried.
+  const double least = 20;
+  const std::vector<WrenchFoot> feet = fourStandingFeet(least);
+  Wrench asked = Wrench::Zero();
+  asked(2) = 500;
+  asked(4) = -250;
+  const auto forces = distributeWrench(asked, feet, {1e-3, 10.0});
+  for (const Eigen::Vector3d& f : forces) EXPECT_GE(f.z(), least - 1e-9);
+  EXPECT_NEAR(forces[2].z(), least, 1e-6);  // LH
+  EXPECT_NEAR(forces[3].z(), least, 1e-6);  // RH
+  EXPECT_GT(forces[0].z(), 200);
+  // With the hind feet held the front ones cannot make both the weight and the moment: the
+  // least-squares share comes closer to the asked wrench than the nominal forces do, and the
+  // weight is still carried to within 10 %.
+  std::vector<Eigen::Vector3d> nominal;
+  for (const WrenchFoot& f : feet) nominal.push_back(f.nominal_n);
+  EXPECT_LT((netGroundWrench(feet, forces) - asked).norm(), 0.5 * (netGroundWrench(feet, nominal) - asked).norm());
+  EXPECT_NEAR(netGroundWrench(feet, forces)(2), 500, 0.1 * 500);
+}
+
+TEST(WrenchDistribution, NoFeetNoForces) { EXPECT_TRUE(distributeWrench(Wrench::Zero(), {}, {}).empty()); }
+
+TEST(WrenchDistribution, BasePoseWrenchCarriesTheWeightAndPushesBackTowardsTheReference) {
+  const RobotModel& model = test::robotModel();
+  const RobotConfig& config = test::robotConfig();
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity(), ref = Eigen::Isometry3d::Identity();
+  const Wrench still = basePoseWrench(model, config, {}, at, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), ref, Eigen::Vector3d::Zero(),
+                                      Eigen::Vector3d::Zero());
+  EXPECT_NEAR(still(2), model.total_mass * config.gravity, 1e-9);
+  EXPECT_LT(still.tail<3>().norm(), 1e-12);
+  at.translation().x() = 0.05;  // 5 cm ahead of the reference, moving further ahead
+  const Wrench back = basePoseWrench(model, config, {}, at, Eigen::Vector3d(0.2, 0, 0), Eigen::Vector3d::Zero(), ref, Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d::Zero());
+  EXPECT_NEAR(back(0), model.total_mass * (-100 * 0.05 - 20 * 0.2), 1e-9);
+}
+
+}  // namespace
+}  // namespace lw
