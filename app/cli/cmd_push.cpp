@@ -159,7 +159,8 @@ void runPush(PushCliOptions& o) {
     record.record = true;
     const int k = std::min<int>(o.save_sims, int(trials.size()));
     for (int i = 0; i < k; ++i) {
-      const PushTrial& t = trials[std::size_t((long(i) * long(trials.size())) / k)];
+      // Evenly from the first trial to the last: every engine, method and impulse has its turn.
+      const PushTrial& t = trials[k == 1 ? 0 : std::size_t((long(i) * long(trials.size() - 1)) / (k - 1))];
       const PushTrialResult r = runPushTrial(context, starts[std::size_t(t.start)], t, record);
       const std::string dir = o.out + "/sims/trial_" + std::to_string(t.trial);
       ensureDirectory(dir);

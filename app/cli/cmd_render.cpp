@@ -109,14 +109,14 @@ void runRender(const RenderOptions& o) {
     if (!o.simulation.empty()) {
       const SimulationRow& row = sim_rows[i];
       char caption[256];
-      std::snprintf(caption, sizeof caption, "%s run   tick %d   t = %.3f s   contact %c%c%c%c (LF RF LH RH)", engine.c_str(), tick.tick,
-                    tick.time, row.contact[0] ? 'x' : '-', row.contact[1] ? 'x' : '-', row.contact[2] ? 'x' : '-', row.contact[3] ? 'x' : '-');
-      drawCaption(img, caption, 0);
       const double push_n = row.push_force_in_world.norm();
       char push[48] = "";
       if (push_n > 0) std::snprintf(push, sizeof push, "   red: push %.0f N", push_n);
-      std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces%s",
-                    1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3], push);
+      std::snprintf(caption, sizeof caption, "%s run   tick %d   t = %.3f s   contact %c%c%c%c (LF RF LH RH)%s", engine.c_str(), tick.tick,
+                    tick.time, row.contact[0] ? 'x' : '-', row.contact[1] ? 'x' : '-', row.contact[2] ? 'x' : '-', row.contact[3] ? 'x' : '-', push);
+      drawCaption(img, caption, 0);
+      std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces",
+                    1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3]);
       drawCaption(img, caption, 1);
     } else if (!o.trajectory.empty()) {
       char caption[160];

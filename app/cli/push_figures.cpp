@@ -14,32 +14,39 @@ std::vector<std::string> writePushFigures(const json& j, const std::string& out_
   std::vector<std::string> written;
   const std::vector<double> impulses = j["impulses_mps"].get<std::vector<double>>();
   if (!impulses.empty()) {
-    Figure fig(1000, 640, "Push recovery (" + j["robot"].get<std::string>() + "): success against impulse",
-               "impulse (m/s, force x duration / mass)", "success (%), Wilson 95 % intervals");
-    fig.setXRange(0, 1.45 * impulses.back());
-    fig.setYRange(0, 105);
-    int series = 0;
-    for (const auto& method_json : j["methods"]) {
-      const std::string method = method_json.get<std::string>();
-      const auto colour = render::palette()[std::size_t(series++) % render::palette().size()];
-      for (const auto& engine_json : j["engines"]) {
-        const std::string engine = engine_json.get<std::string>();
+    // One panel per engine, a line per method (the registry's colours in its order), each
+    // impulse's Wilson interval as a bar.
+    std::vector<Figure> panels;
+    for (const auto& engine_json : j["engines"]) {
+      const std::string engine = engine_json.get<std::string>();
+      Figure fig(820, 640, j.value("robot_display_name", j["robot"].get<std::string>()) + " in " + (engine == "mujoco" ? "MuJoCo" : "Bullet") +
+                               ": push recovery", "impulse (m/s, force x duration / mass)", "success (%), Wilson 95 % intervals");
+      fig.setXRange(0, 1.5 * impulses.back());
+      fig.setYRange(0, 105);
+      int series = 0;
+      const int methods = int(j["methods"].size());
+      for (const auto& method_json : j["methods"]) {
+        const std::string method = method_json.get<std::string>();
+        const auto colour = render::palette()[std::size_t(series) % render::palette().size()];
+        const double offset = (series - 0.5 * (methods - 1)) * 0.012 * impulses.back();  // the bars side by side
+        ++series;
         const json& cells = j["success"][method][engine];
         std::vector<double> x, y;
         for (double impulse : impulses) {
           const std::string key = impulseKey(impulse);
           if (!cells.contains(key)) continue;
-          const double offset = engine == "mujoco" ? 0.006 * impulses.back() : 0.0;  // the two engines' bars side by side
           x.push_back(impulse + offset);
           y.push_back(100 * cells[key]["rate"].get<double>());
           fig.line({impulse + offset, impulse + offset}, {100 * cells[key]["low"].get<double>(), 100 * cells[key]["high"].get<double>()},
-                   colour, 1.0);
+                   colour, 1.5);
         }
-        // Bullet: thick lines; MuJoCo: thin lines with markers.
-        fig.line(x, y, colour, engine == "mujoco" ? 1.5 : 2.5, method + " (" + engine + ")", engine == "mujoco");
+        fig.line(x, y, colour, 2.5, method, true);
       }
+      panels.push_back(std::move(fig));
     }
-    fig.save(out_dir + "/fig8_push_recovery.png");
+    std::vector<const Figure*> pointers;
+    for (const Figure& f : panels) pointers.push_back(&f);
+    render::saveSideBySide(pointers, out_dir + "/fig8_push_recovery.png");
     written.push_back("fig8_push_recovery.png");
   }
   const json& cal = j["calibration"];

@@ -166,6 +166,7 @@ json pushResults(const std::vector<PushTrialResult>& input, const RobotConfig& c
   const std::vector<double> impulses(impulse_set.begin(), impulse_set.end());
   json j;
   j["robot"] = config.name;
+  j["robot_display_name"] = config.display_name;
   j["run"] = run;
   j["trials"] = results.size();
   j["methods"] = methods;
@@ -229,7 +230,7 @@ json pushResults(const std::vector<PushTrialResult>& input, const RobotConfig& c
 
 std::string pushMarkdown(const json& j) {
   std::ostringstream s;
-  s << "# Push recovery (" << j["robot"].get<std::string>() << ")\n\n";
+  s << "# Push recovery (" << j.value("robot_display_name", j["robot"].get<std::string>()) << ")\n\n";
   s << "Success (%) of horizontal pushes on the base, by impulse (force x duration / mass, m/s), with Wilson 95 % intervals. "
        "A trial succeeds when the robot does not fall and its last observed state is stable by the LP.\n\n";
   s << "| impulse m/s |";
@@ -256,7 +257,7 @@ std::string pushMarkdown(const json& j) {
     }
     s << '\n';
   }
-  s << "\n| method (engine) | 95 %-success up to m/s | 50 %-success impulse m/s | max joint velocity rad/s | time to stable s | steps | slip max mm |\n";
+  s << "\n| method (engine) | 95 %-success up to m/s | 50 %-success impulse m/s | max joint velocity rad/s | time to stable s | touch-downs | slip max mm |\n";
   s << "|---|---|---|---|---|---|---|\n";
   auto cell = [&](const json& v, double scale, int digits) {
     std::ostringstream c;
@@ -270,7 +271,8 @@ std::string pushMarkdown(const json& j) {
       << cell(m["max_joint_velocity_median_rad_s"], 1, 2) << " | " << cell(m["time_to_stable_median_s"], 1, 2) << " | "
       << cell(m["steps_median"], 1, 0) << " | " << cell(m["slip_max_median_m"], 1e3, 1) << " |\n";
   }
-  s << "\n(Medians over every trial of the method and engine; time to stable over the trials that ended stable.)\n";
+  s << "\n(Medians over every trial of the method and engine; time to stable (LP-stable and the base under 0.1 m/s from then on) over "
+       "the trials that ended stable; touch-downs count every foot that regained contact after the push.)\n";
   const json& cal = j["calibration"];
   if (!cal["expected_calibration_error"].is_null())
     s << "\nThe latent stability predictor on " << cal["states"].get<int>() << " observed states: expected calibration error "

@@ -81,6 +81,7 @@ void validatePushOptions(const PushOptions& o) {
                                 std::to_string(1 / o.dt_s) + " Hz)");
   if (o.feedback.am_steps_per_tick < 1) throw std::invalid_argument("the AM steps per tick must be >= 1");
   if (!(o.feedback.am_step > 0)) throw std::invalid_argument("the AM step must be > 0");
+  if (!(o.contact_debounce_s >= 0) || !(o.lift_height_m >= 0)) throw std::invalid_argument("the contact debounce and lift height must be >= 0");
   if (!(o.latency_s >= 0) || o.latency_s > 1) throw std::invalid_argument("the latency must be in [0, 1] s");
   if (!(o.feedback.max_joint_velocity > 0)) throw std::invalid_argument("the joint speed limit must be > 0 rad/s");
 }
@@ -90,111 +91,170 @@ std::uint64_t mismatchSeed(std::uint64_t randomize_seed, const PushTrial& trial)
   return splitmix64(x);
 }
 
-PushTrialResult runPushTrial(const ControllerContext& context, const Snapshot& start, const PushTrial& trial, const PushOptions& o) {
-  validatePushOptions(o);
-  const RobotModel& model = context.model;
-  const RobotConfig& config = context.config;
-  PushTrialResult result;
-  result.trial = trial;
-  if (o.randomize_seed) result.mismatch = drawModelMismatch(mismatchSeed(*o.randomize_seed, trial));
-  std::unique_ptr<PhysicsEngine> engine = result.mismatch ? makeMismatchedEngine(trial.engine, model, config, *result.mismatch, o.dt_s)
-                                                          : makePhysicsEngine(trial.engine, model, config, o.dt_s);
-  engine->setState(start.q, baseOnGround(model, start));
-  PostureTracker tracker(model, config, o.gains);
-  const int period = std::max(1, int(std::lround(1.0 / (o.control_hz * o.dt_s))));
-  const double control_dt = period * o.dt_s;
-  ContactTracker contacts(model.foot_radius, config.tracking.contact_on_n, config.tracking.contact_off_n);
-  MeasuredState m = engine->state();
-  contacts.reset(m);
-  LatencyBuffer latency(int(std::lround(o.latency_s / o.dt_s)));
-  latency.push(m, engine->appliedTorques());
-  const bool delayed = latency.delaySteps() > 0;
-  auto step = [&](const Eigen::Vector3d& force) {
-    engine->setBaseForce(force);
-    engine->stepTorques(tracker.torques(delayed ? latency.delayedWithJointsOf(m) : m));
-    m = engine->state();
-    latency.push(m, engine->appliedTorques());
-  };
-  // Settling: the start's own contact set stands (the engine has no force on any foot yet).
-  const int settle_steps = int(std::lround(o.settle_s / o.dt_s));
-  for (int k = 0; k < settle_steps; ++k) {
-    if (k % period == 0) tracker.setTarget(start.q, start.contact, m);
-    step(Eigen::Vector3d::Zero());
-    contacts.update(m, [](int, double) {});
-  }
-  Rng noise_rng(o.noise_seed ^ (std::uint64_t(trial.trial) * 0x9E3779B97F4A7C15ull));
-  const ContactSet settled_contact = contacts.contact();
-  std::unique_ptr<FeedbackController> controller = makeFeedbackController(trial.method, context, o.feedback);
-  controller->reset(observeState(model, config, m, engine->appliedTorques(), settled_contact));
+namespace {
 
-  const double push_n = trial.impulse_mps * engine->totalMass() / o.duration_s;
-  const Eigen::Vector3d push_force(push_n * std::cos(trial.direction_rad), push_n * std::sin(trial.direction_rad), 0);
-  const int push_steps = int(std::lround(o.duration_s / o.dt_s)), total_steps = push_steps + int(std::lround(o.after_s / o.dt_s));
-  double last_unsettled_s = -control_dt;  // the last control tick that was not settled
-  bool last_stable = false;
-  std::array<bool, kLegs> was_contact = contacts.contact();
-  try {
-    for (int k = 0; k < total_steps; ++k) {
-      const double t = k * o.dt_s;
-      if (k % period == 0) {
-        const ContactSet& contact = contacts.contact();
-        const MeasuredState& seen = delayed ? latency.delayed() : m;
-        const Snapshot observed =
-            observeState(model, config, seen, delayed ? latency.delayedTorque() : engine->appliedTorques(), contact, o.noise, &noise_rng);
-        const bool observed_stable = observedStaticallyStable(model, config, observed);
-        // The trial is judged on the true state, whatever the controller sees of it.
-        last_stable = delayed || o.noise.any()
-                          ? observedStaticallyStable(model, config, observeState(model, config, m, engine->appliedTorques(), contact))
-                          : observed_stable;
-        if (!(last_stable && m.base_velocity_in_world.norm() < o.settled_speed_mps)) last_unsettled_s = t;
-        const ControlDecision decision = controller->update(observed, control_dt);
-        tracker.setTarget(decision.posture, contact, seen);
-        const int tick = k / period;
-        if (context.trained && o.calibration_every_ticks > 0 && tick % o.calibration_every_ticks == 0)
-          result.calibration.emplace_back(latentStableProbability(*context.trained, features(observed)), observed_stable);
-        if (fallen(model, config, m, o.fall_angle_rad)) {
-          result.fell = true;
+// One trial's engine, tracker, controller and records, stepped by runPushTrial.
+class PushRun {
+ public:
+  PushRun(const ControllerContext& context, const PushTrial& trial, const PushOptions& o)
+      : context_(context), model_(context.model), config_(context.config), o_(o),
+        period_(std::max(1, int(std::lround(1.0 / (o.control_hz * o.dt_s))))), control_dt_(period_ * o.dt_s),
+        contacts_(model_.foot_radius, config_.tracking.contact_on_n, config_.tracking.contact_off_n), tracker_(model_, config_, o.gains),
+        latency_(int(std::lround(o.latency_s / o.dt_s))), noise_rng_(o.noise_seed ^ (std::uint64_t(trial.trial) * 0x9E3779B97F4A7C15ull)) {
+    result_.trial = trial;
+    if (o.randomize_seed) result_.mismatch = drawModelMismatch(mismatchSeed(*o.randomize_seed, trial));
+    engine_ = result_.mismatch ? makeMismatchedEngine(trial.engine, model_, config_, *result_.mismatch, o.dt_s)
+                               : makePhysicsEngine(trial.engine, model_, config_, o.dt_s);
+  }
+
+  // Standing on the start pose, its own contact set standing (the engine has no force on any foot
+  // yet); then the controller holds what the engine settled to.
+  void settle(const Snapshot& start) {
+    engine_->setState(start.q, baseOnGround(model_, start));
+    m_ = engine_->state();
+    contacts_.reset(m_);
+    latency_.push(m_, engine_->appliedTorques());
+    const int settle_steps = int(std::lround(o_.settle_s / o_.dt_s));
+    for (int k = 0; k < settle_steps; ++k) {
+      if (k % period_ == 0) tracker_.setTarget(start.q, start.contact, m_);
+      step(Eigen::Vector3d::Zero());
+      contacts_.update(m_, [](int, double) {});
+    }
+    controller_ = makeFeedbackController(result_.trial.method, context_, o_.feedback);
+    controller_->reset(observeState(model_, config_, m_, engine_->appliedTorques(), contacts_.contact()));
+    estimate_ = contacts_.contact();
+    last_unsettled_s_ = -control_dt_;
+    const double push_n = result_.trial.impulse_mps * engine_->totalMass() / o_.duration_s;
+    push_force_ = Eigen::Vector3d(push_n * std::cos(result_.trial.direction_rad), push_n * std::sin(result_.trial.direction_rad), 0);
+  }
+
+  // The push and the time after it; returns the result.
+  PushTrialResult run() {
+    const int push_steps = int(std::lround(o_.duration_s / o_.dt_s)), total_steps = push_steps + int(std::lround(o_.after_s / o_.dt_s));
+    try {
+      for (int k = 0; k < total_steps; ++k) {
+        const Eigen::Vector3d force = k < push_steps ? push_force_ : Eigen::Vector3d::Zero();
+        if (k % period_ == 0 && !controlTick(k, force)) break;
+        step(force);
+        result_.max_joint_velocity_rad_s = std::max(result_.max_joint_velocity_rad_s, m_.qd.cwiseAbs().maxCoeff());
+        if (m_.base_in_world.translation().z() < config_.tracking.fall_height_m) {
+          result_.fell = true;
           break;
         }
-        if (o.record) {
-          SimulationRow row;
-          row.tick = tick;
-          row.time_s = t;
-          row.q_planned = decision.posture;
-          row.measured = m;
-          row.mean_foot_normal_force_n = m.foot_normal_force_n;
-          row.mean_foot_force_in_world = m.foot_force_in_world;
-          row.contact = contact;
-          row.slip_m = contacts.slip();
-          row.plan_standing = tracker.standing();
-          row.plan_base_in_world = tracker.baseReference();
-          row.push_force_in_world = k < push_steps ? push_force : Eigen::Vector3d::Zero();
-          row.p_stable = decision.p_stable;
-          result.rows.push_back(row);
-        }
+        contacts_.update(m_, [&](int, double slip) { result_.slip_max_m = std::max(result_.slip_max_m, slip); });
+        updateContactEstimate();
       }
-      step(k < push_steps ? push_force : Eigen::Vector3d::Zero());
-      result.max_joint_velocity_rad_s = std::max(result.max_joint_velocity_rad_s, m.qd.cwiseAbs().maxCoeff());
-      if (m.base_in_world.translation().z() < config.tracking.fall_height_m) {
-        result.fell = true;
-        break;
-      }
-      contacts.update(m, [&](int, double slip) { result.slip_max_m = std::max(result.slip_max_m, slip); });
-      for (int leg = 0; leg < kLegs; ++leg) {
-        if (!was_contact[std::size_t(leg)] && contacts.contact()[std::size_t(leg)]) ++result.steps;
-        was_contact[std::size_t(leg)] = contacts.contact()[std::size_t(leg)];
-      }
+    } catch (const std::runtime_error& e) {  // MuJoCo gives up on a diverging state
+      result_.fell = true;
+      result_.error = e.what();
     }
-  } catch (const std::runtime_error& e) {  // MuJoCo gives up on a diverging state
-    result.fell = true;
-    result.error = e.what();
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (contacts_.contact()[std::size_t(leg)]) result_.slip_max_m = std::max(result_.slip_max_m, contacts_.slip()[leg]);
+    result_.stable = !result_.fell && last_stable_;
+    const double end_s = total_steps * o_.dt_s;
+    if (result_.stable && last_unsettled_s_ + control_dt_ < end_s) result_.time_to_stable_s = std::max(0.0, last_unsettled_s_ + control_dt_);
+    return std::move(result_);
   }
-  for (int leg = 0; leg < kLegs; ++leg)
-    if (contacts.contact()[std::size_t(leg)]) result.slip_max_m = std::max(result.slip_max_m, contacts.slip()[leg]);
-  result.stable = !result.fell && last_stable;
-  const double end_s = total_steps * o.dt_s;
-  if (result.stable && last_unsettled_s + control_dt < end_s) result.time_to_stable_s = std::max(0.0, last_unsettled_s + control_dt);
-  return result;
+
+ private:
+  bool delayed() const { return latency_.delaySteps() > 0; }
+
+  void step(const Eigen::Vector3d& force) {
+    engine_->setBaseForce(force);
+    engine_->stepTorques(tracker_.torques(delayed() ? latency_.delayedWithJointsOf(m_) : m_));
+    m_ = engine_->state();
+    latency_.push(m_, engine_->appliedTorques());
+  }
+
+  // The contact estimate (PushOptions::contact_debounce_s), counting touch-downs. Called every
+  // physics step.
+  void updateContactEstimate() {
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const bool force = contacts_.contact()[std::size_t(leg)];
+      double& off = off_contact_s_[std::size_t(leg)];
+      off = force ? 0.0 : off + o_.dt_s;
+      const bool lifted = m_.feet_in_world(2, leg) > model_.foot_radius + o_.lift_height_m;
+      const bool now = force || (estimate_[std::size_t(leg)] && off < o_.contact_debounce_s && !lifted);
+      if (now && !estimate_[std::size_t(leg)]) ++result_.steps;
+      estimate_[std::size_t(leg)] = now;
+    }
+  }
+
+  // One control tick at physics step k: observe, judge, decide, record. False once fallen.
+  bool controlTick(int k, const Eigen::Vector3d& force) {
+    const double t = k * o_.dt_s;
+    const ContactSet contact = estimate_;
+    const MeasuredState& seen = delayed() ? latency_.delayed() : m_;
+    const Snapshot observed =
+        observeState(model_, config_, seen, delayed() ? latency_.delayedTorque() : engine_->appliedTorques(), contact, o_.noise, &noise_rng_);
+    const bool observed_stable = observedStaticallyStable(model_, config_, observed);
+    // The trial is judged on the true state, whatever the controller sees of it.
+    last_stable_ = delayed() || o_.noise.any()
+                       ? observedStaticallyStable(model_, config_, observeState(model_, config_, m_, engine_->appliedTorques(), contact))
+                       : observed_stable;
+    if (!(last_stable_ && m_.base_velocity_in_world.norm() < o_.settled_speed_mps)) last_unsettled_s_ = t;
+    const ControlDecision decision = controller_->update(observed, control_dt_);
+    tracker_.setTarget(decision.posture, contact, seen);
+    const int tick = k / period_;
+    if (context_.trained && o_.calibration_every_ticks > 0 && tick % o_.calibration_every_ticks == 0)
+      result_.calibration.emplace_back(latentStableProbability(*context_.trained, features(observed)), observed_stable);
+    if (fallen(model_, config_, m_, o_.fall_angle_rad)) {
+      result_.fell = true;
+      return false;
+    }
+    if (o_.record) {
+      // The latent predictor's p_stable of the observed state, whatever the controller (hold has none).
+      const double p_stable = context_.trained ? latentStableProbability(*context_.trained, features(observed)) : decision.p_stable;
+      record(tick, t, decision.posture, p_stable, contact, force);
+    }
+    return true;
+  }
+
+  void record(int tick, double t, const JointVector& posture, double p_stable, const ContactSet& contact, const Eigen::Vector3d& force) {
+    SimulationRow row;
+    row.tick = tick;
+    row.time_s = t;
+    row.q_planned = posture;
+    row.measured = m_;
+    row.mean_foot_normal_force_n = m_.foot_normal_force_n;
+    row.mean_foot_force_in_world = m_.foot_force_in_world;
+    row.contact = contact;
+    row.slip_m = contacts_.slip();
+    row.plan_standing = tracker_.standing();
+    row.plan_base_in_world = tracker_.baseReference();
+    row.push_force_in_world = force;
+    row.p_stable = p_stable;
+    result_.rows.push_back(row);
+  }
+
+  const ControllerContext& context_;
+  const RobotModel& model_;
+  const RobotConfig& config_;
+  const PushOptions& o_;
+  const int period_;
+  const double control_dt_;
+  ContactTracker contacts_;
+  PostureTracker tracker_;
+  LatencyBuffer latency_;
+  Rng noise_rng_;
+  std::unique_ptr<PhysicsEngine> engine_;
+  std::unique_ptr<FeedbackController> controller_;
+  MeasuredState m_;
+  PushTrialResult result_;
+  Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
+  ContactSet estimate_{};
+  std::array<double, kLegs> off_contact_s_{};  // how long the engine has had each foot out of contact
+  double last_unsettled_s_ = 0;  // the time of the last control tick that was not settled
+  bool last_stable_ = false;
+};
+
+}  // namespace
+
+PushTrialResult runPushTrial(const ControllerContext& context, const Snapshot& start, const PushTrial& trial, const PushOptions& o) {
+  validatePushOptions(o);
+  PushRun run(context, trial, o);
+  run.settle(start);
+  return run.run();
 }
 
 std::vector<PushTrialResult> runPushTrials(const ControllerContext& context, const std::vector<Snapshot>& starts,

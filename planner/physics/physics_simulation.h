@@ -71,7 +71,7 @@ struct SimulationRow {
   Eigen::Vector4d slip_m = Eigen::Vector4d::Zero();                    // slid so far in the current contact phase
   std::array<bool, kLegs> plan_standing{};
   Eigen::Isometry3d plan_base_in_world = Eigen::Isometry3d::Identity();  // offset to the engine's start
-  // A closed-loop run's (push trials): the force on the base (world) and the controller's own
+  // A closed-loop run's (push trials): the force on the base (world) and the latent predictor's
   // p_stable of the observed state (-1: none). A plan's run leaves them zero and -1.
   Eigen::Vector3d push_force_in_world = Eigen::Vector3d::Zero();
   double p_stable = -1;

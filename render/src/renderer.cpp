@@ -331,13 +331,16 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
     r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.014)), Eigen::Vector4f(0.0f, 0.45f, 0.7f, 0.9f));
   }
   if (o.push_force.squaredNorm() > 0) {
-    // 0.6 mm per N, ending at the point pushed: a 500 N push is 30 cm long.
+    // 0.6 mm per N, ending at the point pushed: a 500 N push is 30 cm long. Drawn over the
+    // robot (no depth test): the point pushed is inside the body.
+    glDisable(GL_DEPTH_TEST);
     const Eigen::Vector3d tail = o.push_at - o.push_force * 0.0006;
     const Eigen::Vector4f push_red(0.85f, 0.1f, 0.05f, 0.95f);
     r.drawFlat(r.unit_cylinder, segmentMatrix(tail, o.push_at, 0.014), push_red);
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.translation() = o.push_at;
     r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.03)), push_red);
+    glEnable(GL_DEPTH_TEST);
   }
   for (const auto& target : o.foot_targets) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();

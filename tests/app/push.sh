@@ -1,17 +1,26 @@
 #!/usr/bin/env bash
 # `latentwalk push` end to end on a small sweep (the Closed loop issue): its files are there and
 # agree with each other, a push every controller survives and one none does, and two shards
-# merged by `latentwalk merge` give exactly the single run's trials and results.
+# merged by `latentwalk merge` give exactly the single run's trials and results (run by hand,
+# and as the two tasks of the Slurm job array of docs/scale_out/push_array.sbatch).
 #   usage: push.sh LATENTWALK WORKDIR
 set -euo pipefail
 lw="$1"
 work="$2"
 rm -rf "$work" && mkdir -p "$work"
-args=(--starts 1 --directions 2 --impulses 0.3,4 --methods hold,latent_am --engine bullet --after 1 --threads 2)
+sweep=(--starts 1 --directions 2 --impulses 0.3,4 --methods hold,latent_am --engine bullet --after 1)
+args=("${sweep[@]}" --threads 2)
 "$lw" push "${args[@]}" --out "$work/single" --save-sims 2 > "$work/single.log"
 "$lw" push "${args[@]}" --out "$work/shard1" --shard 1/2 > /dev/null
 "$lw" push "${args[@]}" --out "$work/shard2" --shard 2/2 > /dev/null
 "$lw" merge "$work/shard1" "$work/shard2" --out "$work/merged" > /dev/null
+# The Slurm job array's script (docs/scale_out/), its two tasks run here as Slurm would.
+script="$(dirname "$0")/../../docs/scale_out/push_array.sbatch"
+for task in 0 1; do
+  SLURM_ARRAY_TASK_ID=$task SLURM_ARRAY_TASK_COUNT=2 SLURM_CPUS_PER_TASK=1 LATENTWALK="$lw" PUSH_OUT="$work/slurm" \
+    bash "$script" "${sweep[@]}" > /dev/null 2> "$work/slurm_$task.log"
+done
+"$lw" merge "$work"/slurm/shard_* --out "$work/slurm_merged" > /dev/null
 for f in results.json trials.csv calibration.csv push.md fig8_push_recovery.png fig9_calibration.png; do
   [ -s "$work/single/$f" ] || { echo "FAIL: $f missing" >&2; exit 1; }
 done
@@ -25,6 +34,7 @@ def trials(d):
 single, merged = trials("single"), trials("merged")
 assert len(single) == 2 * 2 * 2, f"{len(single)} trials, want 8"
 assert single == merged, "merged shards differ from the single run's trials"
+assert single == trials("slurm_merged"), "the Slurm array's merged shards differ from the single run's trials"
 assert sorted(open(f"{work}/single/calibration.csv").read().splitlines()) == sorted(open(f"{work}/merged/calibration.csv").read().splitlines())
 a, b = json.load(open(f"{work}/single/results.json")), json.load(open(f"{work}/merged/results.json"))
 for key in ("success", "summary", "calibration", "methods", "impulses_mps"):
