@@ -32,7 +32,7 @@ set_target_properties(latentwalk PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 # The studio (issue 7). Its frame, session and capture code is GL-agnostic (plain GL
 # prototypes) and links into two executables: `latentwalk` (headless, OSMesa) and
 # `latentwalk-studio` (GLFW + libGL). Dear ImGui's OpenGL3 backend is compiled here from the
-# Debian sources with the custom loader (RENDERING_NOTES.md) as an object library, so its
+# Debian sources with the custom loader (docs/method.md, "Rendering") as an object library, so its
 # objects come before libimgui.a on every link line and the archive's libGL loader is unused.
 set(LATENTWALK_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 if(NOT EXISTS ${LATENTWALK_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)

@@ -141,7 +141,7 @@ add_test(NAME StudioMonkey
           --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --out ${CMAKE_BINARY_DIR}/test-studio/monkey --width 1280 --height 720
           --max-memory-growth-mb 50)
 set_tests_properties(StudioMonkey PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 900)
-# The one-way arrows between planner's rooms (ARCHITECTURE.md), checked on the includes.
+# The one-way arrows between planner's rooms (docs/architecture.md), checked on the includes.
 add_test(NAME PlannerLayering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_layering.sh ${LATENTWALK_SOURCE_DIR})
 # The fuzz targets' seed corpora (tests/fuzz/corpus/<loader>/) replayed on every build by a
 # libFuzzer-free driver, each input whole and cut short: no loader may crash on them.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one-way arrows of ARCHITECTURE.md, checked on the sources: every project header a file in
+# The one-way arrows of docs/architecture.md, checked on the sources: every project header a file in
 # planner/<room>/ includes must live in a room that room may use. Prints each offending include
 # and exits 1; exits 0 when every arrow points down.
 #   usage: planner_layering.sh [SOURCE_DIR]
@@ -28,7 +28,7 @@ for room in "${!allowed[@]}"; do
 done
 for d in */; do
   room=${d%/}
-  [ -n "${allowed[$room]+x}" ] || { echo "planner/$room is not a room of ARCHITECTURE.md's layering" >&2; exit 1; }
+  [ -n "${allowed[$room]+x}" ] || { echo "planner/$room is not a room of docs/architecture.md's layering" >&2; exit 1; }
 done
 
 bad=0

@@ -204,7 +204,10 @@ void runMerge(const MergeCliOptions& o) {
       all.push_back(std::move(r));
     }
     std::ifstream results(dir + "/results.json");
-    if (results && run.is_null()) run = nlohmann::json::parse(results, nullptr, false).value("run", nlohmann::json());
+    if (results && run.is_null()) {
+      const nlohmann::json shard = nlohmann::json::parse(results, nullptr, false);  // a broken one is only the run's record
+      if (shard.is_object()) run = shard.value("run", nlohmann::json());
+    }
   }
   if (run.is_object()) run["shard"] = "merged from " + std::to_string(o.dirs.size());
   writePushOutputs(all, robot.config, run, o.out);

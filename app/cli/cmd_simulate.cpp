@@ -1,5 +1,5 @@
 // `latentwalk simulate`: a trajectory file (evaluate, walk) tracked in Bullet or MuJoCo by the
-// stance-aware controller or joint PD alone (METHOD.md "Locomotion", Validation; the Physics
+// stance-aware controller or joint PD alone (docs/method.md "Locomotion", Validation; the Physics
 // issue); sim.csv and sim.json.
 #include <cstdio>
 #include <memory>

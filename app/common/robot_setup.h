@@ -1,6 +1,6 @@
 // The robot every command loads: --robot NAME (a config in assets/robots/) or DIR (a
 // description folder, matched to its config by package name), --config FILE, the search path
-// of METHOD.md, and one clear error line when the description or the config cannot be found.
+// of docs/method.md, and one clear error line when the description or the config cannot be found.
 #pragma once
 #include <CLI/CLI.hpp>
 #include <string>

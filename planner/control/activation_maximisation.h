@@ -14,14 +14,14 @@ enum class AmSpace { Latent, Input };
 enum class AmOptimiser { NormalisedGd, PlainGd, Adam };
 
 struct AmOptions {
-  AmOptimiser optimiser = AmOptimiser::NormalisedGd;  // METHOD.md: z -= step * g / |g|
+  AmOptimiser optimiser = AmOptimiser::NormalisedGd;  // docs/method.md: z -= step * g / |g|
   double step = 0.01;                                 // per tick
   double stop_probability = 0.999;  // hold the code once p_stable exceeds it (<= 0: never); docs/experiments.md
   double stop_term_value = 0.05;  // ...and once every other term (a stance goal) is below this
   int ticks = 300;                                    // 1.5 s at 200 Hz
   double tick_hz = 200.0;
   // Latent-AM only: the command starts at the real x0 and the offset x0 - decode(z0) ramps
-  // to zero over this many ticks (METHOD.md: without it tick 1 jumps by 34-57 rad/s).
+  // to zero over this many ticks (docs/method.md: without it tick 1 jumps by 34-57 rad/s).
   int offset_ramp_ticks = 100;
   int threads = 2;
 };

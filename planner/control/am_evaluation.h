@@ -1,4 +1,4 @@
-// Judging activation-maximisation episodes by geometry (METHOD.md "Latent-AM and input-AM"):
+// Judging activation-maximisation episodes by geometry (docs/method.md "Latent-AM and input-AM"):
 // success at support-polygon margins and by the full LP, kinematic and dynamic feasibility,
 // smoothness, CoM shift and stance-foot drift; Wilson intervals for every proportion.
 #pragma once
@@ -17,7 +17,7 @@ inline constexpr std::array<const char*, 6> kSuccessMarginNames{"0", "7", "13", 
 // The paper's feasibility threshold (its Table I, ANYmal B), rad/s: results.json's
 // dyn_feasible_12, whatever the robot's own limit.
 inline constexpr double kPaperVelocityLimit = 12.0;
-// A predicted contact foot counts only within this distance of the others' plane (METHOD.md).
+// A predicted contact foot counts only within this distance of the others' plane (docs/method.md).
 inline constexpr double kPredictedContactTolerance = 0.02;
 
 struct WilsonInterval {

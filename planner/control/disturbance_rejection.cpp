@@ -32,7 +32,7 @@ nlohmann::json proportion(const std::vector<EpisodeOutcome>& outcomes, Pred pred
   return interval(wilsonInterval(k, int(outcomes.size())));
 }
 
-// Mean stable training pose of each stance: the "stance prototype" baseline of METHOD.md.
+// Mean stable training pose of each stance: the "stance prototype" baseline of docs/method.md.
 std::array<FeatureVector, kStances> stancePrototypes(const Dataset& data) {
   std::array<FeatureVector, kStances> sum;
   std::array<int, kStances> count{};

@@ -13,7 +13,7 @@
 namespace lw {
 
 // The stop threshold of the experiment (`latentwalk evaluate`, `reproduce`): hold once p_stable
-// exceeds it. METHOD.md's 0.999 gave latent-AM 94.1 +- 4.7 % at margin 31 % over five training
+// exceeds it. docs/method.md's 0.999 gave latent-AM 94.1 +- 4.7 % at margin 31 % over five training
 // seeds; 0.9999 gives 97.2 +- 2.8 % at 0.06 rad more joint change (docs/experiments.md,
 // "Research-grade evaluation"). The studio's live AM keeps AmOptions' own default.
 inline constexpr double kEvaluationStopProbability = 0.9999;

@@ -1,4 +1,4 @@
-// Sampling one static snapshot per METHOD.md "Sampling the dataset": a stance, nominal feet
+// Sampling one static snapshot per docs/method.md "Sampling the dataset": a stance, nominal feet
 // with noise, a CoM target, body height and attitude; joints by IK; rejection of unreachable,
 // out-of-limit, low-knee and self-colliding poses; then forces, torques and the LP label.
 #pragma once

@@ -43,7 +43,7 @@ nn::Mlp<S> makeInputClassifier(const NetworkSizes& sizes, Rng& rng) {
 }
 
 struct LossWeights {
-  double beta = 0.2;  // KL weight (METHOD.md: 0.2 gives the paper's 3-4 active units)
+  double beta = 0.2;  // KL weight (docs/method.md: 0.2 gives the paper's 3-4 active units)
   double mu1 = 1.0;   // stability BCE
   double mu2 = 1.0;   // stance BCE
 };

@@ -56,7 +56,7 @@ PrincipalFrame principalFrame(const RobotModel& model, int body) {
 
 int shankLink(int leg) { return kJointsPerLeg * leg + 2; }  // link index = joint index
 
-// The robot as a btMultiBody (PHYSICS_NOTES.md): one body per moving URDF body, each in its
+// The robot as a btMultiBody (docs/method.md, "Engines"): one body per moving URDF body, each in its
 // principal CoM frame, with the collision primitives and the foot spheres as compound shapes.
 class BulletEngine final : public PhysicsEngine {
  public:

@@ -1,5 +1,5 @@
 // The Bullet engine (Bullet 3.24, double precision): the robot as a btMultiBody built from the
-// RobotModel, not Bullet's URDF importer (PHYSICS_NOTES.md). Use it through PhysicsEngine.
+// RobotModel, not Bullet's URDF importer (docs/method.md, "Engines"). Use it through PhysicsEngine.
 #pragma once
 #include <memory>
 

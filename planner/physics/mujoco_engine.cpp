@@ -1,19 +1,18 @@
 #include "mujoco_engine.h"
 
 #include <mujoco/mujoco.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <cstring>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
 namespace lw {
 namespace {
 
-// Contact softness and friction: MuJoCo's contacts are soft (a loaded foot creeps, PHYSICS_NOTES.md);
+// Contact softness and friction: MuJoCo's contacts are soft (a loaded foot creeps, docs/method.md, "Engines");
 // elliptic cones with a large impratio are its documented remedy, and a 5 ms time constant
 // (at least 2 steps of 1 ms) is as stiff as the default solver takes.
 constexpr double kImpRatio = 10;
@@ -103,30 +102,30 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
-std::string temporaryModelPath() {
-  static std::atomic<int> counter{0};
-  return (std::filesystem::temp_directory_path() /
-          ("latentwalk-mujoco-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".xml"))
-      .string();
+// The model compiled from MJCF text in memory, through a one-file virtual file system (nothing
+// is written to disk). mjVFS holds its file table inline (megabytes), so it lives on the heap.
+mjModel* loadModelFromText(const std::string& xml, char* error, int error_size) {
+  struct VfsDeleter {
+    void operator()(mjVFS* v) const {
+      mj_deleteVFS(v);
+      delete v;
+    }
+  };
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  constexpr const char* kName = "latentwalk.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), kName, int(xml.size())) != 0) throw std::runtime_error("MuJoCo could not hold the robot model in memory");
+  const int index = mj_findFileVFS(vfs.get(), kName);
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+  return mj_loadXML(kName, vfs.get(), error, error_size);
 }
 
 class MujocoEngine final : public PhysicsEngine {
  public:
   MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config), dt_(dt_s) {
     mju_user_warning = warnOnce;
-    const std::string path = temporaryModelPath();
-    std::error_code ec;
-    {
-      std::ofstream out(path);
-      out << mujocoModelXml(model, config, dt_s);
-      if (!out) {
-        std::filesystem::remove(path, ec);
-        throw std::runtime_error("cannot write the MuJoCo model to " + path);
-      }
-    }
     char error[1024] = "";
-    model_.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
-    std::filesystem::remove(path, ec);
+    model_.reset(loadModelFromText(mujocoModelXml(model, config, dt_s), error, sizeof error));
     if (!model_) throw std::runtime_error(std::string("MuJoCo refused the robot model: ") + error);
     data_.reset(mj_makeData(model_.get()));
     if (!data_) throw std::runtime_error("MuJoCo could not allocate its data");

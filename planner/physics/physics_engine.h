@@ -19,7 +19,7 @@ const char* engineName(PhysicsEngineKind kind);
 std::optional<PhysicsEngineKind> engineFromName(const std::string& name);
 
 struct JointPdGains {
-  double kp_nm_per_rad = 2000;  // PHYSICS_NOTES.md: at 1000 front feet still dragged in swing
+  double kp_nm_per_rad = 2000;  // docs/method.md, "Engines": at 1000 front feet still dragged in swing
   double kd_nm_s_per_rad = 20;  // keep kd * dt well below the shank's ~0.01 kg m^2
 };
 

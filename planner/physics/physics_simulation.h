@@ -1,4 +1,4 @@
-// The physics check of a planned motion (METHOD.md "Locomotion", Validation; the Physics
+// The physics check of a planned motion (docs/method.md "Locomotion", Validation; the Physics
 // issue): the robot on a flat ground in Bullet or MuJoCo (physics_engine.h), tracking a planned
 // trajectory with the stance-aware controller or joint PD alone (tracking_controller.h).
 // Reports what the robot really did: joint tracking, base pose against the plan's, feet, the
@@ -28,7 +28,7 @@ Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state);
 struct SimulationOptions {
   PhysicsEngineKind engine = PhysicsEngineKind::Bullet;
   TrackingMode tracking = TrackingMode::Stance;
-  double dt_s = 1e-3;  // PHYSICS_NOTES.md: kd 20 was clean at 1 ms, chattered at 1/400 s
+  double dt_s = 1e-3;  // docs/method.md, "Engines": kd 20 was clean at 1 ms, chattered at 1/400 s
   JointPdGains gains;  // joint PD of TrackingMode::JointPd
   StanceTrackingGains stance;
   double settle_seconds = 0.5;      // standing on the first pose before tracking starts

@@ -1,4 +1,4 @@
-// Where a robot's description lives: the search path of METHOD.md (--robot DIR,
+// Where a robot's description lives: the search path of docs/method.md (--robot DIR,
 // LATENTWALK_ROBOT_PATH, assets/<package>, ../shared/<package>), <package> being the config's
 // description_package (anymal_c_simple_description for ANYmal C).
 #pragma once

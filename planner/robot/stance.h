@@ -1,4 +1,4 @@
-// The eight stances of the walk gait (swing order LH, LF, RH, RF; METHOD.md "Stances"):
+// The eight stances of the walk gait (swing order LH, LF, RH, RF; docs/method.md "Stances"):
 // their 4-bit labels, contact sets and nominal foot placements along the body.
 #pragma once
 #include <array>

@@ -1,4 +1,4 @@
-// Judging a planned walk by its decoded geometry, never by the predicted stance (METHOD.md):
+// Judging a planned walk by its decoded geometry, never by the predicted stance (docs/method.md):
 // contact by hysteresis (a foot lifts above 20 mm over the ground of the others, touches down
 // below 5 mm), the stance sequence that follows from it, the world motion from a rigid fit of
 // the base to the feet in contact (weighed by how firmly each stands), LP stability per tick, joint speeds, slip and travel.

@@ -1,5 +1,5 @@
 // The options of a walk plan (walk_planner.h): its length, the optimiser, and the weights and
-// parameters of the loss terms (walk_terms.h), with METHOD.md's recommended values as defaults.
+// parameters of the loss terms (walk_terms.h), with docs/method.md's recommended values as defaults.
 #pragma once
 
 namespace lw {
@@ -14,20 +14,20 @@ struct WalkOptions {
   // Normalised: heavy-ball momentum on the normalised directions (a steady direction moves up
   // to 1 / (1 - momentum) = 3.3 steps per iteration).
   double momentum = 0.7;
-  // Weights of the terms (METHOD.md's recommended set); a weight of 0 switches a term off.
+  // Weights of the terms (docs/method.md's recommended set); a weight of 0 switches a term off.
   double velocity_weight = 1e3;      // on per-tick differences of q, rad
   double acceleration_weight = 1e3;  // on per-tick second differences of q, rad
   double stability_weight = 100;     // lambda0
   double stance_weight = 100;        // lambda1 (BCE summed over the 4 bits)
   double ground_weight = 1e4;        // contact feet on one plane
   double slip_weight = 1e4;          // pairwise contact-foot distances held from an anchor tick
-  // Where a pair's distance is anchored: at the start of each contact phase (METHOD.md), or
+  // Where a pair's distance is anchored: at the start of each contact phase (docs/method.md), or
   // where the later of the two feet landed, i.e. touch-down plus contact_ramp_ticks (so drift
   // cannot build up over phases).
   bool slip_from_touchdown = true;
   double clearance_weight = 4e4;     // swing foot at least `clearance` above the contact plane
   double clearance = 0.06;           // m, over the middle half of each swing
-  // The footprint of each stance as the dataset defines it (METHOD.md "Stances"): the feet's
+  // The footprint of each stance as the dataset defines it (docs/method.md "Stances"): the feet's
   // fore-aft positions relative to their centroid, sx * nominal_foot_x + offset * step_length,
   // ramped from stance to stance like the stance target. It leaves the body free to sway
   // over the feet for stability.

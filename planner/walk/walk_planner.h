@@ -1,4 +1,4 @@
-// Walking as one optimisation of a whole latent trajectory (paper III-D, Eqs. 5-9; METHOD.md
+// Walking as one optimisation of a whole latent trajectory (paper III-D, Eqs. 5-9; docs/method.md
 // "Locomotion"): Z (ticks x latent) starts as copies of z0 and is moved by gradient steps on a
 // sum of terms (joint velocity and acceleration of the decoded q, stability and stance BCE
 // against a stance target that holds and then ramps from stance to stance, and optional foot

@@ -1,4 +1,4 @@
-// The walk's window loss as a sum of named terms (paper Eqs. 5-9 and METHOD.md's foot terms),
+// The walk's window loss as a sum of named terms (paper Eqs. 5-9 and docs/method.md's foot terms),
 // in the manner of Crocoddyl's cost-model sum: each term reads the shared view of one decoded
 // window (walk_window.h) and returns its weighted value, adding its weighted gradient with
 // respect to q, the feet or the predictors' logits. A user's own goal (a foot target, a base

@@ -18,7 +18,7 @@ double rampWeight(int tick, int ticks_per_transition, double hold, double end_ho
 double endHold(const WalkSchedule& schedule, const WalkOptions& o) { return schedule.last_window ? o.end_hold_fraction : 0.0; }
 
 // Contact terms of a foot fade in over contact_ramp_ticks after it touches down and out before
-// it lifts (a one-tick switch gave 12-14 rad/s spikes, METHOD.md).
+// it lifts (a one-tick switch gave 12-14 rad/s spikes, docs/method.md).
 void fillContactWeights(WalkWindow& w, int ramp_ticks) {
   const int n = w.ticks;
   w.contact_weight.assign(std::size_t(n), {});

@@ -133,7 +133,7 @@ TEST(AmEvaluation, PredictedContactFootOffTheGroundDoesNotCount) {
 
 TEST(AmEvaluation, LiftedPredictedFootIsDroppedAndTheOtherThreeStillCount) {
   // Body 6 cm back and right: the CoM is well inside the triangle RF, LH, RH. LF is 12 cm up.
-  // A four-foot prediction should lose LF only (METHOD.md: a predicted foot counts if it is
+  // A four-foot prediction should lose LF only (docs/method.md: a predicted foot counts if it is
   // within 20 mm of the others' plane) and then succeed on the remaining three.
   // Regression: groundedContacts() once measured each foot against the plane through the other
   // three, lifted LF included, so RF, LH and RH were dropped too and the set came out empty.

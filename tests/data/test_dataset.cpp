@@ -165,7 +165,7 @@ TEST_F(DatasetFile, CsvExport) {
   std::string joined;
   for (const auto& name : datasetColumnNames()) joined += (joined.empty() ? "" : ",") + name;
   EXPECT_EQ(header, joined);
-  // METHOD.md order of x: q, p_f, tau, lambda, g.
+  // docs/method.md order of x: q, p_f, tau, lambda, g.
   std::vector<std::string> x;
   const char* legs[] = {"LF", "RF", "LH", "RH"};
   const char* joints[] = {"HAA", "HFE", "KFE"};

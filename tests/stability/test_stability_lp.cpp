@@ -90,7 +90,7 @@ TEST(StabilityLp, AgreesWithSupportPolygonOnSamples) {
     agree += comInSupportPolygon(s.feet_in_base, s.contact, s.com_in_base, s.gravity_force_in_base, 0.0) == s.stable;
     unstable += !s.stable;
   }
-  // METHOD.md: with these ranges friction and torques never bind, so the labels coincide.
+  // docs/method.md: with these ranges friction and torques never bind, so the labels coincide.
   // (An earlier LP with the wrench balance as Clp equality rows disagreed on 1 %.)
   EXPECT_GE(agree, 1996) << agree << " of 2000 agree";
   EXPECT_GE(unstable, 100);  // the comparison is not trivial
