@@ -108,6 +108,82 @@ std::vector<Timing> closedLoopTimings(const LoadedRobot& robot, const TrainedMod
   return timings;
 }
 
+// The paper's timing claim (IV-C): the learned predictor on one sample and on batches of 1,000
+// (one thread, two), the last three rows of the table.
+std::vector<Timing> predictorTimings(const TrainedModel& trained, const std::vector<Snapshot>& snapshots, int repeats) {
+  const StabilityPredictor predictor(trained);
+  const auto pick = [&](int i) -> const Snapshot& { return snapshots[std::size_t(i) % snapshots.size()]; };
+  Eigen::MatrixXd batch(kFeatureDim, 1000);
+  for (int c = 0; c < 1000; ++c) batch.col(c) = features(pick(c));
+  std::vector<Timing> timings;
+  timings.push_back(timeIt("predictor: encode + stability, 1 sample", repeats, 1000,
+                           [&](int i) { g_sink = g_sink + predictor.probability(features(pick(i))); }, "<= 10 us"));
+  timings.push_back(timeIt("predictor: batch of 1000, 1 thread", std::max(20, repeats / 4), 1,
+                           [&](int) { g_sink = g_sink + predictor.probabilities(batch, 1)[0]; }, ""));
+  WorkerPool pool(2);
+  timings.push_back(timeIt("predictor: batch of 1000, 2 threads", std::max(20, repeats / 4), 1,
+                           [&](int) { g_sink = g_sink + predictor.probabilities(batch, pool)[0]; }, "<= 2000 us"));
+  return timings;
+}
+
+// The table of timings, printed, and as JSON rows.
+nlohmann::json reportTimings(const std::vector<Timing>& timings) {
+  std::printf("%-40s %12s %12s   %s\n", "benchmark (one thread unless stated)", "median us", "p90 us", "target");
+  nlohmann::json out = nlohmann::json::array();
+  for (const Timing& t : timings) {
+    std::printf("%-40s %12.3f %12.3f   %s\n", t.name.c_str(), t.median_us, t.p90_us, t.target.c_str());
+    out.push_back({{"name", t.name}, {"median_us", t.median_us}, {"p90_us", t.p90_us}, {"target", t.target}});
+  }
+  return out;
+}
+
+// The problems Clp has to solve (the minimum-norm forces break a constraint).
+std::vector<StabilityProblem> solverCases(const std::vector<StabilityProblem>& problems) {
+  std::vector<StabilityProblem> hard;
+  for (const StabilityProblem& p : problems) {
+    StabilityLpPath path;
+    isStaticallyStable(p, &path);
+    if (path == StabilityLpPath::Solver) hard.push_back(p);
+  }
+  return hard;
+}
+
+// The walk in o.trajectory simulated in both engines, printed and as JSON rows (the Physics
+// issue's target: Bullet at 20 x real time or more); nothing when the walk is missing.
+nlohmann::json timeWalkPhysics(const LoadedRobot& robot, const BenchOptions& o) {
+  nlohmann::json simulation = nlohmann::json::array();
+  if (!o.trajectory.empty() && std::ifstream(o.trajectory).good()) {
+    const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
+    std::printf("\nSimulating %s (%zu ticks), %d runs per engine, stance tracking:\n", o.trajectory.c_str(), trajectory.ticks.size(),
+                o.simulate_repeats);
+    std::printf("%-10s %22s %22s %16s   %s\n", "engine", "x real time (median)", "x real time (lowest)", "us per step", "target");
+    for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
+      const SimulationSpeed speed = timeSimulation(robot, trajectory, engine, o.simulate_repeats);
+      const char* target = engine == PhysicsEngineKind::Bullet ? ">= 20 x" : "";
+      std::printf("%-10s %22.1f %22.1f %16.1f   %s\n", speed.engine.c_str(), speed.real_time_factor_median, speed.real_time_factor_min,
+                  speed.step_us_median, target);
+      simulation.push_back({{"engine", speed.engine}, {"real_time_factor_median", speed.real_time_factor_median},
+                            {"real_time_factor_min", speed.real_time_factor_min}, {"step_us_median", speed.step_us_median},
+                            {"target", target}});
+    }
+  } else if (!o.trajectory.empty()) {
+    std::printf("\nNo walk at %s: run `latentwalk walk` to time the physics too.\n", o.trajectory.c_str());
+  }
+  return simulation;
+}
+
+// The push trials' real time factors, printed on one line and as JSON.
+nlohmann::json reportPushRealTime(const std::vector<std::pair<std::string, double>>& factors) {
+  std::printf("\nPush trials (settle, push and 3 s after, with the controller), x real time:");
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, factor] : factors) {
+    std::printf("  %s %.1f", name.c_str(), factor);
+    j[name] = factor;
+  }
+  std::printf("   (target >= 10 x)\n");
+  return j;
+}
+
 void runBench(const BenchOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const RobotModel& model = robot.model;
@@ -160,12 +236,8 @@ void runBench(const BenchOptions& o) {
     // The same check on the configurations that need the solver (the min-norm forces break a
     // constraint): mostly the unstable ones.
     std::vector<StabilityProblem> hard;
-    for (const Snapshot& s : snapshots) {
-      const StabilityProblem p = problemOf(s);
-      StabilityLpPath path;
-      isStaticallyStable(p, &path);
-      if (path == StabilityLpPath::Solver) hard.push_back(p);
-    }
+    for (const Snapshot& s : snapshots) hard.push_back(problemOf(s));
+    hard = solverCases(hard);
     if (!hard.empty())
       timings.push_back(timeIt("stability LP, Clp-solved cases (" + std::to_string(hard.size()) + "/256)", o.repeats, 50,
                                [&](int i) { g_sink = g_sink + isStaticallyStable(hard[std::size_t(i) % hard.size()]); }, ""));
@@ -188,58 +260,20 @@ void runBench(const BenchOptions& o) {
 
   // The paper's timing claim (IV-C): the learned predictor against the analytical check.
   const TrainedModel trained = loadModel(o.model, robot.config);
-  const StabilityPredictor predictor(trained);
-  Eigen::MatrixXd batch(kFeatureDim, 1000);
-  for (int c = 0; c < 1000; ++c) batch.col(c) = features(pick(c));
-  timings.push_back(timeIt("predictor: encode + stability, 1 sample", o.repeats, 1000,
-                           [&](int i) { g_sink = g_sink + predictor.probability(features(pick(i))); }, "<= 10 us"));
-  timings.push_back(timeIt("predictor: batch of 1000, 1 thread", std::max(20, o.repeats / 4), 1,
-                           [&](int) { g_sink = g_sink + predictor.probabilities(batch, 1)[0]; }, ""));
-  WorkerPool pool(2);
-  timings.push_back(timeIt("predictor: batch of 1000, 2 threads", std::max(20, o.repeats / 4), 1,
-                           [&](int) { g_sink = g_sink + predictor.probabilities(batch, pool)[0]; }, "<= 2000 us"));
+  for (Timing& t : predictorTimings(trained, snapshots, o.repeats)) timings.push_back(std::move(t));
   const double lp_us = timings[4].median_us, predictor_us = timings[timings.size() - 3].median_us;
   const double batch_us = timings.back().median_us;
   std::vector<std::pair<std::string, double>> push_real_time;
   for (Timing& t : closedLoopTimings(robot, trained, *nominalSnapshot(ctx), std::max(20, o.repeats / 4), push_real_time))
     timings.push_back(std::move(t));
 
-  std::printf("%-40s %12s %12s   %s\n", "benchmark (one thread unless stated)", "median us", "p90 us", "target");
-  nlohmann::json out = nlohmann::json::array();
-  for (const Timing& t : timings) {
-    std::printf("%-40s %12.3f %12.3f   %s\n", t.name.c_str(), t.median_us, t.p90_us, t.target.c_str());
-    out.push_back({{"name", t.name}, {"median_us", t.median_us}, {"p90_us", t.p90_us}, {"target", t.target}});
-  }
+  const nlohmann::json out = reportTimings(timings);
   std::printf("\nStability check, one configuration: predictor %.2f us vs LP %.2f us, ratio %.1fx "
               "(paper: 0.72 ms network on a laptop GPU vs 6.56 ms feasible region, 9.1x)\n",
               predictor_us, lp_us, lp_us / predictor_us);
   std::printf("Batch of 1000: %.0f us (%.2f us per configuration)\n", batch_us, batch_us / 1000);
-  std::printf("\nPush trials (settle, push and 3 s after, with the controller), x real time:");
-  nlohmann::json push_json = nlohmann::json::object();
-  for (const auto& [name, factor] : push_real_time) {
-    std::printf("  %s %.1f", name.c_str(), factor);
-    push_json[name] = factor;
-  }
-  std::printf("   (target >= 10 x)\n");
-  // Physics (the Physics issue's target: Bullet at 20 x real time or more).
-  nlohmann::json simulation = nlohmann::json::array();
-  if (!o.trajectory.empty() && std::ifstream(o.trajectory).good()) {
-    const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
-    std::printf("\nSimulating %s (%zu ticks), %d runs per engine, stance tracking:\n", o.trajectory.c_str(), trajectory.ticks.size(),
-                o.simulate_repeats);
-    std::printf("%-10s %22s %22s %16s   %s\n", "engine", "x real time (median)", "x real time (lowest)", "us per step", "target");
-    for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
-      const SimulationSpeed speed = timeSimulation(robot, trajectory, engine, o.simulate_repeats);
-      const char* target = engine == PhysicsEngineKind::Bullet ? ">= 20 x" : "";
-      std::printf("%-10s %22.1f %22.1f %16.1f   %s\n", speed.engine.c_str(), speed.real_time_factor_median, speed.real_time_factor_min,
-                  speed.step_us_median, target);
-      simulation.push_back({{"engine", speed.engine}, {"real_time_factor_median", speed.real_time_factor_median},
-                            {"real_time_factor_min", speed.real_time_factor_min}, {"step_us_median", speed.step_us_median},
-                            {"target", target}});
-    }
-  } else if (!o.trajectory.empty()) {
-    std::printf("\nNo walk at %s: run `latentwalk walk` to time the physics too.\n", o.trajectory.c_str());
-  }
+  const nlohmann::json push_json = reportPushRealTime(push_real_time);
+  const nlohmann::json simulation = timeWalkPhysics(robot, o);
   if (!o.json.empty()) {
     nlohmann::json j{{"predictor_us", predictor_us}, {"predictor_batch1000_us", batch_us}, {"lp_us", lp_us},
                      {"ratio", lp_us / predictor_us}, {"benchmarks", out}, {"simulation", simulation},

@@ -136,6 +136,15 @@ struct Renderer::Impl {
     glDrawArrays(GL_TRIANGLE_FAN, 0, GLsizei(poly.size()));
   }
 
+  // A shaft from `from` to `to` with a ball at `to`.
+  void drawArrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radius, double ball_radius, const Eigen::Vector4f& colour) {
+    drawFlat(unit_cylinder, segmentMatrix(from, to, radius), colour);
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = to;
+    drawFlat(unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(ball_radius)), colour);
+  }
+  // Support polygon, CoM, forces, the push, foot targets and the trail (flat program bound).
+  void drawOverlays(const SceneOverlays& o);
   void drawLoop(const std::vector<Eigen::Vector3d>& poly, double radius, const Eigen::Vector4f& colour) {
     for (std::size_t i = 0; i < poly.size(); ++i)
       drawFlat(unit_cylinder, segmentMatrix(poly[i], poly[(i + 1) % poly.size()], radius), colour);
@@ -202,6 +211,56 @@ Renderer::~Renderer() {
 
 bool Renderer::fallback() const { return impl_->fallback; }
 const std::string& Renderer::notice() const { return impl_->notice; }
+
+void Renderer::Impl::drawOverlays(const SceneOverlays& o) {
+  Impl& r = *this;
+  glUseProgram(r.flat_program);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  const Eigen::Vector4f green(0.0f, 0.62f, 0.45f, 1.0f), red(0.84f, 0.15f, 0.1f, 1.0f);
+  const Eigen::Vector4f status = o.com_inside ? green : red;
+  glDepthMask(GL_FALSE);
+  r.drawPolygonFill(o.support_polygon, Eigen::Vector4f(status.x(), status.y(), status.z(), 0.22f));
+  glDepthMask(GL_TRUE);
+  // The polygon's edges stay visible through the robot standing on it.
+  glDisable(GL_DEPTH_TEST);
+  r.drawLoop(o.support_polygon, 0.006, status);
+  r.drawLoop(o.support_polygon_margin, 0.004, Eigen::Vector4f(0.9f, 0.6f, 0.0f, 1.0f));
+  glEnable(GL_DEPTH_TEST);
+  if (o.show_com) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = o.com;
+    glDisable(GL_DEPTH_TEST);  // the CoM sits inside the body: always show it
+    r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.025)), status);
+    glEnable(GL_DEPTH_TEST);
+    const Eigen::Vector3d ground_point(o.com.x(), o.com.y(), 0.003);
+    for (double z = 0; z < o.com.z() - 0.02; z += 0.04)
+      r.drawFlat(r.unit_cylinder, segmentMatrix(Eigen::Vector3d(o.com.x(), o.com.y(), z), Eigen::Vector3d(o.com.x(), o.com.y(), std::min(z + 0.022, o.com.z())), 0.003), status);
+    t.translation() = ground_point;
+    r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.03, 0.03, 0.002)), status);
+  }
+  for (const auto& [origin, force] : o.forces)  // 1.5 mm per N: 200 N is 30 cm
+    r.drawArrow(origin, origin + force * 0.0015, 0.007, 0.014, Eigen::Vector4f(0.0f, 0.45f, 0.7f, 0.9f));
+  if (o.push_force.squaredNorm() > 0) {
+    // 0.6 mm per N, ending at the point pushed: a 500 N push is 30 cm long. Drawn over the
+    // robot (no depth test): the point pushed is inside the body.
+    glDisable(GL_DEPTH_TEST);
+    r.drawArrow(o.push_at - o.push_force * 0.0006, o.push_at, 0.014, 0.03, Eigen::Vector4f(0.85f, 0.1f, 0.05f, 0.95f));
+    glEnable(GL_DEPTH_TEST);
+  }
+  for (const auto& target : o.foot_targets) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = target;
+    r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.035, 0.035, 0.003)), Eigen::Vector4f(0.8f, 0.47f, 0.65f, 0.85f));
+  }
+  // At most ~120 segments: every draw call costs tens of microseconds on a software
+  // rasteriser, and a 6 s trail at 200 Hz would otherwise be 1,200 of them per frame.
+  const std::size_t stride = std::max<std::size_t>(1, o.trail.size() / 120);
+  for (std::size_t i = stride; i < o.trail.size() + stride - 1; i += stride) {
+    const std::size_t j = std::min(i, o.trail.size() - 1);
+    r.drawFlat(r.unit_cylinder, segmentMatrix(o.trail[i - stride], o.trail[j], 0.004), Eigen::Vector4f(0.1f, 0.1f, 0.1f, 0.8f));
+  }
+}
 
 void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y, int width, int height) {
   Impl& r = *impl_;
@@ -297,63 +356,7 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
   glDisable(GL_CULL_FACE);
 
   // Overlays.
-  const SceneOverlays& o = scene.overlays;
-  glUseProgram(r.flat_program);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  const Eigen::Vector4f green(0.0f, 0.62f, 0.45f, 1.0f), red(0.84f, 0.15f, 0.1f, 1.0f);
-  const Eigen::Vector4f status = o.com_inside ? green : red;
-  glDepthMask(GL_FALSE);
-  r.drawPolygonFill(o.support_polygon, Eigen::Vector4f(status.x(), status.y(), status.z(), 0.22f));
-  glDepthMask(GL_TRUE);
-  // The polygon's edges stay visible through the robot standing on it.
-  glDisable(GL_DEPTH_TEST);
-  r.drawLoop(o.support_polygon, 0.006, status);
-  r.drawLoop(o.support_polygon_margin, 0.004, Eigen::Vector4f(0.9f, 0.6f, 0.0f, 1.0f));
-  glEnable(GL_DEPTH_TEST);
-  if (o.show_com) {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.translation() = o.com;
-    glDisable(GL_DEPTH_TEST);  // the CoM sits inside the body: always show it
-    r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.025)), status);
-    glEnable(GL_DEPTH_TEST);
-    const Eigen::Vector3d ground_point(o.com.x(), o.com.y(), 0.003);
-    for (double z = 0; z < o.com.z() - 0.02; z += 0.04)
-      r.drawFlat(r.unit_cylinder, segmentMatrix(Eigen::Vector3d(o.com.x(), o.com.y(), z), Eigen::Vector3d(o.com.x(), o.com.y(), std::min(z + 0.022, o.com.z())), 0.003), status);
-    t.translation() = ground_point;
-    r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.03, 0.03, 0.002)), status);
-  }
-  for (const auto& [origin, force] : o.forces) {
-    const Eigen::Vector3d tip = origin + force * 0.0015;  // 1.5 mm per N: 200 N is 30 cm
-    r.drawFlat(r.unit_cylinder, segmentMatrix(origin, tip, 0.007), Eigen::Vector4f(0.0f, 0.45f, 0.7f, 0.9f));
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.translation() = tip;
-    r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.014)), Eigen::Vector4f(0.0f, 0.45f, 0.7f, 0.9f));
-  }
-  if (o.push_force.squaredNorm() > 0) {
-    // 0.6 mm per N, ending at the point pushed: a 500 N push is 30 cm long. Drawn over the
-    // robot (no depth test): the point pushed is inside the body.
-    glDisable(GL_DEPTH_TEST);
-    const Eigen::Vector3d tail = o.push_at - o.push_force * 0.0006;
-    const Eigen::Vector4f push_red(0.85f, 0.1f, 0.05f, 0.95f);
-    r.drawFlat(r.unit_cylinder, segmentMatrix(tail, o.push_at, 0.014), push_red);
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.translation() = o.push_at;
-    r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.03)), push_red);
-    glEnable(GL_DEPTH_TEST);
-  }
-  for (const auto& target : o.foot_targets) {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.translation() = target;
-    r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.035, 0.035, 0.003)), Eigen::Vector4f(0.8f, 0.47f, 0.65f, 0.85f));
-  }
-  // At most ~120 segments: every draw call costs tens of microseconds on a software
-  // rasteriser, and a 6 s trail at 200 Hz would otherwise be 1,200 of them per frame.
-  const std::size_t stride = std::max<std::size_t>(1, o.trail.size() / 120);
-  for (std::size_t i = stride; i < o.trail.size() + stride - 1; i += stride) {
-    const std::size_t j = std::min(i, o.trail.size() - 1);
-    r.drawFlat(r.unit_cylinder, segmentMatrix(o.trail[i - stride], o.trail[j], 0.004), Eigen::Vector4f(0.1f, 0.1f, 0.1f, 0.8f));
-  }
+  r.drawOverlays(scene.overlays);
   glDisable(GL_BLEND);
   glBindVertexArray(0);
 }
