@@ -33,6 +33,7 @@ set(LATENTWALK_TEST_SOURCES
   physics/test_wrench_distribution.cpp
   physics/test_model_mismatch.cpp
   closed_loop/test_push_recovery.cpp
+  closed_loop/test_posture_tracker.cpp
   util/test_worker_pool.cpp
   app/test_studio_script.cpp
 )
@@ -83,6 +84,12 @@ foreach(script start dragged recovered stance_goal plan_walk)
             --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --plan-windows 1 --plan-iterations 20 --out ${CMAKE_BINARY_DIR}/test-studio/${script})
   set_tests_properties(StudioScreenshot.${script} PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 600)
 endforeach()
+# Any robot out of the box: Go1 with ANYmal C's dataset samples its own latent map.
+add_test(NAME StudioScreenshot.go1_sampled_map
+  COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/go1_sampled_map.txt --robot go1
+          --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots
+          --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --out ${CMAKE_BINARY_DIR}/test-studio/go1_sampled_map)
+set_tests_properties(StudioScreenshot.go1_sampled_map PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 300)
 # The layout at the smallest and the largest window the studio supports, with the walk loaded
 # and the help open (issue "Studio": the help fits, the panel scrolls at 1024 x 600).
 foreach(size 1024x600 1920x1080)

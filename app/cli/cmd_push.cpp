@@ -36,7 +36,11 @@ struct PushCliOptions {
   int starts = 3;
   int directions = 8;
   std::vector<double> impulses{0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0};  // up to a push every controller fails
-  std::string methods = "latent_am,hold,input_am,nearest_stable";
+  std::string methods = [] {
+    std::string joined;
+    for (const std::string& m : defaultPushMethods()) joined += (joined.empty() ? "" : ",") + m;
+    return joined;
+  }();
   std::string engine = "both";
   int threads = 2;
   std::uint64_t seed = 1;
@@ -45,6 +49,7 @@ struct PushCliOptions {
   std::vector<double> sensor_noise;
   std::optional<std::uint64_t> randomize;
   double latency_ms = 0;
+  std::optional<double> step_shift_s, step_duration_s;  // over the robot's posture tracking gains
   PushOptions push;
 };
 
@@ -119,6 +124,9 @@ void runPush(PushCliOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw CLI::ValidationError("push", e.what());
   }
+  o.push.gains = postureTrackingGainsFor(robot.config);
+  if (o.step_shift_s) o.push.gains->step_shift_s = *o.step_shift_s;
+  if (o.step_duration_s) o.push.gains->step_duration_s = *o.step_duration_s;
   o.push.randomize_seed = o.randomize;
   o.push.latency_s = 1e-3 * o.latency_ms;
   std::pair<int, int> shard{1, 1};
@@ -238,6 +246,18 @@ void addPushCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--static-forces", o->push.feedback.static_forces,
                 "latent_am / input_am: encode the observed pose with its statics (minimum-norm lambda, tau = -J^T lambda) instead of the measured lambda and tau");
+  cmd->add_flag("--steps,!--no-steps", o->push.feedback.steps,
+                "latent_am / input_am: a target that raises a standing foot is executed as a step (a swing); --no-steps keeps every foot down")
+      ->capture_default_str();
+  cmd->add_option("--step-lift", o->push.feedback.step_lift_m, "latent_am / input_am: the target's raise of a standing foot that makes a step, m")
+      ->capture_default_str()->check(CLI::Range(0.001, 0.5));
+  cmd->add_option("--step-shift", o->step_shift_s,
+                  "A step first moves the CoM over the other feet for this long, s (default " + std::to_string(PostureTrackingGains{}.step_shift_s) + ")")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--step-duration", o->step_duration_s, "A step's swing, s (default " + std::to_string(PostureTrackingGains{}.step_duration_s) + ")")
+      ->check(CLI::Range(0.05, 2.0));
+  cmd->add_option("--step-goal-weight", o->push.feedback.step_goal_weight, "latent_am_step: weight of the stance goal that steps")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--max-joint-velocity", o->push.feedback.max_joint_velocity, "nearest_stable: joint speed to its pose, rad/s")->capture_default_str();
   cmd->add_option("--sensor-noise", o->sensor_noise, "Observation noise, five deviations: q rad, feet m, tau N m, lambda N, gravity N")
       ->delimiter(',')->expected(5);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "feedback_controllers.h"
 #include "plot.h"
 #include "push_report.h"
 
@@ -14,20 +15,22 @@ std::vector<std::string> writePushFigures(const json& j, const std::string& out_
   std::vector<std::string> written;
   const std::vector<double> impulses = j["impulses_mps"].get<std::vector<double>>();
   if (!impulses.empty()) {
-    // One panel per engine, a line per method (the registry's colours in its order), each
-    // impulse's Wilson interval as a bar.
+    // One panel per engine, a line per method (a method's colour is its place in the registry,
+    // so it is the same in every sweep), each impulse's Wilson interval as a bar.
     std::vector<Figure> panels;
     for (const auto& engine_json : j["engines"]) {
       const std::string engine = engine_json.get<std::string>();
       Figure fig(820, 640, j.value("robot_display_name", j["robot"].get<std::string>()) + " in " + (engine == "mujoco" ? "MuJoCo" : "Bullet") +
                                ": push recovery", "impulse (m/s, force x duration / mass)", "success (%), Wilson 95 % intervals");
-      fig.setXRange(0, 1.5 * impulses.back());
+      fig.setXRange(0, 1.1 * impulses.back());
       fig.setYRange(0, 105);
       int series = 0;
       const int methods = int(j["methods"].size());
       for (const auto& method_json : j["methods"]) {
         const std::string method = method_json.get<std::string>();
-        const auto colour = render::palette()[std::size_t(series) % render::palette().size()];
+        std::size_t place = 0;
+        while (place < feedbackControllers().size() && feedbackControllers()[place].name != method) ++place;
+        const auto colour = render::palette()[place % render::palette().size()];
         const double offset = (series - 0.5 * (methods - 1)) * 0.012 * impulses.back();  // the bars side by side
         ++series;
         const json& cells = j["success"][method][engine];

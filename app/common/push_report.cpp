@@ -82,7 +82,7 @@ std::string impulseKey(double impulse) {
 
 std::string pushTrialsCsv(const std::vector<PushTrialResult>& results) {
   std::ostringstream s;
-  s << "trial,start,direction_rad,impulse_mps,method,engine,fell,stable,time_to_stable_s,steps,max_joint_velocity_rad_s,slip_max_m\n";
+  s << "trial,start,direction_rad,impulse_mps,method,engine,fell,stable,time_to_stable_s,steps,max_joint_velocity_rad_s,slip_max_m,swings\n";
   s << std::setprecision(17);  // every digit: merge reads the trials back to the same figures
   for (const PushTrialResult& r : results) {
     const PushTrial& t = r.trial;
@@ -90,7 +90,7 @@ std::string pushTrialsCsv(const std::vector<PushTrialResult>& results) {
       << int(r.fell) << ',' << int(r.stable) << ',';
     if (std::isfinite(r.time_to_stable_s)) s << r.time_to_stable_s;
     else s << "nan";
-    s << ',' << r.steps << ',' << r.max_joint_velocity_rad_s << ',' << r.slip_max_m << '\n';
+    s << ',' << r.steps << ',' << r.max_joint_velocity_rad_s << ',' << r.slip_max_m << ',' << r.swings << '\n';
   }
   return s.str();
 }
@@ -115,7 +115,8 @@ std::vector<PushTrialResult> readPushTrials(const std::string& path) {
     if (line.empty()) continue;
     const std::string where = path + ":" + std::to_string(number);
     const std::vector<std::string> f = splitCommas(line);
-    if (f.size() != 12) throw std::runtime_error(where + ": expected 12 fields, found " + std::to_string(f.size()));
+    // 12 fields before capture steps; `swings` after them.
+    if (f.size() != 12 && f.size() != 13) throw std::runtime_error(where + ": expected 13 fields, found " + std::to_string(f.size()));
     PushTrialResult r;
     r.trial.trial = int(toNumber(f[0], where));
     r.trial.start = int(toNumber(f[1], where));
@@ -131,6 +132,7 @@ std::vector<PushTrialResult> readPushTrials(const std::string& path) {
     r.steps = int(toNumber(f[9], where));
     r.max_joint_velocity_rad_s = toNumber(f[10], where);
     r.slip_max_m = toNumber(f[11], where);
+    if (f.size() > 12) r.swings = int(toNumber(f[12], where));
     if (!std::isfinite(r.trial.impulse_mps) || r.trial.trial < 0) throw std::runtime_error(where + ": a bad trial or impulse");
     by_trial[r.trial.trial] = results.size();
     results.push_back(r);
@@ -177,6 +179,7 @@ json pushResults(const std::vector<PushTrialResult>& input, const RobotConfig& c
     for (const std::string& engine : engines) {
       std::vector<std::pair<double, double>> rates;
       std::vector<double> velocity, time, steps, slip;
+      double swings = 0;
       for (double impulse : impulses) {
         int ok = 0, n = 0;
         for (const PushTrialResult& r : results) {
@@ -187,6 +190,7 @@ json pushResults(const std::vector<PushTrialResult>& input, const RobotConfig& c
           time.push_back(r.time_to_stable_s);
           steps.push_back(r.steps);
           slip.push_back(r.slip_max_m);
+          swings += r.swings;
         }
         if (n == 0) continue;
         const WilsonInterval w = wilsonInterval(ok, n);
@@ -196,6 +200,7 @@ json pushResults(const std::vector<PushTrialResult>& input, const RobotConfig& c
       summary[method][engine] = {{"max_joint_velocity_median_rad_s", finiteOrNull(median(velocity))},
                                  {"time_to_stable_median_s", finiteOrNull(median(time))},
                                  {"steps_median", finiteOrNull(median(steps))},
+                                 {"swings_per_trial", steps.empty() ? json(nullptr) : json(swings / double(steps.size()))},
                                  {"slip_max_median_m", finiteOrNull(median(slip))},
                                  {"impulse_95_mps", finiteOrNull(survivedUpTo(rates, 0.95))},
                                  {"impulse_50_mps", finiteOrNull(crossing(rates, 0.5))}};
@@ -257,8 +262,8 @@ std::string pushMarkdown(const json& j) {
     }
     s << '\n';
   }
-  s << "\n| method (engine) | 95 %-success up to m/s | 50 %-success impulse m/s | max joint velocity rad/s | time to stable s | touch-downs | slip max mm |\n";
-  s << "|---|---|---|---|---|---|---|\n";
+  s << "\n| method (engine) | 95 %-success up to m/s | 50 %-success impulse m/s | max joint velocity rad/s | time to stable s | touch-downs | steps taken per trial | slip max mm |\n";
+  s << "|---|---|---|---|---|---|---|---|\n";
   auto cell = [&](const json& v, double scale, int digits) {
     std::ostringstream c;
     if (v.is_null()) c << "-";
@@ -269,10 +274,11 @@ std::string pushMarkdown(const json& j) {
     const json& m = j["summary"][method][engine];
     s << "| " << method << " (" << engine << ") | " << cell(m["impulse_95_mps"], 1, 2) << " | " << cell(m["impulse_50_mps"], 1, 2) << " | "
       << cell(m["max_joint_velocity_median_rad_s"], 1, 2) << " | " << cell(m["time_to_stable_median_s"], 1, 2) << " | "
-      << cell(m["steps_median"], 1, 0) << " | " << cell(m["slip_max_median_m"], 1e3, 1) << " |\n";
+      << cell(m["steps_median"], 1, 0) << " | " << cell(m["swings_per_trial"], 1, 2) << " | " << cell(m["slip_max_median_m"], 1e3, 1) << " |\n";
   }
   s << "\n(Medians over every trial of the method and engine; time to stable (LP-stable and the base under 0.1 m/s from then on) over "
-       "the trials that ended stable; touch-downs count every foot that regained contact after the push.)\n";
+       "the trials that ended stable; touch-downs count every foot that regained contact after the push; steps taken are the swings the "
+       "controller asked for (the mean).)\n";
   const json& cal = j["calibration"];
   if (!cal["expected_calibration_error"].is_null())
     s << "\nThe latent stability predictor on " << cal["states"].get<int>() << " observed states: expected calibration error "

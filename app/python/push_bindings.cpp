@@ -49,6 +49,7 @@ py::dict resultDict(const PushTrialResult& r) {
   d["success"] = r.success();
   d["time_to_stable_s"] = r.time_to_stable_s;
   d["steps"] = r.steps;
+  d["swings"] = r.swings;
   d["max_joint_velocity_rad_s"] = r.max_joint_velocity_rad_s;
   d["slip_max_m"] = r.slip_max_m;
   py::list calibration;
@@ -68,6 +69,7 @@ PushTrialResult resultOf(const py::handle& h) {
   r.stable = d["stable"].cast<bool>();
   r.time_to_stable_s = d["time_to_stable_s"].cast<double>();
   r.steps = d["steps"].cast<int>();
+  if (d.contains("swings")) r.swings = d["swings"].cast<int>();
   r.max_joint_velocity_rad_s = d["max_joint_velocity_rad_s"].cast<double>();
   r.slip_max_m = d["slip_max_m"].cast<double>();
   if (d.contains("calibration"))
@@ -149,7 +151,7 @@ std::vector<PushTrial> sweep(int starts, int directions, const std::vector<doubl
   return pushTrials(starts, directions, impulses, methods, enginesOf(engines));
 }
 
-const std::vector<std::string> kAllMethods{"latent_am", "hold", "input_am", "nearest_stable"};
+const std::vector<std::string> kAllMethods = defaultPushMethods();
 const std::vector<double> kDefaultImpulses{0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0};
 
 }  // namespace

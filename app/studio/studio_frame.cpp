@@ -289,7 +289,7 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   const std::string badge = s.robot.config.display_name + "  |  200 Hz AM";
   ImGui::SameLine(w - ImGui::CalcTextSize(badge.c_str()).x - 8);
   ImGui::TextDisabled("%s", badge.c_str());
-  sectionHeader("Latent space (kernel PCA of test poses)");
+  sectionHeader(s.map_notice.empty() ? "Latent space (kernel PCA of test poses)" : "Latent space (kernel PCA of poses sampled now)");
   widgets::LatentMapView view;
   view.points = &s.map_points;
   view.colour_by_stance = s.colour_by_stance;
@@ -429,6 +429,8 @@ void studioFrame(StudioState& s, const StudioInput& input, int width, int height
     std::snprintf(left, sizeof left, "Last AM: p_stable %.3f -> %.3f, LP %s -> %s, %s", s.p_before, s.p_after,
                   s.lp_before ? "stable" : "unstable", s.lp_after ? "stable" : "unstable",
                   s.recovered_tick >= 0 ? ("stable after " + std::to_string(s.recovered_tick * 5) + " ms").c_str() : "not recovered");
+  else if (!s.map_notice.empty())
+    std::snprintf(left, sizeof left, "%s", s.map_notice.c_str());
   else
     std::snprintf(left, sizeof left, "Ready. Drag the robot's body to perturb it.");
   sb.left = left;

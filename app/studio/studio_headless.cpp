@@ -211,6 +211,14 @@ class HeadlessStudio {
         ok = s.walk && shownWalk(s) != &*s.walk, wanted = "physics-shown";
         std::snprintf(observed, sizeof observed, "the timeline plays %s", s.walk ? (shownWalk(s) == &*s.walk ? "the plan" : "a physics run") : "nothing");
         break;
+      case What::MapPoints:
+        ok = int(s.map_points.size()) == int(a.value), wanted = "map-points " + std::to_string(int(a.value));
+        std::snprintf(observed, sizeof observed, "the map has %zu points", s.map_points.size());
+        break;
+      case What::MapSampled:
+        ok = !s.map_notice.empty() && !s.map_points.empty(), wanted = "map-sampled";
+        std::snprintf(observed, sizeof observed, "%s", s.map_notice.empty() ? "the map's poses come from the dataset" : "the map is empty");
+        break;
       case What::WalkTicks:
         ok = s.walk && int(s.walk->ticks.size()) == int(a.value), wanted = "walk-ticks " + std::to_string(int(a.value));
         std::snprintf(observed, sizeof observed, "the walk has %d ticks", s.walk ? int(s.walk->ticks.size()) : 0);

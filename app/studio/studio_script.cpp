@@ -191,17 +191,19 @@ ScriptAction parseAction(LineArguments& a) {
   }
   if (cmd == "expect") {
     constexpr std::string_view kUsage =
-        "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P|walk-ticks N|physics-shown";
+        "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P|walk-ticks N|physics-shown|map-points N|map-sampled";
     a.expect(kUsage, 1, 2);
     using What = script::Expect::What;
     const std::string_view what = a[0];
-    const bool takes_value = what == "stance" || what == "p-stable-above" || what == "p-stable-below" || what == "walk-ticks";
+    const bool takes_value = what == "stance" || what == "p-stable-above" || what == "p-stable-below" || what == "walk-ticks" || what == "map-points";
     if (takes_value != (a.count() == 2)) a.failUsage(takes_value ? quoted(what) + " needs a value" : quoted(what) + " takes no value");
     if (what == "stable") return script::Expect{What::Stable};
     if (what == "unstable") return script::Expect{What::Unstable};
     if (what == "am-running") return script::Expect{What::AmRunning};
     if (what == "am-idle") return script::Expect{What::AmIdle};
     if (what == "physics-shown") return script::Expect{What::PhysicsShown};
+    if (what == "map-sampled") return script::Expect{What::MapSampled};
+    if (what == "map-points") return script::Expect{What::MapPoints, double(a.integer(1, "N", 0, std::numeric_limits<int>::max()))};
     if (what == "stance") return script::Expect{What::Stance, double(a.integer(1, "N", 0, kStances - 1))};
     if (what == "walk-ticks") return script::Expect{What::WalkTicks, double(a.integer(1, "N", 0, std::numeric_limits<int>::max()))};
     if (what == "p-stable-above" || what == "p-stable-below") {

@@ -63,7 +63,7 @@ struct Record { bool start; };
 struct Pose { int stance, nth; };
 struct Screenshot { std::string file_name; };
 struct Expect {
-  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow, WalkTicks, PhysicsShown } what;
+  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow, WalkTicks, PhysicsShown, MapPoints, MapSampled } what;
   double value = 0;  // the stance, or the p_stable bound
 };
 }  // namespace script

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <sys/resource.h>
@@ -86,6 +87,54 @@ void resetToPose(StudioState& s, Snapshot pose) {
   setPose(s, pose, true);
 }
 
+namespace {
+
+// Up to kMapPoints test poses of the dataset at --data; none, and why, when there is no dataset
+// there or it belongs to another robot. Throws on a file that cannot be read.
+std::vector<Snapshot> datasetMapPoses(const StudioState& s, std::string& why_not) {
+  if (!std::filesystem::exists(s.options.data)) {
+    why_not = "No dataset at '" + s.options.data + "'";
+    return {};
+  }
+  const Dataset data = readDataset(s.options.data);
+  if (data.config_hash != s.robot.config.hash) {
+    const std::string other = robotNamedByHash(data.config_hash);
+    why_not = "'" + s.options.data + "' is " + (other.empty() ? "another robot config" : other) + "'s, not " + s.robot.config.name + "'s";
+    return {};
+  }
+  std::vector<Snapshot> poses;
+  for (int i = 0; i < data.rows && int(poses.size()) < kMapPoints; ++i)
+    if (data.isTest(i)) poses.push_back(loadSnapshot(data.row(i)));
+  if (poses.empty()) throw DatasetError("the dataset has no test rows");
+  return poses;
+}
+
+// kMapPoints poses drawn by the dataset generator (seed 1: the same map every time).
+std::vector<Snapshot> sampledMapPoses(const StudioState& s) {
+  GenerationOptions g;
+  g.samples = kMapPoints;
+  g.seed = 1;
+  g.threads = 2;
+  const Dataset data = generateDataset(s.robot.model, s.robot.config, g);
+  std::vector<Snapshot> poses;
+  for (int i = 0; i < data.rows; ++i) poses.push_back(loadSnapshot(data.row(i)));
+  return poses;
+}
+
+// The kernel PCA of the poses' latent codes, and the map's points.
+void buildLatentMap(StudioState& s, std::vector<Snapshot> poses) {
+  std::vector<FeatureVector> xs;
+  for (const Snapshot& p : poses) xs.push_back(features(p));
+  const Eigen::MatrixXd z = latentCodes(*s.model, xs);
+  s.map = fitKernelPca(z, kMapLandmarks, 1);
+  const Eigen::MatrixXd p = projectKernelPca(s.map, z);
+  s.map_snapshots = std::move(poses);
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    s.map_points.push_back({float(p(Eigen::Index(i), 0)), float(p(Eigen::Index(i), 1)), s.map_snapshots[i].stance, s.map_snapshots[i].stable});
+}
+
+}  // namespace
+
 void loadStudio(StudioState& s) {
   s.robot = loadRobot(s.options.robot);
   SelfCollisionChecker collisions(s.robot.model, s.robot.config.self_collision_excluded_pairs);
@@ -101,33 +150,25 @@ void loadStudio(StudioState& s) {
     s.model_message = std::string("No model: ") + e.what() + ". Train one with `latentwalk train` and pass --model FILE.";
   }
   if (s.model) {
-    if (!std::filesystem::exists(s.options.data)) {
-      s.map_message = "No dataset at '" + s.options.data + "': the latent map needs one (latentwalk generate, or --data FILE).";
-    } else {
-      try {
-        const Dataset data = readDataset(s.options.data);
-        if (data.config_hash != s.robot.config.hash) {
-          const std::string other = robotNamedByHash(data.config_hash);
-          throw DatasetError("'" + s.options.data + "' was generated for " + (other.empty() ? "another robot config" : "robot '" + other + "'") +
-                             ", not " + s.robot.config.name + " (generate one with --robot " + s.robot.config.name + ")");
-        }
-        std::vector<FeatureVector> xs;
-        for (int i = 0; i < data.rows && int(xs.size()) < kMapPoints; ++i) {
-          if (!data.isTest(i)) continue;
-          xs.push_back(data.features(i));
-          s.map_snapshots.push_back(loadSnapshot(data.row(i)));
-        }
-        if (xs.empty()) throw DatasetError("the dataset has no test rows");
-        const Eigen::MatrixXd z = latentCodes(*s.model, xs);
-        s.map = fitKernelPca(z, kMapLandmarks, 1);
-        const Eigen::MatrixXd p = projectKernelPca(s.map, z);
-        for (std::size_t i = 0; i < xs.size(); ++i)
-          s.map_points.push_back({float(p(Eigen::Index(i), 0)), float(p(Eigen::Index(i), 1)), s.map_snapshots[i].stance,
-                                  s.map_snapshots[i].stable});
-      } catch (const std::exception& e) {
-        s.map_message = std::string("Cannot read the dataset: ") + e.what();
-        s.map_snapshots.clear();
+    try {
+      std::string why_not;
+      std::vector<Snapshot> poses = datasetMapPoses(s, why_not);
+      if (poses.empty()) {
+        // No dataset of this robot at hand: the map's poses are sampled now (the generator's
+        // own draw and LP labels, a few thousand in well under a second on 2 cores).
+        const auto start = std::chrono::steady_clock::now();
+        poses = sampledMapPoses(s);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        char note[512];
+        std::snprintf(note, sizeof note, "%s: map sampled now (%zu poses, %.1f s); latentwalk generate --robot %s",
+                      why_not.c_str(), poses.size(), seconds, s.robot.config.name.c_str());
+        s.map_notice = note;
       }
+      buildLatentMap(s, std::move(poses));
+    } catch (const std::exception& e) {
+      s.map_message = std::string("Cannot read the dataset: ") + e.what();
+      s.map_snapshots.clear();
+      s.map_points.clear();
     }
   } else {
     s.map_message = "The latent map needs a model.";

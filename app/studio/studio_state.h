@@ -100,6 +100,7 @@ struct StudioState {
   LoadedRobot robot;
   std::optional<TrainedModel> model;
   std::string model_message, map_message, walk_message;
+  std::string map_notice;  // the map's poses were sampled now: why, and how to make the full set
   // Latent map.
   KernelPcaMap map;
   std::vector<widgets::LatentMapPoint> map_points;

@@ -7,6 +7,8 @@
 #include "am_session.h"
 #include "observation.h"
 #include "rate_limited_motion.h"
+#include "stance.h"
+#include "support_polygon.h"
 #include "static_features.h"
 
 namespace lw {
@@ -27,41 +29,81 @@ class HoldController final : public FeedbackController {
 // Activation maximisation re-encoded at every control tick: the observed x is the start, the
 // controller takes am_steps_per_tick gradient steps of the stability term on z (latent) or on the
 // standardised x (input), and the posture is the observed q plus the change those steps decode
-// to (the offset of AmSession held at its full value: the observation is the anchor).
+// to (the offset of AmSession held at its full value: the observation is the anchor). A target
+// that raises a standing foot far enough is a step (FeedbackOptions::steps); with `step_goal` the
+// AM also asks for the walk stance that lifts the least-loaded foot.
 class AmController final : public FeedbackController {
  public:
-  AmController(const ControllerContext& context, AmSpace space, const FeedbackOptions& options)
-      : context_(context), model_(*context.trained), space_(space), options_(options) {
+  AmController(const ControllerContext& context, AmSpace space, const FeedbackOptions& options, bool step_goal = false)
+      : context_(context), model_(*context.trained), space_(space), options_(options), step_goal_(step_goal) {
     am_.step = options.am_step;
     am_.stop_probability = options.stop_probability;
     am_.offset_ramp_ticks = INT_MAX / 2;  // the ramp stays at 1: commanded = x_obs + decode(z) - decode(z_obs)
     am_.threads = 1;
   }
-  void reset(const Snapshot& held) override { posture_ = postureOf(held); }
+  void reset(const Snapshot& held) override {
+    posture_ = postureOf(held);
+    raise_.setZero();
+  }
   ControlDecision update(const Snapshot& observed, double) override {
-    const bool on_the_ground = std::any_of(observed.contact.begin(), observed.contact.end(), [](bool c) { return c; });
-    const FeatureVector x = options_.static_forces && on_the_ground ? staticFeatures(context_.model, context_.config, observed.q, observed.gravity_force_in_base,
-                                                                    observed.contact)
-                                                   : features(observed);
+    const int standing = int(std::count(observed.contact.begin(), observed.contact.end(), true));
+    const FeatureVector x = options_.static_forces && standing > 0
+                                ? staticFeatures(context_.model, context_.config, observed.q, observed.gravity_force_in_base, observed.contact)
+                                : features(observed);
     AmSession session(model_, space_, {x}, am_);
-    const std::vector<AmTerm> terms{stabilityTerm()};
+    std::vector<AmTerm> terms{stabilityTerm()};
+    if (step_goal_ && standing == kLegs) terms.push_back(stanceTerm(swingStanceOfLeg(leastLoadedLeg(observed)), options_.step_goal_weight));
     const AmTickResult first = session.tick(terms).front();
     ControlDecision d{posture_, first.p_stable, !first.held};
-    if (first.held) return d;
+    if (first.held) {
+      raise_.setZero();
+      return d;
+    }
     AmTickResult last = first;
     for (int step = 1; step <= options_.am_steps_per_tick; ++step) last = session.tick(terms, step < options_.am_steps_per_tick).front();
     posture_ = last.commanded.segment<kJoints>(kGroupQ);
     d.posture = posture_;
+    if (options_.steps) decideStep(observed, x, last.commanded, standing, d);
     return d;
   }
 
  private:
+  // The foot the weight rests on least: the smallest observed force along gravity.
+  static int leastLoadedLeg(const Snapshot& observed) {
+    const Eigen::Vector3d down = observed.gravity_force_in_base.normalized();
+    int best = 0;
+    for (int leg = 1; leg < kLegs; ++leg)
+      if (-observed.lambda_in_base.col(leg).dot(down) < -observed.lambda_in_base.col(best).dot(down)) best = leg;
+    return best;
+  }
+
+  // Sums the target's change of each standing foot; lifts the one raised past step_lift_m.
+  void decideStep(const Snapshot& observed, const FeatureVector& x, const FeatureVector& commanded, int standing, ControlDecision& d) {
+    const Eigen::Vector3d up = -observed.gravity_force_in_base.normalized();
+    int lift = -1;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      if (!observed.contact[std::size_t(leg)]) {
+        raise_.col(leg).setZero();
+        continue;
+      }
+      raise_.col(leg) += commanded.segment<3>(kGroupFeet + 3 * leg) - x.segment<3>(kGroupFeet + 3 * leg);
+      if (raise_.col(leg).dot(up) > options_.step_lift_m && (lift < 0 || raise_.col(leg).dot(up) > raise_.col(lift).dot(up))) lift = leg;
+    }
+    if (lift < 0 || standing < kLegs) return;
+    const Eigen::Vector3d move = raise_.col(lift) - raise_.col(lift).dot(up) * up;
+    d.lift_leg = lift;
+    d.landing_in_base = observed.feet_in_base.col(lift) + move;
+    raise_.col(lift).setZero();
+  }
+
   ControllerContext context_;
   const TrainedModel& model_;
   AmSpace space_;
   FeedbackOptions options_;
+  bool step_goal_ = false;
   AmOptions am_;
   JointVector posture_ = JointVector::Zero();
+  FootPositions raise_ = FootPositions::Zero();  // base frame, per standing foot
 };
 
 // While the LP calls the observed state unstable: the nearest stable training pose with the
@@ -89,20 +131,81 @@ class NearestStableController final : public FeedbackController {
   JointVector posture_ = JointVector::Zero();
 };
 
+// The classical answer to a push that stepping can catch: hold the pose, and once the
+// instantaneous capture point (the CoM plus its velocity times sqrt(height / g): where the base
+// would have to stand to come to rest over it) leaves the standing feet's polygon by more than
+// capture_margin_m, step the foot furthest towards it by the capture point's distance from the
+// CoM (at most max_step_m). The velocity is the observed base position's finite difference.
+class CaptureStepController final : public FeedbackController {
+ public:
+  explicit CaptureStepController(const ControllerContext& context) : context_(context) {}
+  void reset(const Snapshot& held) override {
+    posture_ = postureOf(held);
+    has_previous_ = false;
+  }
+  ControlDecision update(const Snapshot& observed, double dt_s) override {
+    ControlDecision d{posture_, -1, false};
+    const Eigen::Vector3d com = observed.base_position_in_world + observed.base_orientation_in_world * observed.com_in_base;
+    const Eigen::Vector3d velocity = has_previous_ && dt_s > 0 ? Eigen::Vector3d((com - previous_com_) / dt_s) : Eigen::Vector3d::Zero();
+    previous_com_ = com;
+    has_previous_ = true;
+    Polygon2d support;
+    FootPositions feet;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      feet.col(leg) = observed.base_position_in_world + observed.base_orientation_in_world * Eigen::Vector3d(observed.feet_in_base.col(leg));
+      if (observed.contact[std::size_t(leg)]) support.emplace_back(feet.col(leg).head<2>());
+    }
+    if (support.size() < kLegs) return d;  // a step in progress, or a foot lost
+    support = convexHull(support);
+    const double height = std::max(0.05, com.z() - feet.row(2).minCoeff());
+    const Eigen::Vector2d capture = com.head<2>() + velocity.head<2>() * std::sqrt(height / context_.config.gravity);
+    if ((pullInsidePolygon(support, capture, -kCaptureMarginM) - capture).norm() < 1e-12) return d;  // inside or near enough
+    Eigen::Vector2d reach = capture - com.head<2>();
+    if (reach.norm() > kMaxStepM) reach *= kMaxStepM / reach.norm();
+    int leg = 0;
+    for (int l = 1; l < kLegs; ++l)
+      if (feet.col(l).head<2>().dot(reach) > feet.col(leg).head<2>().dot(reach)) leg = l;
+    Eigen::Vector3d landing = feet.col(leg);
+    landing.head<2>() += reach;
+    d.correcting = true;
+    d.lift_leg = leg;
+    d.landing_in_base = observed.base_orientation_in_world.inverse() * (landing - observed.base_position_in_world);
+    return d;
+  }
+
+ private:
+  static constexpr double kCaptureMarginM = 0.02, kMaxStepM = 0.25;
+  ControllerContext context_;
+  JointVector posture_ = JointVector::Zero();
+  Eigen::Vector3d previous_com_ = Eigen::Vector3d::Zero();
+  bool has_previous_ = false;
+};
+
 }  // namespace
 
 const std::vector<FeedbackControllerEntry>& feedbackControllers() {
   static const std::vector<FeedbackControllerEntry> entries{
-      {"latent_am", "latent-AM on the observed state, re-encoded every tick (the paper's method in the loop)", true, false,
+      {"latent_am", "latent-AM on the observed state, re-encoded every tick (the paper's method in the loop)", true, false, true,
        [](const ControllerContext& c, const FeedbackOptions& o) { return std::make_unique<AmController>(c, AmSpace::Latent, o); }},
-      {"hold", "the stance-aware tracker holding the pose it had before the push", false, false,
+      {"hold", "the stance-aware tracker holding the pose it had before the push", false, false, true,
        [](const ControllerContext&, const FeedbackOptions&) { return std::make_unique<HoldController>(); }},
-      {"input_am", "input-AM on the observed state (the input classifier's gradient on x)", true, false,
+      {"input_am", "input-AM on the observed state (the input classifier's gradient on x)", true, false, true,
        [](const ControllerContext& c, const FeedbackOptions& o) { return std::make_unique<AmController>(c, AmSpace::Input, o); }},
-      {"nearest_stable", "the nearest stable training pose with the observed contacts, at the joint speed limit", false, true,
+      {"nearest_stable", "the nearest stable training pose with the observed contacts, at the joint speed limit", false, true, true,
        [](const ControllerContext& c, const FeedbackOptions& o) { return std::make_unique<NearestStableController>(c, o); }},
+      {"latent_am_step", "latent-AM with a stance goal that steps: the walk stance lifting the least-loaded foot", true, false, false,
+       [](const ControllerContext& c, const FeedbackOptions& o) { return std::make_unique<AmController>(c, AmSpace::Latent, o, true); }},
+      {"capture_step", "hold, and step towards the capture point once it leaves the feet (the classical stepping answer)", false, false, false,
+       [](const ControllerContext& c, const FeedbackOptions&) { return std::make_unique<CaptureStepController>(c); }},
   };
   return entries;
+}
+
+std::vector<std::string> defaultPushMethods() {
+  std::vector<std::string> names;
+  for (const FeedbackControllerEntry& e : feedbackControllers())
+    if (e.in_default_sweep) names.push_back(e.name);
+  return names;
 }
 
 const FeedbackControllerEntry* findFeedbackController(const std::string& name) {

@@ -30,6 +30,17 @@ struct FeedbackOptions {
   // (minimum-norm lambda, tau = -J^T lambda: the dataset's own definitions) in place of the
   // engine's measured lambda and tau, which a push moves away from anything the model saw.
   bool static_forces = false;
+  // Steps (capture steps): latent_am and input_am lift a standing foot into a swing
+  // (PostureTracker::startSwing) once the target their AM steps decode has raised it more than
+  // step_lift_m above where it stands. The tracker keeps a standing foot on its anchor whatever
+  // the posture's joints say, so the target's raise of each standing foot is the change the AM
+  // steps decode for it, summed over the ticks of one correction; the landing is the foot moved
+  // by that sum's horizontal part. false: every foot stays where it stands.
+  bool steps = true;
+  double step_lift_m = 0.02;
+  // latent_am_step: a stance goal that steps, added while it corrects on four feet: the stance
+  // term (weighted this) of the walk stance that lifts the least-loaded standing foot.
+  double step_goal_weight = 1.0;
 };
 
 // What a controller may use: the robot, the trained model (latent_am, input_am) and the dataset
@@ -45,6 +56,8 @@ struct ControlDecision {
   JointVector posture = JointVector::Zero();
   double p_stable = -1;  // the controller's own prediction for the observed state (-1: it has none)
   bool correcting = false;
+  int lift_leg = -1;  // a standing leg to lift into a swing this tick (-1: none)
+  Eigen::Vector3d landing_in_base = Eigen::Vector3d::Zero();  // where it lands, the observed base's frame
 };
 
 class FeedbackController {
@@ -60,11 +73,15 @@ struct FeedbackControllerEntry {
   std::string name;
   std::string description;  // one line, for --help and reports
   bool needs_model = false, needs_dataset = false;
+  bool in_default_sweep = true;  // `push` runs it unless --methods says otherwise
   std::function<std::unique_ptr<FeedbackController>(const ControllerContext&, const FeedbackOptions&)> make;
 };
 
-// Every controller, in the reports' order: latent_am, hold, input_am, nearest_stable.
+// Every controller, in the reports' order: latent_am, hold, input_am, nearest_stable, latent_am_step,
+// capture_step.
 const std::vector<FeedbackControllerEntry>& feedbackControllers();
+// The names of the entries in the default sweep, in the registry's order.
+std::vector<std::string> defaultPushMethods();
 // The entry named `name`, or nullptr.
 const FeedbackControllerEntry* findFeedbackController(const std::string& name);
 // Throws std::invalid_argument naming an unknown controller or what it needs and lacks.

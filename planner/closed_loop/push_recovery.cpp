@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "am_session.h"
+#include "contact_estimate.h"
 #include "contact_tracker.h"
 #include "kinematics.h"
 #include "sampling.h"
@@ -99,7 +100,8 @@ class PushRun {
   PushRun(const ControllerContext& context, const PushTrial& trial, const PushOptions& o)
       : context_(context), model_(context.model), config_(context.config), o_(o),
         period_(std::max(1, int(std::lround(1.0 / (o.control_hz * o.dt_s))))), control_dt_(period_ * o.dt_s),
-        contacts_(model_.foot_radius, config_.tracking.contact_on_n, config_.tracking.contact_off_n), tracker_(model_, config_, o.gains),
+        contacts_(model_.foot_radius, config_.tracking.contact_on_n, config_.tracking.contact_off_n),
+        estimate_(model_.foot_radius, o.contact_debounce_s, o.lift_height_m), tracker_(model_, config_, o.gains ? *o.gains : postureTrackingGainsFor(config_)),
         latency_(int(std::lround(o.latency_s / o.dt_s))), noise_rng_(o.noise_seed ^ (std::uint64_t(trial.trial) * 0x9E3779B97F4A7C15ull)) {
     result_.trial = trial;
     if (o.randomize_seed) result_.mismatch = drawModelMismatch(mismatchSeed(*o.randomize_seed, trial));
@@ -122,7 +124,7 @@ class PushRun {
     }
     controller_ = makeFeedbackController(result_.trial.method, context_, o_.feedback);
     controller_->reset(observeState(model_, config_, m_, engine_->appliedTorques(), contacts_.contact()));
-    estimate_ = contacts_.contact();
+    estimate_.reset(contacts_.contact());
     last_unsettled_s_ = -control_dt_;
     const double push_n = result_.trial.impulse_mps * engine_->totalMass() / o_.duration_s;
     push_force_ = Eigen::Vector3d(push_n * std::cos(result_.trial.direction_rad), push_n * std::sin(result_.trial.direction_rad), 0);
@@ -142,7 +144,7 @@ class PushRun {
           break;
         }
         contacts_.update(m_, [&](int, double slip) { result_.slip_max_m = std::max(result_.slip_max_m, slip); });
-        updateContactEstimate();
+        result_.steps += estimate_.update(contacts_.contact(), m_.feet_in_world, o_.dt_s);
       }
     } catch (const std::runtime_error& e) {  // MuJoCo gives up on a diverging state
       result_.fell = true;
@@ -166,24 +168,10 @@ class PushRun {
     latency_.push(m_, engine_->appliedTorques());
   }
 
-  // The contact estimate (PushOptions::contact_debounce_s), counting touch-downs. Called every
-  // physics step.
-  void updateContactEstimate() {
-    for (int leg = 0; leg < kLegs; ++leg) {
-      const bool force = contacts_.contact()[std::size_t(leg)];
-      double& off = off_contact_s_[std::size_t(leg)];
-      off = force ? 0.0 : off + o_.dt_s;
-      const bool lifted = m_.feet_in_world(2, leg) > model_.foot_radius + o_.lift_height_m;
-      const bool now = force || (estimate_[std::size_t(leg)] && off < o_.contact_debounce_s && !lifted);
-      if (now && !estimate_[std::size_t(leg)]) ++result_.steps;
-      estimate_[std::size_t(leg)] = now;
-    }
-  }
-
   // One control tick at physics step k: observe, judge, decide, record. False once fallen.
   bool controlTick(int k, const Eigen::Vector3d& force) {
     const double t = k * o_.dt_s;
-    const ContactSet contact = estimate_;
+    const ContactSet contact = estimate_.contact();
     const MeasuredState& seen = delayed() ? latency_.delayed() : m_;
     const Snapshot observed =
         observeState(model_, config_, seen, delayed() ? latency_.delayedTorque() : engine_->appliedTorques(), contact, o_.noise, &noise_rng_);
@@ -194,7 +182,8 @@ class PushRun {
                        : observed_stable;
     if (!(last_stable_ && m_.base_velocity_in_world.norm() < o_.settled_speed_mps)) last_unsettled_s_ = t;
     const ControlDecision decision = controller_->update(observed, control_dt_);
-    tracker_.setTarget(decision.posture, contact, seen);
+    if (decision.lift_leg >= 0 && tracker_.startSwing(decision.lift_leg, t, seen.base_in_world * decision.landing_in_base)) ++result_.swings;
+    tracker_.setTarget(decision.posture, contact, seen, t);
     const int tick = k / period_;
     if (context_.trained && o_.calibration_every_ticks > 0 && tick % o_.calibration_every_ticks == 0)
       result_.calibration.emplace_back(latentStableProbability(*context_.trained, features(observed)), observed_stable);
@@ -234,6 +223,7 @@ class PushRun {
   const int period_;
   const double control_dt_;
   ContactTracker contacts_;
+  ContactEstimate estimate_;
   PostureTracker tracker_;
   LatencyBuffer latency_;
   Rng noise_rng_;
@@ -242,8 +232,6 @@ class PushRun {
   MeasuredState m_;
   PushTrialResult result_;
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
-  ContactSet estimate_{};
-  std::array<double, kLegs> off_contact_s_{};  // how long the engine has had each foot out of contact
   double last_unsettled_s_ = 0;  // the time of the last control tick that was not settled
   bool last_stable_ = false;
 };

@@ -38,7 +38,7 @@ struct PushOptions {
   double control_hz = 200;  // controller ticks; at most the physics rate
   double dt_s = 1e-3;       // physics step
   double settle_s = 0.5;    // standing on the start pose (its own contact set) before the push
-  PostureTrackingGains gains;
+  std::optional<PostureTrackingGains> gains;  // none: the robot's (postureTrackingGainsFor)
   FeedbackOptions feedback;
   SensorNoise noise;
   std::uint64_t noise_seed = 1;
@@ -53,11 +53,7 @@ struct PushOptions {
   // Time to stable: from the push's start to the control tick after which every tick is LP-stable
   // with the base slower than this.
   double settled_speed_mps = 0.1;
-  // The contact estimate the controller, the tracker and the LP use: the engine's force contact
-  // (with its hysteresis), held through short losses: a foot leaves the estimate only once the
-  // engine has had it out of contact for this long, or it is more than lift_height_m above the
-  // ground. By force alone a light robot's feet chattered in MuJoCo after a push (Go1: 658
-  // touch-downs in 3 s for `hold`), the tracker swapping each foot between its gains.
+  // The contact estimate the controller, the tracker and the LP use (contact_estimate.h).
   double contact_debounce_s = 0.02;
   double lift_height_m = 0.01;
   bool record = false;  // keep one SimulationRow per control tick
@@ -72,6 +68,7 @@ struct PushTrialResult {
   bool stable = false;  // the last observed state, by the LP
   double time_to_stable_s = std::numeric_limits<double>::quiet_NaN();
   int steps = 0;  // touch-downs after the push's start (the contact estimate's, at control ticks)
+  int swings = 0;  // steps the controller asked for that the tracker took (capture steps)
   double max_joint_velocity_rad_s = 0;
   double slip_max_m = 0;  // the largest slide of a stance foot's contact point in one contact phase
   std::string error;      // the engine's, when it gave up (counted as a fall)

@@ -77,6 +77,23 @@ bool insideConvexPolygon(const Polygon2d& poly, const Eigen::Vector2d& point) {
   return true;
 }
 
+Eigen::Vector2d pullInsidePolygon(const Polygon2d& poly, const Eigen::Vector2d& point, double margin_m) {
+  if (poly.size() < 3) return point;
+  const Eigen::Vector2d centre = polygonCentroid(poly);
+  // The distance inside each edge is linear along the segment from the point to the centre.
+  double share = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
+    const double length = (b - a).norm();
+    if (length < 1e-12) continue;
+    const double at_point = cross2(a, b, point) / length, at_centre = cross2(a, b, centre) / length;
+    if (at_point >= margin_m) continue;
+    share = at_centre <= at_point ? 1.0 : std::max(share, std::min(1.0, (margin_m - at_point) / (at_centre - at_point)));
+  }
+  return point + share * (centre - point);
+}
+
 Polygon2d supportPolygon(const FootPositions& feet, const ContactSet& contact, const Eigen::Vector3d& gravity) {
   Polygon2d pts;
   for (int leg = 0; leg < kLegs; ++leg)

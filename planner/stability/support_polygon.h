@@ -17,6 +17,10 @@ Eigen::Vector2d polygonCentroid(const Polygon2d& polygon);
 // Scaled about the centroid so that its area is (1 - area_margin) of the original.
 Polygon2d shrinkPolygon(const Polygon2d& polygon, double area_margin);
 bool insideConvexPolygon(const Polygon2d& polygon, const Eigen::Vector2d& point);
+// The point moved the least way towards the centroid of a convex, counter-clockwise polygon that
+// puts it at least margin_m inside every edge (the centroid itself when none does; the point
+// unchanged when it already is).
+Eigen::Vector2d pullInsidePolygon(const Polygon2d& polygon, const Eigen::Vector2d& point, double margin_m);
 
 Polygon2d supportPolygon(const FootPositions& feet, const ContactSet& contact, const Eigen::Vector3d& gravity);
 bool comInSupportPolygon(const FootPositions& feet, const ContactSet& contact, const Eigen::Vector3d& com,

@@ -45,6 +45,8 @@ expect 2 "latentwalk: error: --directions" -- push --directions 0 --out "$work/p
 expect 2 "latentwalk: error: .*control rate" -- push --control-hz 5000 --out "$work/push5"
 expect 2 "latentwalk: error: --shard" -- push --shard 3/2 --out "$work/push6"
 expect 2 "latentwalk: error: --shard" -- push --shard one --out "$work/push7"
+expect 2 "latentwalk: error: --step-lift" -- push --step-lift 0 --out "$work/push9"
+expect 2 "latentwalk: error: --step-duration" -- push --step-duration -1 --out "$work/push10"
 expect 1 "latentwalk: error: .*missing.*generate" -- push --starts 2 --methods hold --data "$work/nonexistent.lwds" --out "$work/push8"
 expect 2 "latentwalk: error:" -- merge "$work/nonexistent-dir"
 expect 1 "latentwalk: error: .*nonexistent" -- simulate --trajectory "$work/nonexistent.csv" --out "$work/sim1"

@@ -1,7 +1,8 @@
 // The closed loop (planner/closed_loop/): the state observed from an engine matches the statics
 // of a held pose; every controller catches a small push in both engines; a push far past what
 // friction and the feet can hold fells every controller (the fall detector works); the sweep is
-// deterministic and its trials are numbered in a fixed order.
+// deterministic and its trials are numbered in a fixed order; the stepping controllers step and
+// the others keep their feet down.
 #include <gtest/gtest.h>
 
 #include "am_session.h"
@@ -25,12 +26,6 @@ const TrainedModel& shippedModel() {
   return model;
 }
 
-Snapshot nominalStance() {
-  SelfCollisionChecker checker(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
-  SamplingContext ctx{test::robotModel(), test::robotConfig(), checker};
-  return *nominalSnapshot(ctx);
-}
-
 ControllerContext context() { return {test::robotModel(), test::robotConfig(), &shippedModel(), &test::smallDataset()}; }
 
 PushOptions quickOptions() {
@@ -48,7 +43,7 @@ std::string closedLoopEngineName(const ::testing::TestParamInfo<PhysicsEngineKin
 TEST_P(ClosedLoopEngines, ObservedStateOfAHeldPoseMatchesItsStatics) {
   const RobotModel& model = test::robotModel();
   const RobotConfig& config = test::robotConfig();
-  const Snapshot s = nominalStance();
+  const Snapshot s = test::nominalStance();
   const auto engine = makePhysicsEngine(GetParam(), model, config);
   engine->setState(s.q, baseOnGround(model, s));
   PostureTracker tracker(model, config, postureTrackingGainsFor(config));
@@ -93,7 +88,7 @@ TEST_P(ClosedLoopEngines, ObservedStateOfAHeldPoseMatchesItsStatics) {
 }
 
 TEST_P(ClosedLoopEngines, EveryControllerCatchesASmallPush) {
-  const std::vector<Snapshot> starts{nominalStance()};
+  const std::vector<Snapshot> starts{test::nominalStance()};
   for (const FeedbackControllerEntry& entry : feedbackControllers()) {
     PushTrial trial;
     trial.method = entry.name;
@@ -117,10 +112,36 @@ TEST_P(ClosedLoopEngines, APushFarPastWhatTheFeetHoldFellsEveryController) {
     trial.engine = GetParam();
     trial.impulse_mps = 4.0;
     trial.direction_rad = M_PI / 2;  // sideways: the narrow way
-    const PushTrialResult r = runPushTrial(context(), nominalStance(), trial, quickOptions());
+    const PushTrialResult r = runPushTrial(context(), test::nominalStance(), trial, quickOptions());
     EXPECT_TRUE(r.fell) << entry.name;
     EXPECT_FALSE(r.success()) << entry.name;
   }
+}
+
+TEST_P(ClosedLoopEngines, SteppingControllersStepAndTheOthersKeepTheirFeetDown) {
+  // Sideways at 1.0 m/s.
+  double impulse = 1.0;
+  auto run = [&](const std::string& method, const FeedbackOptions& feedback) {
+    PushTrial trial;
+    trial.method = method;
+    trial.engine = GetParam();
+    trial.impulse_mps = impulse;
+    trial.direction_rad = M_PI / 2;
+    PushOptions o = quickOptions();
+    o.feedback = feedback;
+    return runPushTrial(context(), test::nominalStance(), trial, o);
+  };
+  EXPECT_EQ(run("capture_step", {}).swings, 0) << "the capture point stays inside the feet at 1.0 m/s";
+  // At 2.0 m/s it leaves them: the classical controller steps.
+  impulse = 2.0;
+  EXPECT_GE(run("capture_step", {}).swings, 1);
+  impulse = 1.0;
+  EXPECT_GE(run("latent_am_step", {}).swings, 1) << "the stance goal that steps took no step";
+  EXPECT_EQ(run("hold", {}).swings, 0);
+  FeedbackOptions no_steps;
+  no_steps.steps = false;
+  EXPECT_EQ(run("latent_am", no_steps).swings, 0);
+  EXPECT_EQ(run("latent_am_step", no_steps).swings, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(ClosedLoop, ClosedLoopEngines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco), closedLoopEngineName);
@@ -129,7 +150,7 @@ TEST(ClosedLoop, WithoutAPushTheRobotStandsStill) {
   PushTrial trial;
   trial.method = "hold";
   trial.impulse_mps = 0;
-  const PushTrialResult r = runPushTrial(context(), nominalStance(), trial, quickOptions());
+  const PushTrialResult r = runPushTrial(context(), test::nominalStance(), trial, quickOptions());
   EXPECT_TRUE(r.success());
   EXPECT_EQ(r.steps, 0);
   EXPECT_LT(r.max_joint_velocity_rad_s, 0.05);
@@ -167,10 +188,10 @@ TEST(ClosedLoop, RandomisedAndDelayedTrialsAreDeterministicAndDifferFromTheNomin
   trial.direction = 1;
   trial.direction_rad = M_PI / 4;
   PushOptions o = quickOptions();
-  const PushTrialResult nominal_run = runPushTrial(context(), nominalStance(), trial, o);
+  const PushTrialResult nominal_run = runPushTrial(context(), test::nominalStance(), trial, o);
   o.randomize_seed = 5;
   o.latency_s = 0.01;
-  const PushTrialResult a = runPushTrial(context(), nominalStance(), trial, o), b = runPushTrial(context(), nominalStance(), trial, o);
+  const PushTrialResult a = runPushTrial(context(), test::nominalStance(), trial, o), b = runPushTrial(context(), test::nominalStance(), trial, o);
   ASSERT_TRUE(a.mismatch.has_value());
   EXPECT_EQ(a.mismatch->friction_coefficient, b.mismatch->friction_coefficient);
   EXPECT_EQ(a.max_joint_velocity_rad_s, b.max_joint_velocity_rad_s);

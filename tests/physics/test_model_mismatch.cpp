@@ -12,12 +12,6 @@
 namespace lw {
 namespace {
 
-Snapshot standingPose() {
-  SelfCollisionChecker checker(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
-  SamplingContext ctx{test::robotModel(), test::robotConfig(), checker};
-  return *nominalSnapshot(ctx);
-}
-
 // The seed of the first draw with its friction in [lo, hi].
 std::uint64_t seedWithFriction(double lo, double hi) {
   for (std::uint64_t seed = 1; seed < 1000; ++seed) {
@@ -34,7 +28,7 @@ std::uint64_t seedWithFriction(double lo, double hi) {
 double slideUnderForce(PhysicsEngineKind kind, const ModelMismatch& mismatch, double share_of_friction) {
   const RobotModel& model = test::robotModel();
   const RobotConfig& config = test::robotConfig();
-  const Snapshot s = standingPose();
+  const Snapshot s = test::nominalStance();
   auto engine = makeMismatchedEngine(kind, model, config, mismatch, 1e-3);
   engine->setState(s.q, baseOnGround(model, s));
   const JointPdGains stiff{2000, 20};
@@ -85,7 +79,7 @@ TEST_P(MismatchEngines, TheDrawnMassesWeighWhatTheyShould) {
   const RobotModel changed = mismatchedModel(test::robotModel(), m);
   auto engine = makeMismatchedEngine(GetParam(), test::robotModel(), test::robotConfig(), m, 1e-3);
   EXPECT_NEAR(engine->totalMass(), changed.total_mass, 1e-6);
-  const Snapshot s = standingPose();
+  const Snapshot s = test::nominalStance();
   engine->setState(s.q, baseOnGround(test::robotModel(), s));
   for (int k = 0; k < 1000; ++k) engine->step(s.q, JointVector::Zero(), JointVector::Zero(), JointPdGains{});
   const double weight = changed.total_mass * test::robotConfig().gravity;

@@ -61,3 +61,22 @@ TEST(SupportPolygon, ComTestProjectsAlongGravity) {
   EXPECT_LT((projectAlongGravity(p, tilted) - projectAlongGravity(p + 0.7 * tilted, tilted)).norm(), 1e-15);
 }
 }  // namespace lw
+
+namespace lw {
+TEST(SupportPolygon, PullInsideMovesAPointTheLeastWayToTheMargin) {
+  const Polygon2d triangle{{0, 0}, {1, 0}, {0, 1}};
+  // Already 0.1 inside every edge: unchanged.
+  const Eigen::Vector2d inside(0.2, 0.2);
+  EXPECT_EQ(pullInsidePolygon(triangle, inside, 0.1), inside);
+  // Outside, below the bottom edge: pulled towards the centroid until 0.05 above it.
+  const Eigen::Vector2d pulled = pullInsidePolygon(triangle, {0.3, -0.2}, 0.05);
+  const Eigen::Vector2d centre = polygonCentroid(triangle);
+  EXPECT_NEAR(pulled.y(), 0.05, 1e-12);
+  EXPECT_NEAR((pulled - Eigen::Vector2d(0.3, -0.2)).normalized().dot((centre - Eigen::Vector2d(0.3, -0.2)).normalized()), 1.0, 1e-12);
+  EXPECT_TRUE(insideConvexPolygon(triangle, pulled));
+  // A margin no point of the triangle has (its inradius is 0.29): the centroid.
+  EXPECT_TRUE(pullInsidePolygon(triangle, {2, 2}, 0.5).isApprox(centre));
+  // Fewer than three corners: nothing to pull into.
+  EXPECT_EQ(pullInsidePolygon({{0, 0}, {1, 0}}, Eigen::Vector2d(3, 3), 0.1), Eigen::Vector2d(3, 3));
+}
+}  // namespace lw

@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "robot_path.h"
+#include "sampling.h"
+#include "self_collision.h"
 
 namespace lw::test {
 const RobotConfig& robotConfig() {
@@ -21,6 +23,11 @@ const RobotModel& robotModel() {
     return loadRobotModel(package + "/" + robotConfig().urdf_relative_path, package, robotConfig());
   }();
   return model;
+}
+Snapshot nominalStance() {
+  SelfCollisionChecker checker(robotModel(), robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{robotModel(), robotConfig(), checker};
+  return *nominalSnapshot(ctx);
 }
 const RobotConfig& robotConfig(const std::string& name) {
   static std::map<std::string, std::unique_ptr<RobotConfig>> configs;

@@ -3,6 +3,7 @@
 #pragma once
 #include "robot_config.h"
 #include "robot_model.h"
+#include "snapshot.h"
 #include "training.h"
 
 namespace lw::test {
@@ -12,6 +13,8 @@ const RobotModel& robotModel();
 const RobotConfig& robotConfig(const std::string& name);
 const RobotModel& robotModel(const std::string& name);
 // 2000 samples (seed 17), 20 % test split; generated once per process.
+// ANYmal C's nominal stance (sampling.h's nominalSnapshot), standing where it was solved.
+Snapshot nominalStance();
 const Dataset& smallDataset();
 // Trained on smallDataset() for 3 epochs (seed 4, batch 128); once per process.
 const TrainedModel& smallModel();
