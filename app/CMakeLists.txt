@@ -49,7 +49,7 @@ add_library(latentwalk_studio_script STATIC studio/studio_script.cpp)
 target_include_directories(latentwalk_studio_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio PRIVATE ${PROJECT_SOURCE_DIR}/planner/robot)
 target_link_libraries(latentwalk_studio_script PRIVATE Eigen3::Eigen latentwalk_warnings)
 add_library(latentwalk_studio_core STATIC studio/studio_capture.cpp studio/studio_frame.cpp studio/studio_headless.cpp
-  studio/studio_options.cpp studio/studio_session.cpp)
+  studio/studio_options.cpp studio/studio_session.cpp studio/studio_physics.cpp)
 target_include_directories(latentwalk_studio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
 # The headless studio (OSMesa) stays an object of its own, so that the window, which links GL
 # and never OSMesa, does not pull it from the archive in a unity build.

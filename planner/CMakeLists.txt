@@ -47,6 +47,7 @@ add_library(latentwalk_planner STATIC
   physics/tracking_controller.cpp
   physics/wrench_distribution.cpp
   physics/model_mismatch.cpp
+  closed_loop/closed_loop_session.cpp
   closed_loop/feedback_controllers.cpp
   closed_loop/observation.cpp
   closed_loop/posture_tracker.cpp

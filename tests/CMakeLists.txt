@@ -34,6 +34,7 @@ set(LATENTWALK_TEST_SOURCES
   physics/test_model_mismatch.cpp
   closed_loop/test_push_recovery.cpp
   closed_loop/test_posture_tracker.cpp
+  closed_loop/test_closed_loop_session.cpp
   util/test_worker_pool.cpp
   app/test_studio_script.cpp
 )
@@ -77,7 +78,7 @@ set_tests_properties(StudioTestWalk PROPERTIES FIXTURES_SETUP studio_walk)
 # depend on what out/ holds.
 # plan_walk plans one window of 20 iterations: three windows of 200 took six minutes under the
 # sanitizers.
-foreach(script start dragged recovered stance_goal plan_walk)
+foreach(script start dragged recovered stance_goal plan_walk physics_push physics_fall)
   add_test(NAME StudioScreenshot.${script}
     COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/${script}.txt
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots

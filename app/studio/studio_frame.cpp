@@ -52,9 +52,12 @@ const std::vector<widgets::Shortcut>& shortcuts() {
       {"Space", "run AM from the current pose"},
       {"I", "switch latent-AM / input-AM"},
       {"C", "map colours: stance / stable"},
-      {"R", "reset to the nominal stance"},
+      {"R", "reset to the nominal stance (standing again in physics)"},
       {"T", "play / pause the walk plan"},
       {"W", "plan a walk (windows set in the panel)"},
+      {"L", "live physics on / off (Bullet; --physics mujoco)"},
+      {"Ctrl + left drag on body", "live physics: pull the body with a spring"},
+      {"K", "live physics: push (the panel's impulse and direction)"},
       {"F9", "start / stop recording (MP4)"},
       {"F12 or P", "screenshot (PNG)"},
       {"H or F1", "this help"},
@@ -69,7 +72,12 @@ void handleKeys(StudioState& s, const StudioInput& in) {
       case kKeyHelp: s.show_help = !s.show_help; break;
       case kKeyScreenshot: s.screenshot_requested = true; break;
       case kKeyRecord: s.recording = !s.recording; break;
-      case kKeyReset: resetToNominal(s); break;
+      case kKeyReset:
+        if (physicsOn(s)) resetPhysics(s);
+        else resetToNominal(s);
+        break;
+      case kKeyPhysics: togglePhysics(s); break;
+      case kKeyPush: pushPhysics(s); break;
       case kKeyAmSpace:
         s.am_space = s.am_space == AmSpace::Latent ? AmSpace::Input : AmSpace::Latent;
         showToast(s, s.am_space == AmSpace::Latent ? "Latent-AM" : "Input-AM");
@@ -96,8 +104,18 @@ void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayo
     const float dx = in.mouse_x - b.x, dy = in.mouse_y - b.y;
     const float r = kBodyPickRadiusFraction * l.viewport_h;
     auto hit = pickOnPlane(s, l, in.mouse_x, in.mouse_y, base_h);
-    if (dx * dx + dy * dy < r * r && hit) beginDrag(s, *hit);
-    else s.orbiting = true;
+    if (dx * dx + dy * dy < r * r && hit) {
+      // Ctrl+drag pulls in live physics (starting it); in physics a plain drag pulls too.
+      if (in.ctrl && !physicsOn(s)) togglePhysics(s);
+      if (physicsOn(s)) beginPull(s, *hit);
+      else beginDrag(s, *hit);
+    } else {
+      s.orbiting = true;
+    }
+  }
+  if (physicsOn(s) && s.physics->pulling) {
+    if (!in.mouse_down[0]) endPull(s);
+    else if (auto p = pickOnPlane(s, l, in.mouse_x, in.mouse_y, pullPointWorld(s).z())) updatePull(s, *p);
   }
   if (s.dragging) {
     if (in.mouse_down[0]) {
@@ -128,9 +146,36 @@ void drawViewport(StudioState& s, const StudioLayout& l, render::Renderer& rende
     scene.tint_strength = 0.55f;
   }
   scene.overlays.trail = s.com_trail;
+  if (physicsOn(s) && !(s.show_walk && s.walk)) {
+    // The pull from the grabbed point, or the push at the base (the render's red arrow).
+    scene.overlays.push_force = physicsForce(s);
+    scene.overlays.push_at = s.physics->pulling ? pullPointWorld(s) : pose.base_position_in_world;
+  }
   s.camera.target.head<2>() = 0.9 * s.camera.target.head<2>() + 0.1 * pose.base_position_in_world.head<2>();
   if (s.camera_snap) s.camera.target.head<2>() = pose.base_position_in_world.head<2>(), s.camera_snap = false;
   renderer.draw(scene, s.camera, 0, int(l.status_h), int(l.viewport_w), int(l.viewport_h));
+}
+
+// Live physics in the indicator: engine, controller, time, contacts, force; a fall in red.
+void physicsReadout(const StudioState& s) {
+  const StudioPhysics& p = *s.physics;
+  const ClosedLoopSession& session = *p.session;
+  const ContactSet& c = session.contactEstimate();
+  const double real_time = p.wall_s > 0 ? p.simulated_s / p.wall_s : 1.0;
+  ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "LIVE %s  %s  t = %.2f s (x%.2f real time)", p.engine == PhysicsEngineKind::Mujoco ? "MuJoCo" : "Bullet",
+                     p.controller.c_str(), session.time(), real_time);
+  ImGui::Text("contacts: %s %s %s %s   force on base %.0f N", c[0] ? "LF" : "--", c[1] ? "RF" : "--", c[2] ? "LH" : "--", c[3] ? "RH" : "--",
+              physicsForce(s).norm());
+  if (session.fell() || !p.error.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.3f, 0.25f, 1));
+    ImGui::SetWindowFontScale(1.6f);
+    ImGui::TextUnformatted("FELL");
+    ImGui::SetWindowFontScale(1.0f);
+    ImGui::PopStyleColor();
+    ImGui::TextDisabled("%s", p.error.empty() ? "R stands it up again" : p.error.c_str());
+  } else {
+    ImGui::TextDisabled("Ctrl+drag the body to pull, K to push");
+  }
 }
 
 void viewportOverlay(StudioState& s, const StudioLayout& l) {
@@ -154,7 +199,9 @@ void viewportOverlay(StudioState& s, const StudioLayout& l) {
                 pose.contact[3] ? "RH" : "--");
   else
     ImGui::TextColored(widgets::toVec4(widgets::stableColour(pose.stable)), "LP verdict: %s", pose.stable ? "STABLE" : "UNSTABLE");
-  if (s.dragging) ImGui::TextColored(ImVec4(1, 0.8f, 0.4f, 1), s.drag_clamped ? "dragging (clamped: out of reach)" : "dragging");
+  if (physicsOn(s) && !showing_walk) {
+    physicsReadout(s);
+  } else if (s.dragging) ImGui::TextColored(ImVec4(1, 0.8f, 0.4f, 1), s.drag_clamped ? "dragging (clamped: out of reach)" : "dragging");
   else if (s.am)
     ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "%s running  t = %.3f s", s.am_space == AmSpace::Latent ? "latent-AM" : "input-AM",
                        s.am_tick / kStudioTickHz);
@@ -184,6 +231,18 @@ void viewportOverlay(StudioState& s, const StudioLayout& l) {
                      ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
     ImGui::TextUnformatted(s.toast.c_str());
     ImGui::End();
+  }
+  if (physicsOn(s) && physicsForce(s).norm() > 1 && !(s.show_walk && s.walk)) {
+    const Eigen::Vector3d at = s.physics->pulling ? pullPointWorld(s) : s.current.base_position_in_world;
+    const ImVec2 px = worldToWindow(s, at, int(l.panel_x + l.panel_w), int(l.viewport_h + l.status_h));
+    char newtons[32];
+    std::snprintf(newtons, sizeof newtons, "%.0f N", physicsForce(s).norm());
+    if (std::isfinite(px.x) && std::isfinite(px.y)) {
+      ImDrawList* draw = ImGui::GetForegroundDrawList();
+      const ImVec2 at_px(px.x + 12, px.y - 28), size = ImGui::CalcTextSize(newtons);
+      draw->AddRectFilled(ImVec2(at_px.x - 4, at_px.y - 2), ImVec2(at_px.x + size.x + 4, at_px.y + size.y + 2), IM_COL32(20, 24, 30, 210), 3.0f);
+      draw->AddText(at_px, IM_COL32(255, 120, 110, 255), newtons);
+    }
   }
   if (s.recording) {
     ImGui::GetForegroundDrawList()->AddCircleFilled(ImVec2(l.viewport_w - 22, 22), 8, IM_COL32(230, 40, 40, 255));
@@ -277,6 +336,52 @@ void walkSection(StudioState& s, float w) {
   }
 }
 
+// Live physics: on / off and the engine, the controller, the pull's cap and the push button.
+void physicsSection(StudioState& s, float w) {
+  sectionHeader(physicsOn(s) ? "Live physics (Ctrl+drag the body pulls it)" : "Live physics (L)");
+  const bool on = physicsOn(s);
+  const PhysicsEngineKind engine = on ? s.physics->engine : (s.options.physics == "mujoco" ? PhysicsEngineKind::Mujoco : PhysicsEngineKind::Bullet);
+  if (ImGui::Button(on ? "Stop physics" : "Start physics")) togglePhysics(s);
+  tooltip("Run the robot in the engine in real time under the controller below (L)");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Bullet", engine == PhysicsEngineKind::Bullet)) startPhysics(s, PhysicsEngineKind::Bullet);
+  tooltip("Bullet multibody (restarts standing)");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("MuJoCo", engine == PhysicsEngineKind::Mujoco)) startPhysics(s, PhysicsEngineKind::Mujoco);
+  tooltip("MuJoCo (restarts standing)");
+  if (!on) return;
+  StudioPhysics& p = *s.physics;
+  std::vector<std::string> names;
+  for (const FeedbackControllerEntry& e : feedbackControllers()) names.push_back(e.name);
+  names.push_back("off");
+  ImGui::SetNextItemWidth(w * 0.45f);
+  if (ImGui::BeginCombo("##controller", p.controller.c_str())) {
+    for (const std::string& name : names) {
+      if (ImGui::Selectable(name.c_str(), p.controller == name)) setPhysicsController(s, name);
+      const FeedbackControllerEntry* e = findFeedbackController(name);
+      tooltip(e ? e->description.c_str() : "no controller: the joints go limp");
+    }
+    ImGui::EndCombo();
+  }
+  tooltip("The feedback controller on the observed state (the push experiment's)");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(w * 0.5f);
+  ImGui::SliderFloat("##pull", &p.max_pull_n, 50, 2000, "pull at most %.0f N");
+  tooltip("The cap of the mouse's spring force");
+  ImGui::SetNextItemWidth(w * 0.32f);
+  ImGui::SliderFloat("##impulse", &p.push_impulse_mps, 0.1f, 4.0f, "%.2f m/s");
+  tooltip("The push: force x 0.1 s / robot mass (the push experiment's impulse)");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(w * 0.32f);
+  ImGui::SliderFloat("##direction", &p.push_direction_deg, 0, 359, "%.0f deg");
+  tooltip("The push's direction in the ground plane: 0 the robot's front at start, 90 its left");
+  ImGui::SameLine();
+  if (ImGui::Button("Push")) pushPhysics(s);
+  tooltip("Push the base now for 0.1 s (K)");
+}
+
+void livePlots(StudioState& s, const StudioLayout& l, float w);
+
 void rightPanel(StudioState& s, const StudioLayout& l) {
   ImGui::SetNextWindowPos(ImVec2(l.panel_x, 0));
   ImGui::SetNextWindowSize(ImVec2(l.panel_w, l.viewport_h));
@@ -339,8 +444,15 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   const int picked = widgets::stancePicker("stances", sv, (w - 6.0f * float(columns - 1)) / float(columns), columns);
   if (picked >= 0) setGoalStance(s, picked);
 
+  physicsSection(s, w);
   // The walk section above the live plots: at 720 px they shrink, it stays in view.
   walkSection(s, w);
+  livePlots(s, l, w);
+  ImGui::End();
+}
+
+// p_stable, the joints' fastest speed, and the loss terms (the force on the base in live physics).
+void livePlots(StudioState& s, const StudioLayout& l, float w) {
   sectionHeader("Live plots (robot time, last 3 s)");
   const float plot_h = std::clamp((l.viewport_h - ImGui::GetCursorPosY() - 16) / 3.0f - 5, 40.0f, 110.0f);
   widgets::PlotView pp;
@@ -360,15 +472,15 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   pv.capacity = kPlotCapacity;
   widgets::linePlot("v", pv, ImVec2(w, plot_h));
   widgets::PlotView pl;
-  pl.title = "loss terms";
-  pl.series = {{"stability", &s.hist_loss_stability, IM_COL32(240, 170, 80, 255)},
-               {"stance", &s.hist_loss_stance, IM_COL32(200, 120, 230, 255)}};
-  pl.y_max = 0.5f;
+  pl.title = physicsOn(s) ? "force on the base (N)" : "loss terms";
+  if (physicsOn(s)) pl.series = {{"", &s.hist_force, IM_COL32(235, 80, 70, 255)}};
+  else
+    pl.series = {{"stability", &s.hist_loss_stability, IM_COL32(240, 170, 80, 255)},
+                 {"stance", &s.hist_loss_stance, IM_COL32(200, 120, 230, 255)}};
+  pl.y_max = physicsOn(s) ? 100.0f : 0.5f;
   pl.auto_max = true;
   pl.capacity = kPlotCapacity;
   widgets::linePlot("l", pl, ImVec2(w, plot_h));
-
-  ImGui::End();
 }
 
 }  // namespace
@@ -394,20 +506,26 @@ std::string studioStateJson(const StudioState& s, int frame, int width, int heig
   ImVec2 base = worldToWindow(s, s.current.base_position_in_world, width, height);
   if (!std::isfinite(base.x) || !std::isfinite(base.y)) base = ImVec2(-1, -1);  // behind the camera: not on screen
   auto flag = [](bool b) { return b ? "true" : "false"; };
-  char line[1024];
+  const bool physics = physicsOn(s);
+  char line[1400];
   std::snprintf(line, sizeof line,
                 "{\"frame\":%d,\"t\":%.4f,\"width\":%d,\"height\":%d,\"show_help\":%s,\"dragging\":%s,\"am_running\":%s,"
                 "\"am_space\":\"%s\",\"am_starts\":%d,\"resets\":%d,\"p_stable\":%.6f,\"lp_stable\":%s,\"predicted_stance\":%d,"
                 "\"stance_goal\":%d,\"colour_by_stance\":%s,\"walk_shown\":%s,\"walk_playing\":%s,\"walk_tick\":%d,"
                 "\"recording\":%s,\"screenshots\":%d,\"camera_distance\":%.4f,\"fps\":%.2f,\"base_px\":[%.1f,%.1f],"
                 "\"planning\":%s,\"job_progress\":%.3f,\"walks_planned\":%d,\"simulations\":%d,\"walk_ticks\":%d,"
-                "\"show_physics\":%s}",
+                "\"show_physics\":%s,\"physics\":%s,\"controller\":\"%s\",\"push_force_n\":%.1f,\"fell\":%s,"
+                "\"pulling\":%s,\"pushes\":%d,\"physics_time\":%.3f,\"real_time_factor\":%.3f,\"physics_ms\":%.2f}",
                 frame, s.clock, width, height, flag(s.show_help), flag(s.dragging), flag(bool(s.am)),
                 s.am_space == AmSpace::Latent ? "latent" : "input", s.am_starts, s.resets, s.p_stable, flag(s.current.stable),
                 s.predicted_stance, s.goal_stance, flag(s.colour_by_stance), flag(s.show_walk), flag(s.walk_playing), s.walk_tick,
                 flag(s.recording), s.screenshots_taken, s.camera.distance, s.fps, base.x, base.y,
                 flag(s.job && s.job->kind == StudioJob::Kind::PlanWalk), studioJobProgress(s), s.walks_planned, s.simulations_run,
-                s.walk ? int(s.walk->ticks.size()) : 0, flag(s.show_physics && shownWalk(s) != (s.walk ? &*s.walk : nullptr)));
+                s.walk ? int(s.walk->ticks.size()) : 0, flag(s.show_physics && shownWalk(s) != (s.walk ? &*s.walk : nullptr)),
+                physics ? (s.physics->engine == PhysicsEngineKind::Mujoco ? "\"mujoco\"" : "\"bullet\"") : "false",
+                physics ? s.physics->controller.c_str() : "", physicsForce(s).norm(), flag(physics && s.physics->session->fell()),
+                flag(physics && s.physics->pulling), physics ? s.physics->pushes : 0, physics ? s.physics->session->time() : 0.0,
+                physics && s.physics->wall_s > 0 ? s.physics->simulated_s / s.physics->wall_s : 0.0, physics ? s.physics->last_frame_ms : 0.0);
   return line;
 }
 
@@ -421,7 +539,10 @@ void studioFrame(StudioState& s, const StudioInput& input, int width, int height
   rightPanel(s, l);
   widgets::StatusBarView sb;
   char left[256];
-  if (s.dragging)
+  if (physicsOn(s))
+    std::snprintf(left, sizeof left, "Live physics in %s under %s: %.1f s simulated%s", s.physics->engine == PhysicsEngineKind::Mujoco ? "MuJoCo" : "Bullet",
+                  s.physics->controller.c_str(), s.physics->session->time(), s.physics->session->fell() ? ", fallen (R stands it up)" : "");
+  else if (s.dragging)
     std::snprintf(left, sizeof left, "Dragging: base offset %.0f mm", 1000 * (s.current.base_position_in_world - s.drag_start.base_position_in_world).head<2>().norm());
   else if (s.am)
     std::snprintf(left, sizeof left, "%s: tick %d, p_stable %.3f", s.am_space == AmSpace::Latent ? "Latent-AM" : "Input-AM", s.am_tick, s.p_stable);

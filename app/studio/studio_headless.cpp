@@ -54,6 +54,8 @@ int studioKey(ScriptKey key) {
     case ScriptKey::Quit: return kKeyQuit;
     case ScriptKey::Recover: return kKeyRecover;
     case ScriptKey::PlanWalk: return kKeyPlanWalk;
+    case ScriptKey::Physics: return kKeyPhysics;
+    case ScriptKey::Push: return kKeyPush;
   }
   return 0;
 }
@@ -166,6 +168,20 @@ class HeadlessStudio {
     input_.keys_pressed.push_back(studioKey(a.key));
     frame();
   }
+  void play(const script::Controller& a) {
+    setPhysicsController(state_, a.name);
+    if (!state_.physics || state_.physics->controller != a.name) {
+      std::fprintf(stderr, "latentwalk: %s:%zu: controller %s failed: %s\n", origin_.c_str(), line_, a.name.c_str(),
+                   state_.physics ? state_.toast.c_str() : "live physics is off");
+      ++failures_;
+    }
+    frame();
+  }
+  void play(const script::Push& a) {
+    if (state_.physics) state_.physics->push_impulse_mps = float(a.impulse_mps), state_.physics->push_direction_deg = float(a.direction_deg);
+    pushPhysics(state_);
+    frame();
+  }
   void play(const script::WaitAm& a) {
     for (int i = 0; i < a.max_frames && state_.am; ++i) frame();
   }
@@ -219,6 +235,13 @@ class HeadlessStudio {
         ok = !s.map_notice.empty() && !s.map_points.empty(), wanted = "map-sampled";
         std::snprintf(observed, sizeof observed, "%s", s.map_notice.empty() ? "the map's poses come from the dataset" : "the map is empty");
         break;
+      case What::Fell:
+      case What::Standing: {
+        const bool fell = state_.physics && (state_.physics->session->fell() || !state_.physics->error.empty());
+        ok = state_.physics && (a.what == What::Fell ? fell : !fell), wanted = a.what == What::Fell ? "fell" : "standing";
+        std::snprintf(observed, sizeof observed, "%s", !state_.physics ? "live physics is off" : fell ? "the robot fell" : "the robot stands");
+        break;
+      }
       case What::WalkTicks:
         ok = s.walk && int(s.walk->ticks.size()) == int(a.value), wanted = "walk-ticks " + std::to_string(int(a.value));
         std::snprintf(observed, sizeof observed, "the walk has %d ticks", s.walk ? int(s.walk->ticks.size()) : 0);

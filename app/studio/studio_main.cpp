@@ -35,7 +35,8 @@ constexpr KeyBinding kKeys[] = {{GLFW_KEY_H, lw::app::kKeyHelp},       {GLFW_KEY
                                 {GLFW_KEY_F9, lw::app::kKeyRecord},      {GLFW_KEY_R, lw::app::kKeyReset},
                                 {GLFW_KEY_I, lw::app::kKeyAmSpace},      {GLFW_KEY_C, lw::app::kKeyColouring},
                                 {GLFW_KEY_T, lw::app::kKeyPlay},         {GLFW_KEY_ESCAPE, lw::app::kKeyQuit},
-                                {GLFW_KEY_SPACE, lw::app::kKeyRecover},  {GLFW_KEY_W, lw::app::kKeyPlanWalk}};
+                                {GLFW_KEY_SPACE, lw::app::kKeyRecover},  {GLFW_KEY_W, lw::app::kKeyPlanWalk},
+                                {GLFW_KEY_L, lw::app::kKeyPhysics},      {GLFW_KEY_K, lw::app::kKeyPush}};
 
 // Key presses as GLFW reports them, between two frames: a tap shorter than a frame is not lost
 // (polling glfwGetKey once a frame missed quick taps). Installed before Dear ImGui's callbacks,
@@ -94,6 +95,7 @@ int runWindow(lw::app::StudioOptions o) {
     glfwGetCursorPos(window, &mx, &my);
     input.mouse_x = float(mx), input.mouse_y = float(my);
     for (int b = 0; b < 3; ++b) input.mouse_down[b] = glfwGetMouseButton(window, b) == GLFW_PRESS;
+    input.ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();

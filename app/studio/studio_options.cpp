@@ -16,6 +16,8 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
       ->capture_default_str()->check(CLI::Range(1, kStudioMaxPlanWindows));
   cmd.add_option("--plan-iterations", o.plan_iterations, "Optimiser iterations per window of that walk (default: the walk's own, as `latentwalk walk`)")
       ->check(CLI::Range(1, 100000));
+  cmd.add_option("--physics", o.physics, "Start in live physics mode in this engine (L toggles it; default engine of L: bullet)")
+      ->check(CLI::IsMember({"bullet", "mujoco"}));
   cmd.add_flag("--headless", o.headless, "Draw off-screen (OSMesa) even when a display is present");
   cmd.add_flag("--primitives", o.primitives, "Draw the URDF collision primitives instead of the meshes");
   cmd.add_flag("--auto-perturb", o.auto_perturb, "Drag the robot unstable again whenever AM has recovered (AM runs nearly all the time; for measuring fps)");

@@ -34,7 +34,7 @@ screenshot frame-4-recovered.png
 record stop
 )";
 
-constexpr std::array<std::pair<std::string_view, ScriptKey>, 12> kKeyNames{{{"H", ScriptKey::Help},
+constexpr std::array<std::pair<std::string_view, ScriptKey>, 14> kKeyNames{{{"H", ScriptKey::Help},
                                                                            {"F1", ScriptKey::Help},
                                                                            {"F12", ScriptKey::Screenshot},
                                                                            {"P", ScriptKey::Screenshot},
@@ -45,6 +45,8 @@ constexpr std::array<std::pair<std::string_view, ScriptKey>, 12> kKeyNames{{{"H"
                                                                            {"T", ScriptKey::Play},
                                                                            {"W", ScriptKey::PlanWalk},
                                                                            {"Space", ScriptKey::Recover},
+                                                                           {"L", ScriptKey::Physics},
+                                                                           {"K", ScriptKey::Push},
                                                                            {"Esc", ScriptKey::Quit}}};
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
@@ -185,13 +187,24 @@ ScriptAction parseAction(LineArguments& a) {
     a.expect("pose STANCE [N]: the Nth stable test pose of a stance", 1, 2);
     return script::Pose{a.integer(0, "STANCE", 0, kStances - 1), a.optionalInteger(1, "N", 0, std::numeric_limits<int>::max(), 0)};
   }
+  if (cmd == "controller") {
+    a.expect("controller NAME (live physics: a push controller or off)", 1, 1);
+    return script::Controller{std::string(a[0])};
+  }
+  if (cmd == "push") {
+    a.expect("push IMPULSE_MPS DIRECTION_DEG (live physics)", 2, 2);
+    const double impulse = a.real(0, "IMPULSE_MPS", 10.0), direction = a.real(1, "DIRECTION_DEG", 360.0);
+    if (impulse < 0 || direction < 0) a.failUsage("IMPULSE_MPS and DIRECTION_DEG must be >= 0");
+    return script::Push{impulse, direction};
+  }
   if (cmd == "screenshot") {
     a.expect("screenshot NAME.png", 1, 1);
     return script::Screenshot{screenshotName(a)};
   }
   if (cmd == "expect") {
     constexpr std::string_view kUsage =
-        "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P|walk-ticks N|physics-shown|map-points N|map-sampled";
+        "expect stable|unstable|am-running|am-idle|stance N|p-stable-above P|p-stable-below P|walk-ticks N|physics-shown|map-points N|map-sampled|"
+        "fell|standing";
     a.expect(kUsage, 1, 2);
     using What = script::Expect::What;
     const std::string_view what = a[0];
@@ -203,6 +216,8 @@ ScriptAction parseAction(LineArguments& a) {
     if (what == "am-idle") return script::Expect{What::AmIdle};
     if (what == "physics-shown") return script::Expect{What::PhysicsShown};
     if (what == "map-sampled") return script::Expect{What::MapSampled};
+    if (what == "fell") return script::Expect{What::Fell};
+    if (what == "standing") return script::Expect{What::Standing};
     if (what == "map-points") return script::Expect{What::MapPoints, double(a.integer(1, "N", 0, std::numeric_limits<int>::max()))};
     if (what == "stance") return script::Expect{What::Stance, double(a.integer(1, "N", 0, kStances - 1))};
     if (what == "walk-ticks") return script::Expect{What::WalkTicks, double(a.integer(1, "N", 0, std::numeric_limits<int>::max()))};

@@ -46,7 +46,7 @@ struct ReplayScriptError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ScriptKey { Help, Screenshot, Record, Reset, AmSpace, Colouring, Play, Quit, Recover, PlanWalk };
+enum class ScriptKey { Help, Screenshot, Record, Reset, AmSpace, Colouring, Play, Quit, Recover, PlanWalk, Physics, Push };
 
 namespace script {
 struct Wait { int frames; };
@@ -62,15 +62,17 @@ struct WaitPlan { int max_frames; };
 struct Record { bool start; };
 struct Pose { int stance, nth; };
 struct Screenshot { std::string file_name; };
+struct Controller { std::string name; };
+struct Push { double impulse_mps, direction_deg; };
 struct Expect {
-  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow, WalkTicks, PhysicsShown, MapPoints, MapSampled } what;
+  enum class What { Stable, Unstable, AmRunning, AmIdle, Stance, PStableAbove, PStableBelow, WalkTicks, PhysicsShown, MapPoints, MapSampled, Fell, Standing } what;
   double value = 0;  // the stance, or the p_stable bound
 };
 }  // namespace script
 
 using ScriptAction = std::variant<script::Wait, script::Move, script::Button, script::Click, script::Wheel, script::Drag,
                                   script::DragBody, script::Key, script::WaitAm, script::WaitPlan, script::Record, script::Pose, script::Screenshot,
-                                  script::Expect>;
+                                  script::Expect, script::Controller, script::Push>;
 
 struct ScriptEvent {
   std::size_t line;  // 1-based, in the script's text

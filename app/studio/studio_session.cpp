@@ -1,4 +1,5 @@
 #include "studio_session.h"
+#include "studio_physics.h"
 
 #include <algorithm>
 #include <chrono>
@@ -68,6 +69,20 @@ void setPose(StudioState& s, const Snapshot& pose, bool reset_trails) {
   if (s.model) updateZ(s, latentCodes(*s.model, {features(pose)}).row(0).transpose(), false);
 }
 
+void showLivePose(StudioState& s, const Snapshot& pose, const FootPositions& feet_world, double max_joint_velocity, double force_n) {
+  s.current = pose;
+  s.feet_world = feet_world;
+  s.last_q = pose.q;
+  s.p_stable = s.model ? latentStableProbability(*s.model, features(pose)) : 0.0;
+  if (s.model) updateZ(s, latentCodes(*s.model, {features(pose)}).row(0).transpose(), true);
+  if (s.z_trail.size() > std::size_t(kPlotCapacity)) s.z_trail.erase(s.z_trail.begin(), s.z_trail.begin() + kPlotCapacity / 2);
+  recordCom(s);
+  if (s.com_trail.size() > std::size_t(kPlotCapacity)) s.com_trail.erase(s.com_trail.begin(), s.com_trail.begin() + kPlotCapacity / 2);
+  pushCapped(s.hist_p_stable, float(s.p_stable));
+  pushCapped(s.hist_velocity, float(max_joint_velocity));
+  pushCapped(s.hist_force, float(force_n));
+}
+
 void resetToNominal(StudioState& s) { resetToPose(s, s.nominal); }
 
 int stablePoseOfStance(const StudioState& s, int stance, int nth) {
@@ -91,31 +106,33 @@ namespace {
 
 // Up to kMapPoints test poses of the dataset at --data; none, and why, when there is no dataset
 // there or it belongs to another robot. Throws on a file that cannot be read.
-std::vector<Snapshot> datasetMapPoses(const StudioState& s, std::string& why_not) {
+std::vector<Snapshot> datasetMapPoses(StudioState& s, std::string& why_not) {
   if (!std::filesystem::exists(s.options.data)) {
     why_not = "No dataset at '" + s.options.data + "'";
     return {};
   }
-  const Dataset data = readDataset(s.options.data);
+  Dataset data = readDataset(s.options.data);
   if (data.config_hash != s.robot.config.hash) {
     const std::string other = robotNamedByHash(data.config_hash);
     why_not = "'" + s.options.data + "' is " + (other.empty() ? "another robot config" : other) + "'s, not " + s.robot.config.name + "'s";
     return {};
   }
+  const Dataset& kept = s.map_dataset.emplace(std::move(data));
   std::vector<Snapshot> poses;
-  for (int i = 0; i < data.rows && int(poses.size()) < kMapPoints; ++i)
-    if (data.isTest(i)) poses.push_back(loadSnapshot(data.row(i)));
+  for (int i = 0; i < kept.rows && int(poses.size()) < kMapPoints; ++i)
+    if (kept.isTest(i)) poses.push_back(loadSnapshot(kept.row(i)));
   if (poses.empty()) throw DatasetError("the dataset has no test rows");
   return poses;
 }
 
-// kMapPoints poses drawn by the dataset generator (seed 1: the same map every time).
-std::vector<Snapshot> sampledMapPoses(const StudioState& s) {
+// kMapPoints poses drawn by the dataset generator (seed 1: the same map every time), kept as
+// the map's dataset.
+std::vector<Snapshot> sampledMapPoses(StudioState& s) {
   GenerationOptions g;
   g.samples = kMapPoints;
   g.seed = 1;
   g.threads = 2;
-  const Dataset data = generateDataset(s.robot.model, s.robot.config, g);
+  const Dataset& data = s.map_dataset.emplace(generateDataset(s.robot.model, s.robot.config, g));
   std::vector<Snapshot> poses;
   for (int i = 0; i < data.rows; ++i) poses.push_back(loadSnapshot(data.row(i)));
   return poses;
@@ -207,6 +224,7 @@ void loadStudio(StudioState& s) {
   s.camera = render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3 * framing));
   s.camera.distance = 2.0 * framing;
   resetToNominal(s);
+  if (!s.options.physics.empty()) startPhysics(s, s.options.physics == "mujoco" ? PhysicsEngineKind::Mujoco : PhysicsEngineKind::Bullet);
 }
 
 void loadMapPoint(StudioState& s, int index) {
@@ -517,7 +535,9 @@ void pollStudioJob(StudioState& s, bool wait) {
 void advanceStudio(StudioState& s, double dt) {
   s.clock += dt;
   pollStudioJob(s);
-  if (s.am) {
+  if (physicsOn(s)) {
+    advancePhysics(s, dt);
+  } else if (s.am) {
     s.am_accumulator += dt * kStudioTickHz;
     int ticks = int(s.am_accumulator);
     s.am_accumulator -= ticks;

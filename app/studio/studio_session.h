@@ -12,6 +12,9 @@ namespace lw::app {
 // Loads everything it can; what is missing (model, dataset, walk) is a message in the state.
 void loadStudio(StudioState& s);
 void setPose(StudioState& s, const Snapshot& pose, bool reset_trails);
+// A pose measured in physics (live physics mode): shown, with its p_stable, map trail, CoM trail
+// and one sample of the plots (the joints' fastest speed, the force on the base).
+void showLivePose(StudioState& s, const Snapshot& pose, const FootPositions& feet_world, double max_joint_velocity, double force_n);
 void resetToNominal(StudioState& s);
 void resetToPose(StudioState& s, Snapshot pose);  // placed where the nominal stands
 // Index into map_snapshots of the nth stable test pose of `stance` (-1: any); -1 if none.

@@ -13,10 +13,12 @@
 #include <vector>
 
 #include "am_session.h"
+#include "dataset.h"
 #include "camera.h"
 #include "kernel_pca.h"
 #include "latent_map.h"
 #include "robot_setup.h"
+#include "studio_physics.h"
 #include "trajectory_io.h"
 #include "walk_planner.h"
 #include "walk_setup.h"
@@ -59,18 +61,21 @@ struct StudioOptions {
   bool update_references = false;
   double tolerance = 40, max_fraction = 0.02;
   std::string state_log;  // one JSON object per frame (studioStateJson), "" = none
+  std::string physics;    // "bullet" or "mujoco": start in live physics mode ("" = kinematic)
 };
 
 struct StudioInput {
   float mouse_x = -1, mouse_y = -1;
   bool mouse_down[3] = {false, false, false};
+  bool ctrl = false;  // a Control key is held
   float wheel = 0;
   std::vector<int> keys_pressed;  // StudioKey values
   double dt = 1.0 / 30.0;         // s of wall time since the last frame
 };
 
 enum StudioKey : int {
-  kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit, kKeyRecover, kKeyPlanWalk
+  kKeyHelp = 1, kKeyScreenshot, kKeyRecord, kKeyReset, kKeyAmSpace, kKeyColouring, kKeyPlay, kKeyQuit, kKeyRecover, kKeyPlanWalk,
+  kKeyPhysics, kKeyPush
 };
 
 // Work the studio does on a worker thread while the window stays interactive: planning a walk
@@ -132,6 +137,7 @@ struct StudioState {
   double last_am_tick_ms = 0;
   // Histories (one sample per AM tick, or per frame while dragging).
   std::vector<float> hist_p_stable, hist_velocity, hist_loss_stability, hist_loss_stance;
+  std::vector<float> hist_force;  // live physics: the force on the base, N
   std::vector<ImVec2> z_trail;
   std::vector<Eigen::Vector3d> com_trail;
   bool has_z = false;
@@ -169,6 +175,10 @@ struct StudioState {
   std::string video_path;
   int screenshots_taken = 0, recordings = 0;
   bool screenshot_requested = false;
+  // The dataset the map's poses came from (nearest_stable's poses in live physics).
+  std::optional<Dataset> map_dataset;
+  // Live physics (studio_physics.h); before the job, after everything it reads.
+  std::unique_ptr<StudioPhysics> physics;
   // Last: destroyed first, so a worker still running is joined while the robot and the model
   // it reads are alive.
   std::unique_ptr<StudioJob> job;

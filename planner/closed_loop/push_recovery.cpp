@@ -5,29 +5,13 @@
 #include <stdexcept>
 
 #include "am_session.h"
-#include "contact_estimate.h"
-#include "contact_tracker.h"
+#include "closed_loop_session.h"
 #include "kinematics.h"
 #include "sampling.h"
 #include "self_collision.h"
 #include "worker_pool.h"
 
 namespace lw {
-namespace {
-
-bool fallen(const RobotModel& model, const RobotConfig& config, const MeasuredState& m, double fall_angle_rad) {
-  const Eigen::Matrix3d& r = m.base_in_world.linear();
-  const double roll = std::atan2(r(2, 1), r(2, 2)), pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  if (m.base_in_world.translation().z() < config.tracking.fall_height_m) return true;
-  if (std::abs(roll) > fall_angle_rad || std::abs(pitch) > fall_angle_rad) return true;
-  BodyPoses poses;
-  bodyPoses(model, m.q, poses);
-  for (int leg = 0; leg < kLegs; ++leg)
-    if ((m.base_in_world * kneePosition(poses, leg)).z() < 0) return true;  // only the feet may touch the ground
-  return false;
-}
-
-}  // namespace
 
 std::vector<Snapshot> pushStartPoses(const RobotModel& model, const RobotConfig& config, const Dataset* data, int count,
                                      std::uint64_t seed) {
@@ -94,39 +78,21 @@ std::uint64_t mismatchSeed(std::uint64_t randomize_seed, const PushTrial& trial)
 
 namespace {
 
-// One trial's engine, tracker, controller and records, stepped by runPushTrial.
+// One trial: its closed-loop session, the push and the records, stepped by runPushTrial.
 class PushRun {
  public:
   PushRun(const ControllerContext& context, const PushTrial& trial, const PushOptions& o)
-      : context_(context), model_(context.model), config_(context.config), o_(o),
-        period_(std::max(1, int(std::lround(1.0 / (o.control_hz * o.dt_s))))), control_dt_(period_ * o.dt_s),
-        contacts_(model_.foot_radius, config_.tracking.contact_on_n, config_.tracking.contact_off_n),
-        estimate_(model_.foot_radius, o.contact_debounce_s, o.lift_height_m), tracker_(model_, config_, o.gains ? *o.gains : postureTrackingGainsFor(config_)),
-        latency_(int(std::lround(o.latency_s / o.dt_s))), noise_rng_(o.noise_seed ^ (std::uint64_t(trial.trial) * 0x9E3779B97F4A7C15ull)) {
+      : context_(context), o_(o), mismatch_(o.randomize_seed ? std::optional(drawModelMismatch(mismatchSeed(*o.randomize_seed, trial))) : std::nullopt),
+        session_(context, trial.engine, o, mismatch_, o.noise_seed ^ (std::uint64_t(trial.trial) * 0x9E3779B97F4A7C15ull)) {
     result_.trial = trial;
-    if (o.randomize_seed) result_.mismatch = drawModelMismatch(mismatchSeed(*o.randomize_seed, trial));
-    engine_ = result_.mismatch ? makeMismatchedEngine(trial.engine, model_, config_, *result_.mismatch, o.dt_s)
-                               : makePhysicsEngine(trial.engine, model_, config_, o.dt_s);
+    result_.mismatch = mismatch_;
   }
 
-  // Standing on the start pose, its own contact set standing (the engine has no force on any foot
-  // yet); then the controller holds what the engine settled to.
+  // Standing on the start pose; then the controller holds what the engine settled to.
   void settle(const Snapshot& start) {
-    engine_->setState(start.q, baseOnGround(model_, start));
-    m_ = engine_->state();
-    contacts_.reset(m_);
-    latency_.push(m_, engine_->appliedTorques());
-    const int settle_steps = int(std::lround(o_.settle_s / o_.dt_s));
-    for (int k = 0; k < settle_steps; ++k) {
-      if (k % period_ == 0) tracker_.setTarget(start.q, start.contact, m_);
-      step(Eigen::Vector3d::Zero());
-      contacts_.update(m_, [](int, double) {});
-    }
-    controller_ = makeFeedbackController(result_.trial.method, context_, o_.feedback);
-    controller_->reset(observeState(model_, config_, m_, engine_->appliedTorques(), contacts_.contact()));
-    estimate_.reset(contacts_.contact());
-    last_unsettled_s_ = -control_dt_;
-    const double push_n = result_.trial.impulse_mps * engine_->totalMass() / o_.duration_s;
+    session_.settle(start, result_.trial.method);
+    last_unsettled_s_ = -session_.controlPeriod();
+    const double push_n = result_.trial.impulse_mps * session_.totalMass() / o_.duration_s;
     push_force_ = Eigen::Vector3d(push_n * std::cos(result_.trial.direction_rad), push_n * std::sin(result_.trial.direction_rad), 0);
   }
 
@@ -136,100 +102,68 @@ class PushRun {
     try {
       for (int k = 0; k < total_steps; ++k) {
         const Eigen::Vector3d force = k < push_steps ? push_force_ : Eigen::Vector3d::Zero();
-        if (k % period_ == 0 && !controlTick(k, force)) break;
-        step(force);
-        result_.max_joint_velocity_rad_s = std::max(result_.max_joint_velocity_rad_s, m_.qd.cwiseAbs().maxCoeff());
-        if (m_.base_in_world.translation().z() < config_.tracking.fall_height_m) {
-          result_.fell = true;
-          break;
-        }
-        contacts_.update(m_, [&](int, double slip) { result_.slip_max_m = std::max(result_.slip_max_m, slip); });
-        result_.steps += estimate_.update(contacts_.contact(), m_.feet_in_world, o_.dt_s);
+        if (session_.controlDue() && !controlTick(force)) break;
+        session_.physicsStep(force);
+        result_.max_joint_velocity_rad_s = std::max(result_.max_joint_velocity_rad_s, session_.measured().qd.cwiseAbs().maxCoeff());
+        if (session_.fell()) break;
       }
     } catch (const std::runtime_error& e) {  // MuJoCo gives up on a diverging state
       result_.fell = true;
       result_.error = e.what();
     }
+    result_.fell = result_.fell || session_.fell();
+    result_.steps = session_.touchDowns();
+    result_.swings = session_.swings();
+    result_.slip_max_m = session_.slipMax();
     for (int leg = 0; leg < kLegs; ++leg)
-      if (contacts_.contact()[std::size_t(leg)]) result_.slip_max_m = std::max(result_.slip_max_m, contacts_.slip()[leg]);
+      if (session_.contacts().contact()[std::size_t(leg)]) result_.slip_max_m = std::max(result_.slip_max_m, session_.contacts().slip()[leg]);
     result_.stable = !result_.fell && last_stable_;
-    const double end_s = total_steps * o_.dt_s;
-    if (result_.stable && last_unsettled_s_ + control_dt_ < end_s) result_.time_to_stable_s = std::max(0.0, last_unsettled_s_ + control_dt_);
+    const double end_s = total_steps * o_.dt_s, control_dt = session_.controlPeriod();
+    if (result_.stable && last_unsettled_s_ + control_dt < end_s) result_.time_to_stable_s = std::max(0.0, last_unsettled_s_ + control_dt);
     return std::move(result_);
   }
 
  private:
-  bool delayed() const { return latency_.delaySteps() > 0; }
-
-  void step(const Eigen::Vector3d& force) {
-    engine_->setBaseForce(force);
-    engine_->stepTorques(tracker_.torques(delayed() ? latency_.delayedWithJointsOf(m_) : m_));
-    m_ = engine_->state();
-    latency_.push(m_, engine_->appliedTorques());
-  }
-
-  // One control tick at physics step k: observe, judge, decide, record. False once fallen.
-  bool controlTick(int k, const Eigen::Vector3d& force) {
-    const double t = k * o_.dt_s;
-    const ContactSet contact = estimate_.contact();
-    const MeasuredState& seen = delayed() ? latency_.delayed() : m_;
-    const Snapshot observed =
-        observeState(model_, config_, seen, delayed() ? latency_.delayedTorque() : engine_->appliedTorques(), contact, o_.noise, &noise_rng_);
-    const bool observed_stable = observedStaticallyStable(model_, config_, observed);
-    // The trial is judged on the true state, whatever the controller sees of it.
-    last_stable_ = delayed() || o_.noise.any()
-                       ? observedStaticallyStable(model_, config_, observeState(model_, config_, m_, engine_->appliedTorques(), contact))
-                       : observed_stable;
-    if (!(last_stable_ && m_.base_velocity_in_world.norm() < o_.settled_speed_mps)) last_unsettled_s_ = t;
-    const ControlDecision decision = controller_->update(observed, control_dt_);
-    if (decision.lift_leg >= 0 && tracker_.startSwing(decision.lift_leg, t, seen.base_in_world * decision.landing_in_base)) ++result_.swings;
-    tracker_.setTarget(decision.posture, contact, seen, t);
-    const int tick = k / period_;
-    if (context_.trained && o_.calibration_every_ticks > 0 && tick % o_.calibration_every_ticks == 0)
-      result_.calibration.emplace_back(latentStableProbability(*context_.trained, features(observed)), observed_stable);
-    if (fallen(model_, config_, m_, o_.fall_angle_rad)) {
-      result_.fell = true;
-      return false;
-    }
+  // One control tick: the session observes and decides; the run judges and records. False once fallen.
+  bool controlTick(const Eigen::Vector3d& force) {
+    session_.controlTick();
+    const ClosedLoopTick& tick = session_.lastTick();
+    last_stable_ = tick.judged_stable;
+    if (!(last_stable_ && session_.measured().base_velocity_in_world.norm() < o_.settled_speed_mps)) last_unsettled_s_ = tick.time_s;
+    const int index = int(std::lround(tick.time_s / session_.controlPeriod()));
+    if (context_.trained && o_.calibration_every_ticks > 0 && index % o_.calibration_every_ticks == 0)
+      result_.calibration.emplace_back(latentStableProbability(*context_.trained, features(tick.observed)), tick.observed_stable);
+    if (session_.fell()) return false;
     if (o_.record) {
       // The latent predictor's p_stable of the observed state, whatever the controller (hold has none).
-      const double p_stable = context_.trained ? latentStableProbability(*context_.trained, features(observed)) : decision.p_stable;
-      record(tick, t, decision.posture, p_stable, contact, force);
+      const double p_stable = context_.trained ? latentStableProbability(*context_.trained, features(tick.observed)) : tick.decision.p_stable;
+      record(index, tick.time_s, tick.decision.posture, p_stable, tick.contact, force);
     }
     return true;
   }
 
   void record(int tick, double t, const JointVector& posture, double p_stable, const ContactSet& contact, const Eigen::Vector3d& force) {
+    const MeasuredState& m = session_.measured();
     SimulationRow row;
     row.tick = tick;
     row.time_s = t;
     row.q_planned = posture;
-    row.measured = m_;
-    row.mean_foot_normal_force_n = m_.foot_normal_force_n;
-    row.mean_foot_force_in_world = m_.foot_force_in_world;
+    row.measured = m;
+    row.mean_foot_normal_force_n = m.foot_normal_force_n;
+    row.mean_foot_force_in_world = m.foot_force_in_world;
     row.contact = contact;
-    row.slip_m = contacts_.slip();
-    row.plan_standing = tracker_.standing();
-    row.plan_base_in_world = tracker_.baseReference();
+    row.slip_m = session_.contacts().slip();
+    row.plan_standing = session_.tracker().standing();
+    row.plan_base_in_world = session_.tracker().baseReference();
     row.push_force_in_world = force;
     row.p_stable = p_stable;
     result_.rows.push_back(row);
   }
 
   const ControllerContext& context_;
-  const RobotModel& model_;
-  const RobotConfig& config_;
   const PushOptions& o_;
-  const int period_;
-  const double control_dt_;
-  ContactTracker contacts_;
-  ContactEstimate estimate_;
-  PostureTracker tracker_;
-  LatencyBuffer latency_;
-  Rng noise_rng_;
-  std::unique_ptr<PhysicsEngine> engine_;
-  std::unique_ptr<FeedbackController> controller_;
-  MeasuredState m_;
+  std::optional<ModelMismatch> mismatch_;
+  ClosedLoopSession session_;
   PushTrialResult result_;
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
   double last_unsettled_s_ = 0;  // the time of the last control tick that was not settled

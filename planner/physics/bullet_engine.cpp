@@ -81,7 +81,8 @@ class BulletEngine final : public PhysicsEngine {
 
   double time = 0;
   FootPositions foot_force = FootPositions::Zero();  // ground on each foot sphere, world
-  Eigen::Vector3d base_force = Eigen::Vector3d::Zero();  // world, at the base CoM (a push)
+  Eigen::Vector3d base_force = Eigen::Vector3d::Zero();   // world, at the base CoM (a push)
+  Eigen::Vector3d base_torque = Eigen::Vector3d::Zero();  // world, about the base CoM
 
   BulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config), dt_(dt_s) {
     world.setGravity(btVector3(0, 0, -config.gravity));
@@ -188,8 +189,12 @@ class BulletEngine final : public PhysicsEngine {
     clearApplied();
     foot_force.setZero();
     base_force.setZero();
+    base_torque.setZero();
   }
-  void setBaseForce(const Eigen::Vector3d& force_in_world) override { base_force = force_in_world; }
+  void setBaseForce(const Eigen::Vector3d& force_in_world, const Eigen::Vector3d& torque_in_world) override {
+    base_force = force_in_world;
+    base_torque = torque_in_world;
+  }
 
   // The ground's force on each foot sphere from the solver's impulses of the last step: the
   // normal impulse along the manifold normal and the two friction impulses along their
@@ -248,6 +253,7 @@ class BulletEngine final : public PhysicsEngine {
     body->clearForcesAndTorques();
     // The base link's frame is its centre of mass (see toBullet's frames): the force has no moment.
     if (base_force.squaredNorm() > 0) body->addBaseForce(toBullet(base_force));
+    if (base_torque.squaredNorm() > 0) body->addBaseTorque(toBullet(base_torque));
     for (int j = 0; j < kJoints; ++j) body->addJointTorque(j, torque[j]);
     world.stepSimulation(dt_, 0, dt_);
     time += dt_;

@@ -162,8 +162,11 @@ class MujocoEngine final : public PhysicsEngine {
     foot_force_.setZero();
   }
   // xfrc_applied acts at the body's centre of mass; body 1 is the base (body 0 is the world).
-  void setBaseForce(const Eigen::Vector3d& force_in_world) override {
-    for (int i = 0; i < 3; ++i) data_->xfrc_applied[6 * 1 + i] = force_in_world[i];
+  void setBaseForce(const Eigen::Vector3d& force_in_world, const Eigen::Vector3d& torque_in_world) override {
+    for (int i = 0; i < 3; ++i) {
+      data_->xfrc_applied[6 * 1 + i] = force_in_world[i];  // at body 1's centre of mass, world frame
+      data_->xfrc_applied[6 * 1 + 3 + i] = torque_in_world[i];
+    }
   }
 
   MeasuredState state() const override {

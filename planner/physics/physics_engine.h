@@ -52,9 +52,10 @@ class PhysicsEngine {
   // Teleports the robot: URDF base frame pose, joint angles, all velocities zero.
   virtual void setState(const JointVector& q, const Eigen::Isometry3d& base_in_world) = 0;
   virtual MeasuredState state() const = 0;
-  // A force on the base at its centre of mass (world, N), applied at every step from the next
-  // on until it is set again (a push); setState clears it.
-  virtual void setBaseForce(const Eigen::Vector3d& force_in_world) = 0;
+  // A force on the base at its centre of mass (world, N) and a torque about it (world, N m: a
+  // force elsewhere on the base, the studio's pull), applied at every step from the next on until
+  // set again (a push); setState clears them.
+  virtual void setBaseForce(const Eigen::Vector3d& force_in_world, const Eigen::Vector3d& torque_in_world = Eigen::Vector3d::Zero()) = 0;
 
   // One step with these joint torques, clamped to the config's torque limit.
   void stepTorques(const JointVector& torque_nm);

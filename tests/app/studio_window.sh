@@ -3,7 +3,8 @@
 # real X input events from xdotool (XTEST), and assertions on the per-frame state log
 # (--state-log). A drag that makes the robot unstable, the release and latent-AM's recovery,
 # a tap (0 ms hold) of every key the help lists, a stance-goal click, the wheel, the
-# screenshot key and a walk planned with W (its frame rate while planning is printed).
+# screenshot key, a walk planned with W (its frame rate while planning is printed), and live
+# physics: L, a Ctrl+drag pull, K's push.
 # Run by ctest through xvfb-run:
 #   xvfb-run -a -s "-screen 0 1280x800x24" tests/app/studio_window.sh STUDIO DATASET WALK OUT
 set -uo pipefail
@@ -109,6 +110,31 @@ n=$(field walks_planned)
 tap w; wait_for "W starts planning" 10 bash -c "tail -n1 '$log' | grep -q '\"planning\":true' || [ \$(tail -n1 '$log' | sed -n 's/.*\"walks_planned\":\([0-9]*\).*/\1/p') -gt $n ]"
 wait_for "the planned walk plays" 300 is walks_planned $((n + 1))
 grep '"planning":true' "$log" | sed -n 's/.*"fps":\([0-9.]*\).*/\1/p' | sort -n | awk '{v[NR]=$1} END {if (NR) printf "fps while planning: min %.1f, median %.1f over %d frames\n", v[1], v[int((NR+1)/2)], NR}'
+
+# Live physics (issue "Studio physics"): L runs the robot in Bullet; Ctrl+drag on the body pulls
+# it with a spring force (the log's push_force_n), the release lets go and it stands; K pushes;
+# the frame rate while physics and latent-AM run is printed; L leaves.
+xdotool mousemove 300 650
+tap l; wait_for "L starts live physics" 10 is physics '"bullet"'
+wait_for "physics runs" 10 bash -c "awk -v t=\"\$(tail -n1 '$log' | sed -n 's/.*\"physics_time\":\([0-9.]*\).*/\1/p')\" 'BEGIN{exit !(t > 0.5)}'"
+read -r bx by < <(last | sed -n 's/.*"base_px":\[\([-0-9.]*\),\([-0-9.]*\)\].*/\1 \2/p')
+bx=${bx%.*} by=${by%.*}
+xdotool mousemove "$bx" "$by" keydown ctrl mousedown 1
+wait_for "Ctrl+press on the body grabs it" 5 is pulling true
+for step in $(seq 1 12); do xdotool mousemove "$bx" $((by - 5 * step)); sleep 0.03; done
+wait_for "the pull applies a force" 5 bash -c "awk -v f=\"\$(tail -n1 '$log' | sed -n 's/.*\"push_force_n\":\([0-9.]*\).*/\1/p')\" 'BEGIN{exit !(f > 20)}'"
+echo "pulling: $(field push_force_n) N"
+xdotool mouseup 1 keyup ctrl
+wait_for "the release lets go" 5 is pulling false
+sleep 2
+is fell false || fail "a pull of at most 400 N felled the robot"
+n=$(field pushes)
+xdotool mousemove 300 650
+tap k; wait_for "K pushes" 5 is pushes $((n + 1))
+sleep 2
+grep '"physics":"bullet"' "$log" | sed -n 's/.*"fps":\([0-9.]*\).*/\1/p' | sort -n | awk '{v[NR]=$1} END {if (NR) printf "fps in live physics: min %.1f, median %.1f over %d frames\n", v[1], v[int((NR+1)/2)], NR}'
+echo "real time in live physics: x$(field real_time_factor)"
+tap l; wait_for "L leaves live physics" 5 is physics false
 
 # Esc closes the window and the studio exits 0.
 xdotool mousemove 300 650

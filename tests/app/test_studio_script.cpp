@@ -133,7 +133,7 @@ TEST(StudioScript, ErrorNamesOriginLineUsageAndProblem) {
   EXPECT_EQ(errorOf("jump 3"),
             "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
   // The first bad line is reported, not a later one.
-  EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T W Space Esc)");
+  EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T W Space L K Esc)");
 }
 
 TEST(StudioScript, CountsOutOfRangeAreRejected) {
