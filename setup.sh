@@ -6,7 +6,8 @@
 #                       figures), a planned walk, its Bullet check, push recovery in the loop, a
 #                       rendered video, and the studio
 #                       (a window when $DISPLAY is set, otherwise its headless demo); outputs in out/
-#   ./setup.sh test     build (warnings as errors), then run every test with ctest
+#   ./setup.sh test     build, then run every test with ctest
+# Both build the same way (Release, unity, warnings as errors): the second compiles nothing.
 set -euo pipefail
 cd "$(dirname "$0")"
 mode="${1:-main}"
@@ -27,10 +28,15 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
+# One configuration for both commands (warnings as errors in both), so that `./setup.sh test`
+# after `./setup.sh` compiles nothing it need not.
+build() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DLATENTWALK_WERROR=ON > /dev/null
+  cmake --build build -j "$jobs"
+}
 case "$mode" in
   main)
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON > /dev/null
-    cmake --build build -j "$jobs"
+    build
     lw=./build/latentwalk
     echo "== 1/7 dataset (paper IV-A)"
     $lw generate --threads "$jobs" --out out/dataset.lwds
@@ -48,8 +54,7 @@ case "$mode" in
     if $lw studio --help > /dev/null 2>&1; then $lw studio --data out/dataset.lwds --out out/demo; fi
     ;;
   test)
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DLATENTWALK_WERROR=ON > /dev/null
-    cmake --build build -j "$jobs"
+    build
     ctest --test-dir build --output-on-failure -j "$jobs"
     ;;
   *)

@@ -14,6 +14,7 @@
 #include "atomic_file.h"
 #include "commands.h"
 #include "disturbance_figures.h"
+#include "disturbance_rejection.h"
 #include "interrupt.h"
 #include "model_file.h"
 #include "progress_bar.h"
@@ -82,12 +83,12 @@ std::string cell(const std::vector<double>& v, double scale, const char* format 
   return s + ")";
 }
 
-const std::vector<std::pair<std::string, std::string>> kMethods{{"latent_am", "latent-AM"},
-                                                                {"input_am", "input-AM"},
-                                                                {"input_am_geometric", "input-AM on q (poses)"},
-                                                                {"stance_prototype", "stance prototype (one-tick jump)"},
-                                                                {"stance_prototype_limited", "stance prototype at the speed limit"},
-                                                                {"nearest_stable", "nearest stable pose at the speed limit"}};
+// The experiment's methods in the tables' order (disturbance_rejection.h's one list).
+const std::vector<std::pair<std::string, std::string>> kMethods = [] {
+  std::vector<std::pair<std::string, std::string>> methods;
+  for (const DisturbanceMethod& m : disturbanceMethods()) methods.emplace_back(m.name, m.title);
+  return methods;
+}();
 
 void runReproduce(const ReproduceOptions& o) {
   const auto start = Clock::now();

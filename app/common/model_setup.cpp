@@ -10,10 +10,16 @@ TrainedModel loadModel(const ModelOptions& options, const RobotConfig& robot) {
   return readModel(options.resolved(robot), robot.hash);
 }
 
+std::string datasetRobotMismatch(const Dataset& data, const RobotConfig& robot, const std::string& path) {
+  if (data.config_hash == robot.hash) return "";
+  const std::string other = robotNamedByHash(data.config_hash);
+  return "'" + path + "' was generated for " + (other.empty() ? "another robot config" : other) + ", not " + robot.name +
+         " (regenerate it with `latentwalk generate --robot " + robot.name + "`)";
+}
+
 Dataset loadDatasetFor(const std::string& path, const RobotConfig& robot) {
   Dataset data = readDataset(path);
-  if (data.config_hash != robot.hash)
-    throw DatasetError("'" + path + "' was generated for another robot config; regenerate it with `latentwalk generate`");
+  if (const std::string mismatch = datasetRobotMismatch(data, robot, path); !mismatch.empty()) throw DatasetError(mismatch);
   return data;
 }
 

@@ -21,6 +21,8 @@ TrainedModel loadModel(const ModelOptions& options, const RobotConfig& robot);
 
 // The dataset at `path`, refused with one line (DatasetError) when it was generated for another
 // robot config.
+// Why the dataset read from `path` does not fit `robot` (naming the robot it was made for), or "".
+std::string datasetRobotMismatch(const Dataset& data, const RobotConfig& robot, const std::string& path);
 Dataset loadDatasetFor(const std::string& path, const RobotConfig& robot);
 
 }  // namespace lw::app

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "model_setup.h"
 #include "numpy_conversions.h"
 #include "push_recovery.h"
 #include "push_report.h"
@@ -115,7 +116,7 @@ std::vector<PushTrialResult> runTrials(const PyModel& model, const std::vector<P
   const Dataset* data = nullptr;
   if (!dataset.is_none()) {
     data = dataset.cast<const PyDataset&>().data.get();
-    if (data->config_hash != model.robot.config().hash) throw py::value_error("the dataset was generated for another robot config");
+    if (const std::string mismatch = app::datasetRobotMismatch(*data, model.robot.config(), "the dataset"); !mismatch.empty()) throw py::value_error(mismatch);
   }
   for (const PushTrial& t : trials) {
     if (!data && findFeedbackController(t.method)->needs_dataset) throw py::value_error(t.method + " needs a dataset (dataset=...)");

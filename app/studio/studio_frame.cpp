@@ -30,17 +30,25 @@ Eigen::Matrix4d viewProjection(const StudioState& s, const StudioLayout& l) {
   return (s.camera.projection(aspect) * s.camera.view()).cast<double>();
 }
 
-// The ray under a window pixel hits the horizontal plane z = height at the returned point.
-std::optional<Eigen::Vector3d> pickOnPlane(const StudioState& s, const StudioLayout& l, float mx, float my, double height) {
+// The ray under a window pixel hits the plane through `point` with normal `normal` at the
+// returned point (none when it runs along the plane or away from it).
+std::optional<Eigen::Vector3d> pickOnPlaneThrough(const StudioState& s, const StudioLayout& l, float mx, float my, const Eigen::Vector3d& point,
+                                                  const Eigen::Vector3d& normal) {
   const Eigen::Matrix4d inv = viewProjection(s, l).inverse();
   const double nx = 2.0 * mx / l.viewport_w - 1.0, ny = 1.0 - 2.0 * my / l.viewport_h;
   Eigen::Vector4d a = inv * Eigen::Vector4d(nx, ny, -1, 1), b = inv * Eigen::Vector4d(nx, ny, 1, 1);
   const Eigen::Vector3d p0 = a.head<3>() / a.w(), p1 = b.head<3>() / b.w();
   const Eigen::Vector3d d = p1 - p0;
-  if (std::abs(d.z()) < 1e-9) return std::nullopt;
-  const double t = (height - p0.z()) / d.z();
+  const double along = d.dot(normal);
+  if (std::abs(along) < 1e-9) return std::nullopt;
+  const double t = (point - p0).dot(normal) / along;
   if (t < 0 || !std::isfinite(t)) return std::nullopt;
   return p0 + t * d;
+}
+
+// The ray under a window pixel hits the horizontal plane z = height at the returned point.
+std::optional<Eigen::Vector3d> pickOnPlane(const StudioState& s, const StudioLayout& l, float mx, float my, double height) {
+  return pickOnPlaneThrough(s, l, mx, my, Eigen::Vector3d(0, 0, height), Eigen::Vector3d::UnitZ());
 }
 
 const std::vector<widgets::Shortcut>& shortcuts() {
@@ -115,7 +123,10 @@ void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayo
   }
   if (physicsOn(s) && s.physics->pulling) {
     if (!in.mouse_down[0]) endPull(s);
-    else if (auto p = pickOnPlane(s, l, in.mouse_x, in.mouse_y, pullPointWorld(s).z())) updatePull(s, *p);
+    // The cursor's point in the grabbed point's depth plane (facing the camera: MuJoCo's viewer's
+    // convention), so that a pull can lift as well as drag.
+    else if (auto p = pickOnPlaneThrough(s, l, in.mouse_x, in.mouse_y, pullPointWorld(s), (s.camera.eye() - s.camera.target).normalized()))
+      updatePull(s, *p);
   }
   if (s.dragging) {
     if (in.mouse_down[0]) {

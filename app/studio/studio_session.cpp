@@ -112,7 +112,7 @@ std::vector<Snapshot> datasetMapPoses(StudioState& s, std::string& why_not) {
     return {};
   }
   Dataset data = readDataset(s.options.data);
-  if (data.config_hash != s.robot.config.hash) {
+  if (datasetRobotMismatch(data, s.robot.config, s.options.data) != "") {
     const std::string other = robotNamedByHash(data.config_hash);
     why_not = "'" + s.options.data + "' is " + (other.empty() ? "another robot config" : other) + "'s, not " + s.robot.config.name + "'s";
     return {};

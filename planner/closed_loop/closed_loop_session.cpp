@@ -101,7 +101,7 @@ void ClosedLoopSession::physicsStep(const Eigen::Vector3d& force, const Eigen::V
 }
 
 bool ClosedLoopSession::step(const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
-  const bool ticked = !fell_ && controlDue();
+  const bool ticked = controlDue();  // a fallen robot is still observed and controlled (the studio shows it)
   if (ticked) controlTick();
   physicsStep(force, torque);
   return ticked;

@@ -51,7 +51,7 @@ class ClosedLoopSession {
   // One physics step with this force and torque on the base (world; N at its centre of mass,
   // N m about it), then the contacts. The base under the fall height is a fall.
   void physicsStep(const Eigen::Vector3d& force, const Eigen::Vector3d& torque = Eigen::Vector3d::Zero());
-  // Both: a control tick when one is due, then a physics step. Returns whether it ticked.
+  // Both: a control tick when one is due (after a fall too), then a physics step. Returns whether it ticked.
   bool step(const Eigen::Vector3d& force, const Eigen::Vector3d& torque = Eigen::Vector3d::Zero());
 
   bool fell() const { return fell_; }

@@ -278,6 +278,16 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
   return report;
 }
 
+const std::vector<DisturbanceMethod>& disturbanceMethods() {
+  static const std::vector<DisturbanceMethod> methods{{"latent_am", "latent-AM"},
+                                                      {"input_am", "input-AM"},
+                                                      {"stance_prototype", "stance prototype (one-tick jump)"},
+                                                      {"stance_prototype_limited", "stance prototype at the speed limit"},
+                                                      {"nearest_stable", "nearest stable pose at the speed limit"},
+                                                      {"input_am_geometric", "input-AM on q (poses)"}};
+  return methods;
+}
+
 std::vector<const MethodRun*> methodRuns(const DisturbanceReport& r) {
   std::vector<const MethodRun*> runs{&r.latent_am, &r.input_am, &r.stance_prototype};
   for (const MethodRun* run : {&r.stance_prototype_limited, &r.nearest_stable, &r.input_am_geometric})
@@ -361,15 +371,9 @@ nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig&
 namespace {
 // The methods results.json holds, in the tables' order, with their column titles.
 std::vector<std::pair<std::string, std::string>> tableMethods(const nlohmann::json& r) {
-  std::vector<std::pair<std::string, std::string>> all{{"latent_am", "latent-AM"},
-                                                       {"input_am", "input-AM"},
-                                                       {"stance_prototype", "stance prototype (one-tick jump)"},
-                                                       {"stance_prototype_limited", "stance prototype at the speed limit"},
-                                                       {"nearest_stable", "nearest stable pose at the speed limit"},
-                                                       {"input_am_geometric", "input-AM on q (poses)"}};
   std::vector<std::pair<std::string, std::string>> present;
-  for (const auto& m : all)
-    if (r.contains(m.first)) present.push_back(m);
+  for (const DisturbanceMethod& m : disturbanceMethods())
+    if (r.contains(m.name)) present.emplace_back(m.name, m.title);
   return present;
 }
 }  // namespace

@@ -79,6 +79,14 @@ DisturbanceReport runDisturbanceRejection(const TrainedModel& model, const Robot
                                           const Dataset& data, const DisturbanceOptions& options,
                                           const std::function<void(const std::string&)>& stage = {});
 
+// The open-loop methods of the disturbance-rejection experiment, in the tables' order, with
+// their column titles: the one list the reports and `reproduce` read.
+struct DisturbanceMethod {
+  const char* name;   // results.json's key
+  const char* title;  // the tables' column
+};
+const std::vector<DisturbanceMethod>& disturbanceMethods();
+
 // Every method run, in the tables' order (the reviewer baselines only where they ran).
 std::vector<const MethodRun*> methodRuns(const DisturbanceReport& report);
 

@@ -47,6 +47,8 @@ expect 2 "latentwalk: error: --shard" -- push --shard 3/2 --out "$work/push6"
 expect 2 "latentwalk: error: --shard" -- push --shard one --out "$work/push7"
 expect 2 "latentwalk: error: --step-lift" -- push --step-lift 0 --out "$work/push9"
 expect 2 "latentwalk: error: --step-duration" -- push --step-duration -1 --out "$work/push10"
+"$lw" generate --samples 400 --out "$work/anymal_c.lwds" > /dev/null 2>&1
+expect 1 "latentwalk: error: .*generated for anymal_c, not go1 (regenerate it with .latentwalk generate --robot go1.)" -- push --robot go1 --starts 2 --methods hold --data "$work/anymal_c.lwds" --out "$work/push11"
 expect 1 "latentwalk: error: .*missing.*generate" -- push --starts 2 --methods hold --data "$work/nonexistent.lwds" --out "$work/push8"
 expect 2 "latentwalk: error:" -- merge "$work/nonexistent-dir"
 expect 1 "latentwalk: error: .*nonexistent" -- simulate --trajectory "$work/nonexistent.csv" --out "$work/sim1"
