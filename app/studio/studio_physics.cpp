@@ -69,6 +69,7 @@ void startPhysics(StudioState& s, PhysicsEngineKind engine) {
   }
   s.physics.reset();  // the old session reads the old context: gone before the new one is in
   s.physics = std::move(p);
+  s.options.physics = engine == PhysicsEngineKind::Mujoco ? "mujoco" : "bullet";  // L comes back to this engine
   s.z_trail.clear(), s.com_trail.clear();
   s.hist_p_stable.clear(), s.hist_velocity.clear(), s.hist_force.clear();
   showPhysicsState(s);
