@@ -50,33 +50,52 @@ std::string engineOfSimulation(const std::string& sim_csv) {
   return j.is_object() && j.contains("engine") && j["engine"].is_string() ? j["engine"].get<std::string>() : "physics";
 }
 
-void runRender(const RenderOptions& o) {
-  const auto t_start = std::chrono::steady_clock::now();
-  render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
-  LoadedRobot robot = loadRobot(o.robot);
-  const double framing = render::framingScale(robot.config);
-  camera.distance *= framing;
+// What to draw: a physics run's ticks (with its rows), a trajectory's, or the nominal stance.
+Trajectory renderTicks(const RenderOptions& o, const LoadedRobot& robot, std::vector<SimulationRow>& sim_rows) {
   Trajectory traj;
-  std::vector<SimulationRow> sim_rows;
-  const std::string engine = o.simulation.empty() ? "" : engineOfSimulation(o.simulation);
+  const std::string& file = o.simulation.empty() ? o.trajectory : o.simulation;
   if (!o.simulation.empty()) {
     sim_rows = readSimulationCsv(o.simulation);
     traj = simulationTrajectory(sim_rows);
-    if (o.frame >= int(traj.ticks.size()))
-      throw std::invalid_argument("--frame " + std::to_string(o.frame) + " is beyond the " + std::to_string(traj.ticks.size()) +
-                                  " ticks of '" + o.simulation + "'");
   } else if (!o.trajectory.empty()) {
     traj = readTrajectoryCsv(o.trajectory);
-    if (o.frame >= int(traj.ticks.size()))
-      throw std::invalid_argument("--frame " + std::to_string(o.frame) + " is beyond the " + std::to_string(traj.ticks.size()) +
-                                  " ticks of '" + o.trajectory + "'");
   } else {
     SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
     SamplingContext ctx{robot.model, robot.config, collisions};
     auto nominal = nominalSnapshot(ctx);
     if (!nominal) throw std::runtime_error("the nominal stance is not reachable with this robot config");
     traj.ticks.push_back({0, 0.0, 1.0, -1, *nominal});
+    return traj;
   }
+  if (o.frame >= int(traj.ticks.size()))
+    throw std::invalid_argument("--frame " + std::to_string(o.frame) + " is beyond the " + std::to_string(traj.ticks.size()) + " ticks of '" +
+                                file + "'");
+  return traj;
+}
+
+// A physics run's two caption lines: tick, time, contacts and the push; the stance slip.
+void captionSimulationTick(cv::Mat& img, const std::string& engine, const TrajectoryTick& tick, const SimulationRow& row) {
+  char caption[256];
+  const double push_n = row.push_force_in_world.norm();
+  char push[48] = "";
+  if (push_n > 0) std::snprintf(push, sizeof push, "   red: push %.0f N", push_n);
+  std::snprintf(caption, sizeof caption, "%s run   tick %d   t = %.3f s   contact %c%c%c%c (LF RF LH RH)%s", engine.c_str(), tick.tick, tick.time,
+                row.contact[0] ? 'x' : '-', row.contact[1] ? 'x' : '-', row.contact[2] ? 'x' : '-', row.contact[3] ? 'x' : '-', push);
+  drawCaption(img, caption, 0);
+  std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces",
+                1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3]);
+  drawCaption(img, caption, 1);
+}
+
+void runRender(const RenderOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
+  LoadedRobot robot = loadRobot(o.robot);
+  const double framing = render::framingScale(robot.config);
+  camera.distance *= framing;
+  std::vector<SimulationRow> sim_rows;
+  const std::string engine = o.simulation.empty() ? "" : engineOfSimulation(o.simulation);
+  const Trajectory traj = renderTicks(o, robot, sim_rows);
   ensureDirectory(o.out);
   render::OffscreenContext context(o.width, o.height);
   const auto t_load = std::chrono::steady_clock::now();
@@ -107,17 +126,7 @@ void runRender(const RenderOptions& o) {
     renderer.draw(scene, camera, 0, 0, o.width, o.height);
     cv::Mat img = context.readBgr();
     if (!o.simulation.empty()) {
-      const SimulationRow& row = sim_rows[i];
-      char caption[256];
-      const double push_n = row.push_force_in_world.norm();
-      char push[48] = "";
-      if (push_n > 0) std::snprintf(push, sizeof push, "   red: push %.0f N", push_n);
-      std::snprintf(caption, sizeof caption, "%s run   tick %d   t = %.3f s   contact %c%c%c%c (LF RF LH RH)%s", engine.c_str(), tick.tick,
-                    tick.time, row.contact[0] ? 'x' : '-', row.contact[1] ? 'x' : '-', row.contact[2] ? 'x' : '-', row.contact[3] ? 'x' : '-', push);
-      drawCaption(img, caption, 0);
-      std::snprintf(caption, sizeof caption, "slip this stance (mm): LF %.1f  RF %.1f  LH %.1f  RH %.1f   arrows: engine contact forces",
-                    1e3 * row.slip_m[0], 1e3 * row.slip_m[1], 1e3 * row.slip_m[2], 1e3 * row.slip_m[3]);
-      drawCaption(img, caption, 1);
+      captionSimulationTick(img, engine, tick, sim_rows[i]);
     } else if (!o.trajectory.empty()) {
       char caption[160];
       std::snprintf(caption, sizeof caption, "tick %d   t = %.3f s   p_stable %.3f   LP: %s", tick.tick, tick.time, tick.p_stable,

@@ -131,14 +131,14 @@ class PushRun {
     last_stable_ = tick.judged_stable;
     if (!(last_stable_ && session_.measured().base_velocity_in_world.norm() < o_.settled_speed_mps)) last_unsettled_s_ = tick.time_s;
     const int index = int(std::lround(tick.time_s / session_.controlPeriod()));
-    if (context_.trained && o_.calibration_every_ticks > 0 && index % o_.calibration_every_ticks == 0)
-      result_.calibration.emplace_back(latentStableProbability(*context_.trained, features(tick.observed)), tick.observed_stable);
+    const bool calibrate = context_.trained && o_.calibration_every_ticks > 0 && index % o_.calibration_every_ticks == 0;
+    // The latent predictor's p_stable of the observed state, whatever the controller (hold has
+    // none), once for the calibration and the record.
+    const double p_stable = context_.trained && (calibrate || o_.record) ? latentStableProbability(*context_.trained, features(tick.observed))
+                                                                         : tick.decision.p_stable;
+    if (calibrate) result_.calibration.emplace_back(p_stable, tick.observed_stable);
     if (session_.fell()) return false;
-    if (o_.record) {
-      // The latent predictor's p_stable of the observed state, whatever the controller (hold has none).
-      const double p_stable = context_.trained ? latentStableProbability(*context_.trained, features(tick.observed)) : tick.decision.p_stable;
-      record(index, tick.time_s, tick.decision.posture, p_stable, tick.contact, force);
-    }
+    if (o_.record) record(index, tick.time_s, tick.decision.posture, p_stable, tick.contact, force);
     return true;
   }
 
