@@ -35,6 +35,8 @@ class Figure {
   std::vector<unsigned char> renderBgr() const;
 
  private:
+  // The axes' ranges where setXRange / setYRange left them open: the data's, padded (decades on a log axis).
+  void dataRanges(double& xlo, double& xhi, double& ylo, double& yhi) const;
   struct Series {
     enum class Kind { Scatter, Line, HLine, Box } kind;
     std::vector<double> x, y;

@@ -128,12 +128,48 @@ void saveSideBySide(const std::vector<const Figure*>& figures, const std::string
   writePngAtomically(row, path);
 }
 
-std::vector<unsigned char> Figure::renderBgr() const {
-  cv::Mat img(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 110, right = 40, top = 70, bottom = 90;
-  const cv::Rect area(left, top, width_ - left - right, height_ - top - bottom);
-  // Data ranges.
-  double xlo = x_lo_, xhi = x_hi_, ylo = y_lo_, yhi = y_hi_;
+namespace {
+
+// The y axis label, turned a quarter, centred on the plot area left of it.
+void drawYLabel(cv::Mat& img, const std::string& text, const cv::Rect& area, int left) {
+  int base = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.65, 1, &base);
+  cv::Mat label(size.height + 12, size.width + 8, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(label, text, {4, size.height + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.65, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int y0 = std::max(0, area.y + area.height / 2 - rotated.rows / 2);
+  if (y0 + rotated.rows <= img.rows && rotated.cols + 8 <= left) rotated.copyTo(img(cv::Rect(8, y0, rotated.cols, rotated.rows)));
+}
+
+struct LegendEntry {
+  std::string label;
+  cv::Scalar colour;
+  bool dot = false;  // a scatter's dot, else a line
+};
+
+// The legend, top right inside the plot area.
+void drawLegend(cv::Mat& img, const std::vector<LegendEntry>& entries, const cv::Rect& area) {
+  if (entries.empty()) return;
+  int w = 0;
+  for (const LegendEntry& e : entries) {
+    int base = 0;
+    w = std::max(w, cv::getTextSize(e.label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width);
+  }
+  const int h = 24 * int(entries.size()) + 10, x0 = area.x + area.width - w - 60, y0 = area.y + 10;
+  cv::rectangle(img, {x0, y0, w + 50, h}, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, {x0, y0, w + 50, h}, cv::Scalar(90, 90, 90), 1);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const int y = y0 + 20 + 24 * int(i);
+    if (entries[i].dot) cv::circle(img, {x0 + 18, y - 4}, 5, entries[i].colour, cv::FILLED, cv::LINE_AA);
+    else cv::line(img, {x0 + 6, y - 4}, {x0 + 30, y - 4}, entries[i].colour, 2, cv::LINE_AA);
+    cv::putText(img, entries[i].label, {x0 + 38, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+void Figure::dataRanges(double& xlo, double& xhi, double& ylo, double& yhi) const {
   if (!x_set_ || !y_set_) {
     double axlo = 1e300, axhi = -1e300, aylo = 1e300, ayhi = -1e300;
     for (const auto& s : series_) {
@@ -155,12 +191,20 @@ std::vector<unsigned char> Figure::renderBgr() const {
       }
     }
   }
+}
+
+std::vector<unsigned char> Figure::renderBgr() const {
+  cv::Mat img(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int left = 110, right = 40, top = 70, bottom = 90;
+  const cv::Rect area(left, top, width_ - left - right, height_ - top - bottom);
+  double xlo = x_lo_, xhi = x_hi_, ylo = y_lo_, yhi = y_hi_;
+  dataRanges(xlo, xhi, ylo, yhi);
   auto ty = [&](double v) { return log_y_ ? std::log10(std::max(v, 1e-300)) : v; };
   const double tylo = ty(ylo), tyhi = ty(yhi);
   auto px = [&](double x, double y) {
     return cv::Point2d(area.x + (x - xlo) / (xhi - xlo) * area.width, area.y + area.height - (ty(y) - tylo) / (tyhi - tylo) * area.height);
   };
-  const cv::Scalar black(0, 0, 0), grey(225, 225, 225), dark(90, 90, 90);
+  const cv::Scalar black(0, 0, 0), grey(225, 225, 225);
   // Grid and ticks.
   std::vector<double> yticks;
   if (log_y_) {
@@ -237,37 +281,11 @@ std::vector<unsigned char> Figure::renderBgr() const {
   // Labels and title.
   putTextCentred(img, title_, {width_ / 2, 32}, 0.8, 2, black);
   putTextCentred(img, x_label_, {area.x + area.width / 2, height_ - 28}, 0.65, 1, black);
-  {
-    int base = 0;
-    const cv::Size size = cv::getTextSize(y_label_, cv::FONT_HERSHEY_SIMPLEX, 0.65, 1, &base);
-    cv::Mat label(size.height + 12, size.width + 8, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(label, y_label_, {4, size.height + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.65, black, 1, cv::LINE_AA);
-    cv::Mat rotated;
-    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int y0 = std::max(0, area.y + area.height / 2 - rotated.rows / 2);
-    if (y0 + rotated.rows <= height_ && rotated.cols + 8 <= left) rotated.copyTo(img(cv::Rect(8, y0, rotated.cols, rotated.rows)));
-  }
-  // Legend (top right inside the plot).
-  std::vector<const Series*> labelled;
+  drawYLabel(img, y_label_, area, left);
+  std::vector<LegendEntry> legend;
   for (const auto& s : series_)
-    if (!s.label.empty()) labelled.push_back(&s);
-  if (!labelled.empty()) {
-    int w = 0;
-    for (const auto* s : labelled) {
-      int base = 0;
-      w = std::max(w, cv::getTextSize(s->label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width);
-    }
-    const int h = 24 * int(labelled.size()) + 10, x0 = area.x + area.width - w - 60, y0 = area.y + 10;
-    cv::rectangle(img, {x0, y0, w + 50, h}, cv::Scalar(255, 255, 255), cv::FILLED);
-    cv::rectangle(img, {x0, y0, w + 50, h}, dark, 1);
-    for (std::size_t i = 0; i < labelled.size(); ++i) {
-      const int y = y0 + 20 + 24 * int(i);
-      const cv::Scalar c = bgr(labelled[i]->colour);
-      if (labelled[i]->kind == Series::Kind::Scatter) cv::circle(img, {x0 + 18, y - 4}, 5, c, cv::FILLED, cv::LINE_AA);
-      else cv::line(img, {x0 + 6, y - 4}, {x0 + 30, y - 4}, c, 2, cv::LINE_AA);
-      cv::putText(img, labelled[i]->label, {x0 + 38, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    }
-  }
+    if (!s.label.empty()) legend.push_back({s.label, bgr(s.colour), s.kind == Series::Kind::Scatter});
+  drawLegend(img, legend, area);
   return std::vector<unsigned char>(img.data, img.data + img.total() * img.elemSize());
 }
 
