@@ -13,7 +13,7 @@ cd "$(dirname "$0")"
 mode="${1:-main}"
 
 packages=(build-essential cmake pkg-config libeigen3-dev liburdfdom-dev coinor-libclp-dev libbullet-dev
-          libcli11-dev nlohmann-json3-dev libgtest-dev pybind11-dev python3-dev python3-numpy python3-pytest libbenchmark-dev libspectra-dev libassimp-dev
+          libcli11-dev nlohmann-json3-dev libgtest-dev pybind11-dev python3-dev python3-numpy python3-pytest libbenchmark-dev libspectra-dev libassimp-dev libmeshoptimizer-dev
           libmujoco-dev libosmesa6-dev libopencv-dev libglfw3-dev libimgui-dev libstb-dev xvfb xauth xdotool python3-distributed)
 missing=()
 for p in "${packages[@]}"; do

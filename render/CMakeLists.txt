@@ -5,6 +5,7 @@
 # latentwalk_render_offscreen (libOSMesa) or a window backend (libGL), never both.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+find_package(meshoptimizer REQUIRED)
 add_library(latentwalk_render STATIC
   src/camera.cpp
   src/image_compare.cpp
@@ -17,7 +18,7 @@ add_library(latentwalk_render STATIC
 target_include_directories(latentwalk_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(latentwalk_render
   PUBLIC latentwalk_planner opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
-  PRIVATE latentwalk_warnings PkgConfig::ASSIMP)
+  PRIVATE latentwalk_warnings PkgConfig::ASSIMP meshoptimizer::meshoptimizer)
 
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(latentwalk_render_offscreen STATIC src/offscreen_context.cpp)

@@ -1,5 +1,5 @@
 // What the renderer draws of the robot, on the CPU side: the robot's COLLADA meshes loaded
-// with assimp (each texture decoded once, at a quarter resolution), or, when a mesh cannot
+// with assimp (simplified for display, each texture decoded once, at a quarter resolution), or, when a mesh cannot
 // be loaded, the URDF's collision primitives with a notice saying so.
 #pragma once
 #include <Eigen/Geometry>
@@ -48,6 +48,15 @@ struct RobotGeometry {
 MeshData boxMesh();
 MeshData cylinderMesh(int segments = 24);
 MeshData sphereMesh(int rings = 12, int segments = 24);
+
+// The meshes' flat panels carry far more triangles than they show, and a software rasteriser
+// transforms and bins every one on the drawing thread. simplifiedForDisplay() collapses edges
+// while the surface moves by at most tolerance_m (UV and normal seams kept; meshoptimizer),
+// orders the triangles for the vertex cache and drops the unused vertices. loadRobotGeometry()
+// applies it with kDisplayToleranceM, a third of a pixel at 1280 x 720 with the robot filling
+// the view: ANYmal C's 58,320 triangles become 34,218 (docs/experiments.md, "Studio frame time").
+constexpr float kDisplayToleranceM = 0.0005f;
+MeshData simplifiedForDisplay(const MeshData& mesh, float tolerance_m);
 
 // The URDF collision primitives as visuals (also the robot's shadow casters).
 RobotGeometry primitiveGeometry(const lw::RobotModel& model);

@@ -3,6 +3,7 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <meshoptimizer.h>
 
 #include <algorithm>
 #include <array>
@@ -131,6 +132,24 @@ RobotGeometry primitiveGeometry(const lw::RobotModel& model) {
   return g;
 }
 
+MeshData simplifiedForDisplay(const MeshData& mesh, float tolerance_m) {
+  constexpr std::size_t kStride = 8 * sizeof(float);
+  const std::size_t n = mesh.vertexCount();
+  if (n == 0 || mesh.indices.size() < 3) return mesh;
+  MeshData out = mesh;
+  const float scale = meshopt_simplifyScale(mesh.vertices.data(), n, kStride);
+  std::vector<std::uint32_t> simplified(mesh.indices.size());
+  // meshoptimizer's error is a quadric estimate: on a sphere the surface moved up to 2.6 times
+  // the error asked for, so a third of the tolerance is asked for.
+  const float target_error = scale > 0 ? tolerance_m / 3 / scale : 0.0f;
+  simplified.resize(meshopt_simplify(simplified.data(), mesh.indices.data(), mesh.indices.size(), mesh.vertices.data(), n, kStride, 0,
+                                     target_error, 0, nullptr));
+  out.indices.resize(simplified.size());
+  meshopt_optimizeVertexCache(out.indices.data(), simplified.data(), simplified.size(), n);
+  out.vertices.resize(8 * meshopt_optimizeVertexFetch(out.vertices.data(), out.indices.data(), out.indices.size(), mesh.vertices.data(), n, kStride));
+  return out;
+}
+
 namespace {
 struct LoadedFile {
   std::vector<MeshData> meshes;
@@ -160,6 +179,7 @@ LoadedFile loadColladaFile(const std::string& path) {
     for (unsigned f = 0; f < mesh->mNumFaces; ++f)
       if (mesh->mFaces[f].mNumIndices == 3)
         m.indices.insert(m.indices.end(), {mesh->mFaces[f].mIndices[0], mesh->mFaces[f].mIndices[1], mesh->mFaces[f].mIndices[2]});
+    m = simplifiedForDisplay(m, kDisplayToleranceM);
     std::string texture;
     if (mesh->mMaterialIndex < scene->mNumMaterials) {
       const aiMaterial* mat = scene->mMaterials[mesh->mMaterialIndex];
