@@ -45,6 +45,7 @@ add_library(latentwalk_planner STATIC
   physics/physics_simulation.cpp
   physics/simulation_io.cpp
   physics/tracking_controller.cpp
+  physics/tracking_schedule.cpp
   physics/wrench_distribution.cpp
   physics/model_mismatch.cpp
   closed_loop/closed_loop_session.cpp

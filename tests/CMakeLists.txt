@@ -31,6 +31,7 @@ set(LATENTWALK_TEST_SOURCES
   walk/test_walk_targets.cpp
   physics/test_physics_simulation.cpp
   physics/test_wrench_distribution.cpp
+  physics/test_tracking_schedule.cpp
   physics/test_model_mismatch.cpp
   closed_loop/test_push_recovery.cpp
   closed_loop/test_posture_tracker.cpp
@@ -151,6 +152,10 @@ add_test(NAME StudioMonkey
 set_tests_properties(StudioMonkey PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 900)
 # The one-way arrows between planner's rooms (docs/architecture.md), checked on the includes.
 add_test(NAME PlannerLayering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_layering.sh ${LATENTWALK_SOURCE_DIR})
+# No function over 80 lines in planner/ or over 100 in render/, widgets/ and app/ (the Shape
+# issue), and the counter itself checked on made-up sources.
+add_test(NAME FunctionSize COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/code/function_size.py ${LATENTWALK_SOURCE_DIR})
+add_test(NAME FunctionSizeCounter COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/code/function_size.py --self-test)
 # The fuzz targets' seed corpora (tests/fuzz/corpus/<loader>/) replayed on every build by a
 # libFuzzer-free driver, each input whole and cut short: no loader may crash on them.
 foreach(target dataset model trajectory robot_config replay_script)

@@ -90,113 +90,120 @@ const std::vector<std::pair<std::string, std::string>> kMethods = [] {
   return methods;
 }();
 
-void runReproduce(const ReproduceOptions& o) {
-  const auto start = Clock::now();
-  LoadedRobot robot = loadRobot(o.robot);
-  ensureDirectory(o.out);
-  std::printf("Reproducing on %s: %d samples, %d seeds x (%d epochs, %d episodes, a %d-window walk of %d iterations per window in Bullet), %d threads -> %s\n",
-              robot.config.display_name.c_str(), o.samples, o.seeds, o.epochs, o.episodes, o.walk_windows, o.walk_iterations, o.threads,
-              o.out.c_str());
-  std::fflush(stdout);
-
-  // 1. The dataset (seed 1, as `latentwalk generate`).
+// 1. The dataset (seed 1, as `latentwalk generate`), written to <out>/dataset.lwds.
+void writeReproduceDataset(const ReproduceOptions& o, const LoadedRobot& robot) {
   GenerationOptions g;
   g.samples = o.samples;
   g.threads = o.threads;
   g.cancel = &interruptRequested();
-  {
-    ProgressBar bar("dataset", o.samples, "samples");
-    g.progress = [&](int done, int) { bar.update(done); };
-    const Dataset data = generateDataset(robot.model, robot.config, g);
-    bar.finish();
-    writeDataset(o.out + "/dataset.lwds", data);
-  }
-  const Dataset data = readDataset(o.out + "/dataset.lwds");
+  ProgressBar bar("dataset", o.samples, "samples");
+  g.progress = [&](int done, int) { bar.update(done); };
+  const Dataset data = generateDataset(robot.model, robot.config, g);
+  bar.finish();
+  writeDataset(o.out + "/dataset.lwds", data);
+}
 
-  nlohmann::json per_seed = nlohmann::json::array();
-  std::vector<TradeoffPoint> tradeoff;
-  std::vector<std::string> figures;
-  for (int seed = 1; seed <= o.seeds; ++seed) {
-    const std::string dir = o.out + "/seed_" + std::to_string(seed);
-    ensureDirectory(dir);
-    // 2. Train.
-    const auto t_train = Clock::now();
-    TrainOptions train;
-    train.seed = std::uint64_t(seed);
-    train.epochs = o.epochs;
-    train.threads = o.threads;
-    train.cancel = &interruptRequested();
-    std::unique_ptr<ProgressBar> bar;
-    int epoch = 1;
-    train.on_batch = [&](int done, int batches, const LatentLoss& loss) {
-      if (!bar) bar = std::make_unique<ProgressBar>("seed " + std::to_string(seed) + " epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), batches, "batches");
-      char status[64];
-      std::snprintf(status, sizeof status, "loss %.4f", loss.total);
-      bar->update(done, status);
-    };
-    const TrainedModel model = trainModels(data, robot.config.hash, train, [&](const EpochReport&) {
-      if (bar) bar->finish();
-      bar.reset();
-      ++epoch;
-    });
-    writeModel(dir + "/model.lwmodel", model);
-    const double train_s = since(t_train);
-    // 3. Evaluate (Table I with the reviewer baselines); the sweep and the figures on seed 1.
-    const auto t_eval = Clock::now();
-    DisturbanceOptions d;
-    d.episodes = o.episodes;
-    d.seed = 1;  // the same episodes for every model
-    d.am.threads = o.threads;
-    d.input_am = d.am;
-    std::fprintf(stderr, "  seed %d: evaluating ...\n", seed);
-    const DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d);
-    nlohmann::json results = disturbanceResults(report, robot.config);
-    results["model"] = dir + "/model.lwmodel";
-    results["seed"] = seed;
-    if (seed == 1) {
-      figures = writeDisturbanceFigures(report, data, robot.config, o.out);
-      if (o.tradeoff) {
-        std::fprintf(stderr, "  seed 1: stop-threshold sweep ...\n");
-        tradeoff = tradeoffCurve(model, robot.model, robot.config, data, d, kTradeoffStops, report);
-        results["tradeoff"] = tradeoffJson(tradeoff);
-        writeTradeoffFigure(tradeoff, robot.config, o.out + "/fig7_tradeoff.png");
-        figures.push_back("fig7_tradeoff.png");
-      }
+// 2. One seed's model, with an epoch's progress bar.
+TrainedModel trainSeed(const ReproduceOptions& o, const LoadedRobot& robot, const Dataset& data, int seed) {
+  TrainOptions train;
+  train.seed = std::uint64_t(seed);
+  train.epochs = o.epochs;
+  train.threads = o.threads;
+  train.cancel = &interruptRequested();
+  std::unique_ptr<ProgressBar> bar;
+  int epoch = 1;
+  train.on_batch = [&](int done, int batches, const LatentLoss& loss) {
+    if (!bar) bar = std::make_unique<ProgressBar>("seed " + std::to_string(seed) + " epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), batches, "batches");
+    char status[64];
+    std::snprintf(status, sizeof status, "loss %.4f", loss.total);
+    bar->update(done, status);
+  };
+  return trainModels(data, robot.config.hash, train, [&](const EpochReport&) {
+    if (bar) bar->finish();
+    bar.reset();
+    ++epoch;
+  });
+}
+
+// 3. Table I with the reviewer baselines (the same episodes for every model); on seed 1 also the
+// figures and the stop-threshold sweep. Writes the seed's results.json and table1.md.
+nlohmann::json evaluateSeed(const ReproduceOptions& o, const LoadedRobot& robot, const Dataset& data, const TrainedModel& model, int seed,
+                            const std::string& dir, std::vector<std::string>& figures, std::vector<TradeoffPoint>& tradeoff) {
+  DisturbanceOptions d;
+  d.episodes = o.episodes;
+  d.seed = 1;
+  d.am.threads = o.threads;
+  d.input_am = d.am;
+  std::fprintf(stderr, "  seed %d: evaluating ...\n", seed);
+  const DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d);
+  nlohmann::json results = disturbanceResults(report, robot.config);
+  results["model"] = dir + "/model.lwmodel";
+  results["seed"] = seed;
+  if (seed == 1) {
+    figures = writeDisturbanceFigures(report, data, robot.config, o.out);
+    if (o.tradeoff) {
+      std::fprintf(stderr, "  seed 1: stop-threshold sweep ...\n");
+      tradeoff = tradeoffCurve(model, robot.model, robot.config, data, d, kTradeoffStops, report);
+      results["tradeoff"] = tradeoffJson(tradeoff);
+      writeTradeoffFigure(tradeoff, robot.config, o.out + "/fig7_tradeoff.png");
+      figures.push_back("fig7_tradeoff.png");
     }
-    writeFileAtomically(dir + "/results.json", [&](std::ostream& s) { s << results.dump(2) << '\n'; }, false);
-    writeFileAtomically(dir + "/table1.md", [&](std::ostream& s) { s << tableOneMarkdown(results); }, false);
-    const double eval_s = since(t_eval);
-    // 4. Walk and its Bullet check.
-    const auto t_walk = Clock::now();
-    WalkOptions w;
-    w.windows = o.walk_windows;
-    w.iterations = o.walk_iterations;
-    w.threads = o.threads;
-    w.clearance = -1;
-    w.support_weight = -1;
-    applyRobotToWalk(w, robot.config);
-    const PlannedWalk walk = planRobotWalk(robot, model, w, dir + "/model.lwmodel");
-    ensureDirectory(dir + "/walk");
-    writeTrajectoryCsv(dir + "/walk/trajectory.csv", walk.trajectory);
-    writeFileAtomically(dir + "/walk/metrics.json", [&](std::ostream& s) { s << walk.metrics.dump(2) << '\n'; }, false);
-    const SimulationOptions sim_options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
-    const SimulationResult sim = simulateTrajectory(robot.model, robot.config, walk.trajectory, sim_options);
-    const nlohmann::json sim_json = simulationJson(sim, sim_options, dir + "/walk/trajectory.csv", robot.config);
-    writeFileAtomically(dir + "/walk/sim.json", [&](std::ostream& s) { s << sim_json.dump(2) << '\n'; }, false);
-    const double walk_s = since(t_walk);
-    std::printf("  seed %d: trained in %.0f s (stability AUC %.4f), evaluated in %.0f s (latent-AM %.1f / %.1f %% at margins 0 / 31), "
-                "walk %.0f mm %s, Bullet %s, slip max %.1f mm (%.0f s)\n",
-                seed, train_s, evaluateHeldOut(model, data).latent_stability_auc, eval_s,
-                100 * results["latent_am"]["success_by_margin"]["0"]["p"].get<double>(),
-                100 * results["latent_am"]["success_by_margin"]["31"]["p"].get<double>(), 1e3 * walk.geometry.distance,
-                walk.geometry.stances_in_order ? "stances in order" : "stances NOT in order", sim.fell ? "FELL" : "stayed up",
-                1e3 * sim.slip_max_m, walk_s);
-    std::fflush(stdout);
-    per_seed.push_back({{"seed", seed}, {"results", results}, {"walk", walk.metrics}, {"simulation", sim_json},
-                        {"seconds", {{"train", train_s}, {"evaluate", eval_s}, {"walk_and_simulate", walk_s}}}});
   }
+  writeFileAtomically(dir + "/results.json", [&](std::ostream& s) { s << results.dump(2) << '\n'; }, false);
+  writeFileAtomically(dir + "/table1.md", [&](std::ostream& s) { s << tableOneMarkdown(results); }, false);
+  return results;
+}
 
-  // 5. Across seeds.
+struct SeedWalk {
+  PlannedWalk walk;
+  SimulationResult sim;
+  nlohmann::json sim_json;
+};
+
+// 4. The seed's walk and its Bullet check, written to <dir>/walk/.
+SeedWalk walkSeed(const ReproduceOptions& o, const LoadedRobot& robot, const TrainedModel& model, const std::string& dir) {
+  WalkOptions w;
+  w.windows = o.walk_windows;
+  w.iterations = o.walk_iterations;
+  w.threads = o.threads;
+  w.clearance = -1;
+  w.support_weight = -1;
+  applyRobotToWalk(w, robot.config);
+  SeedWalk out{planRobotWalk(robot, model, w, dir + "/model.lwmodel"), {}, {}};
+  ensureDirectory(dir + "/walk");
+  writeTrajectoryCsv(dir + "/walk/trajectory.csv", out.walk.trajectory);
+  writeFileAtomically(dir + "/walk/metrics.json", [&](std::ostream& s) { s << out.walk.metrics.dump(2) << '\n'; }, false);
+  const SimulationOptions sim_options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
+  out.sim = simulateTrajectory(robot.model, robot.config, out.walk.trajectory, sim_options);
+  out.sim_json = simulationJson(out.sim, sim_options, dir + "/walk/trajectory.csv", robot.config);
+  writeFileAtomically(dir + "/walk/sim.json", [&](std::ostream& s) { s << out.sim_json.dump(2) << '\n'; }, false);
+  return out;
+}
+
+// One figure of every seed's results for `method`.
+std::vector<double> methodSeries(const nlohmann::json& per_seed, const std::string& method, const std::function<double(const nlohmann::json&)>& get) {
+  std::vector<double> v;
+  for (const auto& s : per_seed) v.push_back(get(s["results"][method]));
+  return v;
+}
+
+// One figure of every seed's walk ("walk") or Bullet check ("simulation").
+std::vector<double> walkSeries(const nlohmann::json& per_seed, const char* part, const char* key) {
+  std::vector<double> v;
+  for (const auto& s : per_seed) v.push_back(s[part][key].get<double>());
+  return v;
+}
+
+std::vector<double> seedFlags(const nlohmann::json& per_seed, const char* part, const char* key) {
+  std::vector<double> v;
+  for (const auto& s : per_seed) v.push_back(s[part][key].get<bool>() ? 1.0 : 0.0);
+  return v;
+}
+
+double marginP(const nlohmann::json& r, const char* margin) { return r["success_by_margin"][margin]["p"].get<double>(); }
+
+// 5. Across seeds: mean, sd and per-seed values of every method's figures, the walk's and Bullet's.
+nlohmann::json acrossSeeds(const ReproduceOptions& o, const LoadedRobot& robot, const nlohmann::json& per_seed) {
   nlohmann::json summary_json;
   std::vector<int> seeds;
   for (int s = 1; s <= o.seeds; ++s) seeds.push_back(s);
@@ -205,35 +212,44 @@ void runReproduce(const ReproduceOptions& o) {
   summary_json["episodes"] = o.episodes;
   summary_json["samples"] = o.samples;
   summary_json["epochs"] = o.epochs;
-  auto series = [&](const std::string& method, const std::function<double(const nlohmann::json&)>& get) {
-    std::vector<double> v;
-    for (const auto& s : per_seed) v.push_back(get(s["results"][method]));
-    return v;
-  };
-  std::ostringstream md;
-  md << "# LatentWalk: reproduction over " << o.seeds << " training seeds\n\n"
-     << "Robot " << robot.config.display_name << "; one dataset of " << o.samples << " samples (seed 1); models trained with seeds 1.."
-     << o.seeds << " (" << o.epochs << " epochs each); the same " << o.episodes
-     << " unstable test configurations for every model; 300 ticks at 200 Hz. Cells: mean ± standard deviation over seeds, "
-        "then the per-seed values. The paper's figures (ANYmal B) beside ours.\n\n";
-  md << "## Success by support-polygon margin (%)\n\n| method | margin 0 | margin 31 | dynamically feasible (12 rad/s) | successful and feasible |\n|---|---|---|---|---|\n";
   for (const auto& [method, label] : kMethods) {
     if (!per_seed[0]["results"].contains(method)) continue;
     nlohmann::json m;
     nlohmann::json margins;
     for (const char* margin : kSuccessMarginNames)
-      margins[margin] = summary(series(method, [margin](const nlohmann::json& r) { return r["success_by_margin"][margin]["p"].get<double>(); }));
+      margins[margin] = summary(methodSeries(per_seed, method, [margin](const nlohmann::json& r) { return marginP(r, margin); }));
     m["success_by_margin"] = margins;
-    const auto feasible = series(method, [](const nlohmann::json& r) { return r["dyn_feasible_12"]["p"].get<double>(); });
-    const auto both = series(method, [](const nlohmann::json& r) { return r["success_and_feasible"]["p"].get<double>(); });
-    m["dyn_feasible_12"] = summary(feasible);
-    m["success_and_feasible"] = summary(both);
-    m["joint_change_median_rad"] = summary(series(method, [](const nlohmann::json& r) { return r["joint_change_median_rad"].get<double>(); }));
-    m["time_to_stable_median_s"] = summary(series(method, [](const nlohmann::json& r) { return number(r["time_to_stable_median_s"]); }));
+    m["dyn_feasible_12"] = summary(methodSeries(per_seed, method, [](const nlohmann::json& r) { return r["dyn_feasible_12"]["p"].get<double>(); }));
+    m["success_and_feasible"] =
+        summary(methodSeries(per_seed, method, [](const nlohmann::json& r) { return r["success_and_feasible"]["p"].get<double>(); }));
+    m["joint_change_median_rad"] =
+        summary(methodSeries(per_seed, method, [](const nlohmann::json& r) { return r["joint_change_median_rad"].get<double>(); }));
+    m["time_to_stable_median_s"] =
+        summary(methodSeries(per_seed, method, [](const nlohmann::json& r) { return number(r["time_to_stable_median_s"]); }));
     summary_json[method] = m;
-    md << "| " << label << " | " << cell(series(method, [](const nlohmann::json& r) { return r["success_by_margin"]["0"]["p"].get<double>(); }), 100)
-       << " | " << cell(series(method, [](const nlohmann::json& r) { return r["success_by_margin"]["31"]["p"].get<double>(); }), 100) << " | "
-       << cell(feasible, 100) << " | " << cell(both, 100) << " |\n";
+  }
+  summary_json["walk"] = {{"distance_m", summary(walkSeries(per_seed, "walk", "distance_m"))},
+                          {"stable_fraction_lp", summary(walkSeries(per_seed, "walk", "stable_fraction_lp"))},
+                          {"stances_in_order", summary(seedFlags(per_seed, "walk", "stances_in_order"))},
+                          {"max_joint_velocity", summary(walkSeries(per_seed, "walk", "max_joint_velocity"))}};
+  summary_json["simulation"] = {{"fell", summary(seedFlags(per_seed, "simulation", "fell"))},
+                                {"distance_m", summary(walkSeries(per_seed, "simulation", "distance_m"))},
+                                {"slip_median_m", summary(walkSeries(per_seed, "simulation", "slip_median_m"))},
+                                {"slip_max_m", summary(walkSeries(per_seed, "simulation", "slip_max_m"))},
+                                {"contact_breaks", summary(walkSeries(per_seed, "simulation", "contact_breaks"))},
+                                {"attitude_error_max_rad", summary(walkSeries(per_seed, "simulation", "attitude_error_max_rad"))}};
+  return summary_json;
+}
+
+// report.md's tables of Table I: success by margin (with the paper's figures), every margin, motion.
+void methodTablesMarkdown(std::ostream& md, const nlohmann::json& summary_json, const nlohmann::json& per_seed) {
+  md << "## Success by support-polygon margin (%)\n\n| method | margin 0 | margin 31 | dynamically feasible (12 rad/s) | successful and feasible |\n|---|---|---|---|---|\n";
+  for (const auto& [method, label] : kMethods) {
+    if (!summary_json.contains(method)) continue;
+    md << "| " << label << " | " << cell(methodSeries(per_seed, method, [](const nlohmann::json& r) { return marginP(r, "0"); }), 100) << " | "
+       << cell(methodSeries(per_seed, method, [](const nlohmann::json& r) { return marginP(r, "31"); }), 100) << " | "
+       << cell(summary_json[method]["dyn_feasible_12"]["per_seed"].get<std::vector<double>>(), 100) << " | "
+       << cell(summary_json[method]["success_and_feasible"]["per_seed"].get<std::vector<double>>(), 100) << " |\n";
   }
   md << "| latent-AM (paper) | 94.6 | 92.6 | 100.0 | 94.6 |\n| input-AM (paper) | 62.6 | 52.0 | 59.3 | 25.9 |\n\n";
   md << "All margins, per method (mean ± sd over seeds, %):\n\n| method |";
@@ -256,44 +272,26 @@ void runReproduce(const ReproduceOptions& o) {
   for (const auto& [method, label] : kMethods) {
     if (!summary_json.contains(method)) continue;
     md << "| " << label << " | " << cell(summary_json[method]["joint_change_median_rad"]["per_seed"].get<std::vector<double>>(), 1, "%.3f") << " | "
-       << cell(series(method, [](const nlohmann::json& r) { return number(r["time_to_stable_median_s"]); }), 1, "%.3f") << " |\n";
+       << cell(methodSeries(per_seed, method, [](const nlohmann::json& r) { return number(r["time_to_stable_median_s"]); }), 1, "%.3f") << " |\n";
   }
-  // Walks.
-  auto walk_series = [&](const char* part, const char* key) {
-    std::vector<double> v;
-    for (const auto& s : per_seed) v.push_back(s[part][key].get<double>());
-    return v;
-  };
-  std::vector<double> in_order, fell;
-  for (const auto& s : per_seed) {
-    in_order.push_back(s["walk"]["stances_in_order"].get<bool>() ? 1.0 : 0.0);
-    fell.push_back(s["simulation"]["fell"].get<bool>() ? 1.0 : 0.0);
-  }
-  summary_json["walk"] = {{"distance_m", summary(walk_series("walk", "distance_m"))},
-                          {"stable_fraction_lp", summary(walk_series("walk", "stable_fraction_lp"))},
-                          {"stances_in_order", summary(in_order)},
-                          {"max_joint_velocity", summary(walk_series("walk", "max_joint_velocity"))}};
-  summary_json["simulation"] = {{"fell", summary(fell)},
-                                {"distance_m", summary(walk_series("simulation", "distance_m"))},
-                                {"slip_median_m", summary(walk_series("simulation", "slip_median_m"))},
-                                {"slip_max_m", summary(walk_series("simulation", "slip_max_m"))},
-                                {"contact_breaks", summary(walk_series("simulation", "contact_breaks"))},
-                                {"attitude_error_max_rad", summary(walk_series("simulation", "attitude_error_max_rad"))}};
+}
+
+void walkTableMarkdown(std::ostream& md, const ReproduceOptions& o, const nlohmann::json& per_seed) {
   md << "\n## The walk (" << o.walk_windows << " windows, " << o.walk_iterations << " iterations each) and its Bullet check, per seed\n\n| figure | mean ± sd (per seed) |\n|---|---|\n"
-     << "| stances visited in order (fraction of seeds) | " << cell(in_order, 1, "%.2f") << " |\n"
-     << "| planned distance (mm) | " << cell(walk_series("walk", "distance_m"), 1e3, "%.0f") << " |\n"
-     << "| LP-stable ticks (%) | " << cell(walk_series("walk", "stable_fraction_lp"), 100) << " |\n"
-     << "| max joint velocity (rad/s) | " << cell(walk_series("walk", "max_joint_velocity"), 1, "%.2f") << " |\n"
-     << "| fell in Bullet (fraction of seeds) | " << cell(fell, 1, "%.2f") << " |\n"
-     << "| distance in Bullet (mm) | " << cell(walk_series("simulation", "distance_m"), 1e3, "%.0f") << " |\n"
-     << "| slip per stance phase, median (mm) | " << cell(walk_series("simulation", "slip_median_m"), 1e3) << " |\n"
-     << "| slip per stance phase, max (mm) | " << cell(walk_series("simulation", "slip_max_m"), 1e3) << " |\n"
-     << "| contact breaks | " << cell(walk_series("simulation", "contact_breaks"), 1, "%.0f") << " |\n"
-     << "| attitude error, max (rad) | " << cell(walk_series("simulation", "attitude_error_max_rad"), 1, "%.3f") << " |\n";
-  if (!tradeoff.empty()) md << "\n## The trade-off of the stop threshold (seed 1)\n\n" << tradeoffMarkdown(tradeoff) << "\n";
-  md << "\n## Figures (seed 1)\n\n";
-  for (const std::string& f : figures) md << "![" << f << "](" << f << ")\n\n";
-  // A plain reading of the table: does a baseline beat latent-AM on success and feasibility together?
+     << "| stances visited in order (fraction of seeds) | " << cell(seedFlags(per_seed, "walk", "stances_in_order"), 1, "%.2f") << " |\n"
+     << "| planned distance (mm) | " << cell(walkSeries(per_seed, "walk", "distance_m"), 1e3, "%.0f") << " |\n"
+     << "| LP-stable ticks (%) | " << cell(walkSeries(per_seed, "walk", "stable_fraction_lp"), 100) << " |\n"
+     << "| max joint velocity (rad/s) | " << cell(walkSeries(per_seed, "walk", "max_joint_velocity"), 1, "%.2f") << " |\n"
+     << "| fell in Bullet (fraction of seeds) | " << cell(seedFlags(per_seed, "simulation", "fell"), 1, "%.2f") << " |\n"
+     << "| distance in Bullet (mm) | " << cell(walkSeries(per_seed, "simulation", "distance_m"), 1e3, "%.0f") << " |\n"
+     << "| slip per stance phase, median (mm) | " << cell(walkSeries(per_seed, "simulation", "slip_median_m"), 1e3) << " |\n"
+     << "| slip per stance phase, max (mm) | " << cell(walkSeries(per_seed, "simulation", "slip_max_m"), 1e3) << " |\n"
+     << "| contact breaks | " << cell(walkSeries(per_seed, "simulation", "contact_breaks"), 1, "%.0f") << " |\n"
+     << "| attitude error, max (rad) | " << cell(walkSeries(per_seed, "simulation", "attitude_error_max_rad"), 1, "%.3f") << " |\n";
+}
+
+// A plain reading of the table: does a baseline beat latent-AM on success and feasibility together?
+void readingMarkdown(std::ostream& md, const nlohmann::json& summary_json) {
   md << "## Reading\n\n";
   const double latent31 = summary_json["latent_am"]["success_by_margin"]["31"]["mean"];
   for (const auto& [method, label] : kMethods) {
@@ -308,6 +306,59 @@ void runReproduce(const ReproduceOptions& o) {
       md << line;
     }
   }
+}
+
+void runReproduce(const ReproduceOptions& o) {
+  const auto start = Clock::now();
+  LoadedRobot robot = loadRobot(o.robot);
+  ensureDirectory(o.out);
+  std::printf("Reproducing on %s: %d samples, %d seeds x (%d epochs, %d episodes, a %d-window walk of %d iterations per window in Bullet), %d threads -> %s\n",
+              robot.config.display_name.c_str(), o.samples, o.seeds, o.epochs, o.episodes, o.walk_windows, o.walk_iterations, o.threads,
+              o.out.c_str());
+  std::fflush(stdout);
+  writeReproduceDataset(o, robot);
+  const Dataset data = readDataset(o.out + "/dataset.lwds");
+
+  nlohmann::json per_seed = nlohmann::json::array();
+  std::vector<TradeoffPoint> tradeoff;
+  std::vector<std::string> figures;
+  for (int seed = 1; seed <= o.seeds; ++seed) {
+    const std::string dir = o.out + "/seed_" + std::to_string(seed);
+    ensureDirectory(dir);
+    const auto t_train = Clock::now();
+    const TrainedModel model = trainSeed(o, robot, data, seed);
+    writeModel(dir + "/model.lwmodel", model);
+    const double train_s = since(t_train);
+    const auto t_eval = Clock::now();
+    const nlohmann::json results = evaluateSeed(o, robot, data, model, seed, dir, figures, tradeoff);
+    const double eval_s = since(t_eval);
+    const auto t_walk = Clock::now();
+    const SeedWalk walked = walkSeed(o, robot, model, dir);
+    const double walk_s = since(t_walk);
+    std::printf("  seed %d: trained in %.0f s (stability AUC %.4f), evaluated in %.0f s (latent-AM %.1f / %.1f %% at margins 0 / 31), "
+                "walk %.0f mm %s, Bullet %s, slip max %.1f mm (%.0f s)\n",
+                seed, train_s, evaluateHeldOut(model, data).latent_stability_auc, eval_s, 100 * marginP(results["latent_am"], "0"),
+                100 * marginP(results["latent_am"], "31"), 1e3 * walked.walk.geometry.distance,
+                walked.walk.geometry.stances_in_order ? "stances in order" : "stances NOT in order", walked.sim.fell ? "FELL" : "stayed up",
+                1e3 * walked.sim.slip_max_m, walk_s);
+    std::fflush(stdout);
+    per_seed.push_back({{"seed", seed}, {"results", results}, {"walk", walked.walk.metrics}, {"simulation", walked.sim_json},
+                        {"seconds", {{"train", train_s}, {"evaluate", eval_s}, {"walk_and_simulate", walk_s}}}});
+  }
+
+  nlohmann::json summary_json = acrossSeeds(o, robot, per_seed);
+  std::ostringstream md;
+  md << "# LatentWalk: reproduction over " << o.seeds << " training seeds\n\n"
+     << "Robot " << robot.config.display_name << "; one dataset of " << o.samples << " samples (seed 1); models trained with seeds 1.."
+     << o.seeds << " (" << o.epochs << " epochs each); the same " << o.episodes
+     << " unstable test configurations for every model; 300 ticks at 200 Hz. Cells: mean ± standard deviation over seeds, "
+        "then the per-seed values. The paper's figures (ANYmal B) beside ours.\n\n";
+  methodTablesMarkdown(md, summary_json, per_seed);
+  walkTableMarkdown(md, o, per_seed);
+  if (!tradeoff.empty()) md << "\n## The trade-off of the stop threshold (seed 1)\n\n" << tradeoffMarkdown(tradeoff) << "\n";
+  md << "\n## Figures (seed 1)\n\n";
+  for (const std::string& f : figures) md << "![" << f << "](" << f << ")\n\n";
+  readingMarkdown(md, summary_json);
   md << "- Time: " << std::lround(since(start)) << " s on " << o.threads << " threads.\n";
   summary_json["per_seed"] = per_seed;
   summary_json["seconds"] = since(start);

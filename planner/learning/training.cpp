@@ -197,6 +197,29 @@ MatF reparameterisationNoise(std::uint64_t seed, int epoch, int batch, int laten
     for (int r = 0; r < latent; ++r) eps(r, c) = float(noise_rng.normal());
   return eps;
 }
+
+std::vector<int> trainingRows(const Dataset& data) {
+  std::vector<int> rows;
+  for (int i = 0; i < data.rows; ++i)
+    if (!data.isTest(i)) rows.push_back(i);
+  if (rows.empty()) throw DatasetError("the dataset has no training rows");
+  return rows;
+}
+
+// One Adam per network: the VAE's encoder and decoder, the two predictors, the input classifier.
+struct Optimisers {
+  nn::Adam<float> encoder, decoder, stability, stance, classifier;
+  Optimisers(const TrainedModel& m, double lr)
+      : encoder(m.latent.encoder, lr), decoder(m.latent.decoder, lr), stability(m.latent.stability, lr), stance(m.latent.stance, lr),
+        classifier(m.classifier, lr) {}
+  void step(TrainedModel& m, const LatentModelGradient<float>& g, const nn::MlpGradient<float>& g_classifier) {
+    encoder.step(m.latent.encoder, g.encoder);
+    decoder.step(m.latent.decoder, g.decoder);
+    stability.step(m.latent.stability, g.stability);
+    stance.step(m.latent.stance, g.stance);
+    classifier.step(m.classifier, g_classifier);
+  }
+};
 }  // namespace
 
 TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, const TrainOptions& o,
@@ -210,14 +233,8 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
   model.latent = makeLatentModel<float>(o.sizes, init_rng);
   model.classifier = makeInputClassifier<float>(o.sizes, init_rng);
 
-  std::vector<int> train_rows;
-  for (int i = 0; i < data.rows; ++i)
-    if (!data.isTest(i)) train_rows.push_back(i);
-  if (train_rows.empty()) throw DatasetError("the dataset has no training rows");
-
-  nn::Adam<float> adam_enc(model.latent.encoder, o.learning_rate), adam_dec(model.latent.decoder, o.learning_rate),
-      adam_stab(model.latent.stability, o.learning_rate), adam_stance(model.latent.stance, o.learning_rate),
-      adam_cls(model.classifier, o.learning_rate);
+  std::vector<int> train_rows = trainingRows(data);
+  Optimisers adam(model, o.learning_rate);
   const int max_chunks = (o.batch + kChunk - 1) / kChunk;
   std::vector<LatentModelGradient<float>> chunk_grads(max_chunks, LatentModelGradient<float>(model.latent));
   std::vector<nn::MlpGradient<float>> chunk_cls(max_chunks, nn::MlpGradient<float>(model.classifier));
@@ -263,11 +280,7 @@ TrainedModel trainModels(const Dataset& data, std::uint64_t robot_config_hash, c
         accumulateLoss(batch_loss, chunk_loss[c], 1.0);
         accumulateLoss(batch_cls, chunk_cls_loss[c], 1.0);
       }
-      adam_enc.step(model.latent.encoder, grad.encoder);
-      adam_dec.step(model.latent.decoder, grad.decoder);
-      adam_stab.step(model.latent.stability, grad.stability);
-      adam_stance.step(model.latent.stance, grad.stance);
-      adam_cls.step(model.classifier, grad_cls);
+      adam.step(model, grad, grad_cls);
       const double w = double(n) / double(train_rows.size());
       accumulateLoss(report.train, batch_loss, w);
       accumulateLoss(report.train_classifier, batch_cls, w);

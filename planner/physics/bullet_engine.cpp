@@ -88,13 +88,23 @@ class BulletEngine final : public PhysicsEngine {
     world.setGravity(btVector3(0, 0, -config.gravity));
     world.getSolverInfo().m_numIterations = kSolverIterations;
 
+    addGround(config);
+    addMultiBody(model);
+    addCollisionShapes(model);
+    setState(JointVector::Zero(), Eigen::Isometry3d::Identity());
+  }
+
+  void addGround(const RobotConfig& config) {
     btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
     ground = std::make_unique<btRigidBody>(ground_info);
     ground->setFriction(config.friction_coefficient);
     ground->setRestitution(0);
     world.addRigidBody(ground.get(), int(btBroadphaseProxy::StaticFilter),
                        int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter));
+  }
 
+  // The base and the 12 revolute links, Bullet's frames at each body's CoM on its principal axes.
+  void addMultiBody(const RobotModel& model) {
     for (int b = 0; b < kBodies; ++b) frames[b] = principalFrame(model, b);
     body = std::make_unique<btMultiBody>(kJoints, model.body_mass[0], toBullet(frames[0].inertia_diagonal), false, false);
     for (int j = 0; j < kJoints; ++j) {
@@ -120,7 +130,11 @@ class BulletEngine final : public PhysicsEngine {
     body->setHasSelfCollision(false);
     body->setCanSleep(false);
     world.addMultiBody(body.get());
+  }
 
+  // Each body's collision primitives in one compound (the feet: the config's sphere), one
+  // collider a body, colliding with the ground only.
+  void addCollisionShapes(const RobotModel& model) {
     for (int b = 0; b < kBodies; ++b) compounds[b] = std::make_unique<btCompoundShape>();
     auto addShape = [&](int b, const Eigen::Isometry3d& body_to_shape, std::unique_ptr<btCollisionShape> shape) {
       const int index = compounds[b]->getNumChildShapes();
@@ -165,7 +179,6 @@ class BulletEngine final : public PhysicsEngine {
         body->getLink(b - 1).m_collider = collider.get();
       colliders[b] = std::move(collider);
     }
-    setState(JointVector::Zero(), Eigen::Isometry3d::Identity());
   }
 
   ~BulletEngine() override {

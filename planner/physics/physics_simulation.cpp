@@ -78,6 +78,49 @@ void summarise(SimulationResult& r, const Trajectory& trajectory) {
   r.slip_max_m = slips.empty() ? 0 : *std::max_element(slips.begin(), slips.end());
 }
 
+void checkSimulationInput(const Trajectory& trajectory, const SimulationOptions& options) {
+  const auto& ticks = trajectory.ticks;
+  if (ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
+  for (std::size_t k = 1; k < ticks.size(); ++k)
+    if (!(ticks[k].time > ticks[k - 1].time))
+      throw std::invalid_argument("trajectory times must increase (tick " + std::to_string(ticks[k].tick) + ")");
+  if (!(options.settle_seconds >= 0)) throw std::invalid_argument("settle time must not be negative");
+  if (!(options.contact_on_n > options.contact_off_n) || options.contact_off_n < 0)
+    throw std::invalid_argument("the contact hysteresis needs on > off >= 0 N");
+  if (!(options.latency_s >= 0) || options.latency_s > 1) throw std::invalid_argument("the latency must be in [0, 1] s");
+}
+
+// The base's lowest height and largest roll and pitch so far; a fall below the height or beyond the angle.
+void watchBase(SimulationResult& result, const MeasuredState& m, const SimulationOptions& options) {
+  double roll = 0, pitch = 0, yaw = 0;
+  rollPitchYaw(m.base_in_world.linear(), roll, pitch, yaw);
+  const double height = m.base_in_world.translation().z();
+  result.min_base_height_m = std::min(result.min_base_height_m, height);
+  result.max_roll_rad = std::max(result.max_roll_rad, std::abs(roll));
+  result.max_pitch_rad = std::max(result.max_pitch_rad, std::abs(pitch));
+  if (height < options.fall_height_m || std::abs(roll) > options.fall_angle_rad || std::abs(pitch) > options.fall_angle_rad)
+    result.fell = true;
+}
+
+// One tick of sim.csv: the plan, the measured state, the tick's mean foot forces, the contacts.
+SimulationRow simulationRow(const TrajectoryTick& tick, int k, const MeasuredState& m, const Eigen::Vector4d& normal,
+                            const FootPositions& force, const ContactTracker& contacts, const TrackingController& controller) {
+  SimulationRow row;
+  row.tick = tick.tick;
+  row.time_s = tick.time;
+  row.q_planned = tick.state.q;
+  row.measured = m;
+  row.mean_foot_normal_force_n = normal;
+  row.mean_foot_force_in_world = force;
+  row.contact = contacts.contact();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    row.slip_m[leg] = row.contact[std::size_t(leg)] ? contacts.slip()[leg] : 0.0;
+    row.plan_standing[std::size_t(leg)] = controller.planStanding(k, leg);
+  }
+  row.plan_base_in_world = controller.planBase(k);
+  return row;
+}
+
 }  // namespace
 
 double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius) {
@@ -122,16 +165,8 @@ SimulationOptions simulationOptionsFor(const RobotConfig& config) {
 SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& config, const Trajectory& trajectory,
                                     const SimulationOptions& options) {
   const auto& ticks = trajectory.ticks;
-  if (ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
-  for (std::size_t k = 1; k < ticks.size(); ++k)
-    if (!(ticks[k].time > ticks[k - 1].time))
-      throw std::invalid_argument("trajectory times must increase (tick " + std::to_string(ticks[k].tick) + ")");
-  if (!(options.settle_seconds >= 0)) throw std::invalid_argument("settle time must not be negative");
-  if (!(options.contact_on_n > options.contact_off_n) || options.contact_off_n < 0)
-    throw std::invalid_argument("the contact hysteresis needs on > off >= 0 N");
-
+  checkSimulationInput(trajectory, options);
   const auto wall_start = std::chrono::steady_clock::now();
-  if (!(options.latency_s >= 0) || options.latency_s > 1) throw std::invalid_argument("the latency must be in [0, 1] s");
   const std::unique_ptr<PhysicsEngine> engine = options.mismatch
                                                     ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s)
                                                     : makePhysicsEngine(options.engine, model, config, options.dt_s);
@@ -139,16 +174,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   SimulationResult result;
   result.engine = engineName(options.engine);
   result.min_base_height_m = 1e300;
-  auto watch = [&](const MeasuredState& m) {
-    double roll = 0, pitch = 0, yaw = 0;
-    rollPitchYaw(m.base_in_world.linear(), roll, pitch, yaw);
-    const double height = m.base_in_world.translation().z();
-    result.min_base_height_m = std::min(result.min_base_height_m, height);
-    result.max_roll_rad = std::max(result.max_roll_rad, std::abs(roll));
-    result.max_pitch_rad = std::max(result.max_pitch_rad, std::abs(pitch));
-    if (height < options.fall_height_m || std::abs(roll) > options.fall_angle_rad || std::abs(pitch) > options.fall_angle_rad)
-      result.fell = true;
-  };
+  auto watch = [&](const MeasuredState& state) { watchBase(result, state, options); };
 
   const Snapshot& first = ticks.front().state;
   engine->setState(first.q, baseOnGround(model, first));
@@ -182,20 +208,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
     result.stance_phases.push_back({leg, phase_first[std::size_t(leg)], last_tick, slip});
   };
   auto record = [&](std::size_t k, const Eigen::Vector4d& normal, const FootPositions& force) {
-    SimulationRow row;
-    row.tick = ticks[k].tick;
-    row.time_s = ticks[k].time;
-    row.q_planned = ticks[k].state.q;
-    row.measured = m;
-    row.mean_foot_normal_force_n = normal;
-    row.mean_foot_force_in_world = force;
-    row.contact = contacts.contact();
-    for (int leg = 0; leg < kLegs; ++leg) {
-      row.slip_m[leg] = row.contact[std::size_t(leg)] ? contacts.slip()[leg] : 0.0;
-      row.plan_standing[std::size_t(leg)] = controller.planStanding(int(k), leg);
-    }
-    row.plan_base_in_world = controller.planBase(int(k));
-    result.rows.push_back(row);
+    result.rows.push_back(simulationRow(ticks[k], int(k), m, normal, force, contacts, controller));
   };
   record(0, m.foot_normal_force_n, m.foot_force_in_world);
 

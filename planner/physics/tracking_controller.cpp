@@ -16,13 +16,6 @@
 
 namespace lw {
 namespace {
-Eigen::Isometry3d planBaseRaw(const Snapshot& s) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
-  t.translation() = s.base_position_in_world;
-  return t;
-}
-
 // The least horizontal shift d that puts com + d at least `margin` inside every half-plane
 // (inward normal n, a point a on its edge): cyclic projections, which settle in a few passes for
 // the one or two triangles of a walk's transition (and stop where they cannot all hold).
@@ -100,110 +93,12 @@ TrackingController::TrackingController(const RobotModel& model, const RobotConfi
                                        const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward)
     : model_(model), config_(config), plan_(plan), mode_(mode), gains_(gains), joint_pd_(joint_pd), gravity_feedforward_(gravity_feedforward) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
-  if (gains.base_smoothing_ticks < 0 || gains.attitude_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0 ||
-      gains.support_shift_ticks < 0)
-    throw std::invalid_argument("stance tracking: smoothing, lift search and support shift must be >= 0 ticks, the load ramp >= 1");
-  if (!(gains.support_margin_m >= 0)) throw std::invalid_argument("stance tracking: the support margin must be >= 0 m");
-  if (!(gains.min_normal_load >= 0)) throw std::invalid_argument("stance tracking: the least normal load must be >= 0");
-  if (!(gains.foot_placement_gain >= 0 && gains.foot_placement_gain <= 1))
-    throw std::invalid_argument("stance tracking: the foot placement gain must be in [0, 1]");
-  if (!(gains.touchdown_speed_mps >= 0)) throw std::invalid_argument("stance tracking: the touch-down speed must be >= 0 m/s");
-  // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
-  // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
-  const int n = int(plan.ticks.size());
-  standing_.resize(std::size_t(n));
-  std::vector<std::array<double, kLegs>>& height = plan_height_;
-  height.assign(std::size_t(n), {});
+  checkStanceTrackingGains(gains);
+  schedule_ = trackingSchedule(model, plan, gains);
   if (gravity_feedforward)
     for (const TrajectoryTick& tick : plan.ticks)
       gravity_feedforward_per_tick_.push_back(
           gravityFeedforwardTorques(model, config, tick.state.q, tick.state.base_orientation_in_world, tick.state.contact));
-  plan_feet_.resize(std::size_t(n));
-  for (int k = 0; k < n; ++k) {
-    const Snapshot& s = plan.ticks[std::size_t(k)].state;
-    FootPositions& feet = plan_feet_[std::size_t(k)];
-    forwardKinematics(model, s.q, feet);
-    const Eigen::Vector3d gravity = s.gravity_force_in_base.squaredNorm() > 0 ? s.gravity_force_in_base : Eigen::Vector3d(0, 0, -1);
-    height[std::size_t(k)] = footHeightsAboveGround(feet, gravity);
-    for (int leg = 0; leg < kLegs; ++leg) standing_[std::size_t(k)][std::size_t(leg)] = s.contact[std::size_t(leg)];
-  }
-  for (int leg = 0; leg < kLegs; ++leg)
-    for (int lift = 1; lift < n; ++lift) {
-      if (!(standing_[std::size_t(lift - 1)][std::size_t(leg)] && !standing_[std::size_t(lift)][std::size_t(leg)])) continue;
-      for (int t = lift - 1; t >= 0 && lift - t <= gains.lift_search_ticks; --t) {
-        const double h = height[std::size_t(t)][std::size_t(leg)], above = height[std::size_t(t + 1)][std::size_t(leg)];
-        if (!(h > gains.standing_height_m && h < above)) break;
-        standing_[std::size_t(t)][std::size_t(leg)] = false;
-      }
-    }
-  load_share_.assign(std::size_t(n), {});
-  for (int leg = 0; leg < kLegs; ++leg) {
-    const double ramp = std::max(1, gains.load_ramp_ticks);
-    int since = 1000000;  // standing since (ticks); the walk's first stance counts as long
-    for (int k = 0; k < n; ++k) {
-      since = standing_[std::size_t(k)][std::size_t(leg)] ? (k > 0 && !standing_[std::size_t(k - 1)][std::size_t(leg)] ? 0 : since + 1) : 0;
-      load_share_[std::size_t(k)][std::size_t(leg)] = standing_[std::size_t(k)][std::size_t(leg)] ? std::min(1.0, (since + 1) / ramp) : 0.0;
-    }
-    int until = 1000000;  // ticks to the next lift
-    for (int k = n - 1; k >= 0; --k) {
-      until = standing_[std::size_t(k)][std::size_t(leg)] ? (k + 1 < n && !standing_[std::size_t(k + 1)][std::size_t(leg)] ? 0 : until + 1) : 0;
-      double& share = load_share_[std::size_t(k)][std::size_t(leg)];
-      share = std::min(share, std::min(1.0, (until + 1) / ramp));
-    }
-  }
-  swing_progress_.assign(std::size_t(n), {});
-  for (int leg = 0; leg < kLegs; ++leg)
-    for (int k = 0; k < n;) {
-      if (standing_[std::size_t(k)][std::size_t(leg)]) { ++k; continue; }
-      int end = k;
-      while (end < n && !standing_[std::size_t(end)][std::size_t(leg)]) ++end;
-      for (int t = k; t < end; ++t) swing_progress_[std::size_t(t)][std::size_t(leg)] = double(t - k + 1) / double(end - k + 1);
-      k = end;
-    }
-  // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
-  // its own world, the engine's ground stays at z = 0, so the reference height is the plan's
-  // height above its own ground.
-  std::vector<double> ground(static_cast<std::size_t>(n), 0.0);
-  for (int k = 0; k < n; ++k) {
-    const FootPositions& feet = plan_feet_[std::size_t(k)];
-    const Eigen::Isometry3d base = planBaseRaw(plan.ticks[std::size_t(k)].state);
-    double sum = 0;
-    int count = 0;
-    for (int leg = 0; leg < kLegs; ++leg)
-      if (standing_[std::size_t(k)][std::size_t(leg)]) sum += (base * Eigen::Vector3d(feet.col(leg))).z(), ++count;
-    ground[std::size_t(k)] = count > 0 ? sum / count - model.foot_radius : (k > 0 ? ground[std::size_t(k - 1)] : 0.0);
-  }
-  // Centred averages over tick windows that hold the first and last poses beyond the ends.
-  // (Windows narrowing to the ends, which kept the first and last poses the plan's, had the last
-  // ticks follow the raw plan's surges: the 10-window walk's largest slide, 18.5 mm, came in its
-  // last 25 ticks.)
-  const auto centredMean = [n](int k, int half, auto&& value) {
-    decltype(value(std::size_t(0))) sum = value(std::size_t(std::clamp(k - half, 0, n - 1)));
-    for (int t = k - half + 1; t <= k + half; ++t) sum += value(std::size_t(std::clamp(t, 0, n - 1)));
-    return sum;
-  };
-  {
-    const std::vector<double> raw = ground;
-    for (int k = 0; k < n; ++k)
-      ground[std::size_t(k)] = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) { return raw[t]; }) /
-                               (2 * gains.base_smoothing_ticks + 1);
-  }
-  smoothed_base_.resize(std::size_t(n));
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
-    const Eigen::Vector3d position = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) {
-      return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]));
-    });
-    const Eigen::Vector4d orientation = centredMean(k, gains.attitude_smoothing_ticks, [&](std::size_t t) {
-      Eigen::Quaterniond q = plan.ticks[t].state.base_orientation_in_world.normalized();
-      if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
-      return Eigen::Vector4d(q.coeffs());
-    });
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.translation() = position / (2 * gains.base_smoothing_ticks + 1);
-    pose.linear() = Eigen::Quaterniond(orientation / (2 * gains.attitude_smoothing_ticks + 1)).normalized().toRotationMatrix();
-    smoothed_base_[std::size_t(k)] = pose;
-  }
   computeSupportShift();
 }
 
@@ -217,15 +112,15 @@ void TrackingController::computeSupportShift() {
   std::vector<Eigen::Vector2d> asked(std::size_t(n), Eigen::Vector2d::Zero());
   for (int k = 0; k < n; ++k) {
     const Snapshot& s = plan_.ticks[std::size_t(k)].state;
-    const Eigen::Vector2d com = (smoothed_base_[std::size_t(k)] * centerOfMass(model_, s.q)).head<2>();
+    const Eigen::Vector2d com = (schedule_.smoothed_base[std::size_t(k)] * centerOfMass(model_, s.q)).head<2>();
     const Eigen::Isometry3d base = planBaseRaw(s);
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> half_planes;
     for (int unloaded = 0; unloaded < kLegs; ++unloaded) {
-      if (load_share_[std::size_t(k)][std::size_t(unloaded)] >= 1.0) continue;
+      if (schedule_.load_share[std::size_t(k)][std::size_t(unloaded)] >= 1.0) continue;
       Polygon2d corners;
       for (int leg = 0; leg < kLegs; ++leg)
-        if (leg != unloaded && standing_[std::size_t(k)][std::size_t(leg)])
-          corners.push_back((base * Eigen::Vector3d(plan_feet_[std::size_t(k)].col(leg))).head<2>());
+        if (leg != unloaded && schedule_.standing[std::size_t(k)][std::size_t(leg)])
+          corners.push_back((base * Eigen::Vector3d(schedule_.plan_feet[std::size_t(k)].col(leg))).head<2>());
       if (corners.size() != 3) continue;
       const Polygon2d triangle = convexHull(corners);  // counter-clockwise: the inside is left of each edge
       if (triangle.size() != 3) continue;
@@ -258,7 +153,7 @@ Eigen::Isometry3d TrackingController::planBase(int k) const {
 
 void TrackingController::start(const MeasuredState& m) {
   base_offset_ = m.base_in_world.translation() - plan_.ticks.front().state.base_position_in_world;
-  reference_offset_ = m.base_in_world.translation() - smoothed_base_.front().translation();
+  reference_offset_ = m.base_in_world.translation() - schedule_.smoothed_base.front().translation();
   for (int leg = 0; leg < kLegs; ++leg)
     anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = false;
   last_measured_ = &m;
@@ -272,7 +167,7 @@ JointVector TrackingController::referenceAt(int k) {
   const Snapshot& s = plan_.ticks[std::size_t(k)].state;
   JointVector q = s.q;
   const Eigen::Isometry3d plan_base = planBaseRaw(s);
-  const FootPositions& plan_feet = plan_feet_[std::size_t(k)];
+  const FootPositions& plan_feet = schedule_.plan_feet[std::size_t(k)];
   std::array<Eigen::Vector3d, kLegs> target{};
   std::array<bool, kLegs> has_target{};
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -306,14 +201,14 @@ JointVector TrackingController::referenceAt(int k) {
       target[std::size_t(leg)] = lift_anchor_.col(leg) + (plan_foot_world - plan_lift_foot_.col(leg));
       if (gains_.foot_placement_gain > 0) {
         // Blended in over the swing (smoothstep): the lift-off's error, horizontal only.
-        const double p = swing_progress_[std::size_t(k)][std::size_t(leg)], blend = p * p * (3 - 2 * p);
+        const double p = schedule_.swing_progress[std::size_t(k)][std::size_t(leg)], blend = p * p * (3 - 2 * p);
         // The plan's raw base and feet map to the engine's world by base_offset_ (the base
         // reference, a smoothed base, by reference_offset_: the two differ by the smoothing at the
         // first tick, about 5 mm along the walk for the default one).
         const Eigen::Vector3d error = plan_lift_foot_.col(leg) + base_offset_ - lift_anchor_.col(leg);
         target[std::size_t(leg)].head<2>() += gains_.foot_placement_gain * blend * error.head<2>();
       }
-      target[std::size_t(leg)].z() = model_.foot_radius + std::max(0.0, plan_height_[std::size_t(k)][std::size_t(leg)]);
+      target[std::size_t(leg)].z() = model_.foot_radius + std::max(0.0, schedule_.plan_height[std::size_t(k)][std::size_t(leg)]);
       has_target[std::size_t(leg)] = true;
     }
   }
@@ -335,12 +230,12 @@ Eigen::Isometry3d TrackingController::baseReference(int k) const {
   const Eigen::Vector3d up_in_base =
       s.gravity_force_in_base.squaredNorm() > 0 ? Eigen::Vector3d(-s.gravity_force_in_base.normalized()) : Eigen::Vector3d::UnitZ();
   const Eigen::Matrix3d tilt = Eigen::Quaterniond::FromTwoVectors(up_in_base, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d& heading_source = smoothed_base_[std::size_t(k)].linear();
+  const Eigen::Matrix3d& heading_source = schedule_.smoothed_base[std::size_t(k)].linear();
   const double yaw = std::atan2(heading_source(1, 0), heading_source(0, 0)) - std::atan2(tilt(1, 0), tilt(0, 0));
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
-  base.translation() = smoothed_base_[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_;
-  if (!gains_.attitude_from_gravity) base.linear() = smoothed_base_[std::size_t(k)].linear();
+  base.translation() = schedule_.smoothed_base[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_;
+  if (!gains_.attitude_from_gravity) base.linear() = schedule_.smoothed_base[std::size_t(k)].linear();
   return base;
 }
 
@@ -372,11 +267,11 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   for (const int leg : standing) {
     WrenchFoot foot;
     foot.lever_m = m.base_in_world * Eigen::Vector3d(feet.col(leg)) - com;
-    foot.weight = std::max(1e-3, load_share_[std::size_t(k)][std::size_t(leg)]);
+    foot.weight = std::max(1e-3, schedule_.load_share[std::size_t(k)][std::size_t(leg)]);
     foot.nominal_n = foot.weight * (plan_rotation * s.lambda_in_base.col(leg));
     double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
     if (gains_.least_load_counts_pd) pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, pd.segment<3>(kJointsPerLeg * leg));
-    foot.least_normal_n = (min_normal_n + pd_pull) * load_share_[std::size_t(k)][std::size_t(leg)];
+    foot.least_normal_n = (min_normal_n + pd_pull) * schedule_.load_share[std::size_t(k)][std::size_t(leg)];
     wrench_feet.push_back(foot);
   }
   const std::vector<Eigen::Vector3d> forces =

@@ -84,6 +84,58 @@ std::array<double, 2> range(const json& v, const std::string& key, const std::st
   if (!(r[0] < r[1])) throw RobotConfigError(origin + ": '" + key + "' has low >= high");
   return r;
 }
+
+// The physics tracker's gains and thresholds (`tracking`).
+TrackingConfig parseTracking(const json& root, const std::string& origin) {
+  TrackingConfig t;
+  const json& tracking = entry(root, "tracking", origin);
+  if (!tracking.is_object()) throw RobotConfigError(origin + ": 'tracking' must be an object");
+  const std::string where = origin + " tracking";
+  t.swing_kp = number(tracking, "swing_kp", where, 0.0, 1e6);
+  t.swing_kd = number(tracking, "swing_kd", where, 0.0, 1e4);
+  t.standing_kp = number(tracking, "standing_kp", where, 0.0, 1e6);
+  t.standing_kd = number(tracking, "standing_kd", where, 0.0, 1e4);
+  t.contact_on_n = number(tracking, "contact_on_n", where, 0.0, 1e5);
+  t.contact_off_n = number(tracking, "contact_off_n", where, 0.0, t.contact_on_n);
+  if (!(t.contact_off_n < t.contact_on_n))
+    throw RobotConfigError(where + ": 'contact_off_n' must be below 'contact_on_n' (the contact hysteresis)");
+  t.fall_height_m = number(tracking, "fall_height_m", where, 0.0, 5.0);
+  return t;
+}
+
+std::vector<std::pair<std::string, std::string>> parseExcludedPairs(const json& root, const std::string& origin) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const json& pairs = entry(root, "self_collision_excluded_pairs", origin);
+  if (!pairs.is_array()) throw RobotConfigError(origin + ": 'self_collision_excluded_pairs' must be an array");
+  for (const json& p : pairs) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string())
+      throw RobotConfigError(origin + ": each excluded pair must be two body names");
+    out.emplace_back(p[0].get<std::string>(), p[1].get<std::string>());
+  }
+  return out;
+}
+
+// Hashes the values only (comments and sources may change without changing the robot).
+std::uint64_t configHash(const RobotConfig& c) {
+  std::ostringstream canon;
+  canon.precision(17);
+  canon << c.name << '|' << c.description_package << '|' << c.urdf_relative_path << '|' << c.naming.root_link << '|'
+        << c.naming.joint_pattern << '|' << c.naming.foot_pattern;
+  for (const auto& leg : c.naming.legs) canon << '|' << leg;
+  for (const auto& joint : c.naming.joints) canon << '|' << joint;
+  canon << '|' << c.friction_coefficient;
+  for (double t : c.torque_limits_nm) canon << '|' << t;
+  canon << '|' << c.kfe_sign[0] << ',' << c.kfe_sign[1] << '|' << c.velocity_limit_paper << '|' << c.velocity_limit_urdf << '|' << c.gravity << '|' << c.foot_radius;
+  for (auto r : {c.haa_limits, c.hfe_limits, c.kfe_magnitude_limits, c.body_height_range}) canon << '|' << r[0] << ',' << r[1];
+  canon << '|' << c.min_knee_height << '|' << c.nominal_foot_x << '|' << c.nominal_foot_y << '|' << c.step_length << '|'
+        << c.foot_noise << '|' << c.com_range_x << '|' << c.com_range_y << '|' << c.body_attitude_range;
+  for (double h : c.swing_heights) canon << '|' << h;
+  for (auto& p : c.self_collision_excluded_pairs) canon << '|' << p.first << '-' << p.second;
+  const TrackingConfig& t = c.tracking;
+  canon << '|' << t.swing_kp << ',' << t.swing_kd << ',' << t.standing_kp << ',' << t.standing_kd << ',' << t.contact_on_n << ','
+        << t.contact_off_n << ',' << t.fall_height_m;
+  return fnv1a64(canon.str());
+}
 }  // namespace
 
 std::string RobotNaming::jointName(int leg, int joint_type) const {
@@ -148,47 +200,12 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
       c.swing_heights.push_back(h.get<double>());
     }
     if (root.contains("walk_support_weight")) c.walk_support_weight = number(root, "walk_support_weight", origin, 0.0, 1e9);
-    const json& tracking = entry(root, "tracking", origin);
-    if (!tracking.is_object()) throw RobotConfigError(origin + ": 'tracking' must be an object");
-    const std::string where = origin + " tracking";
-    c.tracking.swing_kp = number(tracking, "swing_kp", where, 0.0, 1e6);
-    c.tracking.swing_kd = number(tracking, "swing_kd", where, 0.0, 1e4);
-    c.tracking.standing_kp = number(tracking, "standing_kp", where, 0.0, 1e6);
-    c.tracking.standing_kd = number(tracking, "standing_kd", where, 0.0, 1e4);
-    c.tracking.contact_on_n = number(tracking, "contact_on_n", where, 0.0, 1e5);
-    c.tracking.contact_off_n = number(tracking, "contact_off_n", where, 0.0, c.tracking.contact_on_n);
-    if (!(c.tracking.contact_off_n < c.tracking.contact_on_n))
-      throw RobotConfigError(where + ": 'contact_off_n' must be below 'contact_on_n' (the contact hysteresis)");
-    c.tracking.fall_height_m = number(tracking, "fall_height_m", where, 0.0, 5.0);
-    const json& pairs = entry(root, "self_collision_excluded_pairs", origin);
-    if (!pairs.is_array()) throw RobotConfigError(origin + ": 'self_collision_excluded_pairs' must be an array");
-    for (const json& p : pairs) {
-      if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string())
-        throw RobotConfigError(origin + ": each excluded pair must be two body names");
-      c.self_collision_excluded_pairs.emplace_back(p[0].get<std::string>(), p[1].get<std::string>());
-    }
+    c.tracking = parseTracking(root, origin);
+    c.self_collision_excluded_pairs = parseExcludedPairs(root, origin);
   } catch (const json::exception& e) {
     throw RobotConfigError(origin + ": " + e.what());
   }
-  // Hash the values only (comments and sources may change without changing the robot).
-  std::ostringstream canon;
-  canon.precision(17);
-  canon << c.name << '|' << c.description_package << '|' << c.urdf_relative_path << '|' << c.naming.root_link << '|'
-        << c.naming.joint_pattern << '|' << c.naming.foot_pattern;
-  for (const auto& leg : c.naming.legs) canon << '|' << leg;
-  for (const auto& joint : c.naming.joints) canon << '|' << joint;
-  canon << '|' << c.friction_coefficient;
-  for (double t : c.torque_limits_nm) canon << '|' << t;
-  canon << '|' << c.kfe_sign[0] << ',' << c.kfe_sign[1] << '|' << c.velocity_limit_paper << '|' << c.velocity_limit_urdf << '|' << c.gravity << '|' << c.foot_radius;
-  for (auto r : {c.haa_limits, c.hfe_limits, c.kfe_magnitude_limits, c.body_height_range}) canon << '|' << r[0] << ',' << r[1];
-  canon << '|' << c.min_knee_height << '|' << c.nominal_foot_x << '|' << c.nominal_foot_y << '|' << c.step_length << '|'
-        << c.foot_noise << '|' << c.com_range_x << '|' << c.com_range_y << '|' << c.body_attitude_range;
-  for (double h : c.swing_heights) canon << '|' << h;
-  for (auto& p : c.self_collision_excluded_pairs) canon << '|' << p.first << '-' << p.second;
-  const TrackingConfig& t = c.tracking;
-  canon << '|' << t.swing_kp << ',' << t.swing_kd << ',' << t.standing_kp << ',' << t.standing_kd << ',' << t.contact_on_n << ','
-        << t.contact_off_n << ',' << t.fall_height_m;
-  c.hash = fnv1a64(canon.str());
+  c.hash = configHash(c);
   return c;
 }
 

@@ -10,17 +10,17 @@
 
 namespace lw {
 
-WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
-                       double tick_hz, const ContactHysteresis& hyst) {
-  WalkGeometry g;
+namespace {
+// The judge's contacts (hysteresis on each foot's height over the ground of the others), the
+// stances visited, swing clearances and each tick's contact spread; each tick's feet and heights.
+void judgeContacts(const RobotModel& model, const std::vector<FeatureVector>& states, const ContactHysteresis& hyst, WalkGeometry& g,
+                   std::vector<FootPositions>& feet, std::vector<std::array<double, kLegs>>& heights) {
   const int n = int(states.size());
-  if (n == 0) return g;
-  const double dt = 1.0 / tick_hz;
+  feet.assign(std::size_t(n), FootPositions::Zero());
+  heights.assign(std::size_t(n), {});
   ContactSet contact{true, true, true, true};
   int stance = 0;
   g.stances_visited.push_back(0);
-  std::vector<FootPositions> feet(static_cast<std::size_t>(n));
-  std::vector<std::array<double, kLegs>> heights(static_cast<std::size_t>(n));
   for (int t = 0; t < n; ++t) {
     forwardKinematics(model, states[std::size_t(t)].head<kJoints>(), feet[std::size_t(t)]);
     const Eigen::Vector3d gravity = states[std::size_t(t)].segment<3>(kGroupGravity);
@@ -52,28 +52,41 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
   for (std::size_t i = 0; i < g.stances_visited.size(); ++i)
     if (g.stances_visited[i] != int(i % kStances)) g.stances_in_order = false;
 
+}
+
+std::vector<Eigen::Vector4d> baseFitWeights(const std::vector<ContactSet>& contact, const std::vector<std::array<double, kLegs>>& heights,
+                                            const ContactHysteresis& hyst) {
   // Each foot's weight in the base fit: ramps after touch-down and before lift-off (the walk's
   // first and last contact phases count as long), times how far it is from rising to its lift.
+  const int n = int(contact.size());
   std::vector<Eigen::Vector4d> fit_weight(static_cast<std::size_t>(n), Eigen::Vector4d::Ones());
   if (hyst.fit_ramp_ticks > 0) {
     const double ramp = hyst.fit_ramp_ticks;
     for (int leg = 0; leg < kLegs; ++leg) {
       int since = 1000000;
       for (int t = 0; t < n; ++t) {
-        const bool c = g.contact[std::size_t(t)][leg];
-        since = c ? (t > 0 && !g.contact[std::size_t(t - 1)][leg] ? 0 : since + 1) : 0;
+        const bool c = contact[std::size_t(t)][leg];
+        since = c ? (t > 0 && !contact[std::size_t(t - 1)][leg] ? 0 : since + 1) : 0;
         const double rise = std::clamp(1.0 - heights[std::size_t(t)][std::size_t(leg)] / hyst.lift_height, 0.0, 1.0);
         fit_weight[std::size_t(t)][leg] = c ? std::min(1.0, (since + 1) / ramp) * rise : 0.0;
       }
       int until = 1000000;
       for (int t = n - 1; t >= 0; --t) {
-        const bool c = g.contact[std::size_t(t)][leg];
-        until = c ? (t + 1 < n && !g.contact[std::size_t(t + 1)][leg] ? 0 : until + 1) : 0;
+        const bool c = contact[std::size_t(t)][leg];
+        until = c ? (t + 1 < n && !contact[std::size_t(t + 1)][leg] ? 0 : until + 1) : 0;
         fit_weight[std::size_t(t)][leg] *= std::min(1.0, (until + 1) / ramp);
       }
     }
   }
 
+  return fit_weight;
+}
+
+// The base in the world, fitted to the anchored standing feet tick by tick; step lengths, the
+// standing feet's slips, the LP verdict of each tick and the distance walked.
+void judgeWorldMotion(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
+                      const std::vector<FootPositions>& feet, const std::vector<Eigen::Vector4d>& fit_weight, WalkGeometry& g) {
+  const int n = int(states.size());
   // World motion: level the first pose on the ground, then fit the base to anchored feet.
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   {
@@ -128,6 +141,10 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
     g.slip_p95 = slips[(slips.size() * 95 + 99) / 100 - 1];  // nearest rank: ceil(0.95 n) - 1
     g.slip_max = slips.back();
   }
+}
+
+void judgeJointRates(const std::vector<FeatureVector>& states, double dt, WalkGeometry& g) {
+  const int n = int(states.size());
   JointVector previous_velocity = JointVector::Zero();
   for (int t = 1; t < n; ++t) {
     const JointVector v = (states[std::size_t(t)].head<kJoints>() - states[std::size_t(t - 1)].head<kJoints>()) / dt;
@@ -135,6 +152,21 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
     if (t > 1) g.max_joint_acceleration = std::max(g.max_joint_acceleration, ((v - previous_velocity) / dt).cwiseAbs().maxCoeff());
     previous_velocity = v;
   }
+}
+
+}  // namespace
+
+WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
+                       double tick_hz, const ContactHysteresis& hyst) {
+  WalkGeometry g;
+  const int n = int(states.size());
+  if (n == 0) return g;
+  const double dt = 1.0 / tick_hz;
+  std::vector<FootPositions> feet;
+  std::vector<std::array<double, kLegs>> heights;
+  judgeContacts(model, states, hyst, g, feet, heights);
+  judgeWorldMotion(model, config, states, feet, baseFitWeights(g.contact, heights, hyst), g);
+  judgeJointRates(states, dt, g);
   return g;
 }
 

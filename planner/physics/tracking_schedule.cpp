@@ -1,0 +1,152 @@
+#include "tracking_schedule.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "kinematics.h"
+#include "stance.h"
+
+namespace lw {
+Eigen::Isometry3d planBaseRaw(const Snapshot& s) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  t.translation() = s.base_position_in_world;
+  return t;
+}
+
+namespace {
+
+// A standing foot's share of the load: up from touch-down, down to lift-off, over `ramp_ticks`.
+std::vector<std::array<double, kLegs>> loadShares(const std::vector<std::array<bool, kLegs>>& standing, int ramp_ticks) {
+  const int n = int(standing.size());
+  std::vector<std::array<double, kLegs>> load_share;
+  load_share.assign(std::size_t(n), {});
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double ramp = std::max(1, ramp_ticks);
+    int since = 1000000;  // standing since (ticks); the walk's first stance counts as long
+    for (int k = 0; k < n; ++k) {
+      since = standing[std::size_t(k)][std::size_t(leg)] ? (k > 0 && !standing[std::size_t(k - 1)][std::size_t(leg)] ? 0 : since + 1) : 0;
+      load_share[std::size_t(k)][std::size_t(leg)] = standing[std::size_t(k)][std::size_t(leg)] ? std::min(1.0, (since + 1) / ramp) : 0.0;
+    }
+    int until = 1000000;  // ticks to the next lift
+    for (int k = n - 1; k >= 0; --k) {
+      until = standing[std::size_t(k)][std::size_t(leg)] ? (k + 1 < n && !standing[std::size_t(k + 1)][std::size_t(leg)] ? 0 : until + 1) : 0;
+      double& share = load_share[std::size_t(k)][std::size_t(leg)];
+      share = std::min(share, std::min(1.0, (until + 1) / ramp));
+    }
+  }
+  return load_share;
+}
+
+std::vector<std::array<double, kLegs>> swingProgress(const std::vector<std::array<bool, kLegs>>& standing) {
+  const int n = int(standing.size());
+  std::vector<std::array<double, kLegs>> swing_progress;
+  swing_progress.assign(std::size_t(n), {});
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int k = 0; k < n;) {
+      if (standing[std::size_t(k)][std::size_t(leg)]) { ++k; continue; }
+      int end = k;
+      while (end < n && !standing[std::size_t(end)][std::size_t(leg)]) ++end;
+      for (int t = k; t < end; ++t) swing_progress[std::size_t(t)][std::size_t(leg)] = double(t - k + 1) / double(end - k + 1);
+      k = end;
+    }
+  return swing_progress;
+}
+
+std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Trajectory& plan, const TrackingSchedule& schedule,
+                                             const StanceTrackingGains& gains) {
+  const int n = int(plan.ticks.size());
+  std::vector<Eigen::Isometry3d> smoothed_base;
+  // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
+  // its own world, the engine's ground stays at z = 0, so the reference height is the plan's
+  // height above its own ground.
+  std::vector<double> ground(static_cast<std::size_t>(n), 0.0);
+  for (int k = 0; k < n; ++k) {
+    const FootPositions& feet = schedule.plan_feet[std::size_t(k)];
+    const Eigen::Isometry3d base = planBaseRaw(plan.ticks[std::size_t(k)].state);
+    double sum = 0;
+    int count = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (schedule.standing[std::size_t(k)][std::size_t(leg)]) sum += (base * Eigen::Vector3d(feet.col(leg))).z(), ++count;
+    ground[std::size_t(k)] = count > 0 ? sum / count - model.foot_radius : (k > 0 ? ground[std::size_t(k - 1)] : 0.0);
+  }
+  // Centred averages over tick windows that hold the first and last poses beyond the ends.
+  // (Windows narrowing to the ends, which kept the first and last poses the plan's, had the last
+  // ticks follow the raw plan's surges: the 10-window walk's largest slide, 18.5 mm, came in its
+  // last 25 ticks.)
+  const auto centredMean = [n](int k, int half, auto&& value) {
+    decltype(value(std::size_t(0))) sum = value(std::size_t(std::clamp(k - half, 0, n - 1)));
+    for (int t = k - half + 1; t <= k + half; ++t) sum += value(std::size_t(std::clamp(t, 0, n - 1)));
+    return sum;
+  };
+  {
+    const std::vector<double> raw = ground;
+    for (int k = 0; k < n; ++k)
+      ground[std::size_t(k)] = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) { return raw[t]; }) /
+                               (2 * gains.base_smoothing_ticks + 1);
+  }
+  smoothed_base.resize(std::size_t(n));
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
+    const Eigen::Vector3d position = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) {
+      return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]));
+    });
+    const Eigen::Vector4d orientation = centredMean(k, gains.attitude_smoothing_ticks, [&](std::size_t t) {
+      Eigen::Quaterniond q = plan.ticks[t].state.base_orientation_in_world.normalized();
+      if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
+      return Eigen::Vector4d(q.coeffs());
+    });
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = position / (2 * gains.base_smoothing_ticks + 1);
+    pose.linear() = Eigen::Quaterniond(orientation / (2 * gains.attitude_smoothing_ticks + 1)).normalized().toRotationMatrix();
+    smoothed_base[std::size_t(k)] = pose;
+  }
+  return smoothed_base;
+}
+}  // namespace
+
+void checkStanceTrackingGains(const StanceTrackingGains& gains) {
+  if (gains.base_smoothing_ticks < 0 || gains.attitude_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0 ||
+      gains.support_shift_ticks < 0)
+    throw std::invalid_argument("stance tracking: smoothing, lift search and support shift must be >= 0 ticks, the load ramp >= 1");
+  if (!(gains.support_margin_m >= 0)) throw std::invalid_argument("stance tracking: the support margin must be >= 0 m");
+  if (!(gains.min_normal_load >= 0)) throw std::invalid_argument("stance tracking: the least normal load must be >= 0");
+  if (!(gains.foot_placement_gain >= 0 && gains.foot_placement_gain <= 1))
+    throw std::invalid_argument("stance tracking: the foot placement gain must be in [0, 1]");
+  if (!(gains.touchdown_speed_mps >= 0)) throw std::invalid_argument("stance tracking: the touch-down speed must be >= 0 m/s");
+}
+
+TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains) {
+  if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
+  // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
+  // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
+  TrackingSchedule out;
+  const int n = int(plan.ticks.size());
+  out.standing.resize(std::size_t(n));
+  std::vector<std::array<double, kLegs>>& height = out.plan_height;
+  height.assign(std::size_t(n), {});
+  out.plan_feet.resize(std::size_t(n));
+  for (int k = 0; k < n; ++k) {
+    const Snapshot& s = plan.ticks[std::size_t(k)].state;
+    FootPositions& feet = out.plan_feet[std::size_t(k)];
+    forwardKinematics(model, s.q, feet);
+    const Eigen::Vector3d gravity = s.gravity_force_in_base.squaredNorm() > 0 ? s.gravity_force_in_base : Eigen::Vector3d(0, 0, -1);
+    height[std::size_t(k)] = footHeightsAboveGround(feet, gravity);
+    for (int leg = 0; leg < kLegs; ++leg) out.standing[std::size_t(k)][std::size_t(leg)] = s.contact[std::size_t(leg)];
+  }
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int lift = 1; lift < n; ++lift) {
+      if (!(out.standing[std::size_t(lift - 1)][std::size_t(leg)] && !out.standing[std::size_t(lift)][std::size_t(leg)])) continue;
+      for (int t = lift - 1; t >= 0 && lift - t <= gains.lift_search_ticks; --t) {
+        const double h = height[std::size_t(t)][std::size_t(leg)], above = height[std::size_t(t + 1)][std::size_t(leg)];
+        if (!(h > gains.standing_height_m && h < above)) break;
+        out.standing[std::size_t(t)][std::size_t(leg)] = false;
+      }
+    }
+  out.load_share = loadShares(out.standing, gains.load_ramp_ticks);
+  out.swing_progress = swingProgress(out.standing);
+  out.smoothed_base = smoothedBases(model, plan, out, gains);
+  return out;
+}
+
+}  // namespace lw

@@ -1,0 +1,92 @@
+// What the stance tracker reads of a plan, computed once before it runs (the Shape issue: the
+// tracker in tested parts): when each plan foot stands, its load share's ramps, each swing's
+// progress, the plan's feet and their heights, and the smoothed base the reference follows.
+// Reads the plan only. The stance tracker's gains live here too (tracking_controller.h uses them).
+#pragma once
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "physics_engine.h"
+#include "robot_model.h"
+#include "trajectory_io.h"
+
+namespace lw {
+
+struct StanceTrackingGains {
+  JointPdGains joint{2000, 20};         // swing legs, on the consistent reference
+  JointPdGains standing_joint{300, 8};  // standing legs: soft, the feed-forward forces carry the load
+  double base_position_kp = 100;        // 1/s^2: the base's desired acceleration a = kp e + kd e'
+  double base_position_kd = 20;         // 1/s
+  double base_attitude_kp = 300;        // 1/s^2: alpha = kp e_R + kd e_omega, times the base inertia
+  double base_attitude_kd = 30;         // 1/s
+  // The plan's base (a rigid fit to the feet in contact) jumps where the fitted set of feet
+  // changes; the reference is its centred moving average over this many ticks either side.
+  int base_smoothing_ticks = 40;
+  // Its attitude: the same average over this many ticks either side.
+  int attitude_smoothing_ticks = 15;
+  bool attitude_from_gravity = false;  // measured: 0.046 rad off the plan against 0.028 with the rigid fit
+  double force_regularisation = 1e-3;  // relative weight of small corrections in the distribution
+  // A standing foot's share of the load ramps from 0 after touch-down and down to 0 before
+  // lift-off over this many ticks, so that no foot lifts loaded or lands with a jolt.
+  int load_ramp_ticks = 30;
+  double friction_margin = 0.8;        // use this share of the config's friction coefficient
+  // A fully loaded standing foot keeps at least this share of the robot's weight (scaled by its
+  // load share): the force distribution holds it there and solves the wrench over the others.
+  // ANYmal C: 0.04 is 19.6 N. (10 N clipped after the solve left the wrench short; 0.03 had
+  // 4 MuJoCo breaks over 10 windows against 1, and 90 over 50 against 44: docs/experiments.md,
+  // "Foot placement".)
+  double min_normal_load = 0.04;
+  // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
+  // in which it already rises (above standing_height_m over the others' ground, up to
+  // lift_search_ticks before the judge's lift at 20 mm).
+  double standing_height_m = 0.002;
+  int lift_search_ticks = 40;
+  // While a foot sheds its load, swings or takes it up, the base reference moves the plan's
+  // centre of mass at least this far inside each edge of the other three feet's triangle (0:
+  // off). The plan's support term keeps 30 mm from where its schedule fades a contact, but the
+  // decoded foot may rise earlier, with the centre of mass on the diagonal.
+  double support_margin_m = 0.01;
+  // The shift is held this many ticks either side of where it is asked for and then averaged
+  // over as many, so that it is in place before the foot sheds its load.
+  int support_shift_ticks = 45;
+  // Whether a standing foot's least load also makes up for the share of its normal force that
+  // the standing leg's joint PD pulls away (measured: 10-15 N on the foot diagonal to a lifting
+  // one).
+  bool least_load_counts_pd = true;
+  // Foot placement: a swing foot lands this share of the way from where its lift-off displacement
+  // would put it to where the plan has it (in the engine's world), the correction blended in over
+  // the swing. 0: each step keeps its lift-off's error, and the errors add up (50 windows: the
+  // feet 34-68 mm to the side of the plan's by the end, the centre of mass out of the triangle).
+  double foot_placement_gain = 0.5;
+  // A foot the plan sets down while it is still above the ground (up to 6 mm) is lowered onto it
+  // at most this fast (m/s), not in one tick, where it bounced off (0: at once).
+  double touchdown_speed_mps = 0.2;
+};
+
+// Throws std::invalid_argument naming the first gain out of its range.
+void checkStanceTrackingGains(const StanceTrackingGains& gains);
+
+struct TrackingSchedule {
+  // The plan's standing feet per tick: the trajectory's contact flag (the judge's hysteresis lifts
+  // a foot only 20 mm up), ended where the foot starts to rise towards that lift, at most
+  // lift_search_ticks earlier.
+  std::vector<std::array<bool, kLegs>> standing;
+  std::vector<std::array<double, kLegs>> plan_height;  // each plan foot over the ground of the others
+  std::vector<FootPositions> plan_feet;                 // the plan's feet per tick, base frame
+  // 0..1 per standing foot: up from touch-down and down to lift-off over load_ramp_ticks; 0 in the air.
+  std::vector<std::array<double, kLegs>> load_share;
+  // In (0, 1) from lift-off to touch-down, (t - lift + 1) / (swing ticks + 1); 0 standing.
+  std::vector<std::array<double, kLegs>> swing_progress;
+  // The plan's base per tick, its position a centred mean over base_smoothing_ticks either side
+  // (the first and last poses held beyond the ends), its height over the plan's own ground under
+  // the standing feet (smoothed the same way), its attitude a mean over attitude_smoothing_ticks.
+  std::vector<Eigen::Isometry3d> smoothed_base;
+};
+
+// A plan tick's base pose as the plan has it (its world, not smoothed).
+Eigen::Isometry3d planBaseRaw(const Snapshot& s);
+
+TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains);
+
+}  // namespace lw
