@@ -46,8 +46,9 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT LATENTWALK_SANITIZE)
   target_compile_definitions(latentwalk_tests PRIVATE LATENTWALK_REFERENCE_BUILD)
 endif()
 # urdfdom: test_com.cpp parses the URDF on its own to check the model's mass sum.
-# latentwalk_studio_script: the studio's replay-script parser, GL-free like everything here.
-target_link_libraries(latentwalk_tests PRIVATE latentwalk_planner latentwalk_studio_script latentwalk_warnings PkgConfig::URDFDOM
+# latentwalk_studio_script: the studio's replay-script parser, GL-free like everything here;
+# latentwalk_app_common: the reports the tools write (Table I's Markdown beside the paper's).
+target_link_libraries(latentwalk_tests PRIVATE latentwalk_planner latentwalk_app_common latentwalk_studio_script latentwalk_warnings PkgConfig::URDFDOM
   GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(latentwalk_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LATENTWALK_SOURCE=${LATENTWALK_SOURCE_DIR}")

@@ -8,6 +8,7 @@
 #include "atomic_file.h"
 #include "commands.h"
 #include "disturbance_figures.h"
+#include "disturbance_report.h"
 #include "disturbance_rejection.h"
 #include "kinematics.h"
 #include "model_setup.h"
@@ -115,7 +116,7 @@ void runEvaluate(const EvaluateOptions& o) {
   DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d, [](const std::string& stage) {
     std::fprintf(stderr, "  %s ...\n", stage.c_str());
   });
-  nlohmann::json results = disturbanceResults(report, robot.config);
+  nlohmann::json results = tableOneResults(report, robot.config);
   results["model"] = o.model.resolved(robot.config);
   results["dataset"] = o.data;
   results["episodes"] = o.episodes;

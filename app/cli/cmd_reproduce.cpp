@@ -14,6 +14,7 @@
 #include "atomic_file.h"
 #include "commands.h"
 #include "disturbance_figures.h"
+#include "disturbance_report.h"
 #include "disturbance_rejection.h"
 #include "interrupt.h"
 #include "model_file.h"
@@ -136,7 +137,7 @@ nlohmann::json evaluateSeed(const ReproduceOptions& o, const LoadedRobot& robot,
   d.input_am = d.am;
   std::fprintf(stderr, "  seed %d: evaluating ...\n", seed);
   const DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d);
-  nlohmann::json results = disturbanceResults(report, robot.config);
+  nlohmann::json results = tableOneResults(report, robot.config);
   results["model"] = dir + "/model.lwmodel";
   results["seed"] = seed;
   if (seed == 1) {
@@ -251,7 +252,15 @@ void methodTablesMarkdown(std::ostream& md, const nlohmann::json& summary_json, 
        << cell(summary_json[method]["dyn_feasible_12"]["per_seed"].get<std::vector<double>>(), 100) << " | "
        << cell(summary_json[method]["success_and_feasible"]["per_seed"].get<std::vector<double>>(), 100) << " |\n";
   }
-  md << "| latent-AM (paper) | 94.6 | 92.6 | 100.0 | 94.6 |\n| input-AM (paper) | 62.6 | 52.0 | 59.3 | 25.9 |\n\n";
+  for (const auto& [method, label] : {std::pair{"latent_am", "latent-AM (paper)"}, std::pair{"input_am", "input-AM (paper)"}}) {
+    const nlohmann::json& paper = paperTableOne()[method];
+    char row[160];
+    std::snprintf(row, sizeof row, "| %s | %.1f | %.1f | %.1f | %.1f |\n", label, 100 * paper["success_by_margin"]["0"].get<double>(),
+                  100 * paper["success_by_margin"]["31"].get<double>(), 100 * paper["dyn_feasible"].get<double>(),
+                  100 * paper["success_and_feasible"].get<double>());
+    md << row;
+  }
+  md << "\n";
   md << "All margins, per method (mean ± sd over seeds, %):\n\n| method |";
   for (const char* margin : kSuccessMarginNames) md << " " << margin << " |";
   md << "\n|---|";

@@ -1,6 +1,8 @@
 // The disturbance-rejection experiment of the paper (IV-C): unstable test configurations
 // driven to stability by latent-AM and input-AM, beside the stance-prototype baseline,
 // judged by am_evaluation.h, with the latent variance analysis and the kernel-PCA map.
+// Returns results (typed, and as results.json's figures); the Markdown tables and the paper's
+// own Table I are the app's (app/common/disturbance_report.h, assets/paper/table_one.json).
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -97,11 +99,8 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
                                          const Dataset& data, const DisturbanceOptions& options, const std::vector<double>& stops,
                                          const DisturbanceReport& report);
 nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points);
-std::string tradeoffMarkdown(const std::vector<TradeoffPoint>& points);
 
 nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config);
 nlohmann::json disturbanceResults(const DisturbanceReport& report, const RobotConfig& config);
-// Our Table I beside the paper's, with intervals, plus feasibility rows.
-std::string tableOneMarkdown(const nlohmann::json& results);
 
 }  // namespace lw

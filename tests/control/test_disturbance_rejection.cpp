@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "disturbance_rejection.h"
+#include "disturbance_report.h"
 #include "model_file.h"
 #include "test_support.h"
 
@@ -117,9 +118,8 @@ TEST(DisturbanceRejection, MoreEpisodesThanUnstableRowsThrows) {
 }
 
 TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
-  nlohmann::json j = disturbanceResults(report(), test::robotConfig());
-  j["steps"] = kRejectionTicks;  // as app/cmd_evaluate.cpp adds before writing table1.md
-  const std::string table = tableOneMarkdown(j);
+  const nlohmann::json j = app::tableOneResults(report(), test::robotConfig());
+  const std::string table = app::tableOneMarkdown(j);
   EXPECT_NE(table.find("| margin % | latent-AM | input-AM | stance prototype (one-tick jump) | stance prototype at the speed limit | "
                        "nearest stable pose at the speed limit | input-AM on q (poses) | latent-AM (paper, ANYmal B) | "
                        "input-AM (paper, ANYmal B) |"),
@@ -130,9 +130,13 @@ TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
     ASSERT_NE(at, std::string::npos) << "no row for margin " << m;
     EXPECT_EQ(table.find(prefix, at + 1), std::string::npos) << "two rows for margin " << m;
   }
-  // The paper's figures appear in the rows (94.6 at margin 0, 52.0 for input-AM at 31).
+  // The paper's figures (assets/paper/table_one.json) appear in the rows: 94.6 at margin 0, 52.0
+  // for input-AM at 31, and the feasibility rows' 100.0 / 59.3 and 94.6 / 25.9.
   EXPECT_NE(table.find("| 94.6 | 62.6 |"), std::string::npos);
   EXPECT_NE(table.find("| 92.6 | 52.0 |"), std::string::npos);
+  EXPECT_NE(table.find("| 100.0 | 59.3 |"), std::string::npos);
+  EXPECT_NE(table.find("| 94.6 | 25.9 |"), std::string::npos);
+  EXPECT_DOUBLE_EQ(j["paper"]["latent_am"]["success_by_margin"]["0"].get<double>(), 0.946);
   EXPECT_NE(table.find(std::to_string(kRejectionEpisodes) + " unstable test configurations, 40 ticks"), std::string::npos);
 }
 
@@ -140,9 +144,9 @@ TEST(DisturbanceRejection, TableOneHasHeaderAndSixMarginRows) {
 // reads (a missing key through nlohmann::json's const operator[] is undefined behaviour); the
 // results now carry "steps" themselves.
 TEST(DisturbanceRejection, ResultsCanBePassedStraightToTableOne) {
-  const nlohmann::json j = disturbanceResults(report(), test::robotConfig());
+  const nlohmann::json j = app::tableOneResults(report(), test::robotConfig());
   ASSERT_TRUE(j.contains("steps"));  // checked first: calling tableOneMarkdown without it is UB
-  EXPECT_NE(tableOneMarkdown(j).find("40 ticks"), std::string::npos);
+  EXPECT_NE(app::tableOneMarkdown(j).find("40 ticks"), std::string::npos);
 }
 
 // Table I with the shipped model on the small fixed dataset (its unstable test rows, 300 ticks):

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "disturbance_rejection.h"
+#include "disturbance_report.h"
 #include "geometric_input_am.h"
 #include "kinematics.h"
 #include "rate_limited_motion.h"
@@ -189,7 +190,7 @@ TEST(DisturbanceRejection, ReviewerBaselinesAreReportedAndFeasibleByConstruction
   // The jump reaches the same poses as the speed-limited prototype, but not at 12 rad/s.
   EXPECT_EQ(j["stance_prototype"]["success_by_margin"]["0"]["p"], j["stance_prototype_limited"]["success_by_margin"]["0"]["p"]);
   EXPECT_LT(j["stance_prototype"]["dyn_feasible_12"]["p"].get<double>(), 0.5);
-  const std::string table = tableOneMarkdown(j);
+  const std::string table = app::tableOneMarkdown(app::tableOneResults(r, test::robotConfig()));
   EXPECT_NE(table.find("stance prototype at the speed limit"), std::string::npos);
 
   const auto curve = tradeoffCurve(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), o, {0.9, 0.999}, r);
