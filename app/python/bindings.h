@@ -9,7 +9,9 @@
 
 #include "dataset.h"
 #include "robot_setup.h"
+#include "stability_predictor.h"
 #include "training.h"
+#include "worker_pool.h"
 
 namespace lw::python {
 
@@ -29,6 +31,11 @@ struct PyModel {
   std::shared_ptr<const TrainedModel> trained;
   std::string path;
   PyRobot robot;  // the robot it was trained for
+  // p_stable of a batch as the tool computes it (stability_predictor.h): the folded encoder and
+  // predictor on two threads of a pool kept with the model (called with the GIL held, so one
+  // batch at a time).
+  std::shared_ptr<const StabilityPredictor> predictor;
+  std::shared_ptr<WorkerPool> pool;
 };
 
 // A leg given as an index 0..3 or a name ("LF", or the robot's own, e.g. Go1's "FL").

@@ -27,6 +27,8 @@ PyModel makeModel(const std::string& path, const py::object& robot_arg) {
   m.path = options.resolved(robot.config());
   m.trained = std::make_shared<const TrainedModel>(app::loadModel(options, robot.config()));
   m.robot = robot;
+  m.predictor = std::make_shared<const StabilityPredictor>(*m.trained);
+  m.pool = std::make_shared<WorkerPool>(2);
   return m;
 }
 
@@ -297,11 +299,13 @@ States x are (N, 51) or (51,) float64 in SI units (Robot.feature_names); codes z
         for (Eigen::Index i = 0; i < xs.cols(); ++i) rows.row(i) = mo.trained->standardizer.invert(xs.col(i).cast<double>()).transpose();
         return toArray(rows, single);
       }, "z"_a, "Decoded states x (N, 51), SI units, of codes z (N, 64); (51,) for one code.")
-      .def("p_stable", [](const PyModel& mo, const py::handle& x) {
-        bool single = false;
-        const nn::Matrix<float> z = latentColumns(mo, x, single);
-        return sigmoidRows(predictorLogits(mo.trained->latent.stability, z), single);
-      }, "x"_a, "The latent stability predictor's p(stable) (N,) at the encoder mean of x (N, 51); a float for one state.")
+      .def("p_stable", [](const PyModel& mo, const py::handle& x_in) -> py::object {
+        const Rows x = rowsOf(x_in, kFeatureDim, "x");
+        const Eigen::VectorXf p = mo.predictor->probabilities(x.values.transpose(), *mo.pool);
+        if (x.single) return py::float_(double(p[0]));
+        return toArray(std::vector<double>(p.data(), p.data() + p.size()));
+      }, "x"_a, "The latent stability predictor's p(stable) (N,) at the encoder mean of x (N, 51); a float for one state. "
+                "Two threads, as the tool.")
       .def("stance_probabilities", [](const PyModel& mo, const py::handle& x) {
         bool single = false;
         const nn::Matrix<float> z = latentColumns(mo, x, single);

@@ -117,9 +117,12 @@ def test_predictors_and_codes(model, data, evaluation):
     assert z.shape == (EPISODES, 64) and model.latent_dim == 64
     result = model.am(x0, threads=2)
     np.testing.assert_allclose(z, result["z0"], rtol=1e-6, atol=1e-6)
-    # Tick 0's p_stable of evaluate is the latent predictor at the encoder mean.
-    np.testing.assert_allclose(model.p_stable(x0), result["p_stable"][:, 0], rtol=1e-5, atol=1e-6)
-    np.testing.assert_allclose(model.latent_p_stable(z), model.p_stable(x0), rtol=1e-6, atol=1e-7)
+    # Tick 0's p_stable of evaluate is the latent predictor at the encoder mean. Model.p_stable is
+    # the tool's batch predictor (the standardisation folded into the first layer, two threads):
+    # the same function up to float rounding, 7e-6 at most over 1,000 states of out/dataset.lwds.
+    np.testing.assert_allclose(model.p_stable(x0), result["p_stable"][:, 0], rtol=0, atol=2e-5)
+    np.testing.assert_allclose(model.latent_p_stable(z), result["p_stable"][:, 0], rtol=1e-6, atol=1e-7)
+    np.testing.assert_allclose(model.latent_p_stable(z), model.p_stable(x0), rtol=0, atol=2e-5)
     # After the offset ramp the command is the decoded code itself.
     np.testing.assert_allclose(model.decode(result["z_final"]), result["x"][:, -1], rtol=1e-4, atol=1e-4)
     s = model.stance_probabilities(x0)
