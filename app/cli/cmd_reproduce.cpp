@@ -171,9 +171,7 @@ SeedWalk walkSeed(const ReproduceOptions& o, const LoadedRobot& robot, const Tra
   w.support_weight = -1;
   applyRobotToWalk(w, robot.config);
   SeedWalk out{planRobotWalk(robot, model, w, dir + "/model.lwmodel"), {}, {}};
-  ensureDirectory(dir + "/walk");
-  writeTrajectoryCsv(dir + "/walk/trajectory.csv", out.walk.trajectory);
-  writeFileAtomically(dir + "/walk/metrics.json", [&](std::ostream& s) { s << out.walk.metrics.dump(2) << '\n'; }, false);
+  writeWalkFiles(out.walk, dir + "/walk");
   const SimulationOptions sim_options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
   out.sim = simulateTrajectory(robot.model, robot.config, out.walk.trajectory, sim_options);
   out.sim_json = simulationJson(out.sim, sim_options, dir + "/walk/trajectory.csv", robot.config);

@@ -39,8 +39,7 @@ void runWalk(WalkCliOptions& o) {
   bar.finish();
   const WalkPlan& plan = walk.plan;
   const WalkGeometry& g = walk.geometry;
-  writeTrajectoryCsv(o.out + "/trajectory.csv", walk.trajectory);
-  writeFileAtomically(o.out + "/metrics.json", [&](std::ostream& s) { s << walk.metrics.dump(2) << '\n'; }, false);
+  writeWalkFiles(walk, o.out);
   std::printf("Stances visited (decoded geometry): ");
   for (int s : g.stances_visited) std::printf("%d ", s);
   std::printf("%s\n", g.stances_in_order ? "(in order)" : "(NOT in order)");

@@ -1,8 +1,10 @@
 #include "walk_setup.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 
+#include "atomic_file.h"
 #include "sampling.h"
 #include "self_collision.h"
 
@@ -59,6 +61,17 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, c
   m["model"] = model_path;
   m["robot"] = robot.config.name;
   return w;
+}
+
+void writeWalkFiles(const PlannedWalk& walk, const std::string& dir, bool replace_dir) {
+  const std::string target = replace_dir ? dir + ".tmp" : dir;
+  if (replace_dir) std::filesystem::remove_all(target);
+  ensureDirectory(target);
+  writeTrajectoryCsv(target + "/trajectory.csv", walk.trajectory);
+  writeFileAtomically(target + "/metrics.json", [&](std::ostream& out) { out << walk.metrics.dump(2) << '\n'; }, false);
+  if (!replace_dir) return;
+  std::filesystem::remove_all(dir);
+  std::filesystem::rename(target, dir);
 }
 
 }  // namespace lw::app

@@ -34,4 +34,10 @@ struct PlannedWalk {
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
                           const std::string& model_path, const std::function<void(int window, int iteration)>& progress = {});
 
+// trajectory.csv and metrics.json in `dir` (made if absent), each written to a temporary file and
+// renamed. With `replace_dir` the pair goes into a fresh folder that then replaces `dir` whole,
+// so that a new trajectory never sits beside an old walk's metrics (for a folder that holds
+// nothing else: the studio's).
+void writeWalkFiles(const PlannedWalk& walk, const std::string& dir, bool replace_dir = false);
+
 }  // namespace lw::app

@@ -506,13 +506,8 @@ void pollStudioJob(StudioState& s, bool wait) {
     try {
       // The pair written into a fresh folder that then replaces the old one: never a new
       // trajectory beside an old walk's metrics.
-      const std::string dir = (s.options.out.empty() ? std::string("out/studio") : s.options.out) + "/walk", staging = dir + ".tmp";
-      std::filesystem::remove_all(staging);
-      ensureDirectory(staging);
-      writeTrajectoryCsv(staging + "/trajectory.csv", w.trajectory);
-      writeFileAtomically(staging + "/metrics.json", [&](std::ostream& out) { out << w.metrics.dump(2) << '\n'; }, false);
-      std::filesystem::remove_all(dir);
-      std::filesystem::rename(staging, dir);
+      const std::string dir = (s.options.out.empty() ? std::string("out/studio") : s.options.out) + "/walk";
+      writeWalkFiles(w, dir, true);
       saved = "; saved to " + dir + "/";
     } catch (const std::exception& e) {
       saved = std::string("; not saved: ") + e.what();
