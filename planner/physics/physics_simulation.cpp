@@ -104,7 +104,7 @@ void watchBase(SimulationResult& result, const MeasuredState& m, const Simulatio
 
 // One tick of sim.csv: the plan, the measured state, the tick's mean foot forces, the contacts.
 SimulationRow simulationRow(const TrajectoryTick& tick, int k, const MeasuredState& m, const Eigen::Vector4d& normal,
-                            const FootPositions& force, const ContactTracker& contacts, const TrackingController& controller) {
+                            const FootPositions& force, const ContactTracker& contacts, const PlanTracker& controller) {
   SimulationRow row;
   row.tick = tick.tick;
   row.time_s = tick.time;
@@ -170,7 +170,9 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   const std::unique_ptr<PhysicsEngine> engine = options.mismatch
                                                     ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s)
                                                     : makePhysicsEngine(options.engine, model, config, options.dt_s);
-  TrackingController controller(model, config, trajectory, options.tracking, options.stance, options.gains, options.gravity_feedforward);
+  const std::unique_ptr<PlanTracker> tracker =
+      makePlanTracker(model, config, trajectory, options.tracking, options.stance, options.gains, options.gravity_feedforward);
+  PlanTracker& controller = *tracker;
   SimulationResult result;
   result.engine = engineName(options.engine);
   result.min_base_height_m = 1e300;

@@ -89,16 +89,55 @@ JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig
   return contactFeedforwardTorques(model, config, q, rotation, forces);
 }
 
-TrackingController::TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
-                                       const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward)
-    : model_(model), config_(config), plan_(plan), mode_(mode), gains_(gains), joint_pd_(joint_pd), gravity_feedforward_(gravity_feedforward) {
+PlanTracker::PlanTracker(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains) : plan_(plan) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
   checkStanceTrackingGains(gains);
   schedule_ = trackingSchedule(model, plan, gains);
+}
+
+void PlanTracker::start(const MeasuredState& m) {
+  base_offset_ = m.base_in_world.translation() - plan_.ticks.front().state.base_position_in_world;
+}
+
+Eigen::Isometry3d PlanTracker::planBase(int k) const {
+  Eigen::Isometry3d t = planBaseRaw(plan_.ticks[std::size_t(k)].state);
+  t.translation() += base_offset_;
+  return t;
+}
+
+JointPdTracker::JointPdTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, const StanceTrackingGains& gains,
+                               const JointPdGains& joint_pd, bool gravity_feedforward)
+    : PlanTracker(model, plan, gains), joint_pd_(joint_pd) {
   if (gravity_feedforward)
     for (const TrajectoryTick& tick : plan.ticks)
       gravity_feedforward_per_tick_.push_back(
           gravityFeedforwardTorques(model, config, tick.state.q, tick.state.base_orientation_in_world, tick.state.contact));
+}
+
+JointVector JointPdTracker::torques(int k, double alpha, const MeasuredState& m) {
+  const auto& ticks = plan_.ticks;
+  const int from = std::max(0, k - 1);
+  const double span = k > 0 ? ticks[std::size_t(k)].time - ticks[std::size_t(from)].time : 1.0;
+  const Snapshot& a = ticks[std::size_t(from)].state;
+  const Snapshot& b = ticks[std::size_t(k)].state;
+  const JointVector q_target = a.q + alpha * (b.q - a.q), qd_target = k > 0 ? JointVector((b.q - a.q) / span) : JointVector::Zero();
+  JointVector ff = JointVector::Zero();
+  if (!gravity_feedforward_per_tick_.empty()) {
+    const JointVector& ff_a = gravity_feedforward_per_tick_[std::size_t(from)];
+    ff = ff_a + alpha * (gravity_feedforward_per_tick_[std::size_t(k)] - ff_a);
+  }
+  return joint_pd_.kp_nm_per_rad * (q_target - m.q) + joint_pd_.kd_nm_s_per_rad * (qd_target - m.qd) + ff;
+}
+
+std::unique_ptr<PlanTracker> makePlanTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
+                                             const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward) {
+  if (mode == TrackingMode::JointPd) return std::make_unique<JointPdTracker>(model, config, plan, gains, joint_pd, gravity_feedforward);
+  return std::make_unique<TrackingController>(model, config, plan, gains);
+}
+
+TrackingController::TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan,
+                                       const StanceTrackingGains& gains)
+    : PlanTracker(model, plan, gains), model_(model), config_(config), gains_(gains) {
   computeSupportShift();
 }
 
@@ -145,14 +184,8 @@ void TrackingController::computeSupportShift() {
   }
 }
 
-Eigen::Isometry3d TrackingController::planBase(int k) const {
-  Eigen::Isometry3d t = planBaseRaw(plan_.ticks[std::size_t(k)].state);
-  t.translation() += base_offset_;
-  return t;
-}
-
 void TrackingController::start(const MeasuredState& m) {
-  base_offset_ = m.base_in_world.translation() - plan_.ticks.front().state.base_position_in_world;
+  PlanTracker::start(m);
   reference_offset_ = m.base_in_world.translation() - schedule_.smoothed_base.front().translation();
   for (int leg = 0; leg < kLegs; ++leg)
     anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = false;
@@ -285,17 +318,6 @@ JointVector TrackingController::torques(int k, double alpha, const MeasuredState
   const auto& ticks = plan_.ticks;
   const int from = std::max(0, k - 1);
   const double span = k > 0 ? ticks[std::size_t(k)].time - ticks[std::size_t(from)].time : 1.0;
-  if (mode_ == TrackingMode::JointPd) {
-    const Snapshot& a = ticks[std::size_t(from)].state;
-    const Snapshot& b = ticks[std::size_t(k)].state;
-    const JointVector q_target = a.q + alpha * (b.q - a.q), qd_target = k > 0 ? JointVector((b.q - a.q) / span) : JointVector::Zero();
-    JointVector ff = JointVector::Zero();
-    if (gravity_feedforward_) {
-      const JointVector& ff_a = gravity_feedforward_per_tick_[std::size_t(from)];
-      ff = ff_a + alpha * (gravity_feedforward_per_tick_[std::size_t(k)] - ff_a);
-    }
-    return joint_pd_.kp_nm_per_rad * (q_target - m.q) + joint_pd_.kd_nm_s_per_rad * (qd_target - m.qd) + ff;
-  }
   last_measured_ = &m;
   if (k != reference_tick_) {
     previous_reference_ = reference_;

@@ -12,9 +12,10 @@
 //    squares and kept inside the friction cone, each standing foot kept above a least load
 //    (which makes up for what its leg's joint PD pulls away), and the base reference shifted to
 //    keep the centre of mass inside the support triangle while a foot is unloaded.
-// The plain mode (TrackingMode::JointPd) is the earlier tracking of every decoded joint angle by
+// The plain mode (TrackingMode::JointPd, JointPdTracker) is the earlier tracking of every decoded joint angle by
 // PD alone, kept so that the two can be compared. Engine-agnostic: it reads MeasuredState only.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "physics_engine.h"
@@ -26,23 +27,52 @@ namespace lw {
 enum class TrackingMode { JointPd, Stance };
 
 
-class TrackingController {
+// A tracker of a planned walk on an engine: what the simulation loop calls. Both trackers read
+// the plan's schedule (tracking_schedule.h) for the records' standing feet and base.
+class PlanTracker {
  public:
-  TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
-                     const StanceTrackingGains& gains = StanceTrackingGains{}, const JointPdGains& joint_pd = JointPdGains{},
-                     bool gravity_feedforward = false);
-
-  // Anchors the standing feet where the engine has them and aligns the plan's base to the
-  // engine's (at the first tick).
-  void start(const MeasuredState& measured);
+  virtual ~PlanTracker() = default;
+  // Aligns the plan's base to the engine's (at the first tick); the stance tracker also anchors
+  // the standing feet where the engine has them.
+  virtual void start(const MeasuredState& measured);
   // The joint torques of a physics step at fraction alpha (0..1] of the way from tick k - 1 to
   // tick k (k = 0: holding the first tick, as while settling).
-  JointVector torques(int k, double alpha, const MeasuredState& measured);
+  virtual JointVector torques(int k, double alpha, const MeasuredState& measured) = 0;
 
   // Whether the plan has `leg` standing at tick k.
   bool planStanding(int k, int leg) const { return schedule_.standing[std::size_t(k)][std::size_t(leg)]; }
   // The plan's base pose at tick k in the engine's world (offset to the engine's start).
   Eigen::Isometry3d planBase(int k) const;
+
+ protected:
+  PlanTracker(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains);
+  const Trajectory& plan_;
+  TrackingSchedule schedule_;  // what the plan says when, computed once
+  Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();  // plan base -> engine world
+};
+
+// PD on every decoded joint angle (TrackingMode::JointPd), optionally with the torques that hold
+// each tick's pose still on its plan feet.
+class JointPdTracker final : public PlanTracker {
+ public:
+  JointPdTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, const StanceTrackingGains& gains,
+                 const JointPdGains& joint_pd, bool gravity_feedforward);
+  JointVector torques(int k, double alpha, const MeasuredState& measured) override;
+
+ private:
+  JointPdGains joint_pd_;
+  std::vector<JointVector> gravity_feedforward_per_tick_;  // empty without gravity feed-forward
+};
+
+// The stance-aware tracker (TrackingMode::Stance), as the header's first comment describes.
+class TrackingController final : public PlanTracker {
+ public:
+  TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan,
+                     const StanceTrackingGains& gains = StanceTrackingGains{});
+
+  void start(const MeasuredState& measured) override;
+  JointVector torques(int k, double alpha, const MeasuredState& measured) override;
+
   // The smoothed plan base that the stance reference follows at tick k (the plan's world, its
   // height over the plan's own ground).
   const Eigen::Isometry3d& smoothedPlanBase(int k) const { return schedule_.smoothed_base[std::size_t(k)]; }
@@ -51,7 +81,7 @@ class TrackingController {
   const Eigen::Vector3d& supportShift(int k) const { return support_shift_[std::size_t(k)]; }
   // Where the stance reference of the last tick computed puts each foot (world): the anchor of
   // a standing foot (above it while a touch-down is lowered), the swing of one in the air, the
-  // measured foot of one with no target yet. Not updated in JointPd mode.
+  // measured foot of one with no target yet.
   const FootPositions& footTargets() const { return foot_target_; }
 
  private:
@@ -63,15 +93,8 @@ class TrackingController {
 
   const RobotModel& model_;
   const RobotConfig& config_;
-  const Trajectory& plan_;
-  TrackingMode mode_;
   StanceTrackingGains gains_;
-  JointPdGains joint_pd_;
-  bool gravity_feedforward_;
-  TrackingSchedule schedule_;  // what the plan says when, computed once
-  std::vector<JointVector> gravity_feedforward_per_tick_;  // JointPd with gravity feed-forward only
   std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
-  Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();       // plan base -> engine world
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
@@ -84,6 +107,11 @@ class TrackingController {
   Eigen::Isometry3d base_reference_ = Eigen::Isometry3d::Identity(), previous_base_reference_ = Eigen::Isometry3d::Identity();
   const MeasuredState* last_measured_ = nullptr;
 };
+
+// The tracker `mode` names: a JointPdTracker (with joint_pd and gravity_feedforward) or the
+// stance tracker (with gains).
+std::unique_ptr<PlanTracker> makePlanTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
+                                             const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward);
 
 // Joint torques that balance contact forces `forces_in_base` (ground on foot) and the legs' own
 // weight at joint angles q, with gravity along the base's `base_rotation_in_world`.

@@ -176,8 +176,8 @@ TEST(PhysicsSimulation, AttitudeHasItsOwnSmoothingWindow) {
   sharp.attitude_smoothing_ticks = 0;
   StanceTrackingGains soft;
   soft.attitude_smoothing_ticks = 10;
-  const TrackingController a(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, sharp);
-  const TrackingController b(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, soft);
+  const TrackingController a(test::robotModel(), test::robotConfig(), plan, sharp);
+  const TrackingController b(test::robotModel(), test::robotConfig(), plan, soft);
   EXPECT_NEAR(pitchAt(a, 99), 0.0, 1e-9);
   EXPECT_NEAR(pitchAt(a, 100), 0.02, 1e-9);
   EXPECT_NEAR(pitchAt(b, 100), 0.02 * 11 / 21, 1e-4);  // 11 of the 21 ticks pitched
@@ -200,8 +200,8 @@ TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
   off.support_margin_m = 0;
   StanceTrackingGains on;
   on.support_margin_m = 0.02;
-  const TrackingController plain(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, off);
-  const TrackingController shifted(test::robotModel(), test::robotConfig(), plan, TrackingMode::Stance, on);
+  const TrackingController plain(test::robotModel(), test::robotConfig(), plan, off);
+  const TrackingController shifted(test::robotModel(), test::robotConfig(), plan, on);
 
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
@@ -272,7 +272,7 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
     StanceTrackingGains g;
     g.foot_placement_gain = gain;
     g.touchdown_speed_mps = speed;
-    TrackingController c(robot, test::robotConfig(), plan, TrackingMode::Stance, g);
+    TrackingController c(robot, test::robotConfig(), plan, g);
     c.start(m);
     std::vector<Eigen::Vector3d> out{c.footTargets().col(kLeg)};
     for (int k = 1; k < int(plan.ticks.size()); ++k) {
@@ -303,10 +303,10 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
   // Out of range: refused.
   StanceTrackingGains bad;
   bad.foot_placement_gain = 1.5;
-  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, TrackingMode::Stance, bad), std::invalid_argument);
+  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, bad), std::invalid_argument);
   bad = StanceTrackingGains{};
   bad.touchdown_speed_mps = -0.1;
-  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, TrackingMode::Stance, bad), std::invalid_argument);
+  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, bad), std::invalid_argument);
 }
 
 INSTANTIATE_TEST_SUITE_P(PhysicsSimulation, Engines, ::testing::Values(PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco),
