@@ -1,6 +1,7 @@
 // `latentwalk walk`: a walk planned as whole latent trajectories, window after window
 // (paper III-D, IV-D), judged by its decoded geometry; trajectory.csv and metrics.json.
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -61,25 +62,27 @@ void addWalkCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));
   cmd->add_option("--step", o->walk.step, "Step size (normalised: the first step per tick)")->capture_default_str()->check(CLI::Range(1e-9, 10.0));
   cmd->add_option("--momentum", o->walk.momentum, "Heavy-ball momentum of the normalised optimiser (0 = none)")->capture_default_str()->check(CLI::Range(0.0, 0.99));
-  // Loss-term weights: non-negative, 0 switches a term off.
-  auto addWeight = [cmd](const char* flag, double& weight, const char* help) {
-    cmd->add_option(flag, weight, help)->capture_default_str()->check(CLI::Range(0.0, 1e9));
-  };
-  addWeight("--velocity-weight", o->walk.velocity_weight, "Weight on per-tick joint differences");
-  addWeight("--acceleration-weight", o->walk.acceleration_weight, "Weight on per-tick second differences");
-  addWeight("--stability-weight", o->walk.stability_weight, "lambda0, stability BCE");
-  addWeight("--stance-weight", o->walk.stance_weight, "lambda1, stance BCE");
-  addWeight("--ground-weight", o->walk.ground_weight, "Contact feet on one plane");
-  addWeight("--slip-weight", o->walk.slip_weight, "Anchored slip of the contact feet");
-  addWeight("--clearance-weight", o->walk.clearance_weight, "Swing-foot clearance");
-  cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
-  addWeight("--sway-weight", o->walk.sway_weight, "Weight on the base's acceleration over the ground");
-  addWeight("--footprint-weight", o->walk.footprint_weight, "Feet where each stance puts them relative to their centroid");
+  // Loss-term weights, one flag per term of walkTerms() (0 switches a term off); the support
+  // term's default is the robot config's.
   o->walk.support_weight = -1;  // from the robot config unless given
-  cmd->add_option("--support-weight", o->walk.support_weight,
-                  "Weight on the centre of mass inside the three standing feet while the fourth swings or shifts its load "
-                  "(default: the robot config's walk_support_weight; 3e4, Go1 0)")
-      ->check(CLI::Range(0.0, 1e9));
+  for (const WalkTerm& term : walkTerms(WalkOptions{})) {
+    const std::string flag = "--" + term.name + "-weight";
+    CLI::Option* option = cmd->add_option(flag, o->walk.*term.weight_option, "Weight of the " + term.name + " term: " + term.description);
+    const std::string name = term.name;
+    option->check(CLI::Validator(
+        [name](const std::string& text) {
+          char* end = nullptr;
+          const double weight = std::strtod(text.c_str(), &end);
+          if (text.empty() || *end != '\0') return "the " + name + " weight must be a number, not '" + text + "'";
+          return walkWeightProblem(name, weight);
+        },
+        "WEIGHT"));
+    if (term.weight_option == &WalkOptions::support_weight)
+      option->description("Weight of the support term (default: the robot config's walk_support_weight; 3e4, Go1 0): " + term.description);
+    else
+      option->capture_default_str();
+  }
+  cmd->add_option("--slip-from-touchdown", o->walk.slip_from_touchdown, "Anchor the slip term where the later foot of each pair landed")->capture_default_str();
   cmd->add_option("--support-margin", o->walk.support_margin,
                   "How far inside the standing feet's triangle the support term wants the centre of mass, m")
       ->check(CLI::Range(0.0, 0.2))

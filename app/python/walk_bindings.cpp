@@ -59,22 +59,11 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
     const std::string name = key.cast<std::string>();
     if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value)) throw py::value_error(name + ": expected a number");
     const double w = value.cast<double>();
-    if (!(w >= 0) || !std::isfinite(w)) throw py::value_error(name + ": expected a weight >= 0");
-    bool found = false;
-    for (const WalkTerm& term : walkTerms(WalkOptions{}))
-      if (term.name + "_weight" == name) found = true;
-    if (!found) throw py::value_error("unknown walk weight '" + name + "' (see latentwalk.walk_terms())");
-    if (name == "velocity_weight") o.velocity_weight = w;
-    else if (name == "acceleration_weight") o.acceleration_weight = w;
-    else if (name == "stability_weight") o.stability_weight = w;
-    else if (name == "stance_weight") o.stance_weight = w;
-    else if (name == "ground_weight") o.ground_weight = w;
-    else if (name == "slip_weight") o.slip_weight = w;
-    else if (name == "clearance_weight") o.clearance_weight = w;
-    else if (name == "footprint_weight") o.footprint_weight = w;
-    else if (name == "sway_weight") o.sway_weight = w;
-    else if (name == "support_weight") o.support_weight = w;
-    else throw py::value_error("walk weight '" + name + "' is not settable from Python");
+    const std::string term_name = name.size() > 7 && name.compare(name.size() - 7, 7, "_weight") == 0 ? name.substr(0, name.size() - 7) : "";
+    const WalkTerm* term = findWalkTerm(term_name);
+    if (!term) throw py::value_error("unknown walk weight '" + name + "' (see latentwalk.walk_terms())");
+    if (const std::string problem = walkWeightProblem(term->name, w); !problem.empty()) throw py::value_error(name + ": " + problem);
+    o.*term->weight_option = w;
   }
   app::applyRobotToWalk(o, m.robot.config());
   app::PlannedWalk walk;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "neural_network.h"
@@ -14,6 +15,7 @@ double heightOf(const WalkWindow& w, int t, int leg) { return w.up[std::size_t(t
 
 WalkTerm walkVelocityTerm() {
   WalkTerm term{"velocity", "per-tick differences of the decoded joint angles (rad^2)", 0, false, {}};
+  term.weight_option = &WalkOptions::velocity_weight;
   term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t) {
@@ -29,6 +31,7 @@ WalkTerm walkVelocityTerm() {
 
 WalkTerm walkAccelerationTerm() {
   WalkTerm term{"acceleration", "per-tick second differences of the decoded joint angles (rad^2)", 0, false, {}};
+  term.weight_option = &WalkOptions::acceleration_weight;
   term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t) {
@@ -45,6 +48,7 @@ WalkTerm walkAccelerationTerm() {
 
 WalkTerm walkStabilityTerm() {
   WalkTerm term{"stability", "lambda0: BCE of the latent stability predictor against 'stable'", 0, false, {}};
+  term.weight_option = &WalkOptions::stability_weight;
   term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t) {
@@ -59,6 +63,7 @@ WalkTerm walkStabilityTerm() {
 
 WalkTerm walkStanceTerm() {
   WalkTerm term{"stance", "lambda1: BCE of the four stance bits against the ramped stance target", 0, false, {}};
+  term.weight_option = &WalkOptions::stance_weight;
   term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t)
@@ -74,6 +79,7 @@ WalkTerm walkStanceTerm() {
 
 WalkTerm walkGroundTerm() {
   WalkTerm term{"ground", "contact feet on one plane: squared height from their mean, by contact weight (m^2)", 0, true, {}};
+  term.weight_option = &WalkOptions::ground_weight;
   term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t) {
@@ -99,6 +105,7 @@ WalkTerm walkGroundTerm() {
 WalkTerm walkClearanceTerm(const WalkOptions& o) {
   WalkTerm term{"clearance", "swing foot at least --clearance above the contact feet over the middle half of its swing (m^2)", 0, true,
                 {}};
+  term.weight_option = &WalkOptions::clearance_weight;
   const double clearance = o.clearance;
   term.evaluate = [clearance](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
@@ -123,6 +130,7 @@ WalkTerm walkClearanceTerm(const WalkOptions& o) {
 
 WalkTerm walkSlipTerm(const WalkOptions& o) {
   WalkTerm term{"slip", "pairwise distances of the contact feet held at their anchor tick (m^2)", 0, true, {}};
+  term.weight_option = &WalkOptions::slip_weight;
   const bool from_touchdown = o.slip_from_touchdown;
   term.evaluate = [from_touchdown](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
@@ -154,6 +162,7 @@ WalkTerm walkSlipTerm(const WalkOptions& o) {
 
 WalkTerm walkFootprintTerm(const WalkOptions& o) {
   WalkTerm term{"footprint", "feet where each stance puts them fore and aft of their centroid (m^2)", 0, true, {}};
+  term.weight_option = &WalkOptions::footprint_weight;
   term.evaluate = [o](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t) {
@@ -175,6 +184,7 @@ WalkTerm walkFootprintTerm(const WalkOptions& o) {
 WalkTerm walkSwayTerm() {
   WalkTerm term{"sway", "the base's acceleration over the ground: second difference of the contact feet's centroid (m^2 per tick^4)",
                 0, true, {}};
+  term.weight_option = &WalkOptions::sway_weight;
   term.evaluate = [](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
     for (int t = 2; t < w.ticks; ++t) {
@@ -212,6 +222,7 @@ WalkTerm walkSupportTerm(const WalkOptions& o) {
                 "centre of mass at least --support-margin inside the triangle of the three feet that carry the robot while the "
                 "fourth swings or shifts its load (m^2)",
                 0, true, {}};
+  term.weight_option = &WalkOptions::support_weight;
   const double margin = o.support_margin;
   term.evaluate = [margin](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
@@ -268,10 +279,22 @@ std::vector<WalkTerm> walkTerms(const WalkOptions& o) {
                                  walkStanceTerm(),         walkGroundTerm(),       walkClearanceTerm(o),
                                  walkSlipTerm(o),          walkFootprintTerm(o),   walkSwayTerm(),
                                  walkSupportTerm(o)};
-  const double weights[] = {o.velocity_weight,  o.acceleration_weight, o.stability_weight, o.stance_weight, o.ground_weight,
-                            o.clearance_weight, o.slip_weight,         o.footprint_weight, o.sway_weight,  o.support_weight};
-  for (std::size_t i = 0; i < terms.size(); ++i) terms[i].weight = weights[i];
+  for (WalkTerm& term : terms) term.weight = o.*term.weight_option;
   return terms;
+}
+
+std::string walkWeightProblem(const std::string& term, double weight) {
+  if (std::isfinite(weight) && weight >= 0 && weight <= kWalkWeightMax) return "";
+  char text[160];
+  std::snprintf(text, sizeof text, "the %s weight must be in [0, %g], not %g", term.c_str(), kWalkWeightMax, weight);
+  return text;
+}
+
+const WalkTerm* findWalkTerm(const std::string& name) {
+  static const std::vector<WalkTerm> terms = walkTerms(WalkOptions{});
+  for (const WalkTerm& term : terms)
+    if (term.name == name) return &term;
+  return nullptr;
 }
 
 double sumWalkTerms(const std::vector<WalkTerm>& terms, const WalkWindow& window, WalkGradient& gradient,

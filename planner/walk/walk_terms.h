@@ -20,7 +20,17 @@ struct WalkTerm {
   bool needs_feet = false;  // reads window.feet / jacobians / up
   // Returns the weighted value over the window and adds the weighted gradient into `gradient`.
   std::function<double(const WalkWindow& window, double weight, WalkGradient& gradient)> evaluate;
+  // The term's weight in WalkOptions (<name>_weight): walkTerms() reads it, and the front ends
+  // make their settings from it, `latentwalk walk --<name>-weight` and Python's
+  // plan_walk(<name>_weight=...), in [0, kWalkWeightMax] (walkWeightProblem).
+  double WalkOptions::* weight_option = nullptr;
 };
+
+inline constexpr double kWalkWeightMax = 1e9;
+// "" when `weight` may be a term's weight (finite, in [0, kWalkWeightMax]), else why not.
+std::string walkWeightProblem(const std::string& term, double weight);
+// The term named `name` of walkTerms(WalkOptions{}), or null.
+const WalkTerm* findWalkTerm(const std::string& name);
 
 struct WalkTermValue {
   std::string name;
@@ -29,7 +39,9 @@ struct WalkTermValue {
 
 // The ten terms of the default walk with the weights (and parameters) of `options`, in the
 // order they are summed: velocity, acceleration, stability, stance, ground, clearance, slip,
-// footprint, sway, support.
+// footprint, sway, support. A new term: its factory here (which names its weight's WalkOptions
+// field) and one entry in walkTerms(); the CLI flag, the Python keyword, the --help footer and
+// metrics.json's loss_terms follow from the list.
 std::vector<WalkTerm> walkTerms(const WalkOptions& options);
 
 // The terms one by one (the weights are the caller's; parameters come from `options`).
