@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <variant>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
@@ -12,6 +13,7 @@
 #include "simulation_io.h"
 #include "robot_setup.h"
 #include "simulation_setup.h"
+#include "tracking_schedule.h"
 #include "trajectory_io.h"
 
 namespace lw::app {
@@ -54,6 +56,22 @@ void runSimulate(SimulateCliOptions& o) {
               r.realTimeFactor(), o.out.c_str());
 }
 
+// One flag per setting of the stance tracker's table (tracking_schedule.h), with its range.
+void addStanceTrackingFlags(CLI::App& cmd, StanceTrackingGains& gains) {
+  for (const StanceTrackingSetting& setting : stanceTrackingSettings()) {
+    if (!*setting.flag) continue;
+    const std::string help = std::string("stance tracking: ") + setting.doc;
+    if (const auto* d = std::get_if<double StanceTrackingGains::*>(&setting.field))
+      cmd.add_option(setting.flag, gains.**d, help)->capture_default_str()->check(CLI::Range(setting.min, setting.max));
+    else if (const auto* i = std::get_if<int StanceTrackingGains::*>(&setting.field))
+      cmd.add_option(setting.flag, gains.**i, help)->capture_default_str()->check(CLI::Range(int(setting.min), int(setting.max)));
+    else if (std::string(setting.flag).find(",!") != std::string::npos)
+      cmd.add_flag(setting.flag, gains.*std::get<bool StanceTrackingGains::*>(setting.field), help);
+    else
+      cmd.add_option(setting.flag, gains.*std::get<bool StanceTrackingGains::*>(setting.field), help)->capture_default_str();
+  }
+}
+
 }  // namespace
 
 void addSimulateCommand(CLI::App& app) {
@@ -72,48 +90,11 @@ void addSimulateCommand(CLI::App& app) {
                   "stance (anchored standing feet, plan forces as feed-forward, base feedback through the forces) or joint "
                   "(PD on every decoded joint angle)")
       ->capture_default_str()->check(CLI::IsMember({"stance", "joint"}));
-  cmd->add_option("--base-kp", o->sim.stance.base_position_kp, "stance tracking: base position feedback, 1/s^2")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e5));
-  cmd->add_option("--base-kd", o->sim.stance.base_position_kd, "stance tracking: base velocity feedback, 1/s")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  cmd->add_option("--attitude-kp", o->sim.stance.base_attitude_kp, "stance tracking: base attitude feedback, 1/s^2")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e5));
-  cmd->add_option("--attitude-kd", o->sim.stance.base_attitude_kd, "stance tracking: base angular velocity feedback, 1/s")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--standing-kp", o->choices.standing_kp, "stance tracking: joint PD of standing legs, N m / rad (default: tracking.standing_kp; ANYmal C 300)")
       ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--standing-kd", o->choices.standing_kd, "stance tracking: joint PD of standing legs, N m s / rad (default: tracking.standing_kd; ANYmal C 8)")
       ->check(CLI::Range(0.0, 1e4));
-  cmd->add_option("--base-smoothing", o->sim.stance.base_smoothing_ticks, "stance tracking: ticks either side of the plan's base average")
-      ->capture_default_str()->check(CLI::Range(0, 400));
-  cmd->add_option("--attitude-smoothing", o->sim.stance.attitude_smoothing_ticks, "stance tracking: ticks either side of the plan's base attitude average")
-      ->capture_default_str()->check(CLI::Range(0, 400));
-  cmd->add_option("--load-ramp", o->sim.stance.load_ramp_ticks, "stance tracking: ticks over which a foot takes up and sheds its load")
-      ->capture_default_str()->check(CLI::Range(1, 400));
-  cmd->add_option("--standing-height", o->sim.stance.standing_height_m,
-                  "stance tracking: a plan foot about to lift stands until it rises this far above the others' ground, m")
-      ->capture_default_str()->check(CLI::Range(0.0, 0.02));
-  cmd->add_option("--lift-search", o->sim.stance.lift_search_ticks,
-                  "stance tracking: how many ticks before the plan's lift (20 mm up) a rising foot may stop standing")
-      ->capture_default_str()->check(CLI::Range(0, 400));
-  cmd->add_option("--min-normal-load", o->sim.stance.min_normal_load,
-                  "stance tracking: least normal force the force distribution leaves a fully loaded standing foot, as a share of the robot's weight")
-      ->capture_default_str()->check(CLI::Range(0.0, 0.25));
-  cmd->add_option("--support-margin", o->sim.stance.support_margin_m,
-                  "stance tracking: while a foot is unloaded, the base reference keeps the plan's centre of mass this far (m) inside the other feet's triangle (0: off)")
-      ->capture_default_str()->check(CLI::Range(0.0, 0.1));
-  cmd->add_option("--support-shift", o->sim.stance.support_shift_ticks,
-                  "stance tracking: ticks either side over which that shift is held and then averaged")
-      ->capture_default_str()->check(CLI::Range(0, 200));
-  cmd->add_flag("--least-load-counts-pd,!--no-least-load-counts-pd", o->sim.stance.least_load_counts_pd,
-               "stance tracking: a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force (default on)");
-  cmd->add_option("--foot-placement", o->sim.stance.foot_placement_gain,
-                  "stance tracking: share of a swing foot's lift-off error (against the plan) corrected by its touch-down (0: off)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--touchdown-speed", o->sim.stance.touchdown_speed_mps,
-                  "stance tracking: a foot set down above the ground is lowered at most this fast, m/s (0: at once)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--attitude-from-gravity", o->sim.stance.attitude_from_gravity, "stance tracking: roll and pitch from the plan's decoded gravity (else its rigid fit)")->capture_default_str();
+  addStanceTrackingFlags(*cmd, o->sim.stance);
   cmd->add_option("--randomize", o->randomize,
                   "Model mismatch drawn from this seed: each body's mass +-15 % and CoM +-1 cm, the ground's friction in [0.4, 1], each motor's strength +-10 % (the tracker keeps the nominal robot)");
   cmd->add_option("--latency-ms", o->latency_ms, "The tracker sees the base, feet and contact forces this late, ms (its joints at once)")

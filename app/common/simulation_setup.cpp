@@ -1,6 +1,7 @@
 #include "simulation_setup.h"
 
 #include <stdexcept>
+#include <variant>
 
 namespace lw::app {
 
@@ -70,26 +71,11 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
   j["kd"] = joint ? o.gains.kd_nm_s_per_rad : o.stance.joint.kd_nm_s_per_rad;
   if (!joint) {
     const StanceTrackingGains& g = o.stance;
-    j["stance_tracking"] = {{"standing_kp", g.standing_joint.kp_nm_per_rad},
-                            {"standing_kd", g.standing_joint.kd_nm_s_per_rad},
-                            {"base_position_kp", g.base_position_kp},
-                            {"base_position_kd", g.base_position_kd},
-                            {"base_attitude_kp", g.base_attitude_kp},
-                            {"base_attitude_kd", g.base_attitude_kd},
-                            {"base_smoothing_ticks", g.base_smoothing_ticks},
-                            {"attitude_smoothing_ticks", g.attitude_smoothing_ticks},
-                            {"attitude_from_gravity", g.attitude_from_gravity},
-                            {"force_regularisation", g.force_regularisation},
-                            {"load_ramp_ticks", g.load_ramp_ticks},
-                            {"friction_margin", g.friction_margin},
-                            {"min_normal_load", g.min_normal_load},
-                            {"standing_height_m", g.standing_height_m},
-                            {"lift_search_ticks", g.lift_search_ticks},
-                            {"support_margin_m", g.support_margin_m},
-                            {"support_shift_ticks", g.support_shift_ticks},
-                            {"least_load_counts_pd", g.least_load_counts_pd},
-                            {"foot_placement_gain", g.foot_placement_gain},
-                            {"touchdown_speed_mps", g.touchdown_speed_mps}};
+    nlohmann::json& record = j["stance_tracking"];
+    record["standing_kp"] = g.standing_joint.kp_nm_per_rad;
+    record["standing_kd"] = g.standing_joint.kd_nm_s_per_rad;
+    for (const StanceTrackingSetting& setting : stanceTrackingSettings())
+      std::visit([&](auto field) { record[setting.key] = g.*field; }, setting.field);
   }
   // Only where they were asked for: a default run's sim.json stays as it was.
   if (o.mismatch) j["model_mismatch"] = modelMismatchJson(*o.mismatch, config);

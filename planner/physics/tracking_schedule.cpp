@@ -1,6 +1,7 @@
 #include "tracking_schedule.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "kinematics.h"
@@ -105,15 +106,53 @@ std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Traj
 }
 }  // namespace
 
+const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
+  using G = StanceTrackingGains;
+  static const std::vector<StanceTrackingSetting> table = {
+      {"base_position_kp", "--base-kp", &G::base_position_kp, 0, 1e5, "base position feedback, 1/s^2"},
+      {"base_position_kd", "--base-kd", &G::base_position_kd, 0, 1e4, "base velocity feedback, 1/s"},
+      {"base_attitude_kp", "--attitude-kp", &G::base_attitude_kp, 0, 1e5, "base attitude feedback, 1/s^2"},
+      {"base_attitude_kd", "--attitude-kd", &G::base_attitude_kd, 0, 1e4, "base angular velocity feedback, 1/s"},
+      {"base_smoothing_ticks", "--base-smoothing", &G::base_smoothing_ticks, 0, 400, "ticks either side of the plan's base average"},
+      {"attitude_smoothing_ticks", "--attitude-smoothing", &G::attitude_smoothing_ticks, 0, 400,
+       "ticks either side of the plan's base attitude average"},
+      {"attitude_from_gravity", "--attitude-from-gravity", &G::attitude_from_gravity, 0, 0,
+       "roll and pitch from the plan's decoded gravity (else its rigid fit)"},
+      {"force_regularisation", "", &G::force_regularisation, 0, 1, "relative weight of small corrections in the force distribution"},
+      {"load_ramp_ticks", "--load-ramp", &G::load_ramp_ticks, 1, 400, "ticks over which a foot takes up and sheds its load"},
+      {"friction_margin", "", &G::friction_margin, 0, 1, "share of the config's friction coefficient the forces may use"},
+      {"min_normal_load", "--min-normal-load", &G::min_normal_load, 0, 0.25,
+       "least normal force the force distribution leaves a fully loaded standing foot, as a share of the robot's weight"},
+      {"standing_height_m", "--standing-height", &G::standing_height_m, 0, 0.02,
+       "a plan foot about to lift stands until it rises this far above the others' ground, m"},
+      {"lift_search_ticks", "--lift-search", &G::lift_search_ticks, 0, 400,
+       "how many ticks before the plan's lift (20 mm up) a rising foot may stop standing"},
+      {"support_margin_m", "--support-margin", &G::support_margin_m, 0, 0.1,
+       "while a foot is unloaded, the base reference keeps the plan's centre of mass this far (m) inside the other feet's triangle "
+       "(0: off)"},
+      {"support_shift_ticks", "--support-shift", &G::support_shift_ticks, 0, 200, "ticks either side over which that shift is held and then averaged"},
+      {"least_load_counts_pd", "--least-load-counts-pd,!--no-least-load-counts-pd", &G::least_load_counts_pd, 0, 0,
+       "a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force (default on)"},
+      {"foot_placement_gain", "--foot-placement", &G::foot_placement_gain, 0, 1,
+       "share of a swing foot's lift-off error (against the plan) corrected by its touch-down (0: off)"},
+      {"touchdown_speed_mps", "--touchdown-speed", &G::touchdown_speed_mps, 0, 10,
+       "a foot set down above the ground is lowered at most this fast, m/s (0: at once)"},
+  };
+  return table;
+}
+
 void checkStanceTrackingGains(const StanceTrackingGains& gains) {
-  if (gains.base_smoothing_ticks < 0 || gains.attitude_smoothing_ticks < 0 || gains.load_ramp_ticks < 1 || gains.lift_search_ticks < 0 ||
-      gains.support_shift_ticks < 0)
-    throw std::invalid_argument("stance tracking: smoothing, lift search and support shift must be >= 0 ticks, the load ramp >= 1");
-  if (!(gains.support_margin_m >= 0)) throw std::invalid_argument("stance tracking: the support margin must be >= 0 m");
-  if (!(gains.min_normal_load >= 0)) throw std::invalid_argument("stance tracking: the least normal load must be >= 0");
-  if (!(gains.foot_placement_gain >= 0 && gains.foot_placement_gain <= 1))
-    throw std::invalid_argument("stance tracking: the foot placement gain must be in [0, 1]");
-  if (!(gains.touchdown_speed_mps >= 0)) throw std::invalid_argument("stance tracking: the touch-down speed must be >= 0 m/s");
+  for (const StanceTrackingSetting& setting : stanceTrackingSettings()) {
+    double value = 0;
+    if (const auto* d = std::get_if<double StanceTrackingGains::*>(&setting.field)) value = gains.**d;
+    else if (const auto* i = std::get_if<int StanceTrackingGains::*>(&setting.field)) value = gains.**i;
+    else continue;  // a switch
+    if (!(value >= setting.min && value <= setting.max)) {
+      char text[200];
+      std::snprintf(text, sizeof text, "stance tracking: %s must be in [%g, %g], not %g", setting.key, setting.min, setting.max, value);
+      throw std::invalid_argument(text);
+    }
+  }
 }
 
 TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains) {

@@ -5,6 +5,7 @@
 #pragma once
 #include <Eigen/Geometry>
 #include <array>
+#include <variant>
 #include <vector>
 
 #include "physics_engine.h"
@@ -64,7 +65,19 @@ struct StanceTrackingGains {
   double touchdown_speed_mps = 0.2;
 };
 
-// Throws std::invalid_argument naming the first gain out of its range.
+// One setting of StanceTrackingGains, declared once: `latentwalk simulate`'s flag, sim.json's
+// stance_tracking record and checkStanceTrackingGains() are made from the table (the Shape issue).
+// The standing legs' joint PD (standing_joint) comes from the robot config and is not in it.
+struct StanceTrackingSetting {
+  const char* key;   // its member's name, sim.json's key
+  const char* flag;  // the CLI flag ("--base-kp"; "--x,!--no-x" for a switch), "" for none
+  std::variant<double StanceTrackingGains::*, int StanceTrackingGains::*, bool StanceTrackingGains::*> field;
+  double min = 0, max = 0;  // the range it is checked against (numbers only)
+  const char* doc;          // one line, with its unit
+};
+const std::vector<StanceTrackingSetting>& stanceTrackingSettings();
+
+// Throws std::invalid_argument naming the first setting out of its range.
 void checkStanceTrackingGains(const StanceTrackingGains& gains);
 
 struct TrackingSchedule {

@@ -3,6 +3,9 @@
 // built from the nominal stance.
 #include <gtest/gtest.h>
 
+#include <set>
+#include <variant>
+
 #include "inverse_kinematics.h"
 #include "kinematics.h"
 #include "test_support.h"
@@ -125,13 +128,40 @@ TEST(TrackingSchedule, GainsOutOfRangeAreRefusedByName) {
     checkStanceTrackingGains(gains);
     FAIL() << "a placement gain of 1.5 passed";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("foot placement gain"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("foot_placement_gain must be in [0, 1], not 1.5"), std::string::npos) << e.what();
   }
   gains = StanceTrackingGains{};
   gains.load_ramp_ticks = 0;
   EXPECT_THROW(checkStanceTrackingGains(gains), std::invalid_argument);
   EXPECT_NO_THROW(checkStanceTrackingGains(StanceTrackingGains{}));
   EXPECT_THROW(trackingSchedule(test::robotModel(), Trajectory{}, StanceTrackingGains{}), std::invalid_argument);
+}
+
+TEST(TrackingSchedule, EverySettingOfTheTableIsCheckedAgainstItsOwnRange) {
+  std::set<std::string> keys;
+  for (const StanceTrackingSetting& setting : stanceTrackingSettings()) {
+    SCOPED_TRACE(setting.key);
+    EXPECT_TRUE(keys.insert(setting.key).second) << "declared twice";
+    StanceTrackingGains gains;
+    if (const auto* d = std::get_if<double StanceTrackingGains::*>(&setting.field)) {
+      EXPECT_GE(gains.**d, setting.min) << "the default is out of its own range";
+      EXPECT_LE(gains.**d, setting.max);
+      gains.**d = setting.max * 1.5 + 1;
+    } else if (const auto* i = std::get_if<int StanceTrackingGains::*>(&setting.field)) {
+      EXPECT_GE(gains.**i, setting.min);
+      EXPECT_LE(gains.**i, setting.max);
+      gains.**i = int(setting.max) + 1;
+    } else {
+      continue;  // a switch has no range
+    }
+    try {
+      checkStanceTrackingGains(gains);
+      FAIL() << "a value past the range passed";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(setting.key), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(keys.size(), 18u) << "StanceTrackingGains' settings less its standing-leg PD";
 }
 
 }  // namespace
