@@ -167,8 +167,6 @@ SeedWalk walkSeed(const ReproduceOptions& o, const LoadedRobot& robot, const Tra
   w.windows = o.walk_windows;
   w.iterations = o.walk_iterations;
   w.threads = o.threads;
-  w.clearance = -1;
-  w.support_weight = -1;
   applyRobotToWalk(w, robot.config);
   SeedWalk out{planRobotWalk(robot, model, w, dir + "/model.lwmodel"), {}, {}};
   writeWalkFiles(out.walk, dir + "/walk");

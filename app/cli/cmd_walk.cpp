@@ -21,6 +21,7 @@ struct WalkCliOptions {
   ModelOptions model;
   std::string out = "out/walk";
   WalkOptions walk;
+  WalkFromConfig given;  // --clearance and --support-weight, else the robot config's
   std::string optimiser = "normalised";
   bool plain = false;
 };
@@ -29,7 +30,7 @@ void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
-  applyRobotToWalk(o.walk, robot.config, o.plain);
+  applyRobotToWalk(o.walk, robot.config, o.plain, o.given);
   ensureDirectory(o.out);
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
               o.walk.iterations, o.model.resolved(robot.config).c_str());
@@ -64,10 +65,11 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--momentum", o->walk.momentum, "Heavy-ball momentum of the normalised optimiser (0 = none)")->capture_default_str()->check(CLI::Range(0.0, 0.99));
   // Loss-term weights, one flag per term of walkTerms() (0 switches a term off); the support
   // term's default is the robot config's.
-  o->walk.support_weight = -1;  // from the robot config unless given
   for (const WalkTerm& term : walkTerms(WalkOptions{})) {
     const std::string flag = "--" + term.name + "-weight";
-    CLI::Option* option = cmd->add_option(flag, o->walk.*term.weight_option, "Weight of the " + term.name + " term: " + term.description);
+    const bool from_config = term.weight_option == &WalkOptions::support_weight;
+    CLI::Option* option = from_config ? cmd->add_option(flag, o->given.support_weight)
+                                      : cmd->add_option(flag, o->walk.*term.weight_option, "Weight of the " + term.name + " term: " + term.description);
     const std::string name = term.name;
     option->check(CLI::Validator(
         [name](const std::string& text) {
@@ -77,7 +79,7 @@ void addWalkCommand(CLI::App& app) {
           return walkWeightProblem(name, weight);
         },
         "WEIGHT"));
-    if (term.weight_option == &WalkOptions::support_weight)
+    if (from_config)
       option->description("Weight of the support term (default: the robot config's walk_support_weight; 3e4, Go1 0): " + term.description);
     else
       option->capture_default_str();
@@ -87,8 +89,7 @@ void addWalkCommand(CLI::App& app) {
                   "How far inside the standing feet's triangle the support term wants the centre of mass, m")
       ->check(CLI::Range(0.0, 0.2))
       ->capture_default_str();
-  o->walk.clearance = -1;  // from the robot config unless given
-  cmd->add_option("--clearance", o->walk.clearance, "Swing-foot clearance target, m (default: half the robot config's highest swing height; ANYmal C 0.06)")
+  cmd->add_option("--clearance", o->given.clearance, "Swing-foot clearance target, m (default: half the robot config's highest swing height; ANYmal C 0.06)")
       ->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));

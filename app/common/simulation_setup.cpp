@@ -14,10 +14,10 @@ SimulationOptions simulationOptions(const RobotConfig& config, const SimulationC
   o.engine = *engine;
   o.tracking = c.tracking == "joint" ? TrackingMode::JointPd : TrackingMode::Stance;
   applyTrackingConfig(o, config.tracking);
-  if (c.kp >= 0) o.gains.kp_nm_per_rad = c.kp;
-  if (c.kd >= 0) o.gains.kd_nm_s_per_rad = c.kd;
-  if (c.standing_kp >= 0) o.stance.standing_joint.kp_nm_per_rad = c.standing_kp;
-  if (c.standing_kd >= 0) o.stance.standing_joint.kd_nm_s_per_rad = c.standing_kd;
+  if (c.kp) o.gains.kp_nm_per_rad = *c.kp;
+  if (c.kd) o.gains.kd_nm_s_per_rad = *c.kd;
+  if (c.standing_kp) o.stance.standing_joint.kp_nm_per_rad = *c.standing_kp;
+  if (c.standing_kd) o.stance.standing_joint.kd_nm_s_per_rad = *c.standing_kd;
   o.stance.joint = o.gains;
   return o;
 }

@@ -3,6 +3,7 @@
 // Wiring of planner/physics; no algorithm lives here.
 #pragma once
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "physics_simulation.h"
@@ -14,8 +15,8 @@ struct SimulationChoices {
   std::string engine = "bullet";    // bullet | mujoco
   std::string tracking = "stance";  // stance | joint
   bool feedforward = false;         // joint tracking: the planned pose's gravity torques
-  // Joint gains (< 0: the robot config's tracking gains).
-  double kp = -1, kd = -1, standing_kp = -1, standing_kd = -1;
+  // Joint gains given by the user, else the robot config's tracking gains.
+  std::optional<double> kp, kd, standing_kp, standing_kd;
 };
 
 // `base` with the engine, tracking mode, the robot's tracking config and the gains chosen.

@@ -10,12 +10,12 @@
 
 namespace lw::app {
 
-void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain) {
-  if (plain) o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = 0;
+void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain, const WalkFromConfig& given) {
   o.step_length = config.step_length;
-  if (o.clearance < 0) o.clearance = 0.5 * *std::max_element(config.swing_heights.begin(), config.swing_heights.end());
+  o.clearance = given.clearance.value_or(0.5 * *std::max_element(config.swing_heights.begin(), config.swing_heights.end()));
   o.nominal_foot_x = config.nominal_foot_x;
-  if (o.support_weight < 0) o.support_weight = plain ? 0.0 : config.walk_support_weight;
+  o.support_weight = given.support_weight.value_or(config.walk_support_weight);
+  if (plain) o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = 0;
 }
 
 FeatureVector walkStartFeatures(const LoadedRobot& robot) {

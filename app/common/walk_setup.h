@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "robot_setup.h"
@@ -13,11 +14,15 @@
 
 namespace lw::app {
 
-// Fills what comes from the robot config: step length, nominal foot x and, where
-// options.clearance < 0, the clearance (half the config's highest swing height), and where
-// options.support_weight < 0, the config's walk_support_weight. `plain`
-// switches off every term beyond the paper's.
-void applyRobotToWalk(WalkOptions& options, const RobotConfig& config, bool plain = false);
+// What a user may leave to the robot config: a value given wins over the config's.
+struct WalkFromConfig {
+  std::optional<double> clearance;       // else half the config's highest swing height
+  std::optional<double> support_weight;  // else the config's walk_support_weight
+};
+
+// Fills what comes from the robot config: step length, nominal foot x, the clearance and the
+// support weight (each unless `given`). `plain` switches off every term beyond the paper's.
+void applyRobotToWalk(WalkOptions& options, const RobotConfig& config, bool plain = false, const WalkFromConfig& given = {});
 
 // The walk's start: the standing pose of stance 0. Throws std::runtime_error when unreachable.
 FeatureVector walkStartFeatures(const LoadedRobot& robot);

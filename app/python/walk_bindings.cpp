@@ -53,8 +53,7 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
   o.windows = windows;
   o.iterations = iterations;
   o.threads = threads;
-  o.clearance = -1;
-  o.support_weight = -1;
+  app::WalkFromConfig given;
   for (const auto& [key, value] : weights) {
     const std::string name = key.cast<std::string>();
     if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value)) throw py::value_error(name + ": expected a number");
@@ -63,9 +62,10 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
     const WalkTerm* term = findWalkTerm(term_name);
     if (!term) throw py::value_error("unknown walk weight '" + name + "' (see latentwalk.walk_terms())");
     if (const std::string problem = walkWeightProblem(term->name, w); !problem.empty()) throw py::value_error(name + ": " + problem);
-    o.*term->weight_option = w;
+    if (term->weight_option == &WalkOptions::support_weight) given.support_weight = w;  // else the robot config's
+    else o.*term->weight_option = w;
   }
-  app::applyRobotToWalk(o, m.robot.config());
+  app::applyRobotToWalk(o, m.robot.config(), false, given);
   app::PlannedWalk walk;
   {
     py::gil_scoped_release release;

@@ -415,8 +415,6 @@ void startWalkPlanning(StudioState& s) {
   WalkOptions options;
   options.windows = job->windows;
   options.threads = kStudioPlanThreads;
-  options.clearance = -1;
-  options.support_weight = -1;
   if (s.options.plan_iterations > 0) options.iterations = s.options.plan_iterations;
   applyRobotToWalk(options, s.robot.config);
   job->total = long(options.windows) * options.iterations;
