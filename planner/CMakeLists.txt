@@ -31,6 +31,7 @@ add_library(latentwalk_planner STATIC
   control/am_session.cpp
   control/am_terms.cpp
   control/base_drag.cpp
+  control/commanded_placement.cpp
   control/disturbance_rejection.cpp
   control/geometric_input_am.cpp
   control/rate_limited_motion.cpp

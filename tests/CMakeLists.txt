@@ -24,6 +24,7 @@ set(LATENTWALK_TEST_SOURCES
   control/test_activation_maximisation.cpp
   control/test_am_evaluation.cpp
   control/test_disturbance_rejection.cpp
+  control/test_commanded_placement.cpp
   control/test_reviewer_baselines.cpp
   control/test_wilson.cpp
   walk/test_walk.cpp

@@ -11,6 +11,7 @@
 
 #include "am_evaluation.h"
 #include "base_drag.h"
+#include "commanded_placement.h"
 #include "dataset.h"
 #include "kinematics.h"
 #include "model_setup.h"
@@ -313,44 +314,21 @@ void amTick(StudioState& s) {
   const auto t_am = std::chrono::steady_clock::now();
   const AmTickResult r = s.am->tick(amTerms(s)).front();
   s.last_am_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
-  // The base is placed so that the commanded feet in contact best match where they stand.
-  FootPositions feet_base;
   JointVector q = r.commanded.segment<kJoints>(kGroupQ);
   if (!q.allFinite()) q = s.current.q;
   FeatureVector x = r.commanded;
   x.segment<kJoints>(kGroupQ) = q;
-  forwardKinematics(s.robot.model, q, feet_base);
-  // What the user sees decides contact and stability: the base placed so that the commanded
-  // feet that stood on the ground best match where they stand; a foot is on the ground when it
-  // is within kPredictedContactTolerance of it in the world (so a lifted foot that AM puts down
-  // counts, and one it lifts does not); gravity in the base frame follows from that base pose.
+  // What the user sees decides contact and stability (commanded_placement.h); gravity in the base
+  // frame follows from the placed base.
   Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
   previous.linear() = s.current.base_orientation_in_world.normalized().toRotationMatrix();
   previous.translation() = s.current.base_position_in_world;
-  auto count = [](const ContactSet& c) { return int(std::count(c.begin(), c.end(), true)); };
-  auto fitOn = [&](const ContactSet& use) { return count(use) >= 3 ? fitRigidTransform(feet_base, s.feet_world, use).transform : previous; };
-  const ContactSet predicted = predictedContacts(r.stance_probability);
-  auto onGround = [&](const Eigen::Isometry3d& b) {
-    ContactSet c{};
-    for (int leg = 0; leg < kLegs; ++leg) {
-      c[std::size_t(leg)] = (b * feet_base.col(leg)).z() - s.robot.config.foot_radius < kPredictedContactTolerance;
-      if (s.goal_stance >= 0) c[std::size_t(leg)] = c[std::size_t(leg)] && predicted[std::size_t(leg)];  // a goal's lifted feet count as lifted (the conservative LP)
-    }
-    return c;
-  };
-  Eigen::Isometry3d base = fitOn(s.current.contact);
-  ContactSet contact = onGround(base);
-  ContactSet stay{};
-  for (int leg = 0; leg < kLegs; ++leg) stay[std::size_t(leg)] = contact[std::size_t(leg)] && s.current.contact[std::size_t(leg)];
-  if (count(stay) >= 3 && count(stay) < count(s.current.contact)) {  // a standing foot lifted: the base follows the feet that stay
-    base = fitOn(stay);
-    contact = onGround(base);
-  }
-  for (int leg = 0; leg < kLegs; ++leg)
-    if (contact[std::size_t(leg)] && !s.current.contact[std::size_t(leg)]) {  // touch-down: the foot stands here, on the ground
-      s.feet_world.col(leg) = base * feet_base.col(leg);
-      s.feet_world(2, leg) = s.robot.config.foot_radius;
-    }
+  // A goal's lifted feet count as lifted (the conservative LP).
+  const std::optional<ContactSet> allowed = s.goal_stance >= 0 ? std::optional<ContactSet>(predictedContacts(r.stance_probability)) : std::nullopt;
+  const PlacedPose placed = placeCommandedPose(s.robot.model, s.robot.config, q, previous, s.current.contact, s.feet_world, allowed,
+                                               kPredictedContactTolerance);
+  const Eigen::Isometry3d& base = placed.base;
+  const ContactSet& contact = placed.contact;
   const double g_norm = x.segment<3>(kGroupGravity).norm();
   x.segment<3>(kGroupGravity) = base.linear().transpose() * Eigen::Vector3d(0, 0, -(std::isfinite(g_norm) && g_norm > 0 ? g_norm : 1.0));
   const int stance = s.goal_stance >= 0 ? likeliestStance(r.stance_probability) : stanceOfContacts(contact, s.current.stance);
