@@ -93,6 +93,30 @@ std::pair<int, int> parseShard(const std::string& text) {
   return {k, n};
 }
 
+// A few runs kept whole, spread over the sweep, run again with their records (sims/trial_N/).
+void saveSampleSims(const PushCliOptions& o, const ControllerContext& context, const std::vector<Snapshot>& starts,
+                    const std::vector<PushTrial>& trials) {
+  if (o.save_sims <= 0 || trials.empty()) return;
+  PushOptions record = o.push;
+  record.record = true;
+  const int k = std::min<int>(o.save_sims, int(trials.size()));
+  for (int i = 0; i < k; ++i) {
+    // Evenly from the first trial to the last: every engine, method and impulse has its turn.
+    const PushTrial& t = trials[k == 1 ? 0 : std::size_t((long(i) * long(trials.size() - 1)) / (k - 1))];
+    const PushTrialResult r = runPushTrial(context, starts[std::size_t(t.start)], t, record);
+    const std::string dir = o.out + "/sims/trial_" + std::to_string(t.trial);
+    ensureDirectory(dir);
+    SimulationResult sim;
+    sim.engine = engineName(t.engine);
+    sim.rows = r.rows;
+    writeFileAtomically(dir + "/sim.csv", [&](std::ostream& s) { s << simulationCsv(sim); }, false);
+    const nlohmann::json j = {{"trial", t.trial}, {"method", t.method}, {"engine", sim.engine}, {"impulse_mps", t.impulse_mps},
+                              {"direction_rad", t.direction_rad}, {"start", t.start}, {"fell", r.fell}, {"stable", r.stable},
+                              {"steps", r.steps}, {"slip_max_m", r.slip_max_m}, {"max_joint_velocity_rad_s", r.max_joint_velocity_rad_s}};
+    writeFileAtomically(dir + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
+  }
+}
+
 void runPush(PushCliOptions& o) {
   const LoadedRobot robot = loadRobot(o.robot);
   std::vector<std::string> methods = splitList(o.methods);
@@ -161,27 +185,7 @@ void runPush(PushCliOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish();
 
-  // A few runs kept whole, spread over the sweep, run again with their records.
-  if (o.save_sims > 0 && !trials.empty()) {
-    PushOptions record = o.push;
-    record.record = true;
-    const int k = std::min<int>(o.save_sims, int(trials.size()));
-    for (int i = 0; i < k; ++i) {
-      // Evenly from the first trial to the last: every engine, method and impulse has its turn.
-      const PushTrial& t = trials[k == 1 ? 0 : std::size_t((long(i) * long(trials.size() - 1)) / (k - 1))];
-      const PushTrialResult r = runPushTrial(context, starts[std::size_t(t.start)], t, record);
-      const std::string dir = o.out + "/sims/trial_" + std::to_string(t.trial);
-      ensureDirectory(dir);
-      SimulationResult sim;
-      sim.engine = engineName(t.engine);
-      sim.rows = r.rows;
-      writeFileAtomically(dir + "/sim.csv", [&](std::ostream& s) { s << simulationCsv(sim); }, false);
-      const nlohmann::json j = {{"trial", t.trial}, {"method", t.method}, {"engine", sim.engine}, {"impulse_mps", t.impulse_mps},
-                                {"direction_rad", t.direction_rad}, {"start", t.start}, {"fell", r.fell}, {"stable", r.stable},
-                                {"steps", r.steps}, {"slip_max_m", r.slip_max_m}, {"max_joint_velocity_rad_s", r.max_joint_velocity_rad_s}};
-      writeFileAtomically(dir + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
-    }
-  }
+  saveSampleSims(o, context, starts, trials);
   nlohmann::json run = {{"starts", starts.size()}, {"directions", o.directions}, {"impulses_mps", o.impulses}, {"duration_s", o.push.duration_s},
                         {"after_s", o.push.after_s}, {"control_hz", o.push.control_hz}, {"dt_s", o.push.dt_s}, {"seed", o.seed},
                         {"am_steps_per_tick", o.push.feedback.am_steps_per_tick}, {"am_step", o.push.feedback.am_step},

@@ -76,6 +76,37 @@ Snapshot loadSnapshot(const double* row) {
   return s;
 }
 
+namespace {
+// Sample i of the dataset: its own seeded stream (so the rows do not depend on the threads), a
+// stance, then draws until one passes; each rejection counted by its reason.
+void drawSampleRow(SamplingContext& ctx, const GenerationOptions& options, int i, double* row, std::array<long, 5>& rejections) {
+  Rng rng(splitmix64(options.seed) ^ splitmix64(std::uint64_t(i) + 0x51ed2701ull));
+  const int stance = rng.index(kStances);
+  std::array<long, 5> sample_rejections{};
+  for (long draw = 0;; ++draw) {
+    if (draw >= options.max_draws_per_sample) throw DatasetError(samplingFailureMessage(stance, draw, sample_rejections));
+    Rejection why = Rejection::None;
+    auto s = drawSnapshot(ctx, stance, rng, &why);
+    if (s) {
+      storeSnapshot(*s, row);
+      return;
+    }
+    ++rejections[int(why)];
+    ++sample_rejections[std::size_t(why)];
+  }
+}
+
+// The split: a seeded permutation; the last test_fraction of it is the test set.
+void assignSplit(Dataset& data, std::uint64_t seed, double test_fraction) {
+  std::vector<int> order(data.rows);
+  std::iota(order.begin(), order.end(), 0);
+  Rng split_rng(splitmix64(seed ^ 0x5b117ull));
+  for (int i = data.rows - 1; i > 0; --i) std::swap(order[i], order[split_rng.index(i + 1)]);
+  const int train_rows = data.rows - int(std::lround(test_fraction * data.rows));
+  for (int k = 0; k < data.rows; ++k) data.row(order[k])[kColSplit] = k < train_rows ? 0.0 : 1.0;
+}
+}  // namespace
+
 Dataset generateDataset(const RobotModel& model, const RobotConfig& config, const GenerationOptions& options,
                         GenerationStats* stats_out) {
   if (options.samples < 1) throw DatasetError("the number of samples must be at least 1");
@@ -104,21 +135,7 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
         if (begin >= data.rows) break;
         const int end = std::min(begin + kChunk, data.rows);
         for (int i = begin; i < end; ++i) {
-          Rng rng(splitmix64(options.seed) ^ splitmix64(std::uint64_t(i) + 0x51ed2701ull));
-          const int stance = rng.index(kStances);
-          std::array<long, 5> sample_rejections{};
-          for (long draw = 0;; ++draw) {
-            if (draw >= options.max_draws_per_sample)
-              throw DatasetError(samplingFailureMessage(stance, draw, sample_rejections));
-            Rejection why = Rejection::None;
-            auto s = drawSnapshot(ctx, stance, rng, &why);
-            if (s) {
-              storeSnapshot(*s, data.row(i));
-              break;
-            }
-            ++rejections[int(why)];
-            ++sample_rejections[std::size_t(why)];
-          }
+          drawSampleRow(ctx, options, i, data.row(i), rejections);
           ++done;
         }
       }
@@ -142,13 +159,7 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
   if (options.cancel && *options.cancel) throw DatasetError("interrupted: dataset generation did not finish, nothing written");
   if (options.progress) options.progress(data.rows, data.rows);
 
-  // The split: a seeded permutation; the last test_fraction of it is the test set.
-  std::vector<int> order(data.rows);
-  std::iota(order.begin(), order.end(), 0);
-  Rng split_rng(splitmix64(options.seed ^ 0x5b117ull));
-  for (int i = data.rows - 1; i > 0; --i) std::swap(order[i], order[split_rng.index(i + 1)]);
-  const int train_rows = data.rows - int(std::lround(options.test_fraction * data.rows));
-  for (int k = 0; k < data.rows; ++k) data.row(order[k])[kColSplit] = k < train_rows ? 0.0 : 1.0;
+  assignSplit(data, options.seed, options.test_fraction);
 
   for (int i = 0; i < data.rows; ++i) {
     ++stats.samples_per_stance[data.stance(i)];

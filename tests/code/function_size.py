@@ -1,9 +1,8 @@
 #!/usr/bin/env python3
 """Fails when a function is longer than the house allows (the Shape issue): 80 lines in planner/,
-100 in render/, widgets/ and app/. Counts the lines of a function's body, from the line after
-its opening brace to the line before its closing one, for functions defined at namespace scope
-(the house's style: the body indented, the closing brace in column 0). Lambdas and local
-classes count towards the function that holds them.
+100 in render/, widgets/ and app/. Counts a function's whole length, from the first line of its
+signature to its closing brace (the house's style: the body indented, the closing brace at the
+signature's indentation). Lambdas and local classes count towards the function that holds them.
 
     tests/code/function_size.py [SOURCE_DIR]   prints the offenders, exits 1 if there are any
     tests/code/function_size.py --self-test    checks the counting on made-up sources
@@ -21,7 +20,7 @@ def indent(line):
 
 
 def functions(path):
-    """(name, first line, body lines) of each function body in path: a line ending in `{` after
+    """(name, first line, lines from signature to closing brace) of each function in path: a line ending in `{` after
     a parameter list's `)` (or an initialiser list's `:`) that is not a control statement or a
     lambda, up to the first `}` at the indentation of the statement's first line or less (the
     house's clang-format layout)."""
@@ -47,7 +46,7 @@ def functions(path):
             end += 1
         head = " ".join(l.strip() for l in lines[first:i + 1])
         names = re.findall(r"([~\w:]+)\s*\(", head)
-        found.append((names[0] if names else text, i + 1, end - i - 1))
+        found.append((names[0] if names else text, first + 1, end - first + 1))
     return found
 
 
@@ -58,8 +57,8 @@ def self_test():
     import tempfile
     body = lambda n: "".join(f"  int v{i} = {i};\n" for i in range(n))
     source = (
-        "namespace lw {\nint under(int a) {\n" + body(80) + "}\n\n"
-        "int over(int a) {\n  if (a) {\n" + body(77) + "  }\n  auto f = [&](int x) {\n    return x;\n  };\n}\n\n"
+        "namespace lw {\nint under(int a) {\n" + body(78) + "}\n\n"
+        "int over(int a) {\n  if (a) {\n" + body(76) + "  }\n  auto f = [&](int x) {\n    return x;\n  };\n}\n\n"
         "Result wrapped(const A& a,\n               const B& b) {\n" + body(81) + "}\n\n"
         "Thing::Thing(int a)\n    : a_(a), b_(a) {\n" + body(81) + "}\n\n"
         "class Inner {\n public:\n  explicit Inner(int a) : a_(a) {\n" + "".join(f"    int v{i} = {i};\n" for i in range(81)) + "  }\n};\n"
@@ -69,7 +68,7 @@ def self_test():
         path.parent.mkdir()
         path.write_text(source)
         found = {name: lines for name, _, lines in functions(path)}
-    expected = {"under": 80, "over": 82, "wrapped": 81, "Thing::Thing": 81, "Inner": 81}
+    expected = {"under": 80, "over": 83, "wrapped": 84, "Thing::Thing": 84, "Inner": 83}
     wrong = {k: (found.get(k), v) for k, v in expected.items() if found.get(k) != v}
     if wrong:
         print("function_size.py counts wrongly (found, expected):", wrong, "all found:", found)
