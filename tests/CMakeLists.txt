@@ -13,9 +13,11 @@ set(LATENTWALK_TEST_SOURCES
   robot/test_self_collision.cpp
   robot/test_stance.cpp
   stability/test_stability_lp.cpp
+  stability/test_stability_slope.cpp
   stability/test_statics.cpp
   stability/test_support_polygon.cpp
   data/test_dataset.cpp
+  data/test_sampling_slopes.cpp
   data/test_trajectory_io.cpp
   learning/test_kernel_pca.cpp
   learning/test_neural_network.cpp

@@ -1,4 +1,5 @@
 // `latentwalk generate`: the paper's dataset (IV-A) with stability and stance labels.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -20,6 +21,7 @@ struct GenerateOptions {
   int threads = 2;
   std::string out = "out/dataset.lwds";
   std::string csv;
+  double slope_range_deg = 0;
 };
 
 void printSummary(const Dataset& data, const GenerationStats& stats, const std::string& out) {
@@ -55,6 +57,8 @@ void runGenerate(const GenerateOptions& o) {
   g.samples = o.samples;
   g.seed = o.seed;
   g.threads = o.threads;
+  g.slope_range_rad = o.slope_range_deg * M_PI / 180.0;
+  if (o.slope_range_deg > 0) std::printf("Grounds pitched and rolled within +-%g degrees\n", o.slope_range_deg);
   g.progress = [&](int done, int) { bar.update(done); };
   g.cancel = &interruptRequested();
   GenerationStats stats;
@@ -77,6 +81,10 @@ void addGenerateCommand(CLI::App& app) {
   cmd->add_option("--threads", options->threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_option("--out", options->out, "Binary dataset file (.lwds)")->capture_default_str();
   cmd->add_option("--csv", options->csv, "Also write the samples as CSV with named columns");
+  cmd->add_option("--slope-range", options->slope_range_deg,
+                  "Draw each pose on a ground pitched and rolled uniformly within +-DEG degrees (0: level ground, the paper's dataset)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 30.0));
   options->robot.addFlags(*cmd);
   cmd->callback([options] { runGenerate(*options); });
 }

@@ -66,6 +66,8 @@ struct GenerationOptions {
   // Draws per sample before generation gives up with one line naming the stance, the
   // rejection reasons and the config value to look at (the nominal acceptance is > 50 %).
   int max_draws_per_sample = 2000;
+  // Poses on grounds pitched and rolled within +-this (sampling.h); 0: level ground.
+  double slope_range_rad = 0;
   std::function<void(int done, int total)> progress;  // called from the calling thread
   const std::atomic<bool>* cancel = nullptr;          // set to stop early (throws)
 };

@@ -14,12 +14,22 @@ Eigen::Matrix3d rotationFromRollPitchYaw(double roll, double pitch, double yaw) 
       .toRotationMatrix();
 }
 
+// A pose in the ground's frame (the level ground's: z up from the plane), and the ground. The
+// CoM's vertical line meets the ground at com_xy.
 struct PoseTargets {
   FootPositions feet_in_world;
   Eigen::Vector2d com_xy;
   double height;
   Eigen::Matrix3d attitude;
+  GroundPlane ground;
 };
+
+// Where a CoM `height` above the ground goes in the ground's frame so that its vertical line
+// meets the ground at `on_ground`: shifted uphill by its height times the slope.
+Eigen::Vector2d comOverPoint(const Eigen::Vector2d& on_ground, double height, const GroundPlane& ground) {
+  const Eigen::Vector3d gravity = ground.rotation().transpose() * Eigen::Vector3d(0, 0, -1);
+  return on_ground + height * gravity.head<2>() / gravity.z();
+}
 
 // Places the base so that the whole-body CoM lands on the target; the CoM depends on q,
 // which depends on the base, so iterate (the legs weigh ~20 % of the robot: 4 steps suffice).
@@ -39,7 +49,7 @@ std::optional<Snapshot> solvePose(SamplingContext& ctx, const PoseTargets& t, co
     q = *solved;
     bodyPoses(ctx.model, q, poses);
     const Eigen::Vector3d com_world = base * centerOfMass(ctx.model, poses);
-    base.translation().head<2>() += t.com_xy - com_world.head<2>();
+    base.translation().head<2>() += comOverPoint(t.com_xy, com_world.z(), t.ground) - com_world.head<2>();
   }
   // The final base moved a little after the last IK: solve once more for exact feet.
   FootPositions feet_in_base = base.inverse() * t.feet_in_world.colwise().homogeneous();
@@ -64,7 +74,7 @@ std::optional<Snapshot> solvePose(SamplingContext& ctx, const PoseTargets& t, co
     return std::nullopt;
   }
   Snapshot s;
-  labelSnapshot(ctx.model, ctx.config, q, base, contact, s);
+  labelSnapshot(ctx.model, ctx.config, q, Eigen::Isometry3d(t.ground.rotation()) * base, contact, s, t.ground);
   if (why) *why = Rejection::None;
   return s;
 }
@@ -72,7 +82,7 @@ std::optional<Snapshot> solvePose(SamplingContext& ctx, const PoseTargets& t, co
 }  // namespace
 
 void labelSnapshot(const RobotModel& model, const RobotConfig& config, const JointVector& q,
-                   const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s) {
+                   const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s, const GroundPlane& ground) {
   s.q = q;
   s.contact = contact;
   LegJacobians jacobians;
@@ -87,7 +97,7 @@ void labelSnapshot(const RobotModel& model, const RobotConfig& config, const Joi
   lp.contact = contact;
   lp.com_in_base = s.com_in_base;
   lp.gravity_force_in_base = s.gravity_force_in_base;
-  lp.ground_normal_in_base = world_to_base * Eigen::Vector3d::UnitZ();
+  lp.ground_normal_in_base = world_to_base * ground.normal();
   lp.friction_coefficient = config.friction_coefficient;
   lp.jacobians_in_base = jacobians;
   lp.torque_limit_nm = torqueLimits(config);
@@ -146,13 +156,18 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
   const double a = c.body_attitude_range;
   const double roll = rng.uniform(-a, a), pitch = rng.uniform(-a, a), yaw = rng.uniform(-a, a);
   t.attitude = rotationFromRollPitchYaw(roll, pitch, yaw);
+  if (ctx.slope_range_rad > 0) {
+    t.ground.pitch_rad = rng.uniform(-ctx.slope_range_rad, ctx.slope_range_rad);
+    t.ground.roll_rad = rng.uniform(-ctx.slope_range_rad, ctx.slope_range_rad);
+  }
   auto s = solvePose(ctx, t, stanceContacts(stance), why);
   if (s) s->stance = stance;
   return s;
 }
 
 namespace {
-std::optional<Snapshot> standingSnapshot(SamplingContext& ctx, int stance, const std::array<double, kLegs>& offsets) {
+std::optional<Snapshot> standingSnapshot(SamplingContext& ctx, int stance, const std::array<double, kLegs>& offsets,
+                                         const GroundPlane& ground = {}) {
   const RobotConfig& c = ctx.config;
   PoseTargets t;
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -160,9 +175,10 @@ std::optional<Snapshot> standingSnapshot(SamplingContext& ctx, int stance, const
     t.feet_in_world(1, leg) = (isLeftLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_y;
     t.feet_in_world(2, leg) = c.foot_radius;
   }
-  t.com_xy.setZero();
   t.height = 0.5 * (c.body_height_range[0] + c.body_height_range[1]);
   t.attitude.setIdentity();
+  t.ground = ground;
+  t.com_xy.setZero();
   auto s = solvePose(ctx, t, stanceContacts(stance), nullptr);
   if (s) s->stance = stance;
   return s;
@@ -171,9 +187,9 @@ std::optional<Snapshot> standingSnapshot(SamplingContext& ctx, int stance, const
 
 std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx) { return standingSnapshot(ctx, 0, {}); }
 
-std::optional<Snapshot> stanceSnapshot(SamplingContext& ctx, int stance) {
+std::optional<Snapshot> stanceSnapshot(SamplingContext& ctx, int stance, const GroundPlane& ground) {
   if (stance < 0 || stance >= kStances || stance % 2 == 1) throw std::invalid_argument("stanceSnapshot needs a four-feet stance (0, 2, 4, 6)");
-  return standingSnapshot(ctx, stance, nominalFootOffsetSteps(stance));
+  return standingSnapshot(ctx, stance, nominalFootOffsetSteps(stance), ground);
 }
 
 }  // namespace lw

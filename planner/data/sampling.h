@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "ground_plane.h"
 #include "random.h"
 #include "robot_config.h"
 #include "self_collision.h"
@@ -19,12 +20,16 @@ struct SamplingContext {
   const RobotModel& model;
   const RobotConfig& config;
   SelfCollisionChecker& collisions;
+  // Each draw stands on a ground pitched and rolled uniformly within +-slope_range_rad
+  // (docs/method.md "Slopes"); 0: level ground, and the draw's random numbers are today's.
+  double slope_range_rad = 0;
 };
 
 // Forces, torques, gravity, CoM and the LP label for joint angles q with the base at
-// `base_in_world` and the given contact set (fills everything in `s` but the stance).
+// `base_in_world` and the given contact set, standing on `ground` (fills everything in `s` but
+// the stance).
 void labelSnapshot(const RobotModel& model, const RobotConfig& config, const JointVector& q,
-                   const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s);
+                   const Eigen::Isometry3d& base_in_world, const ContactSet& contact, Snapshot& s, const GroundPlane& ground = {});
 
 // What a rejection reason means, and the config values to look at when every draw fails.
 const char* rejectionName(Rejection why);
@@ -33,7 +38,9 @@ const char* rejectionConfigHint(Rejection why);
 // config value behind the most frequent one.
 std::string samplingFailureMessage(int stance, long draws, const std::array<long, 5>& rejections);
 
-// One draw for `stance`; nullopt (and the reason) when the draw is rejected.
+// One draw for `stance`; nullopt (and the reason) when the draw is rejected. With a slope range,
+// the pose is drawn in the ground's frame as on level ground, its CoM shifted uphill so that its
+// vertical line falls where the level draw's would, then turned onto the ground.
 std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng, Rejection* why = nullptr);
 
 // The nominal standing pose (feet at their nominal positions, CoM over their centroid, mid
@@ -41,7 +48,8 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
 std::optional<Snapshot> nominalSnapshot(SamplingContext& ctx);
 
 // The same, with the feet where a four-feet stance (0, 2, 4, 6) of the walk puts them
-// (nominalFootOffsetSteps): where a walk starts.
-std::optional<Snapshot> stanceSnapshot(SamplingContext& ctx, int stance);
+// (nominalFootOffsetSteps): where a walk starts. On `ground`, the pose turned onto it, its CoM's
+// vertical line over the feet's centre.
+std::optional<Snapshot> stanceSnapshot(SamplingContext& ctx, int stance, const GroundPlane& ground = {});
 
 }  // namespace lw

@@ -70,7 +70,7 @@ class BulletEngine final : public PhysicsEngine {
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
+  std::unique_ptr<btStaticPlaneShape> ground_shape;
   std::unique_ptr<btRigidBody> ground;
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -84,18 +84,21 @@ class BulletEngine final : public PhysicsEngine {
   Eigen::Vector3d base_force = Eigen::Vector3d::Zero();   // world, at the base CoM (a push)
   Eigen::Vector3d base_torque = Eigen::Vector3d::Zero();  // world, about the base CoM
 
-  BulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config), dt_(dt_s) {
+  BulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground_plane)
+      : PhysicsEngine(config, ground_plane), dt_(dt_s) {
     world.setGravity(btVector3(0, 0, -config.gravity));
     world.getSolverInfo().m_numIterations = kSolverIterations;
 
-    addGround(config);
+    addGround(config, ground_plane);
     addMultiBody(model);
     addCollisionShapes(model);
     setState(JointVector::Zero(), Eigen::Isometry3d::Identity());
   }
 
-  void addGround(const RobotConfig& config) {
-    btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
+  // The ground plane through the origin, its normal as ground_plane.h turns it.
+  void addGround(const RobotConfig& config, const GroundPlane& ground_plane) {
+    ground_shape = std::make_unique<btStaticPlaneShape>(toBullet(ground_plane.normal()), 0);
+    btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, ground_shape.get());
     ground = std::make_unique<btRigidBody>(ground_info);
     ground->setFriction(config.friction_coefficient);
     ground->setRestitution(0);
@@ -257,7 +260,7 @@ class BulletEngine final : public PhysicsEngine {
           fromBullet(colliders[std::size_t(b)]->getWorldTransform()).linear() * frames[std::size_t(b)].body_to_frame.linear().transpose();
     }
     m.foot_force_in_world = foot_force;
-    m.foot_normal_force_n = foot_force.row(2).transpose();
+    m.foot_normal_force_n = normalForces(foot_force);
     return m;
   }
 
@@ -282,8 +285,8 @@ class BulletEngine final : public PhysicsEngine {
 
 }  // namespace
 
-std::unique_ptr<PhysicsEngine> makeBulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s) {
-  return std::make_unique<BulletEngine>(model, config, dt_s);
+std::unique_ptr<PhysicsEngine> makeBulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground) {
+  return std::make_unique<BulletEngine>(model, config, dt_s, ground);
 }
 
 }  // namespace lw

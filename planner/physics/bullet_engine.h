@@ -7,6 +7,6 @@
 
 namespace lw {
 
-std::unique_ptr<PhysicsEngine> makeBulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s);
+std::unique_ptr<PhysicsEngine> makeBulletEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground);
 
 }  // namespace lw

@@ -122,10 +122,11 @@ mjModel* loadModelFromText(const std::string& xml, char* error, int error_size) 
 
 class MujocoEngine final : public PhysicsEngine {
  public:
-  MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s) : PhysicsEngine(config), dt_(dt_s) {
+  MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground)
+      : PhysicsEngine(config, ground), dt_(dt_s) {
     mju_user_warning = warnOnce;
     char error[1024] = "";
-    model_.reset(loadModelFromText(mujocoModelXml(model, config, dt_s), error, sizeof error));
+    model_.reset(loadModelFromText(mujocoModelXml(model, config, dt_s, ground), error, sizeof error));
     if (!model_) throw std::runtime_error(std::string("MuJoCo refused the robot model: ") + error);
     data_.reset(mj_makeData(model_.get()));
     if (!data_) throw std::runtime_error("MuJoCo could not allocate its data");
@@ -185,7 +186,7 @@ class MujocoEngine final : public PhysicsEngine {
       m.shank_rotation_in_world[std::size_t(leg)] << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
     }
     m.foot_force_in_world = foot_force_;
-    m.foot_normal_force_n = foot_force_.row(2).transpose();
+    m.foot_normal_force_n = normalForces(foot_force_);
     return m;
   }
 
@@ -236,7 +237,7 @@ class MujocoEngine final : public PhysicsEngine {
 
 }  // namespace
 
-std::string mujocoModelXml(const RobotModel& model, const RobotConfig& config, double dt_s) {
+std::string mujocoModelXml(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground) {
   std::ostringstream s;
   s.precision(17);
   s << "<mujoco model=\"latentwalk\">\n<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n<size nconmax=\"400\"/>\n";
@@ -245,15 +246,17 @@ std::string mujocoModelXml(const RobotModel& model, const RobotConfig& config, d
   // Robot geoms collide with the floor only: contype 0, conaffinity 1 against the floor's 1 / 0.
   s << "<default><geom contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" << config.friction_coefficient << ' '
     << kTorsionalFriction << ' ' << kRollingFriction << "\" solref=\"" << kContactTimeConstant << " 1\"/></default>\n";
-  s << "<worldbody>\n<geom name=\"floor\" type=\"plane\" size=\"0 0 1\" contype=\"1\" conaffinity=\"0\"/>\n";
+  const Eigen::Vector3d n = ground.normal();
+  s << "<worldbody>\n<geom name=\"floor\" type=\"plane\" size=\"0 0 1\" zaxis=\"" << n.x() << ' ' << n.y() << ' ' << n.z()
+    << "\" contype=\"1\" conaffinity=\"0\"/>\n";
   s << "<body name=\"base\">\n<freejoint name=\"floating_base\"/>\n" << inertial(model, 0) << geoms(model, 0);
   for (int leg = 0; leg < kLegs; ++leg) writeLeg(s, model, leg);
   s << "</body>\n</worldbody>\n</mujoco>\n";
   return s.str();
 }
 
-std::unique_ptr<PhysicsEngine> makeMujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s) {
-  return std::make_unique<MujocoEngine>(model, config, dt_s);
+std::unique_ptr<PhysicsEngine> makeMujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground) {
+  return std::make_unique<MujocoEngine>(model, config, dt_s, ground);
 }
 
 }  // namespace lw

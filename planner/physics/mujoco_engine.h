@@ -10,9 +10,9 @@
 
 namespace lw {
 
-std::unique_ptr<PhysicsEngine> makeMujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s);
+std::unique_ptr<PhysicsEngine> makeMujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground);
 
 // The MJCF the MuJoCo engine loads (for inspection: `mujoco-compile` and MuJoCo's viewer read it).
-std::string mujocoModelXml(const RobotModel& model, const RobotConfig& config, double dt_s);
+std::string mujocoModelXml(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground = {});
 
 }  // namespace lw

@@ -32,9 +32,10 @@ void PhysicsEngine::step(const JointVector& q_target, const JointVector& qd_targ
 }
 
 std::unique_ptr<PhysicsEngine> makePhysicsEngine(PhysicsEngineKind kind, const RobotModel& model, const RobotConfig& config,
-                                                 double dt_s) {
+                                                 double dt_s, const GroundPlane& ground) {
   if (!(dt_s > 0) || !std::isfinite(dt_s)) throw std::invalid_argument("physics time step must be positive");
-  return kind == PhysicsEngineKind::Bullet ? makeBulletEngine(model, config, dt_s) : makeMujocoEngine(model, config, dt_s);
+  if (!isReasonableGround(ground)) throw std::invalid_argument("the ground's pitch and roll must be finite and below 60 degrees");
+  return kind == PhysicsEngineKind::Bullet ? makeBulletEngine(model, config, dt_s, ground) : makeMujocoEngine(model, config, dt_s, ground);
 }
 
 }  // namespace lw

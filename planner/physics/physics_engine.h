@@ -1,5 +1,5 @@
 // A physics engine as the tracking code sees it: the robot as a floating-base multibody on a
-// flat ground, stepped with joint torques, and measured (joints, base pose and velocity, foot
+// ground plane (flat, or inclined: ground_plane.h), stepped with joint torques, and measured (joints, base pose and velocity, foot
 // spheres, shank orientations, the ground's force on each foot). Two engines implement it,
 // Bullet (bullet_engine.h) and MuJoCo (mujoco_engine.h), built from the same RobotModel, so
 // that one controller and one set of figures run on both. Engine types stay behind this header.
@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "ground_plane.h"
 #include "robot_config.h"
 #include "robot_model.h"
 
@@ -36,7 +37,7 @@ struct MeasuredState {
   std::array<Eigen::Matrix3d, kLegs> shank_rotation_in_world{Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity(),
                                                              Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};  // the shank body's frame
   FootPositions foot_force_in_world = FootPositions::Zero();                  // ground on each foot sphere, last step
-  Eigen::Vector4d foot_normal_force_n = Eigen::Vector4d::Zero();              // its vertical part
+  Eigen::Vector4d foot_normal_force_n = Eigen::Vector4d::Zero();              // its part along the ground's normal
 };
 
 class PhysicsEngine {
@@ -66,28 +67,36 @@ class PhysicsEngine {
   // Each motor delivers this share of the torque commanded (model_mismatch.h; 1: exact). The
   // applied torques above stay the commanded ones: a controller does not see its motors' strength.
   void setMotorStrength(const JointVector& strength) { motor_strength_ = strength, strength_set_ = (strength.array() != 1.0).any(); }
+  // The ground plane the engine was built with.
+  const GroundPlane& ground() const { return ground_; }
 
  protected:
-  explicit PhysicsEngine(const RobotConfig& config) {
+  PhysicsEngine(const RobotConfig& config, const GroundPlane& ground) : ground_(ground) {
     for (int j = 0; j < kJoints; ++j) torque_limit_nm_[j] = config.torqueLimit(j);
   }
   virtual void advance(const JointVector& torque_nm) = 0;
   // Joint angles and speeds only: what the PD step needs, cheaper than state().
   virtual void joints(JointVector& q, JointVector& qd) const = 0;
   void clearApplied() { applied_.setZero(); }
+  // Each foot's force along the ground's normal.
+  Eigen::Vector4d normalForces(const FootPositions& foot_force_in_world) const {
+    return (ground_.normal().transpose() * foot_force_in_world).transpose();
+  }
 
  private:
   JointVector torque_limit_nm_;
   JointVector applied_ = JointVector::Zero();
   JointVector motor_strength_ = JointVector::Ones();
   bool strength_set_ = false;
+  GroundPlane ground_;
 };
 
-// One robot on a ground plane with config.friction_coefficient, gravity config.gravity, no
+// One robot on `ground` (a plane through the world origin) with config.friction_coefficient,
+// gravity config.gravity along world -z, no
 // joint damping, torques clamped to config.torque_limits_nm. Only the foot spheres (radius
 // model.foot_radius at <leg>_FOOT) touch the ground; self-collision is off (plans are checked
 // for it beforehand).
 std::unique_ptr<PhysicsEngine> makePhysicsEngine(PhysicsEngineKind kind, const RobotModel& model, const RobotConfig& config,
-                                                 double dt_s = 1e-3);
+                                                 double dt_s = 1e-3, const GroundPlane& ground = {});
 
 }  // namespace lw

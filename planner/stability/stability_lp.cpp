@@ -16,11 +16,20 @@ struct InequalityRows {
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8 * kLegs, 1> lo, hi;
 };
 
+}  // namespace
+
+std::array<Eigen::Vector3d, 2> frictionPyramidTangents(const Eigen::Vector3d& normal, const Eigen::Vector3d& gravity) {
+  const Eigen::Vector3d downhill = gravity - gravity.dot(normal) * normal;
+  const Eigen::Vector3d t1 = downhill.norm() > 1e-9 * gravity.norm() ? Eigen::Vector3d(downhill.normalized()) : normal.unitOrthogonal();
+  return {t1, normal.cross(t1)};
+}
+
+namespace {
 // Per contact foot: unilateral contact n.f >= 0, four pyramid faces +-t.f <= mu n.f, and
 // |(-J^T f)_k| <= torque limit for its three joints.
 InequalityRows inequalityRows(const StabilityProblem& p, const std::array<int, kLegs>& legs, int n) {
   const Eigen::Vector3d normal = p.ground_normal_in_base.normalized();
-  const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+  const auto [t1, t2] = frictionPyramidTangents(normal, p.gravity_force_in_base);
   const double mu = p.friction_coefficient, inf = COIN_DBL_MAX;
   InequalityRows rows;
   rows.a.setZero(8 * n, 3 * n);
@@ -106,7 +115,12 @@ bool isStaticallyStable(const StabilityProblem& p, StabilityLpPath* path) {
       }
   }
   starts[cols] = int(indices.size());
-  std::vector<double> col_lo(cols, -COIN_DBL_MAX), col_hi(cols, COIN_DBL_MAX), objective(cols, 0.0);
+  // The null-space coordinates are forces (N, unit directions): +-1e7 never binds a problem a
+  // robot poses, and bounded columns keep Clp's dual simplex right. With free columns it
+  // reported feasible problems infeasible on slopes near the friction limit (25 degrees at mu
+  // 0.5, docs/experiments.md "Slopes"), and was slower (35 against 29 us on the Clp-solved cases).
+  constexpr double kForceBound = 1e7;
+  std::vector<double> col_lo(cols, -kForceBound), col_hi(cols, kForceBound), objective(cols, 0.0);
   ClpSimplex lp;
   lp.setLogLevel(0);
   lp.loadProblem(cols, rows, starts.data(), indices.data(), values.data(), col_lo.data(), col_hi.data(),
@@ -125,6 +139,14 @@ StabilityProblem stabilityProblemOf(const RobotModel& model, const RobotConfig& 
   p.ground_normal_in_base = -gravity_in_base.normalized();
   p.friction_coefficient = config.friction_coefficient;
   p.torque_limit_nm = torqueLimits(config);
+  return p;
+}
+
+StabilityProblem stabilityProblemOf(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                    const Eigen::Vector3d& gravity_in_base, const Eigen::Vector3d& ground_normal_in_base,
+                                    const ContactSet& contact) {
+  StabilityProblem p = stabilityProblemOf(model, config, q, gravity_in_base, contact);
+  p.ground_normal_in_base = ground_normal_in_base.normalized();
   return p;
 }
 

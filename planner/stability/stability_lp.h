@@ -28,6 +28,19 @@ inline Eigen::Vector3d torqueLimits(const RobotConfig& config) {
 StabilityProblem stabilityProblemOf(const RobotModel& model, const RobotConfig& config, const JointVector& q,
                                     const Eigen::Vector3d& gravity_in_base, const ContactSet& contact);
 
+// The same on inclined ground (ground_plane.h): the ground's normal in the base frame, no longer
+// against gravity.
+StabilityProblem stabilityProblemOf(const RobotModel& model, const RobotConfig& config, const JointVector& q,
+                                    const Eigen::Vector3d& gravity_in_base, const Eigen::Vector3d& ground_normal_in_base,
+                                    const ContactSet& contact);
+
+// The linearised friction cone's two tangent directions: the first downhill (gravity's part in
+// the ground's plane), so that a slope's pull is met by a face of the pyramid and the LP's
+// friction limit down a slope is exactly mu, in whatever frame the problem is written; on level
+// ground (no downhill) any orthogonal pair. The pyramid's corners allow up to sqrt(2) mu
+// across the slope's diagonal (an outer linearisation, as in Orsolino et al.).
+std::array<Eigen::Vector3d, 2> frictionPyramidTangents(const Eigen::Vector3d& normal, const Eigen::Vector3d& gravity);
+
 // Which way a call was decided (for benchmarks): the minimum-norm forces already satisfy
 // every constraint, or Clp solved the LP.
 enum class StabilityLpPath { MinimumNormFeasible, Solver };

@@ -111,6 +111,50 @@ TEST_P(Engines, StandsOnNominalPoseCarryingItsWeight) {
   EXPECT_LT(m.base_angular_velocity_in_world.norm(), 1e-2);
 }
 
+TEST_P(Engines, StandsOnInclinedGround) {
+  // A 15 degree slope rising ahead (and 5 degrees of roll): the nominal pose turned with the
+  // ground stands on it under PD alone. The feet stay on the plane and do not slide, the ground
+  // carries the weight straight up, its friction holds the downhill pull m g sin(slope), and each
+  // foot's normal force is the force's part along the plane's normal.
+  const RobotModel& model = test::robotModel();
+  const RobotConfig& config = test::robotConfig();
+  const GroundPlane ground{15 * M_PI / 180, 5 * M_PI / 180};
+  const Snapshot s = nominal();
+  const auto engine = makePhysicsEngine(GetParam(), model, config, 1e-3, ground);
+  PhysicsEngine& sim = *engine;
+  EXPECT_LT((sim.ground().normal() - ground.normal()).norm(), 1e-15);
+  const Eigen::Isometry3d on_slope = Eigen::Isometry3d(ground.rotation()) * baseOnGround(model, s);
+  sim.setState(s.q, on_slope);
+  const FootPositions start = sim.state().feet_in_world;
+  for (int leg = 0; leg < kLegs; ++leg) EXPECT_NEAR(ground.distanceAbove(start.col(leg)), model.foot_radius, 1e-9) << kLegNames[leg];
+  for (int step = 0; step < 2000; ++step) sim.step(s.q, JointVector::Zero(), JointVector::Zero(), JointPdGains{});
+  const MeasuredState m = sim.state();
+  const double weight = model.total_mass * config.gravity;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    EXPECT_LT((m.feet_in_world.col(leg) - start.col(leg)).norm(), 0.005) << kLegNames[leg];
+    EXPECT_NEAR(ground.distanceAbove(m.feet_in_world.col(leg)), model.foot_radius, 0.003) << kLegNames[leg];
+    EXPECT_NEAR(m.foot_normal_force_n[leg], ground.normal().dot(m.foot_force_in_world.col(leg)), 1e-9) << kLegNames[leg];
+    EXPECT_GT(m.foot_normal_force_n[leg], 0.1 * weight) << kLegNames[leg];
+  }
+  const Eigen::Vector3d total = m.foot_force_in_world.rowwise().sum();
+  EXPECT_LT((total - Eigen::Vector3d(0, 0, weight)).norm(), 0.02 * weight);
+  const Eigen::Vector3d friction = total - ground.normal().dot(total) * ground.normal();
+  EXPECT_NEAR(friction.norm(), weight * std::sqrt(1 - ground.normal().z() * ground.normal().z()), 0.02 * weight);
+  EXPECT_LT(m.base_velocity_in_world.norm(), 1e-3);
+  // The same placement on flat ground leaves the downhill feet in the air: the robot moves.
+  const auto flat = makePhysicsEngine(GetParam(), model, config, 1e-3);
+  flat->setState(s.q, on_slope);
+  for (int step = 0; step < 300; ++step) flat->step(s.q, JointVector::Zero(), JointVector::Zero(), JointPdGains{});
+  EXPECT_GT((flat->state().base_in_world.translation() - on_slope.translation()).norm(), 0.02);
+}
+
+TEST(PhysicsSimulation, InclinedGroundOutOfRangeIsRefused) {
+  EXPECT_THROW(makePhysicsEngine(PhysicsEngineKind::Bullet, test::robotModel(), test::robotConfig(), 1e-3, GroundPlane{1.2, 0}),
+               std::invalid_argument);
+  EXPECT_THROW(makePhysicsEngine(PhysicsEngineKind::Mujoco, test::robotModel(), test::robotConfig(), 1e-3, GroundPlane{0, std::nan("")}),
+               std::invalid_argument);
+}
+
 TEST_P(Engines, FeedforwardHoldsTheStaticPose) {
   // The feed-forward torques are exact static torques: Bullet holds the pose on them with a PD
   // error under 1e-4 rad, i.e. under 0.2 N m of correction at Kp 2000.
