@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include "atomic_file.h"
 #include "commands.h"
@@ -22,6 +24,7 @@ struct GenerateOptions {
   std::string out = "out/dataset.lwds";
   std::string csv;
   double slope_range_deg = 0;
+  std::vector<double> step_range;  // min max, m
 };
 
 void printSummary(const Dataset& data, const GenerationStats& stats, const std::string& out) {
@@ -58,6 +61,11 @@ void runGenerate(const GenerateOptions& o) {
   g.seed = o.seed;
   g.threads = o.threads;
   g.slope_range_rad = o.slope_range_deg * M_PI / 180.0;
+  if (o.step_range.size() == 2) {
+    if (!(o.step_range[0] <= o.step_range[1])) throw std::invalid_argument("--step-range: MIN must not exceed MAX");
+    g.step_length_min = o.step_range[0], g.step_length_max = o.step_range[1];
+    std::printf("Steps drawn within %.3f-%.3f m per foot per cycle\n", o.step_range[0], o.step_range[1]);
+  }
   if (o.slope_range_deg > 0) std::printf("Grounds pitched and rolled within +-%g degrees\n", o.slope_range_deg);
   g.progress = [&](int done, int) { bar.update(done); };
   g.cancel = &interruptRequested();
@@ -85,6 +93,11 @@ void addGenerateCommand(CLI::App& app) {
                   "Draw each pose on a ground pitched and rolled uniformly within +-DEG degrees (0: level ground, the paper's dataset)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 30.0));
+  cmd->add_option("--step-range", options->step_range,
+                  "Draw each pose's step length uniformly within MIN MAX m per foot per gait cycle (default: the robot config's "
+                  "step_length), so that one model walks at several commanded step lengths")
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1.0));
   options->robot.addFlags(*cmd);
   cmd->callback([options] { runGenerate(*options); });
 }

@@ -24,6 +24,7 @@ struct WalkCliOptions {
   WalkFromConfig given;  // --clearance and --support-weight, else the robot config's
   std::string optimiser = "normalised";
   bool plain = false;
+  std::vector<double> slope_deg;  // pitch [roll], degrees
 };
 
 void runWalk(WalkCliOptions& o) {
@@ -31,6 +32,7 @@ void runWalk(WalkCliOptions& o) {
   const TrainedModel model = loadModel(o.model, robot.config);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
   applyRobotToWalk(o.walk, robot.config, o.plain, o.given);
+  o.walk.ground = groundFromDegrees(o.slope_deg);
   ensureDirectory(o.out);
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
               o.walk.iterations, o.model.resolved(robot.config).c_str());
@@ -94,6 +96,15 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--hold", o->walk.hold_fraction, "Fraction of each transition that holds the stance")->capture_default_str()->check(CLI::Range(0.0, 0.95));
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_option("--step-length", o->given.step_length,
+                  "Step of each foot per gait cycle, m (default: the robot config's step_length, ANYmal C 0.14); a model trained "
+                  "on `generate --step-range` walks the steps it has seen")
+      ->check(CLI::Range(0.0, 0.6));
+  cmd->add_option("--slope", o->slope_deg,
+                  "Walk on a ground pitched PITCH degrees (positive: uphill ahead) and rolled ROLL (positive: rising to the left). "
+                  "Experimental: no shipped model plans a good walk on a slope yet (docs/experiments.md, \"Slopes\")")
+      ->expected(1, 2)
+      ->check(CLI::Range(-30.0, 30.0));
   cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip, clearance, footprint, sway or support terms)");
   o->robot.addFlags(*cmd);
   std::string terms = "\nLoss terms of a window (summed; each --<term>-weight, 0 switches a term off; metrics.json\n"

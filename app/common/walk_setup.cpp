@@ -11,30 +11,39 @@
 namespace lw::app {
 
 void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain, const WalkFromConfig& given) {
-  o.step_length = config.step_length;
+  o.step_length = given.step_length.value_or(config.step_length);
   o.clearance = given.clearance.value_or(0.5 * *std::max_element(config.swing_heights.begin(), config.swing_heights.end()));
   o.nominal_foot_x = config.nominal_foot_x;
   o.support_weight = given.support_weight.value_or(config.walk_support_weight);
   if (plain) o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = 0;
 }
 
-FeatureVector walkStartFeatures(const LoadedRobot& robot) {
+FeatureVector walkStartFeatures(const LoadedRobot& robot, const GroundPlane& ground) {
   SelfCollisionChecker collisions(robot.model, robot.config.self_collision_excluded_pairs);
   SamplingContext ctx{robot.model, robot.config, collisions};
-  const auto nominal = stanceSnapshot(ctx, 0);
+  const auto nominal = stanceSnapshot(ctx, 0, ground);
   if (!nominal) throw std::runtime_error("the standing pose of stance 0 is not reachable with this robot config");
   return features(*nominal);
+}
+
+GroundPlane groundFromDegrees(const std::vector<double>& pitch_roll_deg) {
+  if (pitch_roll_deg.size() > 2) throw std::invalid_argument("a slope is a pitch and at most a roll, in degrees");
+  GroundPlane g;
+  if (!pitch_roll_deg.empty()) g.pitch_rad = pitch_roll_deg[0] * M_PI / 180.0;
+  if (pitch_roll_deg.size() == 2) g.roll_rad = pitch_roll_deg[1] * M_PI / 180.0;
+  if (!isReasonableGround(g)) throw std::invalid_argument("a slope's pitch and roll must be finite and below 60 degrees");
+  return g;
 }
 
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
                           const std::string& model_path, const std::function<void(int window, int iteration)>& progress) {
   PlannedWalk w;
-  w.plan = planWalk(model, robot.model, walkStartFeatures(robot), options, progress);
+  w.plan = planWalk(model, robot.model, walkStartFeatures(robot, options.ground), options, progress);
   std::vector<FeatureVector> states;
   states.reserve(w.plan.ticks.size());
   for (const auto& t : w.plan.ticks) states.push_back(t.x);
-  const WalkGeometry& g = w.geometry = judgeWalk(robot.model, robot.config, states, options.tick_hz);
-  w.trajectory = walkTrajectory(robot.model, robot.config, w.plan, g, options.tick_hz);
+  const WalkGeometry& g = w.geometry = judgeWalk(robot.model, robot.config, states, options.tick_hz, {}, options.ground);
+  w.trajectory = walkTrajectory(robot.model, robot.config, w.plan, g, options.tick_hz, options.ground);
   nlohmann::json& m = w.metrics;
   m["stances_visited"] = g.stances_visited;
   m["stances_in_order"] = g.stances_in_order;
@@ -57,9 +66,12 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, c
   m["loss_per_window"] = w.plan.loss_per_window;
   m["loss_terms"] = nlohmann::json::parse(lossTermsJson(w.plan));
   m["windows"] = options.windows;
+  m["commanded_step_length_m"] = options.step_length;
   m["ticks"] = w.plan.ticks.size();
   m["model"] = model_path;
   m["robot"] = robot.config.name;
+  if (!options.ground.flat())
+    m["ground"] = {{"pitch_deg", options.ground.pitch_rad * 180.0 / M_PI}, {"roll_deg", options.ground.roll_rad * 180.0 / M_PI}};
   return w;
 }
 

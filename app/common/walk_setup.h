@@ -18,14 +18,19 @@ namespace lw::app {
 struct WalkFromConfig {
   std::optional<double> clearance;       // else half the config's highest swing height
   std::optional<double> support_weight;  // else the config's walk_support_weight
+  std::optional<double> step_length;     // else the config's step_length (a model trained on a step range walks others)
 };
 
 // Fills what comes from the robot config: step length, nominal foot x, the clearance and the
 // support weight (each unless `given`). `plain` switches off every term beyond the paper's.
 void applyRobotToWalk(WalkOptions& options, const RobotConfig& config, bool plain = false, const WalkFromConfig& given = {});
 
-// The walk's start: the standing pose of stance 0. Throws std::runtime_error when unreachable.
-FeatureVector walkStartFeatures(const LoadedRobot& robot);
+// The walk's start: the standing pose of stance 0 (on `ground`, turned onto it). Throws
+// std::runtime_error when unreachable.
+FeatureVector walkStartFeatures(const LoadedRobot& robot, const GroundPlane& ground = {});
+
+// A ground from a front end's degrees: {} level, {pitch} or {pitch, roll}.
+GroundPlane groundFromDegrees(const std::vector<double>& pitch_roll_deg);
 
 struct PlannedWalk {
   WalkPlan plan;

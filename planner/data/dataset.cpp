@@ -127,7 +127,7 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
   auto worker = [&] {
     try {
       SelfCollisionChecker collisions(model, config.self_collision_excluded_pairs);
-      SamplingContext ctx{model, config, collisions, options.slope_range_rad};
+      SamplingContext ctx{model, config, collisions, options.slope_range_rad, options.step_length_min, options.step_length_max};
       std::array<long, 5> rejections{};
       for (;;) {
         if (failed || (options.cancel && *options.cancel)) return;

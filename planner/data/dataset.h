@@ -68,6 +68,8 @@ struct GenerationOptions {
   int max_draws_per_sample = 2000;
   // Poses on grounds pitched and rolled within +-this (sampling.h); 0: level ground.
   double slope_range_rad = 0;
+  // Steps drawn within [min, max] m (sampling.h); max 0: the config's step_length.
+  double step_length_min = 0, step_length_max = 0;
   std::function<void(int done, int total)> progress;  // called from the calling thread
   const std::atomic<bool>* cancel = nullptr;          // set to stop early (throws)
 };

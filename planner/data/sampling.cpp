@@ -145,9 +145,10 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
   const auto offsets = nominalFootOffsetSteps(stance);
   const int swing = swingLeg(stance);
   const double swing_height = c.swing_heights[rng.index(int(c.swing_heights.size()))];
+  const double step_length = ctx.step_length_max > 0 ? rng.uniform(ctx.step_length_min, ctx.step_length_max) : c.step_length;
   for (int leg = 0; leg < kLegs; ++leg) {
     const double sx = isFrontLeg(leg) ? 1.0 : -1.0, sy = isLeftLeg(leg) ? 1.0 : -1.0;
-    t.feet_in_world(0, leg) = sx * c.nominal_foot_x + offsets[leg] * c.step_length + rng.uniform(-c.foot_noise, c.foot_noise);
+    t.feet_in_world(0, leg) = sx * c.nominal_foot_x + offsets[leg] * step_length + rng.uniform(-c.foot_noise, c.foot_noise);
     t.feet_in_world(1, leg) = sy * c.nominal_foot_y + rng.uniform(-c.foot_noise, c.foot_noise);
     t.feet_in_world(2, leg) = c.foot_radius + (leg == swing ? swing_height : 0.0);
   }

@@ -23,6 +23,9 @@ struct SamplingContext {
   // Each draw stands on a ground pitched and rolled uniformly within +-slope_range_rad
   // (docs/method.md "Slopes"); 0: level ground, and the draw's random numbers are today's.
   double slope_range_rad = 0;
+  // Each draw's step (m per foot per gait cycle) uniform within [min, max] (the Walk issue's
+  // commanded step length); max 0: the config's step_length, and today's random numbers.
+  double step_length_min = 0, step_length_max = 0;
 };
 
 // Forces, torques, gravity, CoM and the LP label for joint angles q with the base at

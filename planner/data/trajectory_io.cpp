@@ -14,14 +14,21 @@
 namespace lw {
 
 Snapshot snapshotFromFeatures(const RobotModel& model, const RobotConfig& config, const FeatureVector& x,
-                              const ContactSet& contact, int stance, const Eigen::Isometry3d& base_in_world) {
+                              const ContactSet& contact, int stance, const Eigen::Isometry3d& base_in_world,
+                              const GroundPlane& ground) {
   std::vector<double> row(kDatasetColumns, 0.0);
   Eigen::Map<FeatureVector>(row.data()) = x;
   for (int leg = 0; leg < kLegs; ++leg) row[std::size_t(kColContact + leg)] = contact[leg];
   row[kColStance] = stance;
   Snapshot s = loadSnapshot(row.data());
   s.com_in_base = centerOfMass(model, s.q);
-  s.stable = s.q.allFinite() && isStaticallyStable(stabilityProblemOf(model, config, s.q, s.gravity_force_in_base, contact));
+  if (ground.flat()) {
+    s.stable = s.q.allFinite() && isStaticallyStable(stabilityProblemOf(model, config, s.q, s.gravity_force_in_base, contact));
+  } else {
+    const Eigen::Vector3d normal_in_base = base_in_world.linear().transpose() * ground.normal();
+    s.stable = s.q.allFinite() &&
+               isStaticallyStable(stabilityProblemOf(model, config, s.q, s.gravity_force_in_base, normal_in_base, contact));
+  }
   s.base_position_in_world = base_in_world.translation();
   s.base_orientation_in_world = Eigen::Quaterniond(base_in_world.linear()).normalized();
   return s;

@@ -2,6 +2,7 @@
 // `tick`, `t`, `p_stable`, optionally `stance_pred`, then the dataset CSV columns (without
 // `split`) of the state. Reading checks every column and value and names what is wrong.
 #pragma once
+#include "ground_plane.h"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,9 +30,11 @@ struct Trajectory {
 };
 
 // A snapshot for a commanded (decoded) feature vector: the features as given, the CoM from
-// the joint angles, the LP verdict of that geometry with `contact`, and a world base pose.
+// the joint angles, the LP verdict of that geometry with `contact` (on `ground`: its normal
+// turned into the base by the world pose), and a world base pose.
 Snapshot snapshotFromFeatures(const RobotModel& model, const RobotConfig& config, const FeatureVector& x,
-                              const ContactSet& contact, int stance, const Eigen::Isometry3d& base_in_world);
+                              const ContactSet& contact, int stance, const Eigen::Isometry3d& base_in_world,
+                              const GroundPlane& ground = {});
 
 std::vector<std::string> trajectoryColumnNames(bool with_stance_pred);
 std::string trajectoryCsv(const Trajectory& trajectory);

@@ -29,6 +29,16 @@ struct GroundPlane {
   double distanceAbove(const Eigen::Vector3d& p_world) const { return normal().dot(p_world); }
 };
 
+// The ground's normal in a base frame whose up (against gravity) is `up_in_base`, the base heading
+// along the ground's x (no yaw): the least tilt that takes up_in_base to the world's z, undone on
+// the normal. On level ground, up_in_base itself. The walk's terms and its judge read heights
+// along it (docs/method.md "Slopes").
+inline Eigen::Vector3d groundNormalInBase(const Eigen::Vector3d& up_in_base, const GroundPlane& g) {
+  if (g.flat()) return up_in_base;
+  const Eigen::Matrix3d tilt = Eigen::Quaterniond::FromTwoVectors(up_in_base, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return tilt.transpose() * g.normal();
+}
+
 // A plane whose angles are finite and below 60 degrees (steeper ground is a wall to any robot
 // here); the front ends turn their degrees into this and report a bad value in one line.
 inline bool isReasonableGround(const GroundPlane& g) {

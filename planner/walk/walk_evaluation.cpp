@@ -13,8 +13,9 @@ namespace lw {
 namespace {
 // The judge's contacts (hysteresis on each foot's height over the ground of the others), the
 // stances visited, swing clearances and each tick's contact spread; each tick's feet and heights.
-void judgeContacts(const RobotModel& model, const std::vector<FeatureVector>& states, const ContactHysteresis& hyst, WalkGeometry& g,
-                   std::vector<FootPositions>& feet, std::vector<std::array<double, kLegs>>& heights) {
+void judgeContacts(const RobotModel& model, const std::vector<FeatureVector>& states, const ContactHysteresis& hyst,
+                   const GroundPlane& ground, WalkGeometry& g, std::vector<FootPositions>& feet,
+                   std::vector<std::array<double, kLegs>>& heights) {
   const int n = int(states.size());
   feet.assign(std::size_t(n), FootPositions::Zero());
   heights.assign(std::size_t(n), {});
@@ -24,7 +25,9 @@ void judgeContacts(const RobotModel& model, const std::vector<FeatureVector>& st
   for (int t = 0; t < n; ++t) {
     forwardKinematics(model, states[std::size_t(t)].head<kJoints>(), feet[std::size_t(t)]);
     const Eigen::Vector3d gravity = states[std::size_t(t)].segment<3>(kGroupGravity);
-    const auto h = heights[std::size_t(t)] = footHeightsAboveGround(feet[std::size_t(t)], gravity);
+    // Heights along the ground's normal: footHeightsAboveGround reads them against its argument.
+    const Eigen::Vector3d down = ground.flat() ? gravity : Eigen::Vector3d(-groundNormalInBase(-gravity.normalized(), ground));
+    const auto h = heights[std::size_t(t)] = footHeightsAboveGround(feet[std::size_t(t)], down);
     g.foot_height.push_back(*std::max_element(h.begin(), h.end()));
     for (int leg = 0; leg < kLegs; ++leg) {
       if (contact[leg] && h[std::size_t(leg)] > hyst.lift_height) {
@@ -85,7 +88,8 @@ std::vector<Eigen::Vector4d> baseFitWeights(const std::vector<ContactSet>& conta
 // The base in the world, fitted to the anchored standing feet tick by tick; step lengths, the
 // standing feet's slips, the LP verdict of each tick and the distance walked.
 void judgeWorldMotion(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
-                      const std::vector<FootPositions>& feet, const std::vector<Eigen::Vector4d>& fit_weight, WalkGeometry& g) {
+                      const std::vector<FootPositions>& feet, const std::vector<Eigen::Vector4d>& fit_weight, const GroundPlane& ground,
+                      WalkGeometry& g) {
   const int n = int(states.size());
   // World motion: level the first pose on the ground, then fit the base to anchored feet.
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
@@ -93,9 +97,14 @@ void judgeWorldMotion(const RobotModel& model, const RobotConfig& config, const 
     const Eigen::Vector3d gravity = states[0].segment<3>(kGroupGravity);
     base.linear() = Eigen::Quaterniond::FromTwoVectors(gravity.normalized(), -Eigen::Vector3d::UnitZ()).toRotationMatrix();
     double lowest = 0;
-    for (int leg = 0; leg < kLegs; ++leg) lowest += (base.linear() * feet[0].col(leg)).z() / kLegs;
-    base.translation() = Eigen::Vector3d(0, 0, config.foot_radius - lowest);
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const Eigen::Vector3d foot = base.linear() * feet[0].col(leg);
+      lowest += (ground.flat() ? foot.z() : ground.normal().dot(foot)) / kLegs;
+    }
+    base.translation() = ground.flat() ? Eigen::Vector3d(0, 0, config.foot_radius - lowest)
+                                       : Eigen::Vector3d((config.foot_radius - lowest) * ground.normal());
   }
+  const Eigen::Vector3d forward = ground.rotation().col(0);  // up the slope: the walk's direction
   FootPositions anchors = base * feet[0].colwise().homogeneous();
   ContactSet anchored{true, true, true, true};
   std::vector<double> slips;
@@ -113,13 +122,14 @@ void judgeWorldMotion(const RobotModel& model, const RobotConfig& config, const 
     for (int leg = 0; leg < kLegs; ++leg) {
       const Eigen::Vector3d world = base * feet[std::size_t(t)].col(leg);
       if (g.contact[std::size_t(t)][leg] && !anchored[leg]) {
-        g.step_lengths.push_back(world.x() - anchors(0, leg));
+        g.step_lengths.push_back(ground.flat() ? world.x() - anchors(0, leg) : forward.dot(world - anchors.col(leg)));
         // Touch-down: the foot stays here, on the flat ground (z = foot radius). Anchoring it
         // where the plan's world put it chained each fit's small tilt into the next: over 50
         // windows the plan's own world had climbed to a 0.23 rad slope, its feet 0.7 m up,
         // while its feet stayed within 0.016 rad of level in the base frame.
         anchors.col(leg) = world;
-        anchors(2, leg) = config.foot_radius;
+        if (ground.flat()) anchors(2, leg) = config.foot_radius;
+        else anchors.col(leg) += (config.foot_radius - ground.distanceAbove(world)) * ground.normal();
         anchored[leg] = true;
       } else if (!g.contact[std::size_t(t)][leg]) {
         if (anchored[leg]) anchors.col(leg) = world;  // lift-off: remembered for the step length
@@ -129,12 +139,14 @@ void judgeWorldMotion(const RobotModel& model, const RobotConfig& config, const 
       }
     }
     g.base_in_world.push_back(base);
-    const Snapshot s = snapshotFromFeatures(model, config, states[std::size_t(t)], g.contact[std::size_t(t)], g.stance_per_tick[std::size_t(t)], base);
+    const Snapshot s =
+        snapshotFromFeatures(model, config, states[std::size_t(t)], g.contact[std::size_t(t)], g.stance_per_tick[std::size_t(t)], base, ground);
     g.stable_lp.push_back(s.stable);
     stable += s.stable;
   }
   g.stable_fraction_lp = double(stable) / n;
-  g.distance = g.base_in_world.back().translation().x() - start.x();
+  g.distance = ground.flat() ? g.base_in_world.back().translation().x() - start.x()
+                             : forward.dot(g.base_in_world.back().translation() - start);
   if (!slips.empty()) {
     std::sort(slips.begin(), slips.end());
     g.slip_median = slips[slips.size() / 2];
@@ -157,21 +169,21 @@ void judgeJointRates(const std::vector<FeatureVector>& states, double dt, WalkGe
 }  // namespace
 
 WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
-                       double tick_hz, const ContactHysteresis& hyst) {
+                       double tick_hz, const ContactHysteresis& hyst, const GroundPlane& ground) {
   WalkGeometry g;
   const int n = int(states.size());
   if (n == 0) return g;
   const double dt = 1.0 / tick_hz;
   std::vector<FootPositions> feet;
   std::vector<std::array<double, kLegs>> heights;
-  judgeContacts(model, states, hyst, g, feet, heights);
-  judgeWorldMotion(model, config, states, feet, baseFitWeights(g.contact, heights, hyst), g);
+  judgeContacts(model, states, hyst, ground, g, feet, heights);
+  judgeWorldMotion(model, config, states, feet, baseFitWeights(g.contact, heights, hyst), ground, g);
   judgeJointRates(states, dt, g);
   return g;
 }
 
 Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, const WalkGeometry& g,
-                          double tick_hz) {
+                          double tick_hz, const GroundPlane& ground) {
   Trajectory traj;
   traj.has_stance_pred = true;
   for (std::size_t t = 0; t < plan.ticks.size(); ++t) {
@@ -180,7 +192,7 @@ Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, co
     tick.time = double(t) / tick_hz;
     tick.p_stable = plan.ticks[t].p_stable;
     tick.stance_pred = likeliestStance(plan.ticks[t].stance_probability);
-    tick.state = snapshotFromFeatures(model, config, plan.ticks[t].x, g.contact[t], g.stance_per_tick[t], g.base_in_world[t]);
+    tick.state = snapshotFromFeatures(model, config, plan.ticks[t].x, g.contact[t], g.stance_per_tick[t], g.base_in_world[t], ground);
     traj.ticks.push_back(std::move(tick));
   }
   return traj;

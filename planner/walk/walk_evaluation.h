@@ -35,17 +35,19 @@ struct WalkGeometry {
   std::vector<double> step_lengths;     // per completed swing: the foot's world x from lift-off to touch-down, m
   double stable_fraction_lp = 0;
   double max_joint_velocity = 0, max_joint_acceleration = 0;  // rad/s, rad/s^2
-  double distance = 0;                                        // base travel along world x, m
+  double distance = 0;                                        // base travel along world x (up a slope: along the ground's x), m
   double slip_median = 0, slip_p95 = 0, slip_max = 0;         // contact feet from their anchors, m
   bool stances_in_order = false;
 };
 
+// On a slope (`ground`), heights are taken along the ground's normal, the feet land on its plane,
+// the LP takes its normal, and distances and step lengths run along its x (up the slope).
 WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
-                       double tick_hz, const ContactHysteresis& hysteresis = {});
+                       double tick_hz, const ContactHysteresis& hysteresis = {}, const GroundPlane& ground = {});
 
 // The plan as a trajectory file's ticks (the layout of `latentwalk walk`'s trajectory.csv): the
 // decoded states with the judged contact set, stance and fitted base pose.
 Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, const WalkGeometry& geometry,
-                          double tick_hz);
+                          double tick_hz, const GroundPlane& ground = {});
 
 }  // namespace lw

@@ -1,6 +1,7 @@
 // The options of a walk plan (walk_planner.h): its length, the optimiser, and the weights and
 // parameters of the loss terms (walk_terms.h), with docs/method.md's recommended values as defaults.
 #pragma once
+#include "ground_plane.h"
 
 namespace lw {
 
@@ -48,6 +49,9 @@ struct WalkOptions {
   int start_ramp_ticks = 100;        // the offset from the real start to decode(z0) ramps out
   int contact_ramp_ticks = 30;       // contact terms fade in after touch-down and out before lift-off
   int threads = 2;
+  // The ground walked on (the walk heads along its x: a positive pitch walks uphill); level by
+  // default. The foot terms read heights along its normal, the support term projects along gravity.
+  GroundPlane ground;
 };
 
 }  // namespace lw

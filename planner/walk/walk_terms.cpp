@@ -9,8 +9,9 @@
 
 namespace lw {
 namespace {
-// Contact feet of tick t: the decoded feet and their heights along the decoded gravity.
-double heightOf(const WalkWindow& w, int t, int leg) { return w.up[std::size_t(t)].dot(w.feet[std::size_t(t)].col(leg)); }
+// Contact feet of tick t: the decoded feet and their heights along the ground's normal (the
+// decoded gravity's on level ground).
+double heightOf(const WalkWindow& w, int t, int leg) { return w.normal[std::size_t(t)].dot(w.feet[std::size_t(t)].col(leg)); }
 }  // namespace
 
 WalkTerm walkVelocityTerm() {
@@ -84,7 +85,7 @@ WalkTerm walkGroundTerm() {
     double value = 0;
     for (int t = 0; t < w.ticks; ++t) {
       const double mean_h = w.meanContactHeight(t);
-      const Eigen::Vector3d& up = w.up[std::size_t(t)];
+      const Eigen::Vector3d& up = w.normal[std::size_t(t)];
       // d/dh_j of sum_l w_l (h_l - mean)^2 = 2 w_j d_j - (2 / n) sum_l w_l d_l: the second part
       // vanishes only when the weights are equal (not during the contact ramps).
       const auto& contact = w.contact[std::size_t(t)];
@@ -116,7 +117,7 @@ WalkTerm walkClearanceTerm(const WalkOptions& o) {
       const int into = t - w.phase_start[std::size_t(t)];
       if (into < w.per_transition / 4 || into >= 3 * w.per_transition / 4) continue;
       const auto& contact = w.contact[std::size_t(t)];
-      const Eigen::Vector3d& up = w.up[std::size_t(t)];
+      const Eigen::Vector3d& up = w.normal[std::size_t(t)];
       const double deficit = clearance - (heightOf(w, t, s) - w.meanContactHeight(t));
       if (deficit <= 0) continue;
       value += weight * deficit * deficit;
@@ -239,14 +240,17 @@ WalkTerm walkSupportTerm(const WalkOptions& o) {
         for (int leg = 0; leg < kLegs; ++leg)
           if (leg != free_leg) tri[std::size_t(n++)] = leg, others_stand = others_stand && cw[std::size_t(leg)] > 0;
         if (!others_stand) continue;
-        // The ground is the plane of the three feet (the robot stands on flat ground; their plane
-        // is the decoded gravity's to about 0.01 rad). For each edge (a, b) with third foot c:
-        // the distance of the centre of mass's projection onto that plane from the edge's line,
-        // positive towards c: with e = b - a, f = c - a, u = com - a,
+        // On level ground, the plane of the three feet (their plane is the decoded gravity's to
+        // about 0.01 rad); on a slope, the plane across gravity (the feet and the CoM projected
+        // along the decoded gravity, `flat`, whose gradient is projected back the same way).
+        // For each edge (a, b) with third foot c: the distance of the centre of mass's projection
+        // from the edge's line, positive towards c: with e = b - a, f = c - a, u = com - a,
         //   d = ((e.e)(f.u) - (e.u)(e.f)) / (|e| |e x f|).
+        const Eigen::Vector3d& up = w.up[std::size_t(t)];
+        const auto flat = [&](const Eigen::Vector3d& v) { return w.level ? v : Eigen::Vector3d(v - up.dot(v) * up); };
         for (int i = 0; i < 3; ++i) {
           const int a = tri[std::size_t(i)], b = tri[std::size_t((i + 1) % 3)], c = tri[std::size_t((i + 2) % 3)];
-          const Eigen::Vector3d e = p.col(b) - p.col(a), f = p.col(c) - p.col(a), u = com - p.col(a);
+          const Eigen::Vector3d e = flat(p.col(b) - p.col(a)), f = flat(p.col(c) - p.col(a)), u = flat(com - p.col(a));
           const double ee = e.dot(e), eu = e.dot(u), ef = e.dot(f), fu = f.dot(u);
           const double le = std::sqrt(ee), area = e.cross(f).norm();
           if (le < 1e-9 || area < 1e-12) continue;
@@ -259,9 +263,9 @@ WalkTerm walkSupportTerm(const WalkOptions& o) {
           const Eigen::Vector3d dn_du = ee * f - ef * e, dn_df = ee * u - eu * e, dn_de = 2 * fu * e - ef * u - eu * f;
           const Eigen::Vector3d darea_de = (f.dot(f) * e - ef * f) / area, darea_df = (ee * f - ef * e) / area;
           const Eigen::Vector3d dden_de = area * e / le + le * darea_de, dden_df = le * darea_df;
-          const Eigen::Vector3d dd_du = dn_du / denominator;
-          const Eigen::Vector3d dd_de = dn_de / denominator - numerator * dden_de / (denominator * denominator);
-          const Eigen::Vector3d dd_df = dn_df / denominator - numerator * dden_df / (denominator * denominator);
+          const Eigen::Vector3d dd_du = flat(dn_du / denominator);
+          const Eigen::Vector3d dd_de = flat(dn_de / denominator - numerator * dden_de / (denominator * denominator));
+          const Eigen::Vector3d dd_df = flat(dn_df / denominator - numerator * dden_df / (denominator * denominator));
           g.com[std::size_t(t)] += dvalue * dd_du;
           g.feet[std::size_t(t)][std::size_t(b)] += dvalue * dd_de;
           g.feet[std::size_t(t)][std::size_t(c)] += dvalue * dd_df;

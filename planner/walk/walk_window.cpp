@@ -97,7 +97,7 @@ int plannedSwingLeg(const WalkSchedule& schedule, int tick, const WalkOptions& o
 double WalkWindow::meanContactHeight(int t) const {
   const auto& legs = contact[std::size_t(t)];
   double mean_h = 0;
-  for (int leg : legs) mean_h += up[std::size_t(t)].dot(feet[std::size_t(t)].col(leg)) / double(legs.size());
+  for (int leg : legs) mean_h += normal[std::size_t(t)].dot(feet[std::size_t(t)].col(leg)) / double(legs.size());
   return mean_h;
 }
 
@@ -137,6 +137,9 @@ WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs in, const Wa
   w.stability_logit = std::move(in.stability_logit);
   w.stance_logits = std::move(in.stance_logits);
   w.up = std::move(in.up);
+  w.level = o.ground.flat();
+  w.normal.resize(w.up.size());
+  for (std::size_t t = 0; t < w.up.size(); ++t) w.normal[t] = groundNormalInBase(w.up[t], o.ground);
   const int n = w.ticks;
   w.stance_target.resize(std::size_t(n));
   w.swing.resize(std::size_t(n));

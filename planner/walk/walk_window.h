@@ -56,7 +56,9 @@ struct WalkWindow {
   std::vector<std::vector<int>> contact;
   // Filled only when a term needs the feet (has_feet): forward kinematics of q, base frame.
   bool has_feet = false;
-  std::vector<Eigen::Vector3d> up;
+  bool level = true;                    // the walk's ground is level: normal == up
+  std::vector<Eigen::Vector3d> up;      // against the decoded gravity, base frame
+  std::vector<Eigen::Vector3d> normal;  // the ground's normal, base frame (groundNormalInBase)
   std::vector<FootPositions> feet;
   std::vector<LegJacobians> jacobians;
   std::vector<Eigen::Vector3d> com;                             // whole-body centre of mass, base frame
@@ -64,7 +66,7 @@ struct WalkWindow {
 
   // q at tick t, where t = -1 and -2 are the two ticks before the window.
   const JointVector& qAt(int t) const { return t >= 0 ? q[std::size_t(t)] : (t == -1 ? q_before_1 : q_before_2); }
-  // The unweighted mean height along `up` of the feet in contact at tick t.
+  // The unweighted mean height along the ground's normal of the feet in contact at tick t.
   double meanContactHeight(int t) const;
 };
 

@@ -1,4 +1,4 @@
-// Poses drawn on inclined ground: the feet on the ground's plane, gravity in the base as the
+// Poses drawn on inclined ground and with a range of step lengths: the feet on the ground's plane, gravity in the base as the
 // slope turns it, the LP label with the ground's normal, the CoM's vertical line where the level
 // draw puts it, and the level dataset left as it was.
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include "kinematics.h"
 #include "sampling.h"
 #include "stability_lp.h"
+#include "stance.h"
 #include "test_support.h"
 
 #include <Eigen/Eigenvalues>
@@ -128,6 +129,43 @@ TEST(SamplingSlopes, LevelRangeLeavesTheDatasetAsItWas) {
   }
   EXPECT_LT(max_level, 0.1 * std::sqrt(2.0) + 1e-6);
   EXPECT_GT(max_sloped, 0.2);
+}
+
+TEST(SamplingSlopes, StepRangeSpreadsTheFootprint) {
+  // Stance 0 puts the feet at offsets of -3/8 .. +3/8 steps (nominalFootOffsetSteps): with steps
+  // drawn within 0.10-0.30 m, LH (the most forward hind foot after stepping) spreads over 0.2 m
+  // times its offset, around the nominal; the config's 0.14 m alone gives 2 cm of noise.
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext fixed{test::robotModel(), test::robotConfig(), collisions};
+  SamplingContext ranged{test::robotModel(), test::robotConfig(), collisions, 0, 0.10, 0.30};
+  const auto spread = [](SamplingContext& ctx) {
+    Rng rng(17);
+    double lo = 1e9, hi = -1e9;
+    const int leg = LH;
+    const double offset = nominalFootOffsetSteps(0)[std::size_t(leg)];
+    for (int i = 0, n = 0; i < 400 && n < 120; ++i) {
+      const auto s = drawSnapshot(ctx, 0, rng);
+      if (!s) continue;
+      ++n;
+      const FootPositions world = baseOf(*s) * s->feet_in_base.colwise().homogeneous();  // the draw's frame: no attitude
+      const double x = world(0, leg) - world.row(0).mean();
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    EXPECT_NE(offset, 0.0);
+    return hi - lo;
+  };
+  const double fixed_spread = spread(fixed), ranged_spread = spread(ranged);
+  EXPECT_LT(fixed_spread, 0.03);  // the feet's +-1 cm noise
+  // The step's 0.2 m range moves the foot by |offset| x 0.2 m; most of it is drawn in 120 poses.
+  EXPECT_GT(ranged_spread, fixed_spread + 0.6 * 0.2 * std::abs(nominalFootOffsetSteps(0)[std::size_t(LH)]));
+  // No range: the draws are today's.
+  SamplingContext zero{test::robotModel(), test::robotConfig(), collisions, 0, 0, 0};
+  Rng a(3), b(3);
+  const auto sa = drawSnapshot(fixed, 2, a), sb = drawSnapshot(zero, 2, b);
+  ASSERT_EQ(bool(sa), bool(sb));
+  if (sa) {
+    EXPECT_EQ(sa->q, sb->q);
+  }
 }
 
 }  // namespace lw

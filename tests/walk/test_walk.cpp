@@ -152,6 +152,42 @@ TEST(Walk, JudgeMeasuresAStepForward) {
   EXPECT_NEAR(g.distance, 0.0, 1e-6);
 }
 
+TEST(Walk, JudgeOnASlopeTakesHeightsAlongItsNormal) {
+  // The stance-0 pose stood on 10 degrees of pitch, LF stepped 5 cm forward along the ground in
+  // the air: judged on that ground, all four feet stand at the start and the end, the step runs
+  // along the ground, the feet sit on its plane and the LP passes every tick. Judged as level
+  // ground, the front feet would read 12 cm above the hind ones and never stand.
+  const RobotModel& m = test::robotModel();
+  const RobotConfig& config = test::robotConfig();
+  SelfCollisionChecker collisions(m, config.self_collision_excluded_pairs);
+  SamplingContext ctx{m, config, collisions};
+  const GroundPlane slope{10 * M_PI / 180, 0};
+  const auto s = stanceSnapshot(ctx, 0, slope);
+  ASSERT_TRUE(s);
+  const FeatureVector x = features(*s);
+  std::vector<FeatureVector> states(40, x);
+  FootPositions feet;
+  forwardKinematics(m, x.head<kJoints>(), feet);
+  for (int t = 10; t < 40; ++t) {
+    FootPositions moved = feet;  // the base is parallel to the ground: its x runs along the slope
+    moved(0, LF) += t < 15 ? 0.0 : 0.05;
+    moved(2, LF) += t < 20 ? 0.06 : 0.0;
+    states[std::size_t(t)].head<kJoints>() = *inverseKinematics(m, moved);
+  }
+  const WalkGeometry g = judgeWalk(m, config, states, 200.0, {}, slope);
+  for (int t : {0, 5, 39}) EXPECT_EQ(g.contact[std::size_t(t)], (ContactSet{true, true, true, true})) << t;
+  EXPECT_FALSE(g.contact[15][LF]);
+  ASSERT_EQ(g.step_lengths.size(), 1u);
+  EXPECT_NEAR(g.step_lengths[0], 0.05, 1e-3);
+  EXPECT_TRUE(g.stable_lp[0] && g.stable_lp[5] && g.stable_lp[39]);  // four feet down (on three the CoM may leave the triangle)
+  FootPositions last;
+  forwardKinematics(m, states[39].head<kJoints>(), last);
+  for (int leg = 0; leg < kLegs; ++leg)
+    EXPECT_NEAR(slope.distanceAbove(g.base_in_world[39] * Eigen::Vector3d(last.col(leg))), config.foot_radius, 2e-3) << kLegNames[leg];
+  const WalkGeometry level = judgeWalk(m, config, states, 200.0);
+  EXPECT_FALSE(level.contact[0][LF] && level.contact[0][RF] && level.contact[39][LF]);
+}
+
 TEST(Walk, JudgeStandsTheWalkOnFlatGround) {
   // LF lifted by 60 mm and put down 4 mm higher (in the base frame) than it started, under the
   // 5 mm touch-down height: on flat ground the base must tilt so that all four feet stand at

@@ -75,8 +75,10 @@ double termValue(const WalkTerm& term, const WalkWindowInputs& in, const WalkOpt
 
 // Central differences of one term along random directions in q (all ticks but `frozen`) and in
 // the logits, against the analytic directional derivative.
-void expectTermGradientMatches(const WalkTerm& term, std::uint64_t seed, const std::set<int>& frozen = {}, bool last_window = false) {
-  const WalkOptions o = termOptions();
+void expectTermGradientMatches(const WalkTerm& term, std::uint64_t seed, const std::set<int>& frozen = {}, bool last_window = false,
+                               const GroundPlane& ground = {}) {
+  WalkOptions o = termOptions();
+  o.ground = ground;
   const WalkWindowInputs in = randomInputs(seed, last_window);
   WalkGradient g;
   const double value = termValue(term, in, o, &g);
@@ -123,6 +125,37 @@ TEST(WalkTerms, SupportGradientMatchesFiniteDifferences) {
   WalkOptions o = termOptions();
   o.support_margin = 0.2;  // deep enough that the hinge is active on the test window's swings and ramps
   expectTermGradientMatches(walkSupportTerm(o), 11);
+}
+
+TEST(WalkTerms, FootTermsOnASlopeMatchFiniteDifferences) {
+  // On 12 degrees of pitch and 4 of roll: heights along the ground's normal (ground, clearance),
+  // the support triangle projected along gravity.
+  const GroundPlane slope{12 * M_PI / 180, 4 * M_PI / 180};
+  WalkOptions o = termOptions();
+  o.ground = slope;
+  expectTermGradientMatches(walkGroundTerm(), 21, {}, false, slope);
+  expectTermGradientMatches(walkClearanceTerm(o), 22, {}, false, slope);
+  o.support_margin = 0.2;
+  expectTermGradientMatches(walkSupportTerm(o), 23, {}, false, slope);
+}
+
+TEST(WalkTerms, SlopeTurnsTheHeightsAndTheSupport) {
+  // The same window on level ground and on a slope: the ground's normal in the base differs from
+  // up by the slope, so the ground and support terms read different values.
+  const WalkWindowInputs in = randomInputs(31);
+  WalkOptions level = termOptions(), sloped = termOptions();
+  sloped.ground = GroundPlane{12 * M_PI / 180, 0};
+  level.support_margin = sloped.support_margin = 0.2;
+  const WalkWindow w = makeWalkWindow(test::robotModel(), in, sloped, true);
+  EXPECT_NEAR(std::acos(w.normal[0].dot(w.up[0])), 12 * M_PI / 180, 1e-9);
+  EXPECT_FALSE(w.level);
+  for (const WalkTerm& term : {walkGroundTerm(), walkSupportTerm(level)}) {
+    const double a = termValue(term, in, level), b = termValue(term, in, sloped);
+    EXPECT_GT(std::abs(a - b), 1e-6 * std::max(a, b)) << term.name;
+  }
+  const WalkWindow flat = makeWalkWindow(test::robotModel(), in, level, true);
+  EXPECT_TRUE(flat.level);
+  EXPECT_EQ(flat.normal[5], flat.up[5]);
 }
 
 TEST(WalkTerms, SupportIsZeroWithTheCentreOfMassDeepInsideAndGrowsAsItLeaves) {
