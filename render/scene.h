@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "ground_plane.h"
 #include "robot_model.h"
 #include "snapshot.h"
 
@@ -17,6 +18,7 @@ struct SceneOverlays {
   bool show_com = false;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // world
   bool com_inside = true;
+  double com_ground_z = 0;  // the ground's height under the CoM (0 on level ground)
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> forces;  // origin, force (N), world
   std::vector<Eigen::Vector3d> foot_targets;                        // world
   std::vector<Eigen::Vector3d> trail;                               // world, oldest first
@@ -33,6 +35,7 @@ struct Scene {
   SceneOverlays overlays;
   bool grid = true;
   bool shadow = true;
+  lw::GroundPlane ground;  // drawn inclined, the shadow cast onto it (ground_plane.h)
 };
 
 struct SceneOptions {
@@ -41,6 +44,7 @@ struct SceneOptions {
   bool com = true;
   bool forces = true;
   bool tint_unstable = true;
+  lw::GroundPlane ground;  // the polygon and the CoM's foot are drawn on it
 };
 
 // The robot of a snapshot, placed at its base pose, with overlays computed from its geometry.

@@ -20,6 +20,7 @@
 #include "stability_lp.h"
 #include "statics.h"
 #include "trajectory_io.h"
+#include "walk_setup.h"
 
 namespace lw::app {
 namespace {
@@ -31,6 +32,7 @@ struct BenchOptions {
   std::string json;
   std::string trajectory = "out/walk/trajectory.csv";  // simulated in both engines when it exists
   int simulate_repeats = 5;
+  int walk_repeats = 3;  // plans of the default walk (0: none)
 };
 
 struct SimulationSpeed {
@@ -146,6 +148,29 @@ std::vector<StabilityProblem> solverCases(const std::vector<StabilityProblem>& p
     if (path == StabilityLpPath::Solver) hard.push_back(p);
   }
   return hard;
+}
+
+// The default walk planned o.walk_repeats times with `latentwalk walk`'s defaults: median plan
+// seconds, the distance it walks and seconds per metre, beside TOWR's figure for its 0.6 m walk
+// (the Walk issue: 0.87-0.94 s on this kind of 2-core machine, one thread). Empty JSON for 0.
+nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& trained, const BenchOptions& o) {
+  if (o.walk_repeats < 1) return nlohmann::json::object();
+  WalkOptions options;
+  applyRobotToWalk(options, robot.config);
+  std::vector<double> seconds;
+  double distance = 0;
+  for (int r = 0; r < o.walk_repeats; ++r) {
+    const PlannedWalk walk = planRobotWalk(robot, trained, options, "");
+    seconds.push_back(walk.plan.seconds);
+    distance = walk.geometry.distance;
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const double median = seconds[seconds.size() / 2], per_metre = distance > 1e-6 ? median / distance : 0.0;
+  constexpr double kTowrSecondsPerMetre = 0.905 / 0.6;  // TOWR: 0.6 m (8 swings) in 0.87-0.94 s
+  std::printf("walk plan, %d windows on %d threads: %.2f s for %.3f m = %.2f s per metre walked (TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
+              options.windows, options.threads, median, distance, per_metre, kTowrSecondsPerMetre);
+  return {{"plan_seconds_median", median}, {"distance_m", distance}, {"seconds_per_metre", per_metre},
+          {"towr_seconds_per_metre", kTowrSecondsPerMetre}, {"windows", options.windows}, {"threads", options.threads}};
 }
 
 // The walk in o.trajectory simulated in both engines, printed and as JSON rows (the Physics
@@ -274,10 +299,11 @@ void runBench(const BenchOptions& o) {
   std::printf("Batch of 1000: %.0f us (%.2f us per configuration)\n", batch_us, batch_us / 1000);
   const nlohmann::json push_json = reportPushRealTime(push_real_time);
   const nlohmann::json simulation = timeWalkPhysics(robot, o);
+  const nlohmann::json walk_planning = timeWalkPlanning(robot, trained, o);
   if (!o.json.empty()) {
     nlohmann::json j{{"predictor_us", predictor_us}, {"predictor_batch1000_us", batch_us}, {"lp_us", lp_us},
                      {"ratio", lp_us / predictor_us}, {"benchmarks", out}, {"simulation", simulation},
-                     {"push_real_time_factor", push_json}};
+                     {"push_real_time_factor", push_json}, {"walk_planning", walk_planning}};
     writeFileAtomically(o.json, [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
   }
 }
@@ -294,6 +320,9 @@ void addBenchCommand(CLI::App& app) {
                   "Walk to simulate in Bullet and MuJoCo for the physics speed (skipped when the file is missing; '' skips it)")
       ->capture_default_str();
   cmd->add_option("--simulate-repeats", options->simulate_repeats, "Simulations per engine")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--walk-repeats", options->walk_repeats, "Plans of the default walk timed (seconds per metre walked; 0 skips them)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   options->robot.addFlags(*cmd);
   options->model.addFlags(*cmd);
   cmd->callback([options] { runBench(*options); });

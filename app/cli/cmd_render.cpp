@@ -15,6 +15,7 @@
 #include "progress_bar.h"
 #include "renderer.h"
 #include "robot_setup.h"
+#include "walk_setup.h"
 #include "simulation_io.h"
 #include "sampling.h"
 #include "trajectory_io.h"
@@ -110,6 +111,8 @@ void runRender(const RenderOptions& o) {
   render::SceneOptions scene_options;
   scene_options.margin = o.margin;
   scene_options.tint_unstable = o.simulation.empty();
+  // A walk planned (or simulated) on a slope is drawn on it.
+  scene_options.ground = o.simulation.empty() ? groundOfWalk(o.trajectory) : groundOfWalk(o.simulation, "sim.json");
   const Eigen::Vector3d start = traj.ticks.front().state.base_position_in_world;
   std::vector<Eigen::Vector3d> trail;
   auto drawTick = [&](std::size_t i) {

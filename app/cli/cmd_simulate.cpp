@@ -1,6 +1,7 @@
 // `latentwalk simulate`: a trajectory file (evaluate, walk) tracked in Bullet or MuJoCo by the
 // stance-aware controller or joint PD alone (docs/method.md "Locomotion", Validation; the Physics
 // issue); sim.csv and sim.json.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "simulation_setup.h"
 #include "tracking_schedule.h"
 #include "trajectory_io.h"
+#include "walk_setup.h"
 
 namespace lw::app {
 namespace {
@@ -27,6 +29,7 @@ struct SimulateCliOptions {
   SimulationChoices choices;  // engine, tracking, feed-forward and the gains given on the command line
   std::optional<std::uint64_t> randomize;
   double latency_ms = 0;
+  std::vector<double> slope_deg;  // pitch [roll]; else the walk's metrics.json, else level
 };
 
 void runSimulate(SimulateCliOptions& o) {
@@ -35,6 +38,9 @@ void runSimulate(SimulateCliOptions& o) {
   o.sim = simulationOptions(robot.config, o.choices, o.sim);
   if (o.randomize) o.sim.mismatch = drawModelMismatch(*o.randomize);
   o.sim.latency_s = 1e-3 * o.latency_ms;
+  o.sim.ground = o.slope_deg.empty() ? groundOfWalk(o.trajectory) : groundFromDegrees(o.slope_deg);
+  if (!o.sim.ground.flat())
+    std::printf("On a ground pitched %.1f and rolled %.1f degrees\n", o.sim.ground.pitch_rad * 180 / M_PI, o.sim.ground.roll_rad * 180 / M_PI);
   ensureDirectory(o.out);
   std::printf("Simulating %s in %s: %zu ticks, dt %.4g s, %s tracking (Kp %.4g, Kd %.4g), settle %.3g s\n", o.trajectory.c_str(),
               o.choices.engine.c_str(), trajectory.ticks.size(), o.sim.dt_s, o.choices.tracking == "joint" ? "joint-PD" : "stance-aware",
@@ -97,6 +103,11 @@ void addSimulateCommand(CLI::App& app) {
   addStanceTrackingFlags(*cmd, o->sim.stance);
   cmd->add_option("--randomize", o->randomize,
                   "Model mismatch drawn from this seed: each body's mass +-15 % and CoM +-1 cm, the ground's friction in [0.4, 1], each motor's strength +-10 % (the tracker keeps the nominal robot)");
+  cmd->add_option("--slope", o->slope_deg,
+                  "The engine's ground pitched PITCH and rolled ROLL degrees (default: the walk's, from metrics.json beside the "
+                  "trajectory; else level)")
+      ->expected(1, 2)
+      ->check(CLI::Range(-30.0, 30.0));
   cmd->add_option("--latency-ms", o->latency_ms, "The tracker sees the base, feet and contact forces this late, ms (its joints at once)")
       ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");

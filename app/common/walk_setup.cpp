@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "atomic_file.h"
@@ -33,6 +34,18 @@ GroundPlane groundFromDegrees(const std::vector<double>& pitch_roll_deg) {
   if (pitch_roll_deg.size() == 2) g.roll_rad = pitch_roll_deg[1] * M_PI / 180.0;
   if (!isReasonableGround(g)) throw std::invalid_argument("a slope's pitch and roll must be finite and below 60 degrees");
   return g;
+}
+
+GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
+  if (csv.empty()) return {};
+  const std::filesystem::path metrics = std::filesystem::path(csv).parent_path() / record;
+  std::ifstream in(metrics);
+  if (!in) return {};
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("ground") || !j["ground"].is_object()) return {};
+  const nlohmann::json& g = j["ground"];
+  std::vector<double> deg{g.value("pitch_deg", 0.0), g.value("roll_deg", 0.0)};
+  return groundFromDegrees(deg);
 }
 
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,

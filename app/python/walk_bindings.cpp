@@ -45,7 +45,25 @@ void addTrajectoryArrays(const Trajectory& traj, py::dict& out) {
   out["base_orientation"] = toArray(base_orientation, false);
 }
 
-py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads, const py::dict& weights) {
+// plan_walk's slope=: None (level), a pitch in degrees, or (pitch, roll).
+GroundPlane slopeArgument(const py::object& slope) {
+  if (slope.is_none()) return {};
+  std::vector<double> deg;
+  if (py::isinstance<py::float_>(slope) || py::isinstance<py::int_>(slope)) deg.push_back(slope.cast<double>());
+  else if (py::isinstance<py::tuple>(slope) || py::isinstance<py::list>(slope))
+    for (const auto& v : slope) {
+      if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v)) throw py::value_error("slope: expected degrees, a number or (pitch, roll)");
+      deg.push_back(v.cast<double>());
+    }
+  else throw py::value_error("slope: expected degrees, a number or (pitch, roll)");
+  if (deg.empty() || deg.size() > 2) throw py::value_error("slope: expected a pitch or (pitch, roll), in degrees");
+  for (double d : deg)
+    if (!(std::abs(d) <= 30)) throw py::value_error("slope: each angle within -30..30 degrees");
+  return app::groundFromDegrees(deg);
+}
+
+py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads, const py::object& slope, const py::object& step_length,
+                      const py::dict& weights) {
   if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
   if (iterations < 1) throw py::value_error("iterations: expected at least 1");
   if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
@@ -65,7 +83,14 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
     if (term->weight_option == &WalkOptions::support_weight) given.support_weight = w;  // else the robot config's
     else o.*term->weight_option = w;
   }
+  if (!step_length.is_none()) {
+    if (!py::isinstance<py::float_>(step_length) && !py::isinstance<py::int_>(step_length)) throw py::value_error("step_length: expected metres");
+    const double v = step_length.cast<double>();
+    if (!(v >= 0 && v <= 0.6)) throw py::value_error("step_length: expected 0..0.6 m");
+    given.step_length = v;
+  }
   app::applyRobotToWalk(o, m.robot.config(), false, given);
+  o.ground = slopeArgument(slope);
   app::PlannedWalk walk;
   {
     py::gil_scoped_release release;
@@ -232,12 +257,16 @@ void bindWalk(py::module_& m) {
     return out;
   }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
   py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
-  model.def("plan_walk", [](const PyModel& mo, int windows, int iterations, int threads, const py::kwargs& weights) {
-    return planWalkDict(mo, windows, iterations, threads, weights);
-  }, "windows"_a = 3, "iterations"_a = 200, "threads"_a = 2,
+  model.def("plan_walk", [](const PyModel& mo, int windows, int iterations, int threads, const py::object& slope, const py::object& step_length,
+                            const py::kwargs& weights) {
+    return planWalkDict(mo, windows, iterations, threads, slope, step_length, weights);
+  }, "windows"_a = 3, "iterations"_a = 200, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(),
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
+slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope` (experimental: no
+shipped model walks a slope well yet); step_length: m per foot per cycle, as `walk --step-length`
+(default: the robot config's).
 
 Returns a dict: metrics.json's figures (distance_m, stances_visited, stable_fraction_lp,
 slip_median_m, loss_terms, ...) and trajectory.csv's columns as arrays: t (T,) s,

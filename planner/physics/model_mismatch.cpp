@@ -37,8 +37,8 @@ RobotConfig mismatchedConfig(const RobotConfig& config, const ModelMismatch& mis
 }
 
 std::unique_ptr<PhysicsEngine> makeMismatchedEngine(PhysicsEngineKind kind, const RobotModel& model, const RobotConfig& config,
-                                                    const ModelMismatch& mismatch, double dt_s) {
-  auto engine = makePhysicsEngine(kind, mismatchedModel(model, mismatch), mismatchedConfig(config, mismatch), dt_s);
+                                                    const ModelMismatch& mismatch, double dt_s, const GroundPlane& ground) {
+  auto engine = makePhysicsEngine(kind, mismatchedModel(model, mismatch), mismatchedConfig(config, mismatch), dt_s, ground);
   engine->setMotorStrength(mismatch.motor_strength);
   return engine;
 }

@@ -38,7 +38,7 @@ RobotConfig mismatchedConfig(const RobotConfig& config, const ModelMismatch& mis
 
 // An engine of the mismatched robot, its motors' strength set.
 std::unique_ptr<PhysicsEngine> makeMismatchedEngine(PhysicsEngineKind kind, const RobotModel& model, const RobotConfig& config,
-                                                    const ModelMismatch& mismatch, double dt_s);
+                                                    const ModelMismatch& mismatch, double dt_s, const GroundPlane& ground = {});
 
 // What a controller sees `delay_steps` physics steps late: push each step's state, read the one
 // that many steps back (the oldest there is while the buffer fills). Joint angles and speeds come

@@ -94,7 +94,7 @@ void checkSimulationInput(const Trajectory& trajectory, const SimulationOptions&
 void watchBase(SimulationResult& result, const MeasuredState& m, const SimulationOptions& options) {
   double roll = 0, pitch = 0, yaw = 0;
   rollPitchYaw(m.base_in_world.linear(), roll, pitch, yaw);
-  const double height = m.base_in_world.translation().z();
+  const double height = options.ground.flat() ? m.base_in_world.translation().z() : options.ground.distanceAbove(m.base_in_world.translation());
   result.min_base_height_m = std::min(result.min_base_height_m, height);
   result.max_roll_rad = std::max(result.max_roll_rad, std::abs(roll));
   result.max_pitch_rad = std::max(result.max_pitch_rad, std::abs(pitch));
@@ -133,12 +133,23 @@ double contactPointSlide(const MeasuredState& before, const MeasuredState& after
   return v_contact.head<2>().norm() * dt;
 }
 
-Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state) {
+Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state, const GroundPlane& ground) {
   FootPositions feet;
   forwardKinematics(model, state.q, feet);
   const Eigen::Matrix3d rotation = state.base_orientation_in_world.normalized().toRotationMatrix();
   const bool any_contact = std::any_of(state.contact.begin(), state.contact.end(), [](bool c) { return c; });
   double lowest = 1e300;
+  if (!ground.flat()) {
+    // The feet's heights above the plane with the base at height 0 over (x, y); moving the base
+    // up by dz lifts each by dz n.z.
+    const Eigen::Vector3d at(state.base_position_in_world.x(), state.base_position_in_world.y(), 0.0);
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (state.contact[std::size_t(leg)] || !any_contact) lowest = std::min(lowest, ground.distanceAbove(at + rotation * feet.col(leg)));
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.linear() = rotation;
+    base.translation() = at + Eigen::Vector3d(0, 0, (model.foot_radius - lowest) / ground.normal().z());
+    return base;
+  }
   for (int leg = 0; leg < kLegs; ++leg)
     if (state.contact[std::size_t(leg)] || !any_contact) lowest = std::min(lowest, (rotation * feet.col(leg)).z());
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
@@ -168,10 +179,10 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   checkSimulationInput(trajectory, options);
   const auto wall_start = std::chrono::steady_clock::now();
   const std::unique_ptr<PhysicsEngine> engine = options.mismatch
-                                                    ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s)
-                                                    : makePhysicsEngine(options.engine, model, config, options.dt_s);
-  const std::unique_ptr<PlanTracker> tracker =
-      makePlanTracker(model, config, trajectory, options.tracking, options.stance, options.gains, options.gravity_feedforward);
+                                                    ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s, options.ground)
+                                                    : makePhysicsEngine(options.engine, model, config, options.dt_s, options.ground);
+  const std::unique_ptr<PlanTracker> tracker = makePlanTracker(model, config, trajectory, options.tracking, options.stance, options.gains,
+                                                               options.gravity_feedforward, options.ground);
   PlanTracker& controller = *tracker;
   SimulationResult result;
   result.engine = engineName(options.engine);
@@ -179,7 +190,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   auto watch = [&](const MeasuredState& state) { watchBase(result, state, options); };
 
   const Snapshot& first = ticks.front().state;
-  engine->setState(first.q, baseOnGround(model, first));
+  engine->setState(first.q, baseOnGround(model, first, options.ground));
   MeasuredState m = engine->state();
   const Eigen::Vector3d settle_start = m.base_in_world.translation();
   watch(m);

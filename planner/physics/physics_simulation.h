@@ -22,8 +22,9 @@
 namespace lw {
 
 // Where the base must be for the lowest foot sphere in `contact` (all feet if none) to touch
-// z = 0, keeping the state's base x, y and orientation.
-Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state);
+// the ground (z = 0, or the inclined plane: moved vertically), keeping the state's base x, y and
+// orientation.
+Eigen::Isometry3d baseOnGround(const RobotModel& model, const Snapshot& state, const GroundPlane& ground = {});
 
 struct SimulationOptions {
   PhysicsEngineKind engine = PhysicsEngineKind::Bullet;
@@ -32,11 +33,12 @@ struct SimulationOptions {
   JointPdGains gains;  // joint PD of TrackingMode::JointPd
   StanceTrackingGains stance;
   double settle_seconds = 0.5;      // standing on the first pose before tracking starts
+  GroundPlane ground;               // the engine's ground (ground_plane.h): level by default
   // JointPd only: add gravityFeedforwardTorques of the planned pose. Off by default because on
   // statically unstable poses (evaluate's episode starts) its min-norm forces pull on the
   // ground and it tracked no better than PD alone.
   bool gravity_feedforward = false;
-  double fall_height_m = 0.2;       // fell: base frame origin below this ...
+  double fall_height_m = 0.2;       // fell: base frame origin below this above the ground ...
   double fall_angle_rad = 0.8;      // ... or |roll| or |pitch| above this, at any step
   // A foot is in contact by the engine's own force with hysteresis: it touches down when the
   // ground pushes it with more than contact_on_n and lifts when that falls under contact_off_n.

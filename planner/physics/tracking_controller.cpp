@@ -89,10 +89,11 @@ JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig
   return contactFeedforwardTorques(model, config, q, rotation, forces);
 }
 
-PlanTracker::PlanTracker(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains) : plan_(plan) {
+PlanTracker::PlanTracker(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains, const GroundPlane& ground)
+    : plan_(plan), ground_(ground) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
   checkStanceTrackingGains(gains);
-  schedule_ = trackingSchedule(model, plan, gains);
+  schedule_ = trackingSchedule(model, plan, gains, ground);
 }
 
 void PlanTracker::start(const MeasuredState& m) {
@@ -106,8 +107,8 @@ Eigen::Isometry3d PlanTracker::planBase(int k) const {
 }
 
 JointPdTracker::JointPdTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, const StanceTrackingGains& gains,
-                               const JointPdGains& joint_pd, bool gravity_feedforward)
-    : PlanTracker(model, plan, gains), joint_pd_(joint_pd) {
+                               const JointPdGains& joint_pd, bool gravity_feedforward, const GroundPlane& ground)
+    : PlanTracker(model, plan, gains, ground), joint_pd_(joint_pd) {
   if (gravity_feedforward)
     for (const TrajectoryTick& tick : plan.ticks)
       gravity_feedforward_per_tick_.push_back(
@@ -130,14 +131,15 @@ JointVector JointPdTracker::torques(int k, double alpha, const MeasuredState& m)
 }
 
 std::unique_ptr<PlanTracker> makePlanTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
-                                             const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward) {
-  if (mode == TrackingMode::JointPd) return std::make_unique<JointPdTracker>(model, config, plan, gains, joint_pd, gravity_feedforward);
-  return std::make_unique<TrackingController>(model, config, plan, gains);
+                                             const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward,
+                                             const GroundPlane& ground) {
+  if (mode == TrackingMode::JointPd) return std::make_unique<JointPdTracker>(model, config, plan, gains, joint_pd, gravity_feedforward, ground);
+  return std::make_unique<TrackingController>(model, config, plan, gains, ground);
 }
 
 TrackingController::TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan,
-                                       const StanceTrackingGains& gains)
-    : PlanTracker(model, plan, gains), model_(model), config_(config), gains_(gains) {
+                                       const StanceTrackingGains& gains, const GroundPlane& ground)
+    : PlanTracker(model, plan, gains, ground), model_(model), config_(config), gains_(gains) {
   computeSupportShift();
 }
 
@@ -209,7 +211,7 @@ JointVector TrackingController::referenceAt(int k) {
       if (!anchored_[std::size_t(leg)]) {
         // Touched down in the plan: the foot stays where the engine has it, on the ground.
         Eigen::Vector3d at = last_measured_->feet_in_world.col(leg);
-        at.z() = std::min(at.z(), model_.foot_radius);
+        setHeight(at, std::min(heightOf(at), model_.foot_radius));
         anchor_.col(leg) = at;
         anchored_[std::size_t(leg)] = true;
       }
@@ -219,7 +221,7 @@ JointVector TrackingController::referenceAt(int k) {
       if (gains_.touchdown_speed_mps > 0 && k > 0 && has_foot_target_[std::size_t(leg)]) {
         const double dt = std::max(0.0, plan_.ticks[std::size_t(k)].time - plan_.ticks[std::size_t(k - 1)].time);
         const double step = gains_.touchdown_speed_mps * dt;
-        target[std::size_t(leg)].z() = std::max(anchor_(2, leg), foot_target_(2, leg) - step);
+        setHeight(target[std::size_t(leg)], std::max(heightOf(anchor_.col(leg)), heightOf(foot_target_.col(leg)) - step));
       }
       lift_anchor_.col(leg) = anchor_.col(leg);
       plan_lift_foot_.col(leg) = plan_foot_world;
@@ -241,7 +243,7 @@ JointVector TrackingController::referenceAt(int k) {
         const Eigen::Vector3d error = plan_lift_foot_.col(leg) + base_offset_ - lift_anchor_.col(leg);
         target[std::size_t(leg)].head<2>() += gains_.foot_placement_gain * blend * error.head<2>();
       }
-      target[std::size_t(leg)].z() = model_.foot_radius + std::max(0.0, schedule_.plan_height[std::size_t(k)][std::size_t(leg)]);
+      setHeight(target[std::size_t(leg)], model_.foot_radius + std::max(0.0, schedule_.plan_height[std::size_t(k)][std::size_t(leg)]));
       has_target[std::size_t(leg)] = true;
     }
   }

@@ -45,8 +45,9 @@ class PlanTracker {
   Eigen::Isometry3d planBase(int k) const;
 
  protected:
-  PlanTracker(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains);
+  PlanTracker(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains, const GroundPlane& ground);
   const Trajectory& plan_;
+  GroundPlane ground_;  // the engine's ground: heights of feet are taken above it
   TrackingSchedule schedule_;  // what the plan says when, computed once
   Eigen::Vector3d base_offset_ = Eigen::Vector3d::Zero();  // plan base -> engine world
 };
@@ -56,7 +57,7 @@ class PlanTracker {
 class JointPdTracker final : public PlanTracker {
  public:
   JointPdTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, const StanceTrackingGains& gains,
-                 const JointPdGains& joint_pd, bool gravity_feedforward);
+                 const JointPdGains& joint_pd, bool gravity_feedforward, const GroundPlane& ground = {});
   JointVector torques(int k, double alpha, const MeasuredState& measured) override;
 
  private:
@@ -68,7 +69,7 @@ class JointPdTracker final : public PlanTracker {
 class TrackingController final : public PlanTracker {
  public:
   TrackingController(const RobotModel& model, const RobotConfig& config, const Trajectory& plan,
-                     const StanceTrackingGains& gains = StanceTrackingGains{});
+                     const StanceTrackingGains& gains = StanceTrackingGains{}, const GroundPlane& ground = {});
 
   void start(const MeasuredState& measured) override;
   JointVector torques(int k, double alpha, const MeasuredState& measured) override;
@@ -94,6 +95,13 @@ class TrackingController final : public PlanTracker {
   const RobotModel& model_;
   const RobotConfig& config_;
   StanceTrackingGains gains_;
+  // A world point's height above the ground, and the point moved along the ground's normal to
+  // height h (on level ground: its z).
+  double heightOf(const Eigen::Vector3d& p) const { return ground_.flat() ? p.z() : ground_.distanceAbove(p); }
+  void setHeight(Eigen::Vector3d& p, double h) const {
+    if (ground_.flat()) p.z() = h;
+    else p += (h - ground_.distanceAbove(p)) * ground_.normal();
+  }
   std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
@@ -109,9 +117,10 @@ class TrackingController final : public PlanTracker {
 };
 
 // The tracker `mode` names: a JointPdTracker (with joint_pd and gravity_feedforward) or the
-// stance tracker (with gains).
+// stance tracker (with gains), on `ground` (the engine's).
 std::unique_ptr<PlanTracker> makePlanTracker(const RobotModel& model, const RobotConfig& config, const Trajectory& plan, TrackingMode mode,
-                                             const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward);
+                                             const StanceTrackingGains& gains, const JointPdGains& joint_pd, bool gravity_feedforward,
+                                             const GroundPlane& ground = {});
 
 // Joint torques that balance contact forces `forces_in_base` (ground on foot) and the legs' own
 // weight at joint angles q, with gravity along the base's `base_rotation_in_world`.

@@ -55,7 +55,7 @@ std::vector<std::array<double, kLegs>> swingProgress(const std::vector<std::arra
 }
 
 std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Trajectory& plan, const TrackingSchedule& schedule,
-                                             const StanceTrackingGains& gains) {
+                                             const StanceTrackingGains& gains, const GroundPlane& plane) {
   const int n = int(plan.ticks.size());
   std::vector<Eigen::Isometry3d> smoothed_base;
   // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
@@ -68,7 +68,11 @@ std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Traj
     double sum = 0;
     int count = 0;
     for (int leg = 0; leg < kLegs; ++leg)
-      if (schedule.standing[std::size_t(k)][std::size_t(leg)]) sum += (base * Eigen::Vector3d(feet.col(leg))).z(), ++count;
+      if (schedule.standing[std::size_t(k)][std::size_t(leg)]) {
+        const Eigen::Vector3d foot = base * Eigen::Vector3d(feet.col(leg));
+        sum += plane.flat() ? foot.z() : plane.distanceAbove(foot);
+        ++count;
+      }
     ground[std::size_t(k)] = count > 0 ? sum / count - model.foot_radius : (k > 0 ? ground[std::size_t(k - 1)] : 0.0);
   }
   // Centred averages over tick windows that hold the first and last poses beyond the ends.
@@ -90,7 +94,8 @@ std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Traj
   for (int k = 0; k < n; ++k) {
     const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
     const Eigen::Vector3d position = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) {
-      return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - Eigen::Vector3d(0, 0, ground[std::size_t(k)]));
+      const Eigen::Vector3d drift = plane.flat() ? Eigen::Vector3d(0, 0, ground[std::size_t(k)]) : Eigen::Vector3d(ground[std::size_t(k)] * plane.normal());
+      return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - drift);
     });
     const Eigen::Vector4d orientation = centredMean(k, gains.attitude_smoothing_ticks, [&](std::size_t t) {
       Eigen::Quaterniond q = plan.ticks[t].state.base_orientation_in_world.normalized();
@@ -155,7 +160,8 @@ void checkStanceTrackingGains(const StanceTrackingGains& gains) {
   }
 }
 
-TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains) {
+TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains,
+                                  const GroundPlane& plane) {
   if (plan.ticks.empty()) throw std::invalid_argument("the trajectory has no ticks");
   // Standing: the trajectory's contact flag (the judge's hysteresis lifts a foot only 20 mm up),
   // ended where the foot starts to rise towards that lift, at most lift_search_ticks earlier.
@@ -170,7 +176,10 @@ TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& pla
     FootPositions& feet = out.plan_feet[std::size_t(k)];
     forwardKinematics(model, s.q, feet);
     const Eigen::Vector3d gravity = s.gravity_force_in_base.squaredNorm() > 0 ? s.gravity_force_in_base : Eigen::Vector3d(0, 0, -1);
-    height[std::size_t(k)] = footHeightsAboveGround(feet, gravity);
+    // On a slope, heights along its normal (footHeightsAboveGround reads them against its argument).
+    const Eigen::Vector3d down =
+        plane.flat() ? gravity : Eigen::Vector3d(-(s.base_orientation_in_world.normalized().conjugate() * plane.normal()));
+    height[std::size_t(k)] = footHeightsAboveGround(feet, down);
     for (int leg = 0; leg < kLegs; ++leg) out.standing[std::size_t(k)][std::size_t(leg)] = s.contact[std::size_t(leg)];
   }
   for (int leg = 0; leg < kLegs; ++leg)
@@ -184,7 +193,7 @@ TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& pla
     }
   out.load_share = loadShares(out.standing, gains.load_ramp_ticks);
   out.swing_progress = swingProgress(out.standing);
-  out.smoothed_base = smoothedBases(model, plan, out, gains);
+  out.smoothed_base = smoothedBases(model, plan, out, gains, plane);
   return out;
 }
 

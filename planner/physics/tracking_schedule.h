@@ -3,6 +3,7 @@
 // progress, the plan's feet and their heights, and the smoothed base the reference follows.
 // Reads the plan only. The stance tracker's gains live here too (tracking_controller.h uses them).
 #pragma once
+#include "ground_plane.h"
 #include <Eigen/Geometry>
 #include <array>
 #include <variant>
@@ -100,6 +101,9 @@ struct TrackingSchedule {
 // A plan tick's base pose as the plan has it (its world, not smoothed).
 Eigen::Isometry3d planBaseRaw(const Snapshot& s);
 
-TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains);
+// On a slope (`ground`), heights are along the ground's normal and the plan's own ground is its
+// plane, not z = 0.
+TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains,
+                                  const GroundPlane& ground = {});
 
 }  // namespace lw

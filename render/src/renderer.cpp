@@ -102,6 +102,35 @@ Eigen::Matrix4f segmentMatrix(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   t.translation() = 0.5 * (a + b);
   return toMatrix(t, Eigen::Vector3d(radius, radius, std::max(length, 1e-6)));
 }
+// The ground quad's pose: under the base, turned onto the plane when it is inclined.
+Eigen::Isometry3d groundPose(const Scene& scene) {
+  Eigen::Isometry3d ground = Eigen::Isometry3d::Identity();
+  ground.translation() = Eigen::Vector3d(scene.base_in_world.translation().x(), scene.base_in_world.translation().y(), 0);
+  if (!scene.ground.flat()) {
+    ground.linear() = scene.ground.rotation();
+    ground.translation().z() = scene.ground.heightAt(ground.translation().x(), ground.translation().y());
+  }
+  return ground;
+}
+
+// The planar shadow's projection along the key light onto the ground, 1 mm above it.
+Eigen::Matrix4d shadowProjection(const lw::GroundPlane& plane, const Eigen::Vector3d& key_direction) {
+  Eigen::Matrix4d project = Eigen::Matrix4d::Identity();  // p -> p - (p.z - h) / d.z * d, d = -key
+  const Eigen::Vector3d d = -key_direction;
+  const double h = 0.001;
+  project(0, 2) = -d.x() / d.z();
+  project(1, 2) = -d.y() / d.z();
+  project(2, 2) = 0;
+  project(0, 3) = h * d.x() / d.z();
+  project(1, 3) = h * d.y() / d.z();
+  project(2, 3) = h;
+  if (!plane.flat()) {  // onto the inclined plane n.p = h: p -> p - (n.p - h) / (n.d) d
+    const Eigen::Vector3d n = plane.normal();
+    project.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() - d * n.transpose() / n.dot(d);
+    project.topRightCorner<3, 1>() = h * d / n.dot(d);
+  }
+  return project;
+}
 }  // namespace
 
 struct Renderer::Impl {
@@ -233,8 +262,8 @@ void Renderer::Impl::drawOverlays(const SceneOverlays& o) {
     glDisable(GL_DEPTH_TEST);  // the CoM sits inside the body: always show it
     r.drawFlat(r.unit_sphere, toMatrix(t, Eigen::Vector3d::Constant(0.025)), status);
     glEnable(GL_DEPTH_TEST);
-    const Eigen::Vector3d ground_point(o.com.x(), o.com.y(), 0.003);
-    for (double z = 0; z < o.com.z() - 0.02; z += 0.04)
+    const Eigen::Vector3d ground_point(o.com.x(), o.com.y(), o.com_ground_z + 0.003);
+    for (double z = o.com_ground_z; z < o.com.z() - 0.02; z += 0.04)
       r.drawFlat(r.unit_cylinder, segmentMatrix(Eigen::Vector3d(o.com.x(), o.com.y(), z), Eigen::Vector3d(o.com.x(), o.com.y(), std::min(z + 0.022, o.com.z())), 0.003), status);
     t.translation() = ground_point;
     r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.03, 0.03, 0.002)), status);
@@ -282,8 +311,7 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
   // Ground with its grid.
   glUseProgram(r.ground_program);
   glUniformMatrix4fv(r.loc(r.ground_program, "u_view_projection"), 1, GL_FALSE, view_projection.data());
-  Eigen::Isometry3d ground = Eigen::Isometry3d::Identity();
-  ground.translation() = Eigen::Vector3d(scene.base_in_world.translation().x(), scene.base_in_world.translation().y(), 0);
+  const Eigen::Isometry3d ground = groundPose(scene);
   const Eigen::Matrix4f ground_model = toMatrix(ground, Eigen::Vector3d(12, 12, 1));
   glUniformMatrix4fv(r.loc(r.ground_program, "u_model"), 1, GL_FALSE, ground_model.data());
   glUniform2f(r.loc(r.ground_program, "u_centre"), float(ground.translation().x()), float(ground.translation().y()));
@@ -298,16 +326,7 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y,
   glUseProgram(r.flat_program);
   glUniformMatrix4fv(r.loc(r.flat_program, "u_view_projection"), 1, GL_FALSE, view_projection.data());
   if (scene.shadow) {
-    Eigen::Matrix4d project = Eigen::Matrix4d::Identity();  // p -> p - (p.z - h) / d.z * d, d = -key
-    const Eigen::Vector3d d = -key_direction;
-    const double h = 0.001;
-    project(0, 2) = -d.x() / d.z();
-    project(1, 2) = -d.y() / d.z();
-    project(2, 2) = 0;
-    project(0, 3) = h * d.x() / d.z();
-    project(1, 3) = h * d.y() / d.z();
-    project(2, 3) = h;
-    const Eigen::Matrix4f shadow_matrix = project.cast<float>();
+    const Eigen::Matrix4f shadow_matrix = shadowProjection(scene.ground, key_direction).cast<float>();
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_EQUAL, 0, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);

@@ -29,7 +29,7 @@ Scene sceneFromSnapshot(const lw::RobotModel& model, const lw::Snapshot& s, cons
       }
     lw::Polygon2d hull = lw::convexHull(pts);
     if (margin > 0) hull = lw::shrinkPolygon(hull, margin);
-    for (const auto& p : hull) out.emplace_back(p.x(), p.y(), 0.002);
+    for (const auto& p : hull) out.emplace_back(p.x(), p.y(), options.ground.flat() ? 0.002 : options.ground.heightAt(p.x(), p.y()) + 0.002);
     return out;
   };
   if (options.support_polygon) {
@@ -39,6 +39,8 @@ Scene sceneFromSnapshot(const lw::RobotModel& model, const lw::Snapshot& s, cons
   o.show_com = options.com;
   o.com = scene.base_in_world * com_in_base;
   o.com_inside = inside;
+  if (!options.ground.flat()) o.com_ground_z = options.ground.heightAt(o.com.x(), o.com.y());
+  scene.ground = options.ground;
   if (options.forces)
     for (int leg = 0; leg < lw::kLegs; ++leg)
       if (s.contact[leg] && s.lambda_in_base.col(leg).norm() > 1e-6)

@@ -4,7 +4,7 @@
 set -euo pipefail
 lw=$1 walk=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
-"$lw" bench --repeats 5 --simulate-repeats 1 --trajectory "$walk" --json "$out/bench.json" > "$out/stdout.txt"
+"$lw" bench --repeats 5 --simulate-repeats 1 --walk-repeats 1 --trajectory "$walk" --json "$out/bench.json" > "$out/stdout.txt"
 grep -q '^bullet ' "$out/stdout.txt" || { echo "no Bullet row in the table"; exit 1; }
 grep -q '^mujoco ' "$out/stdout.txt" || { echo "no MuJoCo row in the table"; exit 1; }
 for engine in bullet mujoco; do
@@ -19,7 +19,11 @@ done
 grep -q '^closed loop: latent_am tick, 1 AM step' "$out/stdout.txt" || { echo "no closed-loop latent-AM row"; exit 1; }
 factor=$(tr -d '\n ' < "$out/bench.json" | grep -o '"latent_am(bullet)":[0-9.eE+-]*' | cut -d: -f2)
 awk -v v="$factor" 'BEGIN { exit !(v > 0) }' || { echo "latent_am (bullet) push real time factor is '$factor'"; exit 1; }
-"$lw" bench --repeats 5 --trajectory "$out/none.csv" > "$out/skipped.txt"
+# the walk's planning: seconds per metre walked, beside TOWR's
+grep -q '^walk plan, 3 windows' "$out/stdout.txt" || { echo "no walk-planning row"; exit 1; }
+per_metre=$(tr -d '\n ' < "$out/bench.json" | grep -o '"seconds_per_metre":[0-9.eE+-]*' | cut -d: -f2)
+awk -v v="$per_metre" 'BEGIN { exit !(v > 0) }' || { echo "walk planning seconds per metre is '$per_metre'"; exit 1; }
+"$lw" bench --repeats 5 --walk-repeats 0 --trajectory "$out/none.csv" > "$out/skipped.txt"
 grep -q "No walk at $out/none.csv" "$out/skipped.txt" || { echo "a missing walk is not reported"; exit 1; }
 if grep -q '^bullet ' "$out/skipped.txt"; then echo "a missing walk was timed"; exit 1; fi
 echo "bench: physics timed in both engines, a missing walk skipped"

@@ -200,6 +200,38 @@ TEST_P(Engines, HeldTrajectoryIsTrackedWithoutFalling) {
   }
 }
 
+TEST_P(Engines, HeldPoseOnASlopeIsTrackedOnIt) {
+  // The stance-0 pose stood on 10 degrees of pitch (and 3 of roll), held for 1 s in an engine
+  // built with that ground, by each tracker: it stays up where it was put, its feet hold, the
+  // ground carries its weight along the plane's normal as m g cos(slope).
+  SelfCollisionChecker checker(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{test::robotModel(), test::robotConfig(), checker};
+  const GroundPlane slope{10 * M_PI / 180, 3 * M_PI / 180};
+  const auto s = stanceSnapshot(ctx, 0, slope);
+  ASSERT_TRUE(s);
+  const Eigen::Isometry3d placed = baseOnGround(test::robotModel(), *s, slope);
+  FootPositions feet;
+  forwardKinematics(test::robotModel(), s->q, feet);
+  double lowest = 1e9;
+  for (int leg = 0; leg < kLegs; ++leg) lowest = std::min(lowest, slope.distanceAbove(placed * Eigen::Vector3d(feet.col(leg))));
+  EXPECT_NEAR(lowest, test::robotModel().foot_radius, 1e-9);
+  const double weight = test::robotModel().total_mass * test::robotConfig().gravity;
+  for (int mode = 0; mode < 2; ++mode) {
+    SimulationOptions options;
+    options.engine = GetParam();
+    options.tracking = mode == 1 ? TrackingMode::Stance : TrackingMode::JointPd;
+    options.ground = slope;
+    const SimulationResult r = simulateTrajectory(test::robotModel(), test::robotConfig(), heldPose(*s, 200, 200.0), options);
+    EXPECT_FALSE(r.fell) << mode;
+    EXPECT_LT(r.slip_max_m, 0.003) << mode;
+    EXPECT_EQ(r.contact_breaks, 0) << mode;
+    EXPECT_LT(r.attitude_error_max_rad, 0.02) << mode;
+    EXPECT_LT((r.rows.back().measured.base_in_world.translation() - placed.translation()).norm(), 0.01) << mode;
+    EXPECT_GT(r.min_base_height_m, 0.3) << mode;  // above the plane, not above z = 0
+    EXPECT_NEAR(r.rows.back().mean_foot_normal_force_n.sum(), weight * slope.normal().z(), 0.03 * weight) << mode;
+  }
+}
+
 // The reference's attitude is averaged over its own window, the position over the base's: a
 // step in the plan's pitch is followed sharply with a short attitude window while the position
 // average stays what it was.

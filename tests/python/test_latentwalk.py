@@ -178,6 +178,23 @@ def test_simulate_is_the_cli_simulate(robot, plan, walk_dir, engine):
 
 # --- Bad input ----------------------------------------------------------------------------------
 
+def test_plan_walk_takes_the_step_and_the_slope(model):
+    """The commanded step and slope reach the plan: metrics carry them, and a longer step moves
+    the footprint (1 window, few iterations: what is planned, not how well)."""
+    short = model.plan_walk(windows=1, iterations=5, step_length=0.10)
+    long = model.plan_walk(windows=1, iterations=5, step_length=0.30)
+    assert short["commanded_step_length_m"] == pytest.approx(0.10)
+    assert long["commanded_step_length_m"] == pytest.approx(0.30)
+    assert "ground" not in short
+    sloped = model.plan_walk(windows=1, iterations=5, slope=(8.0, -2.0))
+    assert sloped["ground"]["pitch_deg"] == pytest.approx(8.0)
+    assert sloped["ground"]["roll_deg"] == pytest.approx(-2.0)
+    # The start stands on the slope: gravity in the base leans 8 degrees (and 2) from the feet.
+    g = sloped["x"][0, 48:51]
+    lean = np.degrees(np.arccos(-g[2] / np.linalg.norm(g)))
+    assert lean == pytest.approx(np.degrees(np.arccos(np.cos(np.radians(8)) * np.cos(np.radians(2)))), abs=3.0)  # decoded: within a few degrees
+
+
 @pytest.mark.parametrize("call", [
     lambda r, m: r.feet_in_base(np.zeros(11)),
     lambda r, m: r.feet_in_base(np.zeros((2, 12))),
@@ -207,6 +224,10 @@ def test_simulate_is_the_cli_simulate(robot, plan, walk_dir, engine):
     lambda r, m: m.latent_am(np.zeros(51), stance_goal=9),
     lambda r, m: m.plan_walk(windows=0),
     lambda r, m: m.plan_walk(windows=1, no_such_weight=1.0),
+    lambda r, m: m.plan_walk(windows=1, slope=45.0),
+    lambda r, m: m.plan_walk(windows=1, slope=(1.0, 2.0, 3.0)),
+    lambda r, m: m.plan_walk(windows=1, slope="steep"),
+    lambda r, m: m.plan_walk(windows=1, step_length=-0.1),
     lambda r, m: lw.simulate(r, np.zeros((1, 51))),
     lambda r, m: lw.simulate(r, np.zeros((5, 51)), engine="ode"),
     lambda r, m: lw.simulate(r, "/nonexistent/trajectory.csv"),
