@@ -60,9 +60,11 @@ void runGenerate(const GenerateOptions& o) {
   g.samples = o.samples;
   g.seed = o.seed;
   g.threads = o.threads;
+  if (!std::isfinite(o.slope_range_deg)) throw std::invalid_argument("--slope-range: not a number");
   g.slope_range_rad = o.slope_range_deg * M_PI / 180.0;
   if (o.step_range.size() == 2) {
-    if (!(o.step_range[0] <= o.step_range[1])) throw std::invalid_argument("--step-range: MIN must not exceed MAX");
+    if (!(o.step_range[0] <= o.step_range[1]) || !(o.step_range[1] > 0))
+      throw std::invalid_argument("--step-range: MIN must not exceed MAX, and MAX must be positive");
     g.step_length_min = o.step_range[0], g.step_length_max = o.step_range[1];
     std::printf("Steps drawn within %.3f-%.3f m per foot per cycle\n", o.step_range[0], o.step_range[1]);
   }

@@ -1,6 +1,8 @@
 // `latentwalk walk`: a walk planned as whole latent trajectories, window after window
 // (paper III-D, IV-D), judged by its decoded geometry; trajectory.csv and metrics.json.
+#include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -33,6 +35,7 @@ void runWalk(WalkCliOptions& o) {
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
   applyRobotToWalk(o.walk, robot.config, o.plain, o.given);
   o.walk.ground = groundFromDegrees(o.slope_deg);
+  if (o.given.step_length && !std::isfinite(*o.given.step_length)) throw std::invalid_argument("--step-length: not a number");
   ensureDirectory(o.out);
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
               o.walk.iterations, o.model.resolved(robot.config).c_str());

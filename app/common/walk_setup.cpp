@@ -44,8 +44,12 @@ GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("ground") || !j["ground"].is_object()) return {};
   const nlohmann::json& g = j["ground"];
-  std::vector<double> deg{g.value("pitch_deg", 0.0), g.value("roll_deg", 0.0)};
-  return groundFromDegrees(deg);
+  const auto angle = [&](const char* key) {
+    if (!g.contains(key)) return 0.0;
+    if (!g[key].is_number()) throw std::runtime_error(metrics.string() + ": ground." + key + " is not a number of degrees");
+    return g[key].get<double>();
+  };
+  return groundFromDegrees({angle("pitch_deg"), angle("roll_deg")});
 }
 
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
@@ -79,7 +83,7 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, c
   m["loss_per_window"] = w.plan.loss_per_window;
   m["loss_terms"] = nlohmann::json::parse(lossTermsJson(w.plan));
   m["windows"] = options.windows;
-  m["commanded_step_length_m"] = options.step_length;
+  if (options.step_length != robot.config.step_length) m["commanded_step_length_m"] = options.step_length;
   m["ticks"] = w.plan.ticks.size();
   m["model"] = model_path;
   m["robot"] = robot.config.name;

@@ -171,7 +171,7 @@ JointVector PostureTracker::torques(const MeasuredState& m) const {
     legs.push_back(leg);
   }
   const std::vector<Eigen::Vector3d> forces =
-      distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient});
+      distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient, GroundPlane{}});
   ContactForces forces_in_base = ContactForces::Zero();
   for (std::size_t i = 0; i < legs.size(); ++i) forces_in_base.col(legs[i]) = rotation.transpose() * forces[i];
   return contactFeedforwardTorques(model_, config_, m.q, rotation, forces_in_base) + pd;

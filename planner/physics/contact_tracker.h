@@ -11,15 +11,17 @@ namespace lw {
 // How far the material point of a foot sphere at its contact (straight below the centre) slid
 // over the ground from one step to the next: |horizontal part of v_centre + omega x (-r z)| dt,
 // with the centre's velocity and the shank's angular velocity by finite differences. A sphere
-// rolling without slipping slides 0.
-double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius);
+// rolling without slipping slides 0. On a slope the contact point is -r n and the slide its part
+// in the plane.
+double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius, const GroundPlane& ground = {});
 
 // The engine's contact by force with hysteresis, and the slide of each foot's contact point over
 // the ground while it lasts, integrated step by step from the foot centre's motion and the
 // shank's rotation (finite differences over one step).
 class ContactTracker {
  public:
-  ContactTracker(double radius, double on_n, double off_n) : radius_(radius), on_n_(on_n), off_n_(off_n) {}
+  ContactTracker(double radius, double on_n, double off_n, const GroundPlane& ground = {})
+      : radius_(radius), on_n_(on_n), off_n_(off_n), ground_(ground) {}
 
   void reset(const MeasuredState& m) {
     previous_ = m;
@@ -37,7 +39,7 @@ class ContactTracker {
       const double fz = m.foot_normal_force_n[leg];
       const bool now = was ? fz > off_n_ : fz > on_n_;
       if (was && now) {
-        slip_[leg] += contactPointSlide(previous_, m, leg, radius_);
+        slip_[leg] += contactPointSlide(previous_, m, leg, radius_, ground_);
       }
       if (was && !now) {
         phase_ended(leg, slip_[leg]);
@@ -53,6 +55,7 @@ class ContactTracker {
 
  private:
   double radius_, on_n_, off_n_;
+  GroundPlane ground_;
   MeasuredState previous_;
   std::array<bool, kLegs> contact_{};
   Eigen::Vector4d slip_ = Eigen::Vector4d::Zero();

@@ -123,12 +123,17 @@ SimulationRow simulationRow(const TrajectoryTick& tick, int k, const MeasuredSta
 
 }  // namespace
 
-double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius) {
+double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius, const GroundPlane& ground) {
   const double dt = after.time_s - before.time_s;
   if (!(dt > 0)) return 0;
   const Eigen::Vector3d v_centre = (after.feet_in_world.col(leg) - before.feet_in_world.col(leg)) / dt;
   const Eigen::AngleAxisd turn(after.shank_rotation_in_world[std::size_t(leg)] * before.shank_rotation_in_world[std::size_t(leg)].transpose());
   const Eigen::Vector3d omega = turn.angle() * turn.axis() / dt;
+  if (!ground.flat()) {
+    const Eigen::Vector3d n = ground.normal();
+    const Eigen::Vector3d v_contact = v_centre + omega.cross(Eigen::Vector3d(-radius * n));
+    return (v_contact - v_contact.dot(n) * n).norm() * dt;
+  }
   const Eigen::Vector3d v_contact = v_centre + omega.cross(Eigen::Vector3d(0, 0, -radius));
   return v_contact.head<2>().norm() * dt;
 }
@@ -214,7 +219,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   }
   result.settle_drift_m = (m.base_in_world.translation() - settle_start).norm();
 
-  ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n);
+  ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n, options.ground);
   contacts.reset(m);
   std::array<int, kLegs> phase_first{};
   auto endPhase = [&](int leg, double slip, int last_tick) {

@@ -70,11 +70,12 @@ JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig
 }
 
 double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
-                         const Eigen::Vector3d& pd_torque_nm) {
+                         const Eigen::Vector3d& pd_torque_nm, const GroundPlane& ground) {
   const Eigen::Matrix3d jt = leg_jacobian_in_base.transpose();
   if (!(std::abs(jt.determinant()) > 1e-6)) return 0;
   const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(pd_torque_nm);
-  return std::max(0.0, -(base_rotation_in_world * f_pd).z());
+  const Eigen::Vector3d f_world = base_rotation_in_world * f_pd;
+  return std::max(0.0, -(ground.flat() ? f_world.z() : ground.normal().dot(f_world)));
 }
 
 JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
@@ -305,12 +306,13 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
     foot.weight = std::max(1e-3, schedule_.load_share[std::size_t(k)][std::size_t(leg)]);
     foot.nominal_n = foot.weight * (plan_rotation * s.lambda_in_base.col(leg));
     double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
-    if (gains_.least_load_counts_pd) pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, pd.segment<3>(kJointsPerLeg * leg));
+    if (gains_.least_load_counts_pd)
+      pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, pd.segment<3>(kJointsPerLeg * leg), ground_);
     foot.least_normal_n = (min_normal_n + pd_pull) * schedule_.load_share[std::size_t(k)][std::size_t(leg)];
     wrench_feet.push_back(foot);
   }
   const std::vector<Eigen::Vector3d> forces =
-      distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient});
+      distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient, ground_});
   ContactForces forces_in_base = ContactForces::Zero();
   for (std::size_t i = 0; i < standing.size(); ++i) forces_in_base.col(standing[i]) = rotation.transpose() * forces[i];
   return contactFeedforwardTorques(model_, config_, kinematics, rotation, forces_in_base);

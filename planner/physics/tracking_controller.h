@@ -130,7 +130,7 @@ JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig
 // How far a standing leg's joint PD torques (pd_torque_nm, its three joints) pull its foot's normal
 // force down (N, >= 0; 0 at a singular leg): the normal part of -J^-T tau_pd in the world.
 double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
-                         const Eigen::Vector3d& pd_torque_nm);
+                         const Eigen::Vector3d& pd_torque_nm, const GroundPlane& ground = {});
 
 // Joint torques that hold pose q still with the base at orientation `base_in_world` on the
 // feet in `contact`: minimum-norm contact forces (statics.h) plus the legs' own weight.

@@ -31,6 +31,18 @@ std::vector<Eigen::Vector3d> distributeWrench(const Wrench& wrench, const std::v
                                               const WrenchDistributionOptions& options) {
   const int n = int(feet.size());
   if (n == 0) return {};
+  if (!options.ground.flat()) {
+    const Eigen::Matrix3d r = options.ground.rotation(), rt = r.transpose();
+    Wrench in_ground;
+    in_ground << rt * wrench.head<3>(), rt * wrench.tail<3>();
+    std::vector<WrenchFoot> turned = feet;
+    for (WrenchFoot& foot : turned) foot.lever_m = rt * foot.lever_m, foot.nominal_n = rt * foot.nominal_n;
+    WrenchDistributionOptions level = options;
+    level.ground = GroundPlane{};
+    std::vector<Eigen::Vector3d> forces = distributeWrench(in_ground, turned, level);
+    for (Eigen::Vector3d& f : forces) f = r * f;
+    return forces;
+  }
   using Grasp = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kLegs>;
   using Forces = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kLegs, 1>;
   Grasp G(6, 3 * n);

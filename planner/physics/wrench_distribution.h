@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "ground_plane.h"
 #include "robot_config.h"
 #include "robot_model.h"
 
@@ -43,6 +44,9 @@ struct WrenchFoot {
 struct WrenchDistributionOptions {
   double regularisation = 1e-3;   // relative weight of small corrections (0: the exact solve)
   double friction_coefficient = 0.4;  // the cone the result is clipped to (|f_xy| <= mu f_z)
+  // The ground: on a slope, "normal" (the least load, the cone's axis) is its normal; the
+  // problem is solved in the ground's frame and the forces turned back into the world.
+  GroundPlane ground;
 };
 
 // f = f0 + W G^T (G W G^T + eps I)^-1 (wrench - G f0) over the feet, eps = regularisation *

@@ -123,7 +123,8 @@ void judgeWorldMotion(const RobotModel& model, const RobotConfig& config, const 
       const Eigen::Vector3d world = base * feet[std::size_t(t)].col(leg);
       if (g.contact[std::size_t(t)][leg] && !anchored[leg]) {
         g.step_lengths.push_back(ground.flat() ? world.x() - anchors(0, leg) : forward.dot(world - anchors.col(leg)));
-        // Touch-down: the foot stays here, on the flat ground (z = foot radius). Anchoring it
+        // Touch-down: the foot stays here, on the ground (z = foot radius; on a slope, its plane
+        // at the foot's radius). Anchoring it
         // where the plan's world put it chained each fit's small tilt into the next: over 50
         // windows the plan's own world had climbed to a 0.23 rad slope, its feet 0.7 m up,
         // while its feet stayed within 0.016 rad of level in the base frame.

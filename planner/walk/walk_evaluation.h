@@ -32,7 +32,7 @@ struct WalkGeometry {
   std::vector<double> foot_height;   // per tick, the highest foot above the others' plane
   std::vector<double> contact_spread;  // per tick, highest minus lowest foot in contact (0 = on one plane), m
   std::vector<double> swing_clearance;  // per swing: its peak height
-  std::vector<double> step_lengths;     // per completed swing: the foot's world x from lift-off to touch-down, m
+  std::vector<double> step_lengths;     // per completed swing: the foot's world x (up a slope: along it) from lift-off to touch-down, m
   double stable_fraction_lp = 0;
   double max_joint_velocity = 0, max_joint_acceleration = 0;  // rad/s, rad/s^2
   double distance = 0;                                        // base travel along world x (up a slope: along the ground's x), m

@@ -5,6 +5,7 @@
 
 #include "statics.h"
 #include "test_support.h"
+#include "ground_plane.h"
 #include "wrench_distribution.h"
 
 namespace lw {
@@ -36,11 +37,11 @@ TEST(WrenchDistribution, ReproducesAFeasibleWrenchExactly) {
   const std::vector<WrenchFoot> feet = fourStandingFeet();
   Wrench asked;
   asked << 40, -25, 520, 8, -12, 3;  // a push and a twist, well inside the cones
-  const auto forces = distributeWrench(asked, feet, {0.0, 0.8});
+  const auto forces = distributeWrench(asked, feet, {0.0, 0.8, {}});
   ASSERT_EQ(forces.size(), 4u);
   EXPECT_LT((netGroundWrench(feet, forces) - asked).norm(), 1e-9);
   // The default regularisation trades a little of the wrench for smaller corrections.
-  const auto regularised = distributeWrench(asked, feet, {1e-3, 0.8});
+  const auto regularised = distributeWrench(asked, feet, {1e-3, 0.8, {}});
   EXPECT_LT((netGroundWrench(feet, regularised) - asked).norm(), 0.01 * asked.norm());
   EXPECT_GT((netGroundWrench(feet, regularised) - asked).norm(), 1e-9);
 }
@@ -49,7 +50,7 @@ TEST(WrenchDistribution, TheNominalForcesComeBackWhenTheyMakeTheWrench) {
   const std::vector<WrenchFoot> feet = fourStandingFeet();
   Wrench asked = Wrench::Zero();
   asked(2) = 500;
-  for (const Eigen::Vector3d& f : distributeWrench(asked, feet, {0.0, 0.8})) EXPECT_LT((f - Eigen::Vector3d(0, 0, 125)).norm(), 1e-9);
+  for (const Eigen::Vector3d& f : distributeWrench(asked, feet, {0.0, 0.8, {}})) EXPECT_LT((f - Eigen::Vector3d(0, 0, 125)).norm(), 1e-9);
 }
 
 TEST(WrenchDistribution, KeepsEveryForceInItsConeAndAboveItsLeastLoad) {
@@ -58,7 +59,7 @@ TEST(WrenchDistribution, KeepsEveryForceInItsConeAndAboveItsLeastLoad) {
   // A large sideways push with a roll moment that would unload the left feet.
   Wrench asked;
   asked << 0, 350, 500, -120, 0, 0;
-  const auto forces = distributeWrench(asked, feet, {1e-3, mu});
+  const auto forces = distributeWrench(asked, feet, {1e-3, mu, {}});
   for (const Eigen::Vector3d& f : forces) {
     EXPECT_GE(f.z(), least - 1e-9);
     EXPECT_LE(f.head<2>().norm(), mu * f.z() + 1e-9);
@@ -76,7 +77,7 @@ TEST(WrenchDistribution, HoldsAFootAtItsLeastLoadAndSolvesTheRestOverTheOthers) 
   Wrench asked = Wrench::Zero();
   asked(2) = 500;
   asked(4) = -250;
-  const auto forces = distributeWrench(asked, feet, {1e-3, 10.0});
+  const auto forces = distributeWrench(asked, feet, {1e-3, 10.0, {}});
   for (const Eigen::Vector3d& f : forces) EXPECT_GE(f.z(), least - 1e-9);
   EXPECT_NEAR(forces[2].z(), least, 1e-6);  // LH
   EXPECT_NEAR(forces[3].z(), least, 1e-6);  // RH
@@ -88,6 +89,33 @@ TEST(WrenchDistribution, HoldsAFootAtItsLeastLoadAndSolvesTheRestOverTheOthers) 
   for (const WrenchFoot& f : feet) nominal.push_back(f.nominal_n);
   EXPECT_LT((netGroundWrench(feet, forces) - asked).norm(), 0.5 * (netGroundWrench(feet, nominal) - asked).norm());
   EXPECT_NEAR(netGroundWrench(feet, forces)(2), 500, 0.1 * 500);
+}
+
+TEST(WrenchDistribution, OnASlopeTheConesAndLeastLoadsFollowItsNormal) {
+  // Standing on 15 degrees of pitch, the weight held by near-vertical forces: each makes about
+  // tan(15) = 0.27 of friction against the plane's normal. With mu 0.6 the wrench comes back exactly,
+  // every force above its least load along the normal and inside its cone about it; with mu 0.2
+  // the robot would slide, and the slope's cones say so (the result falls short) where cones
+  // about world z would not.
+  const double least = 20;
+  const GroundPlane slope{15 * M_PI / 180, 0};
+  std::vector<WrenchFoot> feet = fourStandingFeet(least);
+  for (WrenchFoot& f : feet) f.lever_m = slope.rotation() * f.lever_m;
+  Wrench asked = Wrench::Zero();
+  asked(2) = 500;  // the weight, straight up
+  const Eigen::Vector3d n = slope.normal();
+  const auto grippy = distributeWrench(asked, feet, {0.0, 0.6, slope});
+  EXPECT_LT((netGroundWrench(feet, grippy) - asked).norm(), 1e-6);
+  for (const Eigen::Vector3d& f : grippy) {
+    const double normal = n.dot(f);
+    EXPECT_GE(normal, least - 1e-9);
+    EXPECT_LE((f - normal * n).norm(), 0.6 * normal + 1e-9);
+  }
+  const auto slippery = distributeWrench(asked, feet, {0.0, 0.2, slope});
+  for (const Eigen::Vector3d& f : slippery) EXPECT_LE((f - n.dot(f) * n).norm(), 0.2 * n.dot(f) + 1e-9);
+  EXPECT_GT((netGroundWrench(feet, slippery) - asked).norm(), 10.0);
+  const auto level_cones = distributeWrench(asked, feet, {0.0, 0.2, {}});
+  EXPECT_LT((netGroundWrench(feet, level_cones) - asked).norm(), 1e-6);
 }
 
 TEST(WrenchDistribution, NoFeetNoForces) { EXPECT_TRUE(distributeWrench(Wrench::Zero(), {}, {}).empty()); }

@@ -139,9 +139,13 @@ TEST(StabilitySlope, TheRobotOnASlope) {
   EXPECT_TRUE(isStaticallyStable(problemOn(0.0)));
   EXPECT_TRUE(isStaticallyStable(problemOn(std::atan(mu) - 2 * kSlopeTestDeg)));
   EXPECT_FALSE(isStaticallyStable(problemOn(std::atan(mu) + 2 * kSlopeTestDeg)));
-  // The one-argument form is the level case: the normal against gravity.
-  const StabilityProblem level = problemOn(0.0);
-  EXPECT_LT((level.ground_normal_in_base - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  // The form without a normal is the level case: the normal against gravity, whichever way the
+  // base leans.
+  const Eigen::Vector3d leaning = Eigen::Vector3d(0.2, -0.1, -1.0).normalized();
+  const StabilityProblem level = stabilityProblemOf(test::robotModel(), test::robotConfig(), s->q, leaning, s->contact);
+  EXPECT_LT((level.ground_normal_in_base + leaning).norm(), 1e-12);
+  const StabilityProblem tilted = stabilityProblemOf(test::robotModel(), test::robotConfig(), s->q, leaning, Eigen::Vector3d::UnitZ(), s->contact);
+  EXPECT_LT((tilted.ground_normal_in_base - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
 }
 
 }  // namespace lw

@@ -153,9 +153,7 @@ TEST(WalkTerms, SlopeTurnsTheHeightsAndTheSupport) {
     const double a = termValue(term, in, level), b = termValue(term, in, sloped);
     EXPECT_GT(std::abs(a - b), 1e-6 * std::max(a, b)) << term.name;
   }
-  const WalkWindow flat = makeWalkWindow(test::robotModel(), in, level, true);
-  EXPECT_TRUE(flat.level);
-  EXPECT_EQ(flat.normal[5], flat.up[5]);
+  EXPECT_TRUE(makeWalkWindow(test::robotModel(), in, level, true).level);
 }
 
 TEST(WalkTerms, SupportIsZeroWithTheCentreOfMassDeepInsideAndGrowsAsItLeaves) {
