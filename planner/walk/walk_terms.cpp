@@ -246,7 +246,8 @@ WalkTerm walkSupportTerm(const WalkOptions& o) {
         // For each edge (a, b) with third foot c: the distance of the centre of mass's projection
         // from the edge's line, positive towards c: with e = b - a, f = c - a, u = com - a,
         //   d = ((e.e)(f.u) - (e.u)(e.f)) / (|e| |e x f|).
-        const Eigen::Vector3d& up = w.up[std::size_t(t)];
+        // (On level ground `up` is not read: a hand-made level window may leave it empty.)
+        const Eigen::Vector3d up = w.level ? Eigen::Vector3d::UnitZ() : w.up[std::size_t(t)];
         const auto flat = [&](const Eigen::Vector3d& v) { return w.level ? v : Eigen::Vector3d(v - up.dot(v) * up); };
         for (int i = 0; i < 3; ++i) {
           const int a = tri[std::size_t(i)], b = tri[std::size_t((i + 1) % 3)], c = tri[std::size_t((i + 2) % 3)];
