@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <variant>
 
+#include "walk_setup.h"
+
 namespace lw::app {
 
 SimulationOptions simulationOptions(const RobotConfig& config, const SimulationChoices& c, SimulationOptions o) {
@@ -80,7 +82,7 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
   // Only where they were asked for: a default run's sim.json stays as it was.
   if (o.mismatch) j["model_mismatch"] = modelMismatchJson(*o.mismatch, config);
   if (o.latency_s > 0) j["latency_s"] = o.latency_s;
-  if (!o.ground.flat()) j["ground"] = {{"pitch_deg", o.ground.pitch_rad * 180.0 / M_PI}, {"roll_deg", o.ground.roll_rad * 180.0 / M_PI}};
+  if (!o.ground.flat()) j["ground"] = groundJson(o.ground);
   j["dt"] = o.dt_s;
   j["settle_seconds"] = o.settle_seconds;
   j["gravity_feedforward"] = o.gravity_feedforward;

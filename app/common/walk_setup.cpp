@@ -36,6 +36,10 @@ GroundPlane groundFromDegrees(const std::vector<double>& pitch_roll_deg) {
   return g;
 }
 
+nlohmann::json groundJson(const GroundPlane& ground) {
+  return {{"pitch_deg", ground.pitch_rad * 180.0 / M_PI}, {"roll_deg", ground.roll_rad * 180.0 / M_PI}};
+}
+
 GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
   if (csv.empty()) return {};
   const std::filesystem::path metrics = std::filesystem::path(csv).parent_path() / record;
@@ -88,7 +92,7 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, c
   m["model"] = model_path;
   m["robot"] = robot.config.name;
   if (!options.ground.flat())
-    m["ground"] = {{"pitch_deg", options.ground.pitch_rad * 180.0 / M_PI}, {"roll_deg", options.ground.roll_rad * 180.0 / M_PI}};
+    m["ground"] = groundJson(options.ground);
   return w;
 }
 

@@ -31,6 +31,9 @@ FeatureVector walkStartFeatures(const LoadedRobot& robot, const GroundPlane& gro
 
 // A ground from a front end's degrees: {} level, {pitch} or {pitch, roll}.
 GroundPlane groundFromDegrees(const std::vector<double>& pitch_roll_deg);
+// The record metrics.json and sim.json keep of a ground: {"pitch_deg", "roll_deg"}, as
+// groundOfWalk reads it back.
+nlohmann::json groundJson(const GroundPlane& ground);
 // The ground a walk was planned (or simulated) on: the "ground" of `record` (metrics.json, or
 // sim.json) beside `csv`, else level.
 GroundPlane groundOfWalk(const std::string& csv, const std::string& record = "metrics.json");
