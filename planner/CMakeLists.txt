@@ -37,6 +37,7 @@ add_library(latentwalk_planner STATIC
   control/rate_limited_motion.cpp
   control/static_features.cpp
   walk/walk_evaluation.cpp
+  walk/walk_goal.cpp
   walk/walk_planner.cpp
   walk/walk_terms.cpp
   walk/walk_window.cpp

@@ -31,6 +31,7 @@ set(LATENTWALK_TEST_SOURCES
   control/test_wilson.cpp
   walk/test_walk.cpp
   walk/test_walk_terms.cpp
+  walk/test_walk_goal.cpp
   walk/test_walk_targets.cpp
   physics/test_physics_simulation.cpp
   physics/test_wrench_distribution.cpp

@@ -1,4 +1,5 @@
 // `latentwalk generate`: the paper's dataset (IV-A) with stability and stance labels.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,7 +26,19 @@ struct GenerateOptions {
   std::string csv;
   double slope_range_deg = 0;
   std::vector<double> step_range;  // min max, m
+  std::vector<double> lateral_range;  // M (+-M) or MIN MAX, m
+  std::vector<double> yaw_range_deg;  // DEG (+-DEG) or MIN MAX
 };
+
+// A command range from one value (+-V) or two (MIN MAX).
+std::array<double, 2> commandRange(const std::vector<double>& v, const char* flag) {
+  for (double x : v)
+    if (!std::isfinite(x)) throw std::invalid_argument(std::string(flag) + ": not a number");
+  if (v.empty()) return {0, 0};
+  if (v.size() == 1) return {-std::abs(v[0]), std::abs(v[0])};
+  if (v[0] > v[1]) throw std::invalid_argument(std::string(flag) + ": MIN must not exceed MAX");
+  return {v[0], v[1]};
+}
 
 void printSummary(const Dataset& data, const GenerationStats& stats, const std::string& out) {
   std::printf("\nDataset: %d samples (seed %llu), %s\n", data.rows, (unsigned long long)data.seed, out.c_str());
@@ -68,6 +81,11 @@ void runGenerate(const GenerateOptions& o) {
     g.step_length_min = o.step_range[0], g.step_length_max = o.step_range[1];
     std::printf("Steps drawn within %.3f-%.3f m per foot per cycle\n", o.step_range[0], o.step_range[1]);
   }
+  const std::array<double, 2> lateral = commandRange(o.lateral_range, "--lateral-range"), yaw = commandRange(o.yaw_range_deg, "--yaw-range");
+  g.lateral_min = lateral[0], g.lateral_max = lateral[1];
+  g.yaw_min_rad = yaw[0] * M_PI / 180.0, g.yaw_max_rad = yaw[1] * M_PI / 180.0;
+  if (!o.lateral_range.empty() || !o.yaw_range_deg.empty())
+    std::printf("Lateral steps within %.3f..%.3f m and turns within %g..%g degrees per cycle\n", lateral[0], lateral[1], yaw[0], yaw[1]);
   if (o.slope_range_deg > 0) std::printf("Grounds pitched and rolled within +-%g degrees\n", o.slope_range_deg);
   g.progress = [&](int done, int) { bar.update(done); };
   g.cancel = &interruptRequested();
@@ -100,6 +118,16 @@ void addGenerateCommand(CLI::App& app) {
                   "step_length), so that one model walks at several commanded step lengths")
       ->expected(2)
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--lateral-range", options->lateral_range,
+                  "Draw each pose's lateral step (to the left) uniformly within +-M, or MIN MAX, m per gait cycle (default: none), for "
+                  "`walk --goal` sideways")
+      ->expected(1, 2)
+      ->check(CLI::Range(-0.3, 0.3));
+  cmd->add_option("--yaw-range", options->yaw_range_deg,
+                  "Draw each pose's turn (to the left) uniformly within +-DEG, or MIN MAX, degrees per gait cycle (default: none), for "
+                  "`walk --goal` with a heading")
+      ->expected(1, 2)
+      ->check(CLI::Range(-60.0, 60.0));
   options->robot.addFlags(*cmd);
   cmd->callback([options] { runGenerate(*options); });
 }

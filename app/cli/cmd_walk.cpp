@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
@@ -27,7 +28,21 @@ struct WalkCliOptions {
   std::string optimiser = "normalised";
   bool plain = false;
   std::vector<double> slope_deg;  // pitch [roll], degrees
+  std::vector<double> goal, velocity;  // x y yaw (m, m, rad); vx vy wz (m/s, m/s, rad/s)
+  double duration_s = 0;               // 0: not given
+  CLI::Option* windows_option = nullptr;
 };
+
+// The goal of --goal / --velocity / --duration; sets the windows.
+std::optional<GroundPose> walkGoal(WalkCliOptions& o) {
+  WalkTarget target;
+  if (o.goal.size() == 3) target.goal = GroundPose{o.goal[0], o.goal[1], o.goal[2]};
+  if (o.velocity.size() == 3) target.velocity = GroundPose{o.velocity[0], o.velocity[1], o.velocity[2]};
+  if (o.duration_s > 0) target.duration_s = o.duration_s;
+  if (target.duration_s && o.windows_option->count() > 0) throw std::invalid_argument("give --duration or --windows, not both");
+  if ((target.goal || target.velocity) && o.given.step_length) throw std::invalid_argument("--step-length and a --goal or --velocity: the goal sets the step");
+  return resolveWalkTarget(target, o.walk);
+}
 
 void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
@@ -36,13 +51,20 @@ void runWalk(WalkCliOptions& o) {
   applyRobotToWalk(o.walk, robot.config, o.plain, o.given);
   o.walk.ground = groundFromDegrees(o.slope_deg);
   if (o.given.step_length && !std::isfinite(*o.given.step_length)) throw std::invalid_argument("--step-length: not a number");
+  const std::optional<GroundPose> goal = walkGoal(o);
   ensureDirectory(o.out);
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
               o.walk.iterations, o.model.resolved(robot.config).c_str());
+  const GoalTolerance tolerance;
+  if (goal)
+    std::printf("Goal: x %.3f m, y %.3f m, yaw %.3f rad in %.0f s (re-aimed up to %d time%s if it misses by over %.0f mm or %.2f rad)\n",
+                goal->x, goal->y, goal->yaw, o.walk.windows * o.walk.ticks_per_window / o.walk.tick_hz, tolerance.replans,
+                tolerance.replans == 1 ? "" : "s", 1e3 * tolerance.position_m, tolerance.yaw_rad);
   std::fflush(stdout);
-  ProgressBar bar("walk", long(o.walk.windows) * o.walk.iterations, "iterations");
+  const int plans = goal ? 1 + tolerance.replans : 1;
+  ProgressBar bar("walk", long(plans) * o.walk.windows * o.walk.iterations, "iterations");
   const PlannedWalk walk = planRobotWalk(robot, model, o.walk, o.model.resolved(robot.config),
-                                         [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); });
+                                         [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); }, goal, tolerance);
   bar.finish();
   const WalkPlan& plan = walk.plan;
   const WalkGeometry& g = walk.geometry;
@@ -52,6 +74,12 @@ void runWalk(WalkCliOptions& o) {
   std::printf("%s\n", g.stances_in_order ? "(in order)" : "(NOT in order)");
   std::printf("  walked %.3f m; stable by LP %.1f %% of ticks; max joint velocity %.2f rad/s; slip median %.1f mm (95 %% %.1f, max %.1f)\n",
               g.distance, 100 * g.stable_fraction_lp, g.max_joint_velocity, 1e3 * g.slip_median, 1e3 * g.slip_p95, 1e3 * g.slip_max);
+  if (walk.goal) {
+    const GoalWalk& w = *walk.goal;
+    std::printf("  reached x %.3f m, y %.3f m, yaw %.3f rad: %.1f mm and %.3f rad from the goal (step per cycle %.3f m, %.3f m, %.3f rad; %d plan%s)\n",
+                w.reached.x, w.reached.y, w.reached.yaw, 1e3 * w.error.position_m, w.error.yaw_rad, w.command.forward_m,
+                w.command.lateral_m, w.command.yaw_rad, w.plans, w.plans == 1 ? "" : "s");
+  }
   std::printf("  planned in %.2f s; wrote %s/trajectory.csv and metrics.json\n", plan.seconds, o.out.c_str());
 }
 
@@ -61,7 +89,15 @@ void addWalkCommand(CLI::App& app) {
   auto o = std::make_shared<WalkCliOptions>();
   CLI::App* cmd = app.add_subcommand("walk", "Plan a walk as a whole trajectory in latent space (Eqs. 5-9)");
   o->model.addFlags(*cmd);
-  cmd->add_option("--windows", o->walk.windows, "Windows of 400 ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
+  o->windows_option =
+      cmd->add_option("--windows", o->walk.windows, "Windows of 400 ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--goal", o->goal,
+                  "Walk to X Y YAW (m forward, m left, rad to the left, in the start's frame); the planner picks the step per cycle "
+                  "and, without --duration, the windows. Needs a model trained on the commands (`generate --step-range --lateral-range "
+                  "--yaw-range`, docs/experiments.md \"Walking to a goal\")")
+      ->expected(3);
+  cmd->add_option("--velocity", o->velocity, "Walk at VX VY WZ (m/s, m/s, rad/s) for --duration seconds")->expected(3);
+  cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--iterations", o->walk.iterations, "Optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")

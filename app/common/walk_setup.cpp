@@ -1,6 +1,7 @@
 #include "walk_setup.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -12,9 +13,10 @@
 namespace lw::app {
 
 void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain, const WalkFromConfig& given) {
-  o.step_length = given.step_length.value_or(config.step_length);
+  o.command.forward_m = given.step_length.value_or(config.step_length);
   o.clearance = given.clearance.value_or(0.5 * *std::max_element(config.swing_heights.begin(), config.swing_heights.end()));
   o.nominal_foot_x = config.nominal_foot_x;
+  o.nominal_foot_y = config.nominal_foot_y;
   o.support_weight = given.support_weight.value_or(config.walk_support_weight);
   if (plain) o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = 0;
 }
@@ -56,14 +58,60 @@ GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
   return groundFromDegrees({angle("pitch_deg"), angle("roll_deg")});
 }
 
+std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o) {
+  const auto finite = [](const GroundPose& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); };
+  if (t.goal && t.velocity) throw std::invalid_argument("give a goal or a velocity, not both");
+  if ((t.goal && !finite(*t.goal)) || (t.velocity && !finite(*t.velocity))) throw std::invalid_argument("a goal or velocity must be finite numbers");
+  const double window_s = o.ticks_per_window / o.tick_hz;
+  if (t.duration_s) {
+    if (!(*t.duration_s >= window_s / 2 && *t.duration_s <= 100 * window_s))
+      throw std::invalid_argument("a duration must lie within " + std::to_string(std::lround(window_s / 2)) + ".." +
+                                  std::to_string(std::lround(100 * window_s)) + " s (windows of " + std::to_string(std::lround(window_s)) + " s)");
+    o.windows = std::clamp(int(std::lround(*t.duration_s / window_s)), 1, 100);
+  }
+  const double cycles = o.windows * kCyclesPerWindow;
+  if (t.velocity) {
+    if (!t.duration_s) throw std::invalid_argument("a velocity needs a duration (--duration S)");
+    const double cycle_s = window_s / kCyclesPerWindow;
+    return poseAfterSteps({t.velocity->x * cycle_s, t.velocity->y * cycle_s, t.velocity->yaw * cycle_s}, cycles);
+  }
+  if (t.goal && !t.duration_s) o.windows = windowsForGoal(*t.goal, StepLimits{});
+  return t.goal;
+}
+
+namespace {
+nlohmann::json poseJson(const GroundPose& p) { return {{"x_m", p.x}, {"y_m", p.y}, {"yaw_rad", p.yaw}}; }
+
+// What metrics.json records of a walk to a goal.
+void addGoalMetrics(const GroundPose& goal, const GoalWalk& w, const WalkOptions& o, nlohmann::json& m) {
+  m["goal"] = poseJson(goal);
+  m["reached"] = poseJson(w.reached);
+  m["goal_error"] = {{"position_m", w.error.position_m}, {"yaw_rad", w.error.yaw_rad}};
+  m["step_per_cycle"] = {{"forward_m", w.command.forward_m}, {"lateral_m", w.command.lateral_m}, {"yaw_rad", w.command.yaw_rad}};
+  m["plans"] = w.plans;
+  m["duration_s"] = o.windows * o.ticks_per_window / o.tick_hz;
+}
+}  // namespace
+
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
-                          const std::string& model_path, const std::function<void(int window, int iteration)>& progress) {
+                          const std::string& model_path, const std::function<void(int window, int iteration)>& progress,
+                          const std::optional<GroundPose>& goal, const GoalTolerance& tolerance) {
   PlannedWalk w;
-  w.plan = planWalk(model, robot.model, walkStartFeatures(robot, options.ground), options, progress);
-  std::vector<FeatureVector> states;
-  states.reserve(w.plan.ticks.size());
-  for (const auto& t : w.plan.ticks) states.push_back(t.x);
-  const WalkGeometry& g = w.geometry = judgeWalk(robot.model, robot.config, states, options.tick_hz, {}, options.ground);
+  const FeatureVector start = walkStartFeatures(robot, options.ground);
+  if (goal) {
+    w.goal = planWalkToGoal(model, robot.model, robot.config, start, options, *goal, tolerance, [&](int plan, int window, int it) {
+      if (progress) progress(plan * options.windows + window, it);
+    });
+    w.plan = w.goal->plan;
+    w.geometry = w.goal->geometry;
+  } else {
+    w.plan = planWalk(model, robot.model, start, options, progress);
+    std::vector<FeatureVector> states;
+    states.reserve(w.plan.ticks.size());
+    for (const auto& t : w.plan.ticks) states.push_back(t.x);
+    w.geometry = judgeWalk(robot.model, robot.config, states, options.tick_hz, {}, options.ground);
+  }
+  const WalkGeometry& g = w.geometry;
   w.trajectory = walkTrajectory(robot.model, robot.config, w.plan, g, options.tick_hz, options.ground);
   nlohmann::json& m = w.metrics;
   m["stances_visited"] = g.stances_visited;
@@ -87,12 +135,13 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, c
   m["loss_per_window"] = w.plan.loss_per_window;
   m["loss_terms"] = nlohmann::json::parse(lossTermsJson(w.plan));
   m["windows"] = options.windows;
-  if (options.step_length != robot.config.step_length) m["commanded_step_length_m"] = options.step_length;
+  if (options.command.forward_m != robot.config.step_length) m["commanded_step_length_m"] = options.command.forward_m;
   m["ticks"] = w.plan.ticks.size();
   m["model"] = model_path;
   m["robot"] = robot.config.name;
   if (!options.ground.flat())
     m["ground"] = groundJson(options.ground);
+  if (goal) addGoalMetrics(*goal, *w.goal, options, m);
   return w;
 }
 

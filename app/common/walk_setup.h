@@ -10,6 +10,7 @@
 #include "robot_setup.h"
 #include "trajectory_io.h"
 #include "walk_evaluation.h"
+#include "walk_goal.h"
 #include "walk_planner.h"
 
 namespace lw::app {
@@ -38,17 +39,36 @@ nlohmann::json groundJson(const GroundPlane& ground);
 // sim.json) beside `csv`, else level.
 GroundPlane groundOfWalk(const std::string& csv, const std::string& record = "metrics.json");
 
+// Where a front end points a walk (`walk --goal / --velocity / --duration`, plan_walk(goal=...)):
+// a goal pose in the start's frame, or a velocity (m/s, m/s, rad/s) held for the duration; a
+// duration (s) sets the windows (2 s each), else a goal takes the fewest windows within
+// StepLimits. Neither goal nor velocity: the straight walk at the config's step.
+struct WalkTarget {
+  std::optional<GroundPose> goal;
+  std::optional<GroundPose> velocity;
+  std::optional<double> duration_s;
+};
+// Sets options.windows from the target and returns the goal to plan towards (nullopt: none).
+// Throws std::invalid_argument on a velocity without a duration, both a goal and a velocity, or
+// a non-finite value.
+std::optional<GroundPose> resolveWalkTarget(const WalkTarget& target, WalkOptions& options);
+
 struct PlannedWalk {
   WalkPlan plan;
   WalkGeometry geometry;
   Trajectory trajectory;  // trajectory.csv's ticks
   nlohmann::json metrics;  // metrics.json
+  std::optional<GoalWalk> goal;  // with a goal: the step it was planned with, the pose reached, the error
 };
 
 // Plans, judges and records a walk from the standing pose; `model_path` is written into the
 // metrics. The options must have been through applyRobotToWalk.
+// With a goal, the plan is planWalkToGoal's (its re-aimed plans count on in `progress`'s windows:
+// plan p's window w is p * windows + w), and metrics.json gains the goal, the step per cycle, the
+// pose reached and the error.
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
-                          const std::string& model_path, const std::function<void(int window, int iteration)>& progress = {});
+                          const std::string& model_path, const std::function<void(int window, int iteration)>& progress = {},
+                          const std::optional<GroundPose>& goal = std::nullopt, const GoalTolerance& tolerance = {});
 
 // trajectory.csv and metrics.json in `dir` (made if absent), each written to a temporary file and
 // renamed. With `replace_dir` the pair goes into a fresh folder that then replaces `dir` whole,

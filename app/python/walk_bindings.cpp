@@ -62,8 +62,21 @@ GroundPlane slopeArgument(const py::object& slope) {
   return app::groundFromDegrees(deg);
 }
 
+// A pose or velocity argument: three numbers (x, y, yaw), or None.
+std::optional<GroundPose> poseArgument(const py::object& value, const char* name) {
+  if (value.is_none()) return std::nullopt;
+  std::vector<double> v;
+  if (py::isinstance<py::sequence>(value) && !py::isinstance<py::str>(value))
+    for (const py::handle item : value.cast<py::sequence>()) {
+      if (!py::isinstance<py::float_>(item) && !py::isinstance<py::int_>(item)) break;
+      v.push_back(item.cast<double>());
+    }
+  if (v.size() != 3 || py::len(value) != 3) throw py::value_error(std::string(name) + ": expected three numbers (x, y, yaw)");
+  return GroundPose{v[0], v[1], v[2]};
+}
+
 py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads, const py::object& slope, const py::object& step_length,
-                      const py::dict& weights) {
+                      const app::WalkTarget& walk_target, const py::dict& weights) {
   if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
   if (iterations < 1) throw py::value_error("iterations: expected at least 1");
   if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
@@ -91,10 +104,17 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
   }
   app::applyRobotToWalk(o, m.robot.config(), false, given);
   o.ground = slopeArgument(slope);
+  if ((walk_target.goal || walk_target.velocity) && given.step_length) throw py::value_error("step_length: the goal sets the step; give one of them");
+  std::optional<GroundPose> goal;
+  try {
+    goal = app::resolveWalkTarget(walk_target, o);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
   app::PlannedWalk walk;
   {
     py::gil_scoped_release release;
-    walk = app::planRobotWalk(*m.robot.loaded, *m.trained, o, m.path);
+    walk = app::planRobotWalk(*m.robot.loaded, *m.trained, o, m.path, {}, goal);
   }
   py::dict out = fromJson(walk.metrics);
   addTrajectoryArrays(walk.trajectory, out);
@@ -258,15 +278,27 @@ void bindWalk(py::module_& m) {
   }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
   py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
   model.def("plan_walk", [](const PyModel& mo, int windows, int iterations, int threads, const py::object& slope, const py::object& step_length,
-                            const py::kwargs& weights) {
-    return planWalkDict(mo, windows, iterations, threads, slope, step_length, weights);
-  }, "windows"_a = 3, "iterations"_a = 200, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(),
+                            const py::object& goal, const py::object& velocity, const py::object& duration, const py::kwargs& weights) {
+    app::WalkTarget target;
+    target.goal = poseArgument(goal, "goal");
+    target.velocity = poseArgument(velocity, "velocity");
+    if (!duration.is_none()) {
+      if (!py::isinstance<py::float_>(duration) && !py::isinstance<py::int_>(duration)) throw py::value_error("duration: expected seconds");
+      target.duration_s = duration.cast<double>();
+    }
+    return planWalkDict(mo, windows, iterations, threads, slope, step_length, target, weights);
+  }, "windows"_a = 3, "iterations"_a = 200, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
+     "velocity"_a = py::none(), "duration"_a = py::none(),
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
 slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope` (experimental: no
 shipped model walks a slope well yet); step_length: m per foot per cycle, as `walk --step-length`
-(default: the robot config's).
+(default: the robot config's). goal=(x, y, yaw) (m, m, rad in the start's frame) or
+velocity=(vx, vy, wz) with duration=seconds, as `walk --goal / --velocity / --duration`: the
+planner picks the step per cycle (and, for a goal without a duration, the windows) and re-aims it
+once; the dict then has goal, reached, goal_error and step_per_cycle. A goal needs a model trained
+on commanded steps (`generate --step-range / --lateral-range / --yaw-range`).
 
 Returns a dict: metrics.json's figures (distance_m, stances_visited, stable_fraction_lp,
 slip_median_m, loss_terms, ...) and trajectory.csv's columns as arrays: t (T,) s,

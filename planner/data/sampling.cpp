@@ -145,12 +145,25 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
   const auto offsets = nominalFootOffsetSteps(stance);
   const int swing = swingLeg(stance);
   const double swing_height = c.swing_heights[rng.index(int(c.swing_heights.size()))];
-  const double step_length = ctx.step_length_max > 0 ? rng.uniform(ctx.step_length_min, ctx.step_length_max) : c.step_length;
-  for (int leg = 0; leg < kLegs; ++leg) {
-    const double sx = isFrontLeg(leg) ? 1.0 : -1.0, sy = isLeftLeg(leg) ? 1.0 : -1.0;
-    t.feet_in_world(0, leg) = sx * c.nominal_foot_x + offsets[leg] * step_length + rng.uniform(-c.foot_noise, c.foot_noise);
-    t.feet_in_world(1, leg) = sy * c.nominal_foot_y + rng.uniform(-c.foot_noise, c.foot_noise);
-    t.feet_in_world(2, leg) = c.foot_radius + (leg == swing ? swing_height : 0.0);
+  StepCommand step{ctx.step_length_max > 0 ? rng.uniform(ctx.step_length_min, ctx.step_length_max) : c.step_length};
+  if (ctx.lateral_min != 0 || ctx.lateral_max != 0) step.lateral_m = rng.uniform(ctx.lateral_min, ctx.lateral_max);
+  if (ctx.yaw_min_rad != 0 || ctx.yaw_max_rad != 0) step.yaw_rad = rng.uniform(ctx.yaw_min_rad, ctx.yaw_max_rad);
+  if (step.straight()) {
+    // The paper's dataset: this loop as it always was, so that the compiler's vectorised, fused
+    // multiply-adds (and with them every level dataset's bits) stay.
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const double sx = isFrontLeg(leg) ? 1.0 : -1.0, sy = isLeftLeg(leg) ? 1.0 : -1.0;
+      t.feet_in_world(0, leg) = sx * c.nominal_foot_x + offsets[leg] * step.forward_m + rng.uniform(-c.foot_noise, c.foot_noise);
+      t.feet_in_world(1, leg) = sy * c.nominal_foot_y + rng.uniform(-c.foot_noise, c.foot_noise);
+      t.feet_in_world(2, leg) = c.foot_radius + (leg == swing ? swing_height : 0.0);
+    }
+  } else {
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const double jitter_x = rng.uniform(-c.foot_noise, c.foot_noise), jitter_y = rng.uniform(-c.foot_noise, c.foot_noise);
+      t.feet_in_world.col(leg).head<2>() =
+          commandedFootPosition(leg, offsets[leg], c.nominal_foot_x, c.nominal_foot_y, step) + Eigen::Vector2d(jitter_x, jitter_y);
+      t.feet_in_world(2, leg) = c.foot_radius + (leg == swing ? swing_height : 0.0);
+    }
   }
   t.com_xy = Eigen::Vector2d(rng.uniform(-c.com_range_x, c.com_range_x), rng.uniform(-c.com_range_y, c.com_range_y));
   t.height = rng.uniform(c.body_height_range[0], c.body_height_range[1]);
@@ -172,8 +185,7 @@ std::optional<Snapshot> standingSnapshot(SamplingContext& ctx, int stance, const
   const RobotConfig& c = ctx.config;
   PoseTargets t;
   for (int leg = 0; leg < kLegs; ++leg) {
-    t.feet_in_world(0, leg) = (isFrontLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_x + offsets[std::size_t(leg)] * c.step_length;
-    t.feet_in_world(1, leg) = (isLeftLeg(leg) ? 1.0 : -1.0) * c.nominal_foot_y;
+    t.feet_in_world.col(leg).head<2>() = commandedFootPosition(leg, offsets[std::size_t(leg)], c.nominal_foot_x, c.nominal_foot_y, {c.step_length});
     t.feet_in_world(2, leg) = c.foot_radius;
   }
   t.height = 0.5 * (c.body_height_range[0] + c.body_height_range[1]);

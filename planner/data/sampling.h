@@ -26,6 +26,10 @@ struct SamplingContext {
   // Each draw's step (m per foot per gait cycle) uniform within [min, max] (the Walk issue's
   // commanded step length); max 0: the config's step_length, and today's random numbers.
   double step_length_min = 0, step_length_max = 0;
+  // Each draw's lateral step (m per cycle, to the left) uniform within [lateral_min, lateral_max],
+  // and its turn (rad per cycle, to the left) within [yaw_min_rad, yaw_max_rad] (StepCommand,
+  // commandedFootPosition); a range of [0, 0]: none, and the draw's random numbers are today's.
+  double lateral_min = 0, lateral_max = 0, yaw_min_rad = 0, yaw_max_rad = 0;
 };
 
 // Forces, torques, gravity, CoM and the LP label for joint angles q with the base at

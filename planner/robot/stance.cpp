@@ -65,6 +65,14 @@ std::array<double, kLegs> nominalFootOffsetSteps(int stance) {
   return offsets;
 }
 
+Eigen::Vector2d commandedFootPosition(int leg, double o, double nominal_x, double nominal_y, const StepCommand& c) {
+  const double sx = isFrontLeg(leg) ? 1.0 : -1.0, sy = isLeftLeg(leg) ? 1.0 : -1.0;
+  // One expression, as the walk's and the standing poses' footprints have always been written
+  // (the compiler fuses it into the same multiply-add: their bits stay).
+  if (c.straight()) return {sx * nominal_x + o * c.forward_m, sy * nominal_y};
+  return Eigen::Rotation2Dd(o * c.yaw_rad) * Eigen::Vector2d(sx * nominal_x, sy * nominal_y) + o * Eigen::Vector2d(c.forward_m, c.lateral_m);
+}
+
 std::array<double, kLegs> footHeightsAboveGround(const FootPositions& feet, const Eigen::Vector3d& gravity) {
   const Eigen::Vector3d up = -gravity.normalized();
   std::array<double, kLegs> h{};

@@ -24,6 +24,22 @@ int swingStanceOfLeg(int leg);
 // four-feet stance the foot that stepped last is the most forward; a swing foot is halfway.
 std::array<double, kLegs> nominalFootOffsetSteps(int stance);
 
+// A commanded step (the Walk issue): per gait cycle the body moves forward_m along its x and
+// lateral_m to its left, and turns yaw_rad to the left about the ground's normal. The paper's
+// gait is {step_length, 0, 0}.
+struct StepCommand {
+  double forward_m = 0.14;
+  double lateral_m = 0;
+  double yaw_rad = 0;
+  bool straight() const { return lateral_m == 0 && yaw_rad == 0; }
+};
+// Where a foot stands along the ground (x forward, y left) relative to the feet's centre when it
+// is `offset_steps` (nominalFootOffsetSteps) into its stance under `command`: its nominal place
+// (+-nominal_x, +-nominal_y) turned by offset * yaw, plus offset * (forward, lateral). A foot
+// standing still in the world then moves through the base frame as the commanded twist says. On
+// a straight command: x = +-nominal_x + offset * forward_m, y = +-nominal_y.
+Eigen::Vector2d commandedFootPosition(int leg, double offset_steps, double nominal_x, double nominal_y, const StepCommand& command);
+
 // The height of each foot along gravity above the ground the feet stand on, taken as the mean
 // height of the three lowest feet. (Heights above the plane through the other three cannot
 // tell which foot is up: with one foot lifted, two diagonal feet read the same height.)

@@ -2,6 +2,7 @@
 // parameters of the loss terms (walk_terms.h), with docs/method.md's recommended values as defaults.
 #pragma once
 #include "ground_plane.h"
+#include "stance.h"
 
 namespace lw {
 
@@ -30,8 +31,9 @@ struct WalkOptions {
   double clearance = 0.06;           // m, over the middle half of each swing
   // The footprint of each stance as the dataset defines it (docs/method.md "Stances"): the feet's
   // fore-aft positions relative to their centroid, sx * nominal_foot_x + offset * step_length,
-  // ramped from stance to stance like the stance target. It leaves the body free to sway
-  // over the feet for stability.
+  // ramped from stance to stance like the stance target; on a sideways or turning command
+  // (commandedFootPosition) their lateral positions too. It leaves the body free to sway over
+  // the feet for stability.
   double footprint_weight = 3e4;
   double sway_weight = 3e4;          // on the base's acceleration over the ground (contact feet, m per tick^2)
   // The centre of mass over the three feet that stand while the fourth swings or shifts its load:
@@ -40,8 +42,10 @@ struct WalkOptions {
   // before it lifts and load it after it lands without tipping onto a diagonal).
   double support_weight = 3e4;       // on the squared shortfall, m^2
   double support_margin = 0.03;      // m
-  double step_length = 0.14;         // m per foot per gait cycle (assets/robots/<robot>.json)
+  // The step per gait cycle: forward (the robot config's step_length), lateral and turn.
+  StepCommand command;
   double nominal_foot_x = 0.36;      // m (assets/robots/<robot>.json)
+  double nominal_foot_y = 0.28;      // m (assets/robots/<robot>.json)
   double hold_fraction = 0.4;        // of each transition spent holding the current stance
   // The last transition of the walk finishes its ramp this much early and holds: the last
   // foot touches down inside the plan (otherwise it lands in the next window's hold).

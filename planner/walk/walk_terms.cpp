@@ -162,7 +162,8 @@ WalkTerm walkSlipTerm(const WalkOptions& o) {
 }
 
 WalkTerm walkFootprintTerm(const WalkOptions& o) {
-  WalkTerm term{"footprint", "feet where each stance puts them fore and aft of their centroid (m^2)", 0, true, {}};
+  WalkTerm term{"footprint", "feet where each stance puts them fore and aft of their centroid (and across, on a sideways or turning command) (m^2)",
+                0, true, {}};
   term.weight_option = &WalkOptions::footprint_weight;
   term.evaluate = [o](const WalkWindow& w, double weight, WalkGradient& g) {
     double value = 0;
@@ -170,11 +171,14 @@ WalkTerm walkFootprintTerm(const WalkOptions& o) {
       // Offsets from the centroid sum to zero on both sides, so each foot's gradient is its own error.
       const auto target = footprintTarget(w.schedule.first_stance, t, w.per_transition, o, w.end_hold);
       const FootPositions& p = w.feet[std::size_t(t)];
-      const double centroid = p.row(0).mean();
-      for (int leg = 0; leg < kLegs; ++leg) {
-        const double e = p(0, leg) - centroid - target[std::size_t(leg)];
-        value += weight * e * e;
-        g.feet[std::size_t(t)][std::size_t(leg)].x() += 2 * weight * e;
+      const int axes = o.command.straight() ? 1 : 2;  // a straight walk leaves the feet's spread across free
+      for (int axis = 0; axis < axes; ++axis) {
+        const double centroid = p.row(axis).mean();
+        for (int leg = 0; leg < kLegs; ++leg) {
+          const double e = p(axis, leg) - centroid - target[std::size_t(leg)][axis];
+          value += weight * e * e;
+          g.feet[std::size_t(t)][std::size_t(leg)][axis] += 2 * weight * e;
+        }
       }
     }
     return value;

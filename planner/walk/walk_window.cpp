@@ -61,14 +61,21 @@ void fillContactPhases(WalkWindow& w, int ramp_ticks) {
 }
 }  // namespace
 
-std::array<double, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& o, double end_hold) {
+std::array<Eigen::Vector2d, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& o,
+                                                   double end_hold) {
   const int k = tick / ticks_per_transition;
   const double w = rampWeight(tick, ticks_per_transition, o.hold_fraction, end_hold);
   const auto a = nominalFootOffsetSteps((first_stance + k) % kStances), b = nominalFootOffsetSteps((first_stance + k + 1) % kStances);
-  std::array<double, kLegs> out{};
-  for (int leg = 0; leg < kLegs; ++leg)
-    out[std::size_t(leg)] = (isFrontLeg(leg) ? 1.0 : -1.0) * o.nominal_foot_x +
-                            ((1 - w) * a[std::size_t(leg)] + w * b[std::size_t(leg)]) * o.step_length;
+  std::array<Eigen::Vector2d, kLegs> out{};
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double offset = (1 - w) * a[std::size_t(leg)] + w * b[std::size_t(leg)];
+    out[std::size_t(leg)] = commandedFootPosition(leg, offset, o.nominal_foot_x, o.nominal_foot_y, o.command);
+    mean += out[std::size_t(leg)] / kLegs;
+  }
+  // A turn moves the four places off their centroid; a straight command keeps it (and its bits).
+  if (!o.command.straight())
+    for (auto& p : out) p -= mean;
   return out;
 }
 

@@ -92,9 +92,9 @@ WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs inputs, cons
 std::array<double, kStanceOutputs> stanceTarget(int first_stance, int tick, int ticks_per_transition, double hold_fraction,
                                                 double end_hold_fraction = 0);
 
-// The footprint target of tick t (same hold and ramp): each foot's fore-aft position relative
-// to the centroid of the four feet, m.
-std::array<double, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& options,
+// The footprint target of tick t (same hold and ramp): each foot's position along the ground
+// (x forward, y left) relative to the centroid of the four feet under options.command, m.
+std::array<Eigen::Vector2d, kLegs> footprintTarget(int first_stance, int tick, int ticks_per_transition, const WalkOptions& options,
                                           double end_hold_fraction = 0);
 
 // The swing leg planned at tick t of a window: the odd stance of the current transition once

@@ -33,6 +33,14 @@ echo "not a dataset" > "$work/bad.lwds"
 expect 2 "latentwalk: error:" -- bogus-command
 expect 2 "latentwalk: error:" -- generate --samples -5
 expect 2 "latentwalk: error:" -- walk --windows 0
+expect 2 "latentwalk: error: --goal" -- walk --goal 1 2 --out "$work/walk1"
+expect 1 "latentwalk: error: a velocity needs a duration" -- walk --velocity 0.1 0 0 --out "$work/walk2"
+expect 1 "latentwalk: error: give a goal or a velocity" -- walk --goal 0.1 0 0 --velocity 0.1 0 0 --duration 4 --out "$work/walk3"
+expect 1 "latentwalk: error: --step-length and a --goal" -- walk --goal 0.1 0 0 --step-length 0.2 --out "$work/walk4"
+expect 1 "latentwalk: error: give --duration or --windows" -- walk --goal 0.1 0 0 --duration 4 --windows 2 --out "$work/walk5"
+expect 1 "latentwalk: error: .*finite" -- walk --goal 0.1 0 nan --out "$work/walk6"
+expect 1 "latentwalk: error: --yaw-range: MIN" -- generate --yaw-range 10 5 --out "$work/gen1.lwds"
+expect 2 "latentwalk: error: --lateral-range" -- generate --lateral-range 1 --out "$work/gen2.lwds"
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --engine ode
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --tracking none
 expect 2 "latentwalk: error: --foot-placement" -- simulate --trajectory "$work/short.csv" --foot-placement 2

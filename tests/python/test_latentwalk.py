@@ -195,7 +195,33 @@ def test_plan_walk_takes_the_step_and_the_slope(model):
     assert lean == pytest.approx(np.degrees(np.arccos(np.cos(np.radians(8)) * np.cos(np.radians(2)))), abs=3.0)  # decoded: within a few degrees
 
 
+def test_plan_walk_takes_a_goal_or_a_velocity(model):
+    """A goal sets the windows and the step and is reported beside the pose reached (few
+    iterations: what is planned and recorded, not how well)."""
+    turn = model.plan_walk(iterations=5, goal=(0.0, 0.0, np.pi / 2))
+    assert turn["windows"] == 6  # 90 degrees at 30 per cycle, two windows per cycle
+    assert turn["goal"] == {"x_m": 0.0, "y_m": 0.0, "yaw_rad": pytest.approx(np.pi / 2)}
+    assert 1 <= turn["plans"] <= 2
+    assert turn["step_per_cycle"]["yaw_rad"] != 0
+    reached = turn["reached"]
+    error = np.hypot(reached["x_m"], reached["y_m"])
+    assert turn["goal_error"]["position_m"] == pytest.approx(error)
+    assert turn["goal_error"]["yaw_rad"] == pytest.approx(abs(np.pi / 2 - reached["yaw_rad"]))
+    ahead = model.plan_walk(iterations=5, velocity=(0.05, 0.0, 0.0), duration=4.0)
+    assert ahead["windows"] == 2 and ahead["duration_s"] == pytest.approx(4.0)
+    assert ahead["goal"]["x_m"] == pytest.approx(0.2)  # 0.05 m/s for 4 s
+    assert "goal" not in model.plan_walk(windows=1, iterations=5)
+
+
 @pytest.mark.parametrize("call", [
+    lambda r, m: m.plan_walk(goal=(1.0, 2.0)),
+    lambda r, m: m.plan_walk(goal="north"),
+    lambda r, m: m.plan_walk(goal=(0.1, 0.0, np.nan)),
+    lambda r, m: m.plan_walk(velocity=(0.1, 0.0, 0.0)),
+    lambda r, m: m.plan_walk(goal=(0.1, 0.0, 0.0), velocity=(0.1, 0.0, 0.0), duration=4.0),
+    lambda r, m: m.plan_walk(goal=(0.1, 0.0, 0.0), step_length=0.2),
+    lambda r, m: m.plan_walk(goal=(0.1, 0.0, 0.0), duration=0.1),
+    lambda r, m: m.plan_walk(goal=(0.1, 0.0, 0.0), duration="long"),
     lambda r, m: r.feet_in_base(np.zeros(11)),
     lambda r, m: r.feet_in_base(np.zeros((2, 12))),
     lambda r, m: r.feet_in_base(np.full(12, np.nan)),

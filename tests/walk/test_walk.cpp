@@ -219,24 +219,24 @@ TEST(Walk, JudgeStandsTheWalkOnFlatGround) {
 TEST(Walk, FootprintTargetFollowsTheStances) {
   WalkOptions o;
   o.hold_fraction = 0.4;
-  const double nx = o.nominal_foot_x, step = o.step_length;
+  const double nx = o.nominal_foot_x, step = o.command.forward_m;
   // Stance 0 held: RF stepped last (+3/8 of a step), LH is next (-3/8).
   const auto at0 = footprintTarget(0, 0, 100, o);
-  EXPECT_NEAR(at0[RF], nx + 3.0 / 8 * step, 1e-12);
-  EXPECT_NEAR(at0[RH], -nx + 1.0 / 8 * step, 1e-12);
-  EXPECT_NEAR(at0[LF], nx - 1.0 / 8 * step, 1e-12);
-  EXPECT_NEAR(at0[LH], -nx - 3.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[RF].x(), nx + 3.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[RH].x(), -nx + 1.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[LF].x(), nx - 1.0 / 8 * step, 1e-12);
+  EXPECT_NEAR(at0[LH].x(), -nx - 3.0 / 8 * step, 1e-12);
   // Stance 2 reached (after two transitions): LH has stepped a whole step relative to the
   // other three, which keep their spacing.
   const auto at2 = footprintTarget(0, 200, 100, o);
-  EXPECT_NEAR(at2[LH], -nx + 3.0 / 8 * step, 1e-12);
-  EXPECT_NEAR((at2[LH] - at2[RH]) - (at0[LH] - at0[RH]), step, 1e-12);
-  EXPECT_NEAR(at2[LF] - at2[RF], at0[LF] - at0[RF], 1e-12);
+  EXPECT_NEAR(at2[LH].x(), -nx + 3.0 / 8 * step, 1e-12);
+  EXPECT_NEAR((at2[LH].x() - at2[RH].x()) - (at0[LH].x() - at0[RH].x()), step, 1e-12);
+  EXPECT_NEAR(at2[LF].x() - at2[RF].x(), at0[LF].x() - at0[RF].x(), 1e-12);
   // The window's last transition (3 -> 4) with an end hold of 0.2 arrives 20 ticks early.
   const auto early = footprintTarget(0, 380, 100, o, 0.2), late = footprintTarget(0, 380, 100, o, 0.0);
   const auto at4 = footprintTarget(4, 0, 100, o);
-  for (int leg = 0; leg < kLegs; ++leg) EXPECT_NEAR(early[std::size_t(leg)], at4[std::size_t(leg)], 1e-12);
-  EXPECT_GT(std::abs(late[LF] - at4[LF]), 1e-3);
+  for (int leg = 0; leg < kLegs; ++leg) EXPECT_NEAR(early[std::size_t(leg)].x(), at4[std::size_t(leg)].x(), 1e-12);
+  EXPECT_GT(std::abs(late[LF].x() - at4[LF].x()), 1e-3);
 }
 
 TEST(Walk, FootprintAndSwayGradientsMatchFiniteDifferences) {

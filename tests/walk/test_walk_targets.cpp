@@ -30,7 +30,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   const auto start = stanceSnapshot(ctx, 0);
   ASSERT_TRUE(start);
   WalkOptions o;
-  o.step_length = config.step_length;
+  o.command.forward_m = config.step_length;
   o.nominal_foot_x = config.nominal_foot_x;
   const WalkPlan plan = planWalk(model, robot, features(*start), o);
   ASSERT_EQ(plan.ticks.size(), 1200u);

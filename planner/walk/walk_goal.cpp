@@ -1,0 +1,96 @@
+#include "walk_goal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace lw {
+namespace {
+// sin(a)/a and (1 - cos(a))/a, with their series near 0.
+double sinc(double a) { return std::abs(a) < 1e-6 ? 1.0 - a * a / 6.0 : std::sin(a) / a; }
+double cosc(double a) { return std::abs(a) < 1e-6 ? a / 2.0 : (1.0 - std::cos(a)) / a; }
+
+// The base's pose in the ground's frame, as a pose on the ground: its position's plane
+// coordinates and the heading of its x axis in the plane.
+GroundPose onGround(const Eigen::Isometry3d& base, const Eigen::Matrix3d& ground_to_world) {
+  const Eigen::Vector3d p = ground_to_world.transpose() * base.translation();
+  const Eigen::Vector3d heading = ground_to_world.transpose() * base.linear().col(0);
+  return {p.x(), p.y(), std::atan2(heading.y(), heading.x())};
+}
+}  // namespace
+
+GroundPose poseAfterSteps(const StepCommand& step, double cycles) {
+  const double a = step.yaw_rad * cycles, vx = step.forward_m * cycles, vy = step.lateral_m * cycles;
+  return {sinc(a) * vx - cosc(a) * vy, cosc(a) * vx + sinc(a) * vy, a};
+}
+
+StepCommand stepTowards(const GroundPose& goal, double cycles) {
+  if (!(cycles > 0)) throw std::invalid_argument("a walk to a goal needs at least one window");
+  const double a = goal.yaw, s = sinc(a), c = cosc(a), det = s * s + c * c;
+  // [x y] = [[s -c] [c s]] v, so v = [[s c] [-c s]] [x y] / det.
+  return {(s * goal.x + c * goal.y) / det / cycles, (-c * goal.x + s * goal.y) / det / cycles, a / cycles};
+}
+
+int windowsForGoal(const GroundPose& goal, const StepLimits& limits) {
+  const StepCommand once = stepTowards(goal, 1.0);
+  const double cycles = std::max({std::abs(once.forward_m) / limits.forward_m, std::abs(once.lateral_m) / limits.lateral_m,
+                                  std::abs(once.yaw_rad) / limits.yaw_rad});
+  return std::clamp(int(std::ceil(cycles / kCyclesPerWindow - 1e-9)), 1, 100);
+}
+
+GroundPose reachedPose(const WalkGeometry& g, const GroundPlane& ground) {
+  if (g.base_in_world.empty()) return {};
+  const Eigen::Matrix3d r = ground.rotation();
+  const GroundPose a = onGround(g.base_in_world.front(), r), b = onGround(g.base_in_world.back(), r);
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw), dx = b.x - a.x, dy = b.y - a.y;
+  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(b.yaw - a.yaw, 2 * M_PI)};
+}
+
+GoalError goalError(const GroundPose& goal, const GroundPose& reached) {
+  return {std::hypot(goal.x - reached.x, goal.y - reached.y), std::abs(std::remainder(goal.yaw - reached.yaw, 2 * M_PI))};
+}
+
+namespace {
+// The step moved by what the plan fell short of (or overshot) per cycle, component by component:
+// the next plan's step is this one plus the wanted step minus the realised one.
+StepCommand reaimed(const StepCommand& commanded, const StepCommand& wanted, const StepCommand& realised) {
+  return {commanded.forward_m + wanted.forward_m - realised.forward_m, commanded.lateral_m + wanted.lateral_m - realised.lateral_m,
+          commanded.yaw_rad + wanted.yaw_rad - realised.yaw_rad};
+}
+}  // namespace
+
+GoalWalk planWalkToGoal(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
+                        const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance,
+                        const std::function<void(int, int, int)>& progress) {
+  const double cycles = options.windows * kCyclesPerWindow;
+  const StepCommand wanted = stepTowards(goal, cycles);
+  WalkOptions o = options;
+  o.command = wanted;
+  GoalWalk best;
+  double seconds = 0;
+  for (int plan = 0; plan <= std::max(0, tolerance.replans); ++plan) {
+    GoalWalk w;
+    w.plans = plan + 1;
+    w.command = o.command;
+    w.plan = planWalk(model, robot, start, o, [&](int window, int it) {
+      if (progress) progress(plan, window, it);
+    });
+    seconds += w.plan.seconds;
+    std::vector<FeatureVector> states;
+    states.reserve(w.plan.ticks.size());
+    for (const auto& t : w.plan.ticks) states.push_back(t.x);
+    w.geometry = judgeWalk(robot, config, states, o.tick_hz, {}, o.ground);
+    w.reached = reachedPose(w.geometry, o.ground);
+    w.error = goalError(goal, w.reached);
+    const bool closer = plan == 0 || w.error.position_m + w.error.yaw_rad < best.error.position_m + best.error.yaw_rad;
+    const int plans = w.plans;
+    if (closer) best = std::move(w);
+    best.plans = plans;
+    best.plan.seconds = seconds;
+    if (best.error.position_m <= tolerance.position_m && best.error.yaw_rad <= tolerance.yaw_rad) break;
+    o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles));
+  }
+  return best;
+}
+
+}  // namespace lw

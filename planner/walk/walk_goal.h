@@ -1,0 +1,61 @@
+// A walk pointed at a goal (the Walk issue): the goal as a pose on the ground in the start's
+// frame, the constant step per gait cycle that reaches it (the SE(2) logarithm of the goal over
+// the cycles), the number of windows a duration or the step limits ask for, the pose a judged
+// walk reached, and the plan that re-aims its step once from what the first plan reached.
+#pragma once
+#include <functional>
+
+#include "walk_evaluation.h"
+#include "walk_planner.h"
+
+namespace lw {
+
+// A pose on the ground: x forward, y left (m), yaw to the left (rad), in the start's frame.
+struct GroundPose {
+  double x = 0, y = 0, yaw = 0;
+};
+
+// One window is four stance transitions, two of the four swings of a gait cycle.
+constexpr double kCyclesPerWindow = 0.5;
+
+// The pose `cycles` repetitions of `step` reach (the SE(2) exponential of the twist), and the
+// step whose `cycles` repetitions reach `goal` (its logarithm; cycles > 0).
+GroundPose poseAfterSteps(const StepCommand& step, double cycles);
+StepCommand stepTowards(const GroundPose& goal, double cycles);
+
+// The largest step per cycle a walk is planned with when the user gives no duration.
+struct StepLimits {
+  double forward_m = 0.20, lateral_m = 0.10, yaw_rad = 0.5236;  // 30 degrees
+};
+// The fewest windows in which `goal` stays within `limits` per cycle (at least 1, at most 100).
+int windowsForGoal(const GroundPose& goal, const StepLimits& limits);
+
+// The base's pose at the walk's last tick relative to its first, on the ground's plane.
+GroundPose reachedPose(const WalkGeometry& geometry, const GroundPlane& ground = {});
+// How far `reached` is from `goal`: the distance of their positions (m) and of their headings (rad).
+struct GoalError {
+  double position_m = 0, yaw_rad = 0;
+};
+GoalError goalError(const GroundPose& goal, const GroundPose& reached);
+
+// A walk planned towards `goal` over options.windows windows: the first plan takes the step
+// stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
+// `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
+// step minus the realised one) and planned again; the closest plan wins.
+struct GoalWalk {
+  WalkPlan plan;  // its seconds: of every plan made
+  WalkGeometry geometry;
+  StepCommand command;  // the step the returned plan was planned with
+  GroundPose reached;
+  GoalError error;
+  int plans = 0;
+};
+struct GoalTolerance {
+  double position_m = 0.05, yaw_rad = 0.1;
+  int replans = 1;
+};
+GoalWalk planWalkToGoal(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
+                        const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance = {},
+                        const std::function<void(int plan, int window, int iteration)>& progress = {});
+
+}  // namespace lw

@@ -1,0 +1,164 @@
+// A walk pointed at a goal (walk_goal.h): the step that reaches a goal, the windows it takes, the
+// pose a judged walk reached, and the commanded footprints against the command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sampling.h"
+#include "test_support.h"
+#include "walk_goal.h"
+#include "walk_window.h"
+
+namespace lw {
+namespace {
+
+void expectPoseNear(const GroundPose& a, const GroundPose& b, double tol) {
+  EXPECT_NEAR(a.x, b.x, tol);
+  EXPECT_NEAR(a.y, b.y, tol);
+  EXPECT_NEAR(a.yaw, b.yaw, tol);
+}
+
+TEST(WalkGoal, StepTowardsAGoalReachesItInTheGivenCycles) {
+  for (const GroundPose goal : {GroundPose{0.6, 0, 0}, GroundPose{0, 0.3, 0}, GroundPose{0, 0, M_PI / 2}, GroundPose{0.707, 0.707, M_PI / 4},
+                                GroundPose{-0.2, 0.1, -1.0}}) {
+    for (double cycles : {1.0, 1.5, 4.0}) {
+      const StepCommand step = stepTowards(goal, cycles);
+      expectPoseNear(poseAfterSteps(step, cycles), goal, 1e-12);
+      // Half the cycles reach a pose that, repeated, is the goal: the twist is constant.
+      const GroundPose half = poseAfterSteps(step, cycles / 2);
+      const double c = std::cos(half.yaw), s = std::sin(half.yaw);
+      expectPoseNear(GroundPose{half.x + c * half.x - s * half.y, half.y + s * half.x + c * half.y, 2 * half.yaw}, goal, 1e-12);
+    }
+  }
+  // Straight ahead: the step is the distance over the cycles; on the spot: no translation.
+  const StepCommand straight = stepTowards({0.6, 0, 0}, 1.5);
+  EXPECT_NEAR(straight.forward_m, 0.4, 1e-15);
+  EXPECT_TRUE(straight.straight());
+  const StepCommand spin = stepTowards({0, 0, M_PI / 2}, 2);
+  EXPECT_NEAR(spin.forward_m, 0, 1e-15);
+  EXPECT_NEAR(spin.lateral_m, 0, 1e-15);
+  EXPECT_NEAR(spin.yaw_rad, M_PI / 4, 1e-15);
+  // A constant-curvature arc to a point 1 m away at 45 degrees ends turned 90 degrees: forward
+  // with a constant turn, no sideways step.
+  const StepCommand arc = stepTowards({std::cos(M_PI / 4), std::sin(M_PI / 4), M_PI / 2}, 2);
+  EXPECT_NEAR(arc.lateral_m, 0, 1e-15);
+  EXPECT_NEAR(arc.forward_m, M_PI / 4 / std::sqrt(2.0), 1e-12);  // the arc's length over 2 cycles
+  EXPECT_THROW(stepTowards({1, 0, 0}, 0), std::invalid_argument);
+}
+
+TEST(WalkGoal, WindowsForAGoalKeepTheStepWithinItsLimits) {
+  const StepLimits limits;  // 0.20 m, 0.10 m, 30 degrees per cycle; a window is half a cycle
+  EXPECT_EQ(windowsForGoal({0.6, 0, 0}, limits), 6);
+  EXPECT_EQ(windowsForGoal({0.61, 0, 0}, limits), 7);
+  EXPECT_EQ(windowsForGoal({0, 0.3, 0}, limits), 6);
+  EXPECT_EQ(windowsForGoal({0, 0, M_PI / 2}, limits), 6);
+  EXPECT_EQ(windowsForGoal({0.01, 0, 0}, limits), 1);
+  EXPECT_EQ(windowsForGoal({100, 0, 0}, limits), 100);
+  for (const GroundPose goal : {GroundPose{0.9, 0.2, 0.4}, GroundPose{-0.3, 0.5, -2.0}}) {
+    const int windows = windowsForGoal(goal, limits);
+    const StepCommand step = stepTowards(goal, windows * kCyclesPerWindow);
+    EXPECT_LE(std::abs(step.forward_m), limits.forward_m + 1e-12);
+    EXPECT_LE(std::abs(step.lateral_m), limits.lateral_m + 1e-12);
+    EXPECT_LE(std::abs(step.yaw_rad), limits.yaw_rad + 1e-12);
+    const StepCommand tighter = stepTowards(goal, (windows - 1) * kCyclesPerWindow);  // one window fewer breaks a limit
+    EXPECT_TRUE(std::abs(tighter.forward_m) > limits.forward_m || std::abs(tighter.lateral_m) > limits.lateral_m ||
+                std::abs(tighter.yaw_rad) > limits.yaw_rad);
+  }
+}
+
+TEST(WalkGoal, ReachedPoseIsTheLastBaseInTheFirstBasesFrameOnTheGround) {
+  WalkGeometry g;
+  Eigen::Isometry3d first = Eigen::Isometry3d::Identity(), last = Eigen::Isometry3d::Identity();
+  first.translate(Eigen::Vector3d(1.0, 2.0, 0.5)).rotate(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  // 0.3 m along the first heading (world +y), 0.1 m to its left (world -x), turned 0.2 rad more,
+  // and tilted in roll and lifted: on the ground neither counts.
+  last.translate(Eigen::Vector3d(1.0 - 0.1, 2.0 + 0.3, 0.55))
+      .rotate(Eigen::AngleAxisd(M_PI / 2 + 0.2, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()));
+  g.base_in_world = {first, last};
+  expectPoseNear(reachedPose(g), GroundPose{0.3, 0.1, 0.2}, 1e-12);
+  // On a slope the same motion in the slope's plane reads the same.
+  GroundPlane slope;
+  slope.pitch_rad = 0.2;
+  slope.roll_rad = -0.1;
+  const Eigen::Matrix3d r = slope.rotation();
+  WalkGeometry on_slope;
+  for (const Eigen::Isometry3d& pose : g.base_in_world) {
+    Eigen::Isometry3d tilted = Eigen::Isometry3d::Identity();
+    tilted.linear() = r * pose.linear();
+    tilted.translation() = r * pose.translation();
+    on_slope.base_in_world.push_back(tilted);
+  }
+  expectPoseNear(reachedPose(on_slope, slope), GroundPose{0.3, 0.1, 0.2}, 1e-12);
+  EXPECT_NE(reachedPose(on_slope).x, 0.3);  // read as level ground, it is off
+  const GoalError e = goalError({0.3, 0.1, 0.2}, {0.33, 0.14, 0.2 - 2 * M_PI + 0.05});
+  EXPECT_NEAR(e.position_m, 0.05, 1e-12);
+  EXPECT_NEAR(e.yaw_rad, 0.05, 1e-12);
+}
+
+TEST(WalkGoal, CommandedFootprintsMoveAsTheCommandedTwist) {
+  const double nx = 0.36, ny = 0.28;
+  // Straight: the paper's footprint.
+  const StepCommand paper{0.14};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const Eigen::Vector2d p = commandedFootPosition(leg, 3.0 / 8, nx, ny, paper);
+    EXPECT_DOUBLE_EQ(p.x(), (isFrontLeg(leg) ? nx : -nx) + 3.0 / 8 * 0.14);
+    EXPECT_DOUBLE_EQ(p.y(), isLeftLeg(leg) ? ny : -ny);
+  }
+  // Between stance 0 and stance 2 (LH swings) the three standing feet hold still in the world,
+  // so in the base frame they move by the inverse of a quarter cycle's twist: fitted rigidly,
+  // turned by -yaw / 4 and shifted back by a quarter of the step.
+  WalkOptions o;
+  o.hold_fraction = 0.4;
+  o.nominal_foot_x = nx;
+  o.nominal_foot_y = ny;
+  for (const StepCommand command : {StepCommand{0.0, 0.0, 0.4}, StepCommand{0.0, 0.12, 0.0}, StepCommand{0.15, 0.05, -0.3}}) {
+    o.command = command;
+    const auto a = footprintTarget(0, 0, 100, o), b = footprintTarget(0, 200, 100, o);
+    Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
+    for (int leg : {LF, RH, RF}) ca += a[std::size_t(leg)] / 3, cb += b[std::size_t(leg)] / 3;
+    double cross = 0, dot = 0;
+    for (int leg : {LF, RH, RF}) {
+      const Eigen::Vector2d pa = a[std::size_t(leg)] - ca, pb = b[std::size_t(leg)] - cb;
+      cross += pa.x() * pb.y() - pa.y() * pb.x();
+      dot += pa.dot(pb);
+    }
+    EXPECT_NEAR(std::atan2(cross, dot), -command.yaw_rad / 4, 0.01 + 0.05 * std::abs(command.yaw_rad));
+    // The whole footprint stays centred on the feet's centroid.
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : b) mean += p / kLegs;
+    EXPECT_LT(mean.norm(), 1e-12);
+    // The swinging foot lands ahead in the commanded direction: LH moves by about one step.
+    const Eigen::Vector2d lh = (b[LH] - cb) - (a[LH] - ca);
+    const Eigen::Vector2d step(command.forward_m, command.lateral_m);
+    if (step.norm() > 0) {
+      EXPECT_GT(lh.dot(step), 0.8 * step.squaredNorm());
+    }
+  }
+}
+
+TEST(WalkGoal, SampledCommandsSpreadTheStancesFeet) {
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext level{test::robotModel(), test::robotConfig(), collisions};
+  SamplingContext turning = level;
+  turning.yaw_min_rad = -0.5, turning.yaw_max_rad = 0.5;
+  turning.lateral_min = -0.1, turning.lateral_max = 0.1;
+  Rng rng_level(3), rng_turning(3);
+  // The lateral spread of the stance feet around their nominal places grows with the commands.
+  double spread_level = 0, spread_turning = 0;
+  int n_level = 0, n_turning = 0;
+  for (int i = 0; i < 200; ++i) {
+    const int stance = 2 * (i % 4);
+    if (const auto s = drawSnapshot(level, stance, rng_level, nullptr))
+      for (int leg = 0; leg < kLegs; ++leg, ++n_level)
+        spread_level += std::pow(s->feet_in_base(1, leg) - s->feet_in_base.row(1).mean() - (isLeftLeg(leg) ? 0.28 : -0.28), 2);
+    if (const auto s = drawSnapshot(turning, stance, rng_turning, nullptr))
+      for (int leg = 0; leg < kLegs; ++leg, ++n_turning)
+        spread_turning += std::pow(s->feet_in_base(1, leg) - s->feet_in_base.row(1).mean() - (isLeftLeg(leg) ? 0.28 : -0.28), 2);
+  }
+  ASSERT_GT(n_level, 200);
+  ASSERT_GT(n_turning, 200);
+  EXPECT_GT(spread_turning / n_turning, 2.0 * spread_level / n_level);
+}
+
+}  // namespace
+}  // namespace lw
