@@ -25,6 +25,10 @@ struct SceneOverlays {
   // A push on the body (a closed-loop run's): drawn as a red arrow ending at push_at (world).
   Eigen::Vector3d push_at = Eigen::Vector3d::Zero();
   Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  // N, world; zero: none
+  // A walk's goal (`walk --goal`): a green disc on the ground with an arrow along its heading.
+  bool show_goal = false;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();          // world, on the ground
+  Eigen::Vector3d goal_heading = Eigen::Vector3d::UnitX();  // world, unit, along the ground
 };
 
 struct Scene {

@@ -182,6 +182,10 @@ set_tests_properties(Bench.TimesThePhysicsOfTheWalk PROPERTIES FIXTURES_REQUIRED
 add_test(NAME Cli.ErrorPathsAndExitCodes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_errors.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-cli-errors)
 set_tests_properties(Cli.ErrorPathsAndExitCodes PROPERTIES TIMEOUT 300)
+# A walk to a goal through walk, simulate and render (issue "Walk").
+add_test(NAME Cli.WalkToAGoal
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/walk_goal.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-walk-goal)
+set_tests_properties(Cli.WalkToAGoal PROPERTIES TIMEOUT 300)
 # `latentwalk push` on a small sweep and its shards merged (issue "Closed loop").
 add_test(NAME Cli.PushRecoveryAndMergedShards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/push.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-push)

@@ -88,6 +88,24 @@ void captionSimulationTick(cv::Mat& img, const std::string& engine, const Trajec
   drawCaption(img, caption, 1);
 }
 
+// A walk planned towards a goal is drawn with it: the goal of the metrics.json beside the
+// trajectory, placed from the walk's first base pose.
+std::optional<GoalInWorld> goalOfRender(const std::string& trajectory_csv, const Trajectory& traj, const GroundPlane& ground) {
+  const auto walk_goal = goalOfWalk(trajectory_csv);
+  if (!walk_goal || traj.ticks.empty()) return std::nullopt;
+  Eigen::Isometry3d first = Eigen::Isometry3d::Identity();
+  first.linear() = traj.ticks.front().state.base_orientation_in_world.toRotationMatrix();
+  first.translation() = traj.ticks.front().state.base_position_in_world;
+  return goalInWorld(first, *walk_goal, ground);
+}
+
+void showGoal(const std::optional<GoalInWorld>& goal, render::SceneOverlays& overlays) {
+  if (!goal) return;
+  overlays.show_goal = true;
+  overlays.goal = goal->position;
+  overlays.goal_heading = goal->heading;
+}
+
 void runRender(const RenderOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
@@ -114,12 +132,14 @@ void runRender(const RenderOptions& o) {
   // A walk planned (or simulated) on a slope is drawn on it.
   scene_options.ground = o.simulation.empty() ? groundOfWalk(o.trajectory) : groundOfWalk(o.simulation, "sim.json");
   const Eigen::Vector3d start = traj.ticks.front().state.base_position_in_world;
+  const std::optional<GoalInWorld> goal = goalOfRender(o.trajectory, traj, scene_options.ground);
   std::vector<Eigen::Vector3d> trail;
   auto drawTick = [&](std::size_t i) {
     const TrajectoryTick& tick = traj.ticks[i];
     render::Scene scene = render::sceneFromSnapshot(robot.model, tick.state, scene_options);
     trail.push_back(Eigen::Vector3d(scene.overlays.com.x(), scene.overlays.com.y(), 0.004));
     scene.overlays.trail = trail;
+    showGoal(goal, scene.overlays);
     if (!o.simulation.empty() && sim_rows[i].push_force_in_world.squaredNorm() > 0) {
       scene.overlays.push_at = scene.overlays.com;
       scene.overlays.push_force = sim_rows[i].push_force_in_world;

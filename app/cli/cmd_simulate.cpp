@@ -49,13 +49,27 @@ void runSimulate(SimulateCliOptions& o) {
   const SimulationResult r = simulateTrajectory(robot.model, robot.config, trajectory, o.sim);
 
   writeFileAtomically(o.out + "/sim.csv", [&](std::ostream& s) { s << simulationCsv(r); }, false);
-  const nlohmann::json j = simulationJson(r, o.sim, o.trajectory, robot.config);
+  nlohmann::json j = simulationJson(r, o.sim, o.trajectory, robot.config);
+  // A walk planned towards a goal: the pose the engine's base reached, against the goal.
+  const std::optional<GroundPose> goal = goalOfWalk(o.trajectory);
+  GroundPose reached;
+  GoalError goal_error;
+  if (goal) {
+    std::vector<Eigen::Isometry3d> bases;
+    for (const SimulationRow& row : r.rows) bases.push_back(row.measured.base_in_world);
+    reached = reachedPose(bases, o.sim.ground);
+    goal_error = goalError(*goal, reached);
+    addGoalRecord(*goal, reached, goal_error, j);
+  }
   writeFileAtomically(o.out + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
 
   std::printf("  %s; tracking RMS %.4f rad; max roll %.3f rad, pitch %.3f rad; attitude off the plan by %.3f rad at most\n",
               r.fell ? "FELL" : "stayed up", r.tracking_rms_rad, r.max_roll_rad, r.max_pitch_rad, r.attitude_error_max_rad);
   std::printf("  walked %.1f mm in x (plan %.1f mm); heading %+.3f rad and %+.1f mm sideways off the plan\n", 1e3 * r.distance_m,
               1e3 * r.plan_distance_m, r.heading_change_rad, 1e3 * r.lateral_drift_m);
+  if (goal)
+    std::printf("  reached x %.3f m, y %.3f m, yaw %.3f rad: %.1f mm and %.3f rad from the goal\n", reached.x, reached.y, reached.yaw,
+                1e3 * goal_error.position_m, goal_error.yaw_rad);
   std::printf("  slip per stance phase: median %.1f mm, 95 %% %.1f mm, max %.1f mm over %zu phases; %d contact breaks\n",
               1e3 * r.slip_median_m, 1e3 * r.slip_p95_m, 1e3 * r.slip_max_m, r.stance_phases.size(), r.contact_breaks);
   std::printf("  contact forces %.1f N RMS off the plan's; %.1f x real time; wrote %s/sim.csv and sim.json\n", r.force_rms_error_n,

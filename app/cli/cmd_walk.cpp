@@ -29,8 +29,9 @@ struct WalkCliOptions {
   bool plain = false;
   std::vector<double> slope_deg;  // pitch [roll], degrees
   std::vector<double> goal, velocity;  // x y yaw (m, m, rad); vx vy wz (m/s, m/s, rad/s)
-  double duration_s = 0;               // 0: not given
+  double duration_s = 0;
   CLI::Option* windows_option = nullptr;
+  CLI::Option* duration_option = nullptr;
 };
 
 // The goal of --goal / --velocity / --duration; sets the windows.
@@ -38,8 +39,9 @@ std::optional<GroundPose> walkGoal(WalkCliOptions& o) {
   WalkTarget target;
   if (o.goal.size() == 3) target.goal = GroundPose{o.goal[0], o.goal[1], o.goal[2]};
   if (o.velocity.size() == 3) target.velocity = GroundPose{o.velocity[0], o.velocity[1], o.velocity[2]};
-  if (o.duration_s > 0) target.duration_s = o.duration_s;
-  if (target.duration_s && o.windows_option->count() > 0) throw std::invalid_argument("give --duration or --windows, not both");
+  if (o.duration_option->count() > 0) target.duration_s = o.duration_s;
+  if (o.windows_option->count() > 0 && (target.duration_s || target.goal || target.velocity))
+    throw std::invalid_argument("--windows and a --duration or --goal: a goal's windows come from its --duration (or its steps)");
   if ((target.goal || target.velocity) && o.given.step_length) throw std::invalid_argument("--step-length and a --goal or --velocity: the goal sets the step");
   return resolveWalkTarget(target, o.walk);
 }
@@ -97,7 +99,7 @@ void addWalkCommand(CLI::App& app) {
                   "--yaw-range`, docs/experiments.md \"Walking to a goal\")")
       ->expected(3);
   cmd->add_option("--velocity", o->velocity, "Walk at VX VY WZ (m/s, m/s, rad/s) for --duration seconds")->expected(3);
-  cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
+  o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--iterations", o->walk.iterations, "Optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -58,6 +59,19 @@ GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
   return groundFromDegrees({angle("pitch_deg"), angle("roll_deg")});
 }
 
+std::optional<GroundPose> goalOfWalk(const std::string& csv) {
+  if (csv.empty()) return std::nullopt;
+  const std::filesystem::path metrics = std::filesystem::path(csv).parent_path() / "metrics.json";
+  std::ifstream in(metrics);
+  if (!in) return std::nullopt;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("goal") || !j["goal"].is_object()) return std::nullopt;
+  const nlohmann::json& g = j["goal"];
+  for (const char* key : {"x_m", "y_m", "yaw_rad"})
+    if (!g.contains(key) || !g[key].is_number()) throw std::runtime_error(metrics.string() + ": goal." + key + " is not a number");
+  return GroundPose{g["x_m"].get<double>(), g["y_m"].get<double>(), g["yaw_rad"].get<double>()};
+}
+
 std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o) {
   const auto finite = [](const GroundPose& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); };
   if (t.goal && t.velocity) throw std::invalid_argument("give a goal or a velocity, not both");
@@ -69,24 +83,43 @@ std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o)
                                   std::to_string(std::lround(100 * window_s)) + " s (windows of " + std::to_string(std::lround(window_s)) + " s)");
     o.windows = std::clamp(int(std::lround(*t.duration_s / window_s)), 1, 100);
   }
-  const double cycles = o.windows * kCyclesPerWindow;
-  if (t.velocity) {
-    if (!t.duration_s) throw std::invalid_argument("a velocity needs a duration (--duration S)");
-    const double cycle_s = window_s / kCyclesPerWindow;
-    return poseAfterSteps({t.velocity->x * cycle_s, t.velocity->y * cycle_s, t.velocity->yaw * cycle_s}, cycles);
+  const double cycle_s = window_s / kCyclesPerWindow;
+  if (t.velocity && !t.duration_s) throw std::invalid_argument("a velocity needs a duration (--duration S)");
+  if (!t.goal && !t.velocity) return std::nullopt;
+  const GroundPose goal = t.goal ? *t.goal
+                                 : poseAfterSteps({t.velocity->x * cycle_s, t.velocity->y * cycle_s, t.velocity->yaw * cycle_s},
+                                                  o.windows * kCyclesPerWindow);
+  const StepLimits limits;
+  if (!t.duration_s) o.windows = windowsForGoal(goal, limits);
+  // Refused: a step more than twice the limits (no dataset here draws one).
+  const StepCommand step = stepTowards(goal, o.windows * kCyclesPerWindow);
+  if (std::abs(step.forward_m) > 2 * limits.forward_m || std::abs(step.lateral_m) > 2 * limits.lateral_m ||
+      std::abs(step.yaw_rad) > 2 * limits.yaw_rad) {
+    char line[256];
+    std::snprintf(line, sizeof line, "the goal needs %.3f m forward, %.3f m sideways and %.0f degrees per gait cycle (%d windows); at most "
+                  "%.2f m, %.2f m and %.0f degrees: give a longer duration or a nearer goal",
+                  step.forward_m, step.lateral_m, step.yaw_rad * 180 / M_PI, o.windows, 2 * limits.forward_m, 2 * limits.lateral_m,
+                  2 * limits.yaw_rad * 180 / M_PI);
+    throw std::invalid_argument(line);
   }
-  if (t.goal && !t.duration_s) o.windows = windowsForGoal(*t.goal, StepLimits{});
-  return t.goal;
+  return goal;
 }
 
 namespace {
 nlohmann::json poseJson(const GroundPose& p) { return {{"x_m", p.x}, {"y_m", p.y}, {"yaw_rad", p.yaw}}; }
 
+}  // namespace
+
+void addGoalRecord(const GroundPose& goal, const GroundPose& reached, const GoalError& error, nlohmann::json& record) {
+  record["goal"] = poseJson(goal);
+  record["reached"] = poseJson(reached);
+  record["goal_error"] = {{"position_m", error.position_m}, {"yaw_rad", error.yaw_rad}};
+}
+
+namespace {
 // What metrics.json records of a walk to a goal.
 void addGoalMetrics(const GroundPose& goal, const GoalWalk& w, const WalkOptions& o, nlohmann::json& m) {
-  m["goal"] = poseJson(goal);
-  m["reached"] = poseJson(w.reached);
-  m["goal_error"] = {{"position_m", w.error.position_m}, {"yaw_rad", w.error.yaw_rad}};
+  addGoalRecord(goal, w.reached, w.error, m);
   m["step_per_cycle"] = {{"forward_m", w.command.forward_m}, {"lateral_m", w.command.lateral_m}, {"yaw_rad", w.command.yaw_rad}};
   m["plans"] = w.plans;
   m["duration_s"] = o.windows * o.ticks_per_window / o.tick_hz;

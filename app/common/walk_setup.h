@@ -49,9 +49,16 @@ struct WalkTarget {
   std::optional<double> duration_s;
 };
 // Sets options.windows from the target and returns the goal to plan towards (nullopt: none).
-// Throws std::invalid_argument on a velocity without a duration, both a goal and a velocity, or
-// a non-finite value.
+// Throws std::invalid_argument on a velocity without a duration, both a goal and a velocity, a
+// non-finite value, a duration outside 1..200 s, and a goal whose step per cycle passes twice
+// StepLimits (or that no constant twist reaches).
 std::optional<GroundPose> resolveWalkTarget(const WalkTarget& target, WalkOptions& options);
+
+// The goal a walk was planned towards: the "goal" of the metrics.json beside `csv`, else nullopt.
+std::optional<GroundPose> goalOfWalk(const std::string& csv);
+
+// The record metrics.json and sim.json keep of a walk to a goal: "goal", "reached", "goal_error".
+void addGoalRecord(const GroundPose& goal, const GroundPose& reached, const GoalError& error, nlohmann::json& record);
 
 struct PlannedWalk {
   WalkPlan plan;

@@ -277,17 +277,24 @@ void bindWalk(py::module_& m) {
     return out;
   }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
   py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
-  model.def("plan_walk", [](const PyModel& mo, int windows, int iterations, int threads, const py::object& slope, const py::object& step_length,
-                            const py::object& goal, const py::object& velocity, const py::object& duration, const py::kwargs& weights) {
+  model.def("plan_walk", [](const PyModel& mo, const py::object& windows_arg, int iterations, int threads, const py::object& slope,
+                            const py::object& step_length, const py::object& goal, const py::object& velocity, const py::object& duration,
+                            const py::kwargs& weights) {
+    if (!windows_arg.is_none() && (!py::isinstance<py::int_>(windows_arg) || py::isinstance<py::bool_>(windows_arg)))
+      throw py::value_error("windows: expected a whole number");
+    if (!windows_arg.is_none() && !(goal.is_none() && velocity.is_none() && duration.is_none()))
+      throw py::value_error("windows: a goal's windows come from its duration (or its steps); give one of them");
+    const int windows = windows_arg.is_none() ? 3 : windows_arg.cast<int>();
     app::WalkTarget target;
     target.goal = poseArgument(goal, "goal");
     target.velocity = poseArgument(velocity, "velocity");
     if (!duration.is_none()) {
-      if (!py::isinstance<py::float_>(duration) && !py::isinstance<py::int_>(duration)) throw py::value_error("duration: expected seconds");
+      if ((!py::isinstance<py::float_>(duration) && !py::isinstance<py::int_>(duration)) || py::isinstance<py::bool_>(duration))
+        throw py::value_error("duration: expected seconds");
       target.duration_s = duration.cast<double>();
     }
     return planWalkDict(mo, windows, iterations, threads, slope, step_length, target, weights);
-  }, "windows"_a = 3, "iterations"_a = 200, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
+  }, "windows"_a = py::none(), "iterations"_a = 200, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
      "velocity"_a = py::none(), "duration"_a = py::none(),
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`

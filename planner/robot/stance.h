@@ -36,7 +36,8 @@ struct StepCommand {
 // Where a foot stands along the ground (x forward, y left) relative to the feet's centre when it
 // is `offset_steps` (nominalFootOffsetSteps) into its stance under `command`: its nominal place
 // (+-nominal_x, +-nominal_y) turned by offset * yaw, plus offset * (forward, lateral). A foot
-// standing still in the world then moves through the base frame as the commanded twist says. On
+// standing still in the world then moves through the base frame as the inverse of the commanded
+// twist (exactly in its turn, to first order in its translation). On
 // a straight command: x = +-nominal_x + offset * forward_m, y = +-nominal_y.
 Eigen::Vector2d commandedFootPosition(int leg, double offset_steps, double nominal_x, double nominal_y, const StepCommand& command);
 

@@ -27,6 +27,9 @@ GroundPose poseAfterSteps(const StepCommand& step, double cycles) {
 StepCommand stepTowards(const GroundPose& goal, double cycles) {
   if (!(cycles > 0)) throw std::invalid_argument("a walk to a goal needs at least one window");
   const double a = goal.yaw, s = sinc(a), c = cosc(a), det = s * s + c * c;
+  // A whole turn and a shift: no constant twist reaches it (the logarithm is singular).
+  if (det < 1e-6 && std::hypot(goal.x, goal.y) > 1e-9)
+    throw std::invalid_argument("no steady walk turns a whole number of turns and ends elsewhere; split the goal");
   // [x y] = [[s -c] [c s]] v, so v = [[s c] [-c s]] [x y] / det.
   return {(s * goal.x + c * goal.y) / det / cycles, (-c * goal.x + s * goal.y) / det / cycles, a / cycles};
 }
@@ -35,15 +38,34 @@ int windowsForGoal(const GroundPose& goal, const StepLimits& limits) {
   const StepCommand once = stepTowards(goal, 1.0);
   const double cycles = std::max({std::abs(once.forward_m) / limits.forward_m, std::abs(once.lateral_m) / limits.lateral_m,
                                   std::abs(once.yaw_rad) / limits.yaw_rad});
-  return std::clamp(int(std::ceil(cycles / kCyclesPerWindow - 1e-9)), 1, 100);
+  return int(std::clamp(std::ceil(cycles / kCyclesPerWindow - 1e-9), 1.0, 100.0));
 }
 
-GroundPose reachedPose(const WalkGeometry& g, const GroundPlane& ground) {
-  if (g.base_in_world.empty()) return {};
+GroundPose reachedPose(const WalkGeometry& g, const GroundPlane& ground) { return reachedPose(g.base_in_world, ground); }
+
+GroundPose reachedPose(const std::vector<Eigen::Isometry3d>& bases, const GroundPlane& ground) {
+  if (bases.empty()) return {};
   const Eigen::Matrix3d r = ground.rotation();
-  const GroundPose a = onGround(g.base_in_world.front(), r), b = onGround(g.base_in_world.back(), r);
+  const GroundPose a = onGround(bases.front(), r), b = onGround(bases.back(), r);
   const double c = std::cos(a.yaw), s = std::sin(a.yaw), dx = b.x - a.x, dy = b.y - a.y;
-  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(b.yaw - a.yaw, 2 * M_PI)};
+  // The heading summed tick by tick, so that a walk that turns past half a turn says so.
+  double turned = 0, previous = a.yaw;
+  for (const Eigen::Isometry3d& base : bases) {
+    const double yaw = onGround(base, r).yaw;
+    turned += std::remainder(yaw - previous, 2 * M_PI);
+    previous = yaw;
+  }
+  return {c * dx + s * dy, -s * dx + c * dy, turned};
+}
+
+GoalInWorld goalInWorld(const Eigen::Isometry3d& start, const GroundPose& goal, const GroundPlane& ground) {
+  const Eigen::Matrix3d r = ground.rotation();
+  const GroundPose a = onGround(start, r);
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw), yaw = a.yaw + goal.yaw;
+  GoalInWorld out;
+  out.position = r * Eigen::Vector3d(a.x + c * goal.x - s * goal.y, a.y + s * goal.x + c * goal.y, 0.0);
+  out.heading = r * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  return out;
 }
 
 GoalError goalError(const GroundPose& goal, const GroundPose& reached) {

@@ -19,7 +19,8 @@ struct GroundPose {
 constexpr double kCyclesPerWindow = 0.5;
 
 // The pose `cycles` repetitions of `step` reach (the SE(2) exponential of the twist), and the
-// step whose `cycles` repetitions reach `goal` (its logarithm; cycles > 0).
+// step whose `cycles` repetitions reach `goal` (its logarithm; cycles > 0). Throws
+// std::invalid_argument for a goal no constant twist reaches (whole turns and a shift).
 GroundPose poseAfterSteps(const StepCommand& step, double cycles);
 StepCommand stepTowards(const GroundPose& goal, double cycles);
 
@@ -28,10 +29,19 @@ struct StepLimits {
   double forward_m = 0.20, lateral_m = 0.10, yaw_rad = 0.5236;  // 30 degrees
 };
 // The fewest windows in which `goal` stays within `limits` per cycle (at least 1, at most 100).
+// A step more than twice its limit is refused by the front ends (walk_setup.h).
 int windowsForGoal(const GroundPose& goal, const StepLimits& limits);
 
-// The base's pose at the walk's last tick relative to its first, on the ground's plane.
+// The base's pose at the walk's last tick relative to its first, on the ground's plane; its yaw
+// is the heading's change summed over the ticks (a walk may turn past half a turn).
 GroundPose reachedPose(const WalkGeometry& geometry, const GroundPlane& ground = {});
+GroundPose reachedPose(const std::vector<Eigen::Isometry3d>& base_in_world, const GroundPlane& ground = {});
+// Where `goal` (in the frame of the base at `start`, on the ground) lies in the world: its point on
+// the ground's plane and its heading along it (unit); the inverse of reachedPose.
+struct GoalInWorld {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), heading = Eigen::Vector3d::UnitX();
+};
+GoalInWorld goalInWorld(const Eigen::Isometry3d& start, const GroundPose& goal, const GroundPlane& ground = {});
 // How far `reached` is from `goal`: the distance of their positions (m) and of their headings (rad).
 struct GoalError {
   double position_m = 0, yaw_rad = 0;

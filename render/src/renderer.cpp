@@ -277,6 +277,13 @@ void Renderer::Impl::drawOverlays(const SceneOverlays& o) {
     r.drawArrow(o.push_at - o.push_force * 0.0006, o.push_at, 0.014, 0.03, Eigen::Vector4f(0.85f, 0.1f, 0.05f, 0.95f));
     glEnable(GL_DEPTH_TEST);
   }
+  if (o.show_goal) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = o.goal + Eigen::Vector3d(0, 0, 0.002);
+    const Eigen::Vector4f goal_green(0.1f, 0.6f, 0.2f, 0.9f);
+    r.drawFlat(r.unit_cylinder, toMatrix(t, Eigen::Vector3d(0.06, 0.06, 0.003)), goal_green);
+    r.drawArrow(o.goal + Eigen::Vector3d(0, 0, 0.01), o.goal + Eigen::Vector3d(0, 0, 0.01) + 0.25 * o.goal_heading, 0.008, 0.016, goal_green);
+  }
   for (const auto& target : o.foot_targets) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.translation() = target;

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "sampling.h"
 #include "test_support.h"
 #include "walk_goal.h"
+#include "walk_setup.h"
 #include "walk_window.h"
 
 namespace lw {
@@ -90,6 +94,33 @@ TEST(WalkGoal, ReachedPoseIsTheLastBaseInTheFirstBasesFrameOnTheGround) {
   }
   expectPoseNear(reachedPose(on_slope, slope), GroundPose{0.3, 0.1, 0.2}, 1e-12);
   EXPECT_NE(reachedPose(on_slope).x, 0.3);  // read as level ground, it is off
+  // The judge's base stands upright to gravity on a slope (not tilted with it): the same.
+  WalkGeometry upright;
+  for (const Eigen::Isometry3d& pose : on_slope.base_in_world) {
+    Eigen::Isometry3d b = pose;
+    const Eigen::Vector3d heading = pose.linear().col(0);
+    b.linear() = Eigen::AngleAxisd(std::atan2(heading.y(), heading.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    upright.base_in_world.push_back(b);
+  }
+  // (Its heading, the x axis laid onto the plane, differs from the tilted frame's by up to the
+  // slope's roll-pitch coupling: here 0.02 rad, 6 mm over the 0.32 m.)
+  EXPECT_NEAR(reachedPose(upright, slope).yaw, 0.2, 0.02);
+  EXPECT_LT(std::hypot(reachedPose(upright, slope).x - 0.3, reachedPose(upright, slope).y - 0.1), 0.01);
+  // A walk that turns past half a turn says so: 4 rad in 40 ticks.
+  WalkGeometry spin;
+  for (int t = 0; t <= 40; ++t) {
+    Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+    b.rotate(Eigen::AngleAxisd(0.1 * t, Eigen::Vector3d::UnitZ()));
+    spin.base_in_world.push_back(b);
+  }
+  EXPECT_NEAR(reachedPose(spin).yaw, 4.0, 1e-12);
+  // The goal placed in the world from the first base is where the last base stands, on the plane.
+  const GoalInWorld placed = goalInWorld(on_slope.base_in_world.front(), GroundPose{0.3, 0.1, 0.2}, slope);
+  EXPECT_NEAR(slope.distanceAbove(placed.position), 0, 1e-12);
+  const Eigen::Vector3d last_on_plane =
+      on_slope.base_in_world.back().translation() - slope.distanceAbove(on_slope.base_in_world.back().translation()) * slope.normal();
+  EXPECT_LT((placed.position - last_on_plane).norm(), 1e-12);
+  EXPECT_NEAR(placed.heading.dot(slope.normal()), 0, 1e-12);
   const GoalError e = goalError({0.3, 0.1, 0.2}, {0.33, 0.14, 0.2 - 2 * M_PI + 0.05});
   EXPECT_NEAR(e.position_m, 0.05, 1e-12);
   EXPECT_NEAR(e.yaw_rad, 0.05, 1e-12);
@@ -158,6 +189,91 @@ TEST(WalkGoal, SampledCommandsSpreadTheStancesFeet) {
   ASSERT_GT(n_level, 200);
   ASSERT_GT(n_turning, 200);
   EXPECT_GT(spread_turning / n_turning, 2.0 * spread_level / n_level);
+}
+
+TEST(WalkGoal, FrontEndsTurnATargetIntoWindowsAndAGoal) {
+  WalkOptions o;  // windows of 2 s
+  EXPECT_FALSE(app::resolveWalkTarget({}, o));
+  EXPECT_EQ(o.windows, 3);
+  app::WalkTarget t;
+  t.duration_s = 10.0;
+  EXPECT_FALSE(app::resolveWalkTarget(t, o));  // a straight walk of 10 s
+  EXPECT_EQ(o.windows, 5);
+  t.velocity = GroundPose{0.05, 0.0, 0.1};
+  t.duration_s = 4.0;
+  const auto goal = app::resolveWalkTarget(t, o);
+  ASSERT_TRUE(goal);
+  EXPECT_EQ(o.windows, 2);
+  expectPoseNear(*goal, poseAfterSteps({0.2, 0.0, 0.4}, 1.0), 1e-12);  // 4 s is one cycle: 0.2 m and 0.4 rad
+  app::WalkTarget g;
+  g.goal = GroundPose{0.6, 0.0, 0.0};
+  expectPoseNear(*app::resolveWalkTarget(g, o), *g.goal, 0);
+  EXPECT_EQ(o.windows, 6);  // 0.2 m per cycle
+  app::WalkTarget both = g;
+  both.velocity = GroundPose{0.1, 0, 0};
+  both.duration_s = 4.0;
+  EXPECT_THROW(app::resolveWalkTarget(both, o), std::invalid_argument);
+  app::WalkTarget no_duration;
+  no_duration.velocity = GroundPose{0.1, 0, 0};
+  EXPECT_THROW(app::resolveWalkTarget(no_duration, o), std::invalid_argument);
+  app::WalkTarget too_short = g, too_far, nan_goal;
+  too_short.duration_s = 0.2;
+  too_far.goal = GroundPose{100.0, 0.0, 0.0};
+  nan_goal.goal = GroundPose{0.1, std::nan(""), 0.0};
+  for (const app::WalkTarget& bad : {too_short, too_far, nan_goal}) EXPECT_THROW(app::resolveWalkTarget(bad, o), std::invalid_argument);
+  // Past half a turn: four windows of 40 degrees... the goal keeps its full yaw.
+  app::WalkTarget spin;
+  spin.goal = GroundPose{0.0, 0.0, 4.0};
+  expectPoseNear(*app::resolveWalkTarget(spin, o), GroundPose{0.0, 0.0, 4.0}, 0);
+  EXPECT_EQ(o.windows, 16);
+}
+
+TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
+  const auto stand = stanceSnapshot(ctx, 0);
+  ASSERT_TRUE(stand);
+  WalkOptions o;
+  o.windows = 1;
+  o.ticks_per_window = 80;
+  o.iterations = 4;
+  o.threads = 1;
+  const GroundPose goal{0.1, 0.02, 0.2};
+  GoalTolerance once{1e9, 1e9, 1};  // met at once: one plan
+  const GoalWalk first = planWalkToGoal(test::smallModel(), test::robotModel(), test::robotConfig(), features(*stand), o, goal, once);
+  EXPECT_EQ(first.plans, 1);
+  const StepCommand wanted = stepTowards(goal, 0.5);
+  EXPECT_EQ(first.command.forward_m, wanted.forward_m);
+  EXPECT_EQ(first.command.yaw_rad, wanted.yaw_rad);
+  expectPoseNear(first.reached, reachedPose(first.geometry), 0);
+  EXPECT_EQ(first.error.position_m, goalError(goal, first.reached).position_m);
+  GoalTolerance strict{0, 0, 1};  // never met: a second plan, re-aimed by the first's shortfall
+  const GoalWalk second = planWalkToGoal(test::smallModel(), test::robotModel(), test::robotConfig(), features(*stand), o, goal, strict);
+  EXPECT_EQ(second.plans, 2);
+  EXPECT_LE(second.error.position_m + second.error.yaw_rad, first.error.position_m + first.error.yaw_rad);
+  EXPECT_GT(second.plan.seconds, 0);
+  if (second.command.forward_m != first.command.forward_m) {
+    // The second plan won: its step is the first's plus the shortfall per cycle.
+    const StepCommand realised = stepTowards(first.reached, 0.5);
+    EXPECT_NEAR(second.command.forward_m, 2 * wanted.forward_m - realised.forward_m, 1e-12);
+    EXPECT_NEAR(second.command.yaw_rad, 2 * wanted.yaw_rad - realised.yaw_rad, 1e-12);
+  }
+}
+
+TEST(WalkGoal, RenderReadsTheGoalBesideTheTrajectory) {
+  const auto dir = std::filesystem::temp_directory_path() / ("latentwalk-goal-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string csv = (dir / "trajectory.csv").string();
+  EXPECT_FALSE(app::goalOfWalk(csv));  // no metrics.json: no goal
+  std::ofstream(dir / "metrics.json") << R"({"distance_m": 0.1})";
+  EXPECT_FALSE(app::goalOfWalk(csv));
+  std::ofstream(dir / "metrics.json") << R"({"goal": {"x_m": 0.5, "y_m": -0.25, "yaw_rad": 1.5}})";
+  const auto goal = app::goalOfWalk(csv);
+  ASSERT_TRUE(goal);
+  expectPoseNear(*goal, GroundPose{0.5, -0.25, 1.5}, 0);
+  std::ofstream(dir / "metrics.json") << R"({"goal": {"x_m": "far", "y_m": 0, "yaw_rad": 0}})";
+  EXPECT_THROW(app::goalOfWalk(csv), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# A walk pointed at a goal, end to end (the Walk issue): `walk --goal` records the goal, the step
+# per cycle, the pose reached and the error in metrics.json; `simulate` measures the engine's
+# pose against the same goal in sim.json; `render` draws it (the frame differs from the same walk
+# drawn without a goal). Few iterations: what is planned and recorded, not how well.
+set -euo pipefail
+cli="$1"
+work="$2"
+rm -rf "$work"
+mkdir -p "$work"
+"$cli" walk --goal 0.05 0.0 0.2 --duration 2 --iterations 5 --out "$work/walk" >"$work/walk.log"
+grep -q "from the goal" "$work/walk.log"
+python3 - "$work/walk/metrics.json" <<'PY'
+import json, math, sys
+m = json.load(open(sys.argv[1]))
+assert m["windows"] == 1 and m["duration_s"] == 2.0, m
+assert m["goal"] == {"x_m": 0.05, "y_m": 0.0, "yaw_rad": 0.2}, m["goal"]
+r, e = m["reached"], m["goal_error"]
+assert abs(e["position_m"] - math.hypot(r["x_m"] - 0.05, r["y_m"])) < 1e-9, (r, e)
+assert abs(e["yaw_rad"] - abs(0.2 - r["yaw_rad"])) < 1e-9, (r, e)
+assert m["plans"] in (1, 2) and m["step_per_cycle"]["yaw_rad"] != 0, m
+print("ok: metrics.json", r, e)
+PY
+"$cli" simulate --trajectory "$work/walk/trajectory.csv" --out "$work/sim" >"$work/sim.log"
+grep -q "from the goal" "$work/sim.log"
+python3 - "$work/sim/sim.json" <<'PY'
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+assert s["goal"]["yaw_rad"] == 0.2, s["goal"]
+r, e = s["reached"], s["goal_error"]
+assert abs(e["position_m"] - math.hypot(r["x_m"] - 0.05, r["y_m"])) < 1e-9, (r, e)
+print("ok: sim.json", r, e)
+PY
+"$cli" render --trajectory "$work/walk/trajectory.csv" --frame 0 --primitives --out "$work/render" >/dev/null
+mkdir -p "$work/plain"
+cp "$work/walk/trajectory.csv" "$work/plain/"
+"$cli" render --trajectory "$work/plain/trajectory.csv" --frame 0 --primitives --out "$work/render_plain" >/dev/null
+if cmp -s "$work/render/frame_0.png" "$work/render_plain/frame_0.png"; then
+  echo "FAIL: the goal is not drawn (the frame equals the one without metrics.json)" >&2
+  exit 1
+fi
+echo "ok: render draws the goal"
