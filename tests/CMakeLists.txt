@@ -84,7 +84,7 @@ set_tests_properties(StudioTestWalk PROPERTIES FIXTURES_SETUP studio_walk)
 # depend on what out/ holds.
 # plan_walk plans one window of 20 iterations: three windows of 200 took six minutes under the
 # sanitizers.
-foreach(script start dragged recovered stance_goal plan_walk physics_push physics_fall)
+foreach(script start dragged recovered stance_goal plan_walk walk_goal physics_push physics_fall)
   add_test(NAME StudioScreenshot.${script}
     COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/${script}.txt
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots

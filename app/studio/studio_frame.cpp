@@ -63,6 +63,7 @@ const std::vector<widgets::Shortcut>& shortcuts() {
       {"R", "reset to the nominal stance (standing again in physics)"},
       {"T", "play / pause the walk plan"},
       {"W", "plan a walk (windows set in the panel)"},
+      {"Shift + click / drag on ground", "the walk's goal / its heading"},
       {"L", "live physics on / off (Bullet; --physics mujoco)"},
       {"Ctrl + left drag on body", "live physics: pull the body with a spring"},
       {"K", "live physics: push (the panel's impulse and direction)"},
@@ -107,7 +108,18 @@ void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayo
   const bool over_ui = ImGui::GetIO().WantCaptureMouse;
   const double base_h = s.current.base_position_in_world.z();
   const bool pressed = in.mouse_down[0] && !s.dragging && !s.orbiting;
-  if (pressed && inside && !over_ui && !s.show_walk && !s.last_down_left) {
+  StudioState::WalkGoal& goal = s.walk_goal;
+  if (pressed && in.shift && inside && !over_ui && !s.last_down_left) {
+    // Shift+click on the ground: the walk's goal; the drag that follows turns its heading.
+    if (auto hit = pickOnPlane(s, l, in.mouse_x, in.mouse_y, 0.0)) {
+      goal.set = goal.aiming = true;
+      goal.x = hit->x(), goal.y = hit->y(), goal.yaw = 0;
+    }
+  } else if (goal.aiming) {
+    if (!in.mouse_down[0]) goal.aiming = false;
+    else if (auto hit = pickOnPlane(s, l, in.mouse_x, in.mouse_y, 0.0); hit && std::hypot(hit->x() - goal.x, hit->y() - goal.y) > 0.05)
+      goal.yaw = std::atan2(hit->y() - goal.y, hit->x() - goal.x);
+  } else if (pressed && inside && !over_ui && !s.show_walk && !s.last_down_left) {
     const ImVec2 b = worldToWindow(s, s.current.base_position_in_world, int(l.panel_x + l.panel_w), int(l.viewport_h + l.status_h));
     const float dx = in.mouse_x - b.x, dy = in.mouse_y - b.y;
     const float r = kBodyPickRadiusFraction * l.viewport_h;
@@ -157,6 +169,11 @@ void drawViewport(StudioState& s, const StudioLayout& l, render::Renderer& rende
     scene.tint_strength = 0.55f;
   }
   scene.overlays.trail = s.com_trail;
+  if (s.walk_goal.set) {
+    scene.overlays.show_goal = true;
+    scene.overlays.goal = Eigen::Vector3d(s.walk_goal.x, s.walk_goal.y, 0.0);
+    scene.overlays.goal_heading = Eigen::Vector3d(std::cos(s.walk_goal.yaw), std::sin(s.walk_goal.yaw), 0.0);
+  }
   if (physicsOn(s) && !(s.show_walk && s.walk)) {
     // The pull from the grabbed point, or the push at the base (the render's red arrow).
     scene.overlays.push_force = physicsForce(s);
@@ -289,6 +306,17 @@ void walkSection(StudioState& s, float w) {
   if (ImGui::Button("Simulate")) startWalkSimulation(s);
   tooltip("Track the shown walk in Bullet with the stance controller, then play the physics run");
   ImGui::EndDisabled();
+  if (s.walk_goal.set) {
+    // Only with a goal (Shift+click on the ground), so the panel reads as before without one.
+    ImGui::Text("goal %.2f m, %.2f m, %.0f deg", s.walk_goal.x, s.walk_goal.y, s.walk_goal.yaw * 180 / M_PI);
+    tooltip("Plan walk walks here: Shift+click the ground to move it, Shift+drag to turn it");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(std::min(110.0f, w * 0.25f));
+    ImGui::SliderFloat("##slope", &s.walk_goal.slope_deg, -15.0f, 15.0f, "slope %.0f deg");
+    tooltip("The ground's pitch the walk is planned on (experimental: docs/experiments.md, \"Slopes\")");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("clear")) s.walk_goal = {};
+  }
   ImGui::EndDisabled();
   if (busy) {
     const bool planning = s.job->kind == StudioJob::Kind::PlanWalk;
@@ -526,7 +554,8 @@ std::string studioStateJson(const StudioState& s, int frame, int width, int heig
                 "\"recording\":%s,\"screenshots\":%d,\"camera_distance\":%.4f,\"fps\":%.2f,\"base_px\":[%.1f,%.1f],"
                 "\"planning\":%s,\"job_progress\":%.3f,\"walks_planned\":%d,\"simulations\":%d,\"walk_ticks\":%d,"
                 "\"show_physics\":%s,\"physics\":%s,\"controller\":\"%s\",\"push_force_n\":%.1f,\"fell\":%s,"
-                "\"pulling\":%s,\"pushes\":%d,\"physics_time\":%.3f,\"real_time_factor\":%.3f,\"physics_ms\":%.2f}",
+                "\"pulling\":%s,\"pushes\":%d,\"physics_time\":%.3f,\"real_time_factor\":%.3f,\"physics_ms\":%.2f,"
+                "\"walk_goal\":%s,\"goal_m\":[%.3f,%.3f],\"goal_yaw\":%.3f}",
                 frame, s.clock, width, height, flag(s.show_help), flag(s.dragging), flag(bool(s.am)),
                 s.am_space == AmSpace::Latent ? "latent" : "input", s.am_starts, s.resets, s.p_stable, flag(s.current.stable),
                 s.predicted_stance, s.goal_stance, flag(s.colour_by_stance), flag(s.show_walk), flag(s.walk_playing), s.walk_tick,
@@ -536,7 +565,8 @@ std::string studioStateJson(const StudioState& s, int frame, int width, int heig
                 physics ? (s.physics->engine == PhysicsEngineKind::Mujoco ? "\"mujoco\"" : "\"bullet\"") : "false",
                 physics ? s.physics->controller.c_str() : "", physicsForce(s).norm(), flag(physics && s.physics->session->fell()),
                 flag(physics && s.physics->pulling), physics ? s.physics->pushes : 0, physics ? s.physics->session->time() : 0.0,
-                physics && s.physics->wall_s > 0 ? s.physics->simulated_s / s.physics->wall_s : 0.0, physics ? s.physics->last_frame_ms : 0.0);
+                physics && s.physics->wall_s > 0 ? s.physics->simulated_s / s.physics->wall_s : 0.0, physics ? s.physics->last_frame_ms : 0.0,
+                flag(s.walk_goal.set), s.walk_goal.x, s.walk_goal.y, s.walk_goal.yaw);
   return line;
 }
 

@@ -153,6 +153,10 @@ class HeadlessStudio {
     input_.mouse_down[0] = false;
     frame();
   }
+  void play(const script::Shift& a) {
+    input_.shift = a.down;
+    frame();
+  }
   void play(const script::Wheel& a) {
     input_.wheel = float(a.steps);
     frame();

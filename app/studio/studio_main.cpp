@@ -96,6 +96,7 @@ int runWindow(lw::app::StudioOptions o) {
     input.mouse_x = float(mx), input.mouse_y = float(my);
     for (int b = 0; b < 3; ++b) input.mouse_down[b] = glfwGetMouseButton(window, b) == GLFW_PRESS;
     input.ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+    input.shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();

@@ -156,6 +156,11 @@ ScriptAction parseAction(LineArguments& a) {
     a.expect("wheel STEPS", 1, 1);
     return script::Wheel{a.real(0, "STEPS", kScriptMaxWheelSteps)};
   }
+  if (cmd == "shift") {
+    a.expect("shift down|up", 1, 1);
+    if (a[0] != "down" && a[0] != "up") a.failUsage("not " + quoted(a[0]));
+    return script::Shift{a[0] == "down"};
+  }
   if (cmd == "drag") {
     a.expect("drag X0 Y0 X1 Y1 [FRAMES]", 4, 5);
     return script::Drag{a.coordinate(0, "X0"), a.coordinate(1, "Y0"), a.coordinate(2, "X1"), a.coordinate(3, "Y1"),
@@ -228,7 +233,7 @@ ScriptAction parseAction(LineArguments& a) {
     }
     a.failUsage("unknown expectation " + quoted(what));
   }
-  a.fail("unknown command " + quoted(cmd) + " (wait move down up click wheel drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
+  a.fail("unknown command " + quoted(cmd) + " (wait move down up click wheel shift drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
 }
 
 std::vector<std::string_view> words(std::string_view line) {

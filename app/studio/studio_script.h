@@ -9,6 +9,7 @@
 //   down [BUTTON] / up [BUTTON]   press / release mouse button 0, 1 or 2 (0), one frame
 //   click X Y                     move, press and release button 0: three frames
 //   wheel STEPS                   turn the wheel, one frame
+//   shift down|up                 hold / release Shift for the mouse events that follow, one frame
 //   drag X0 Y0 X1 Y1 [FRAMES]     press at (X0, Y0), move to (X1, Y1) in FRAMES frames (10)
 //   drag-body-m DX DY [FRAMES]    the same from the robot's base to base + (DX, DY) m in the world
 //   key NAME                      press H F1 F12 P F9 R I C T W Space or Esc, one frame
@@ -54,6 +55,7 @@ struct Move { double x_px, y_px; };
 struct Button { int button; bool down; };
 struct Click { double x_px, y_px; };
 struct Wheel { double steps; };
+struct Shift { bool down; };
 struct Drag { double x0_px, y0_px, x1_px, y1_px; int frames; };
 struct DragBody { double dx_m, dy_m; int frames; };
 struct Key { ScriptKey key; };
@@ -72,7 +74,7 @@ struct Expect {
 
 using ScriptAction = std::variant<script::Wait, script::Move, script::Button, script::Click, script::Wheel, script::Drag,
                                   script::DragBody, script::Key, script::WaitAm, script::WaitPlan, script::Record, script::Pose, script::Screenshot,
-                                  script::Expect, script::Controller, script::Push>;
+                                  script::Expect, script::Controller, script::Push, script::Shift>;
 
 struct ScriptEvent {
   std::size_t line;  // 1-based, in the script's text

@@ -395,24 +395,44 @@ void startWalkPlanning(StudioState& s) {
   options.threads = kStudioPlanThreads;
   if (s.options.plan_iterations > 0) options.iterations = s.options.plan_iterations;
   applyRobotToWalk(options, s.robot.config);
-  job->total = long(options.windows) * options.iterations;
+  // A goal set on the ground (Shift+click): its windows and step come from it, on its slope.
+  std::optional<GroundPose> goal;
+  const GoalTolerance tolerance;
+  if (s.walk_goal.set) {
+    try {
+      WalkTarget target;
+      target.goal = GroundPose{s.walk_goal.x, s.walk_goal.y, s.walk_goal.yaw};
+      goal = resolveWalkTarget(target, options);
+      options.ground = groundFromDegrees({double(s.walk_goal.slope_deg)});
+    } catch (const std::invalid_argument& e) {
+      return showToast(s, std::string("Cannot walk to that goal: ") + e.what(), 5.0);
+    }
+    job->windows = options.windows;
+  }
+  job->total = long(options.windows) * options.iterations * (goal ? 1 + tolerance.replans : 1);
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
   const TrainedModel& model = *s.model;
   const std::string model_path = s.options.model_path.empty() ? defaultModelPath(robot.config.name) : s.options.model_path;
-  j->worker = std::thread([j, &robot, &model, options, model_path] {
+  j->worker = std::thread([j, &robot, &model, options, model_path, goal, tolerance] {
     lowerThisThreadsPriority();
     try {
-      j->walk = planRobotWalk(robot, model, options, model_path, [j, &options](int window, int iteration) {
-        if (j->cancel) throw JobCancelled{};
-        j->done = long(window) * options.iterations + iteration;
-      });
-      char line[160];
+      j->walk = planRobotWalk(
+          robot, model, options, model_path,
+          [j, &options](int window, int iteration) {
+            if (j->cancel) throw JobCancelled{};
+            j->done = long(window) * options.iterations + iteration;
+          },
+          goal, tolerance);
+      char line[200];
       std::snprintf(line, sizeof line, "Planned %d windows in %.1f s: %.0f mm, %s, %.0f %% LP-stable", options.windows,
                     j->walk->plan.seconds, 1e3 * j->walk->geometry.distance,
                     j->walk->geometry.stances_in_order ? "stances in order" : "stances NOT in order",
                     100 * j->walk->geometry.stable_fraction_lp);
       j->summary = line;
+      if (j->walk->goal)
+        j->summary += "; " + std::to_string(int(std::lround(1e3 * j->walk->goal->error.position_m))) + " mm and " +
+                      std::to_string(int(std::lround(180 / M_PI * j->walk->goal->error.yaw_rad))) + " deg from the goal";
     } catch (const JobCancelled&) {
       j->error = "planning cancelled";
     } catch (const std::exception& e) {

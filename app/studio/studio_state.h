@@ -67,7 +67,8 @@ struct StudioOptions {
 struct StudioInput {
   float mouse_x = -1, mouse_y = -1;
   bool mouse_down[3] = {false, false, false};
-  bool ctrl = false;  // a Control key is held
+  bool ctrl = false;   // a Control key is held
+  bool shift = false;  // a Shift key is held
   float wheel = 0;
   std::vector<int> keys_pressed;  // StudioKey values
   double dt = 1.0 / 30.0;         // s of wall time since the last frame
@@ -159,6 +160,14 @@ struct StudioState {
   std::vector<float> walk_curve_p_stable;
   std::array<std::vector<float>, 4> walk_curve_stance;
   int plan_windows = 3;
+  // Where Plan walk points the walk (the Walk issue): Shift+click on the ground sets the goal,
+  // Shift+drag from there its heading; the planned walk starts at the world origin facing +x.
+  struct WalkGoal {
+    bool set = false;
+    double x = 0, y = 0, yaw = 0;  // m, m, rad: world, i.e. the start's frame
+    float slope_deg = 0;           // the ground's pitch the walk is planned on
+    bool aiming = false;           // the Shift+press is held: the drag turns the heading
+  } walk_goal;
   int walks_planned = 0, simulations_run = 0;  // counted for the state log
   // View and UI.
   render::OrbitCamera camera;

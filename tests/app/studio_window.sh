@@ -136,6 +136,16 @@ grep '"physics":"bullet"' "$log" | sed -n 's/.*"fps":\([0-9.]*\).*/\1/p' | sort 
 echo "real time in live physics: x$(field real_time_factor)"
 tap l; wait_for "L leaves live physics" 5 is physics false
 
+# A goal for the walk (issue "Walk"): Shift+click on the ground in front of the robot sets it,
+# Shift+drag turns its heading (the log's walk_goal, goal_m and goal_yaw).
+xdotool mousemove 330 500 keydown shift mousedown 1
+wait_for "Shift+click on the ground sets a goal" 5 is walk_goal true
+for step in $(seq 1 6); do xdotool mousemove $((330 - 10 * step)) $((500 + 4 * step)); sleep 0.03; done
+xdotool mouseup 1 keyup shift
+sleep 0.3
+echo "goal: $(last | sed -n 's/.*"goal_m":\(\[[^]]*\]\).*"goal_yaw":\([-0-9.]*\).*/\1 m, yaw \2 rad/p')"
+awk -v y="$(field goal_yaw)" 'BEGIN{exit !(y != 0)}' || fail "the Shift+drag did not turn the goal's heading"
+
 # Esc closes the window and the studio exits 0.
 xdotool mousemove 300 650
 tap Escape

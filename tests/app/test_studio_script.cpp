@@ -108,6 +108,8 @@ TEST(StudioScript, OptionalArgumentsTakeTheirDefaults) {
   EXPECT_EQ(std::get<script::WaitAm>(only("wait-am")).max_frames, kScriptDefaultWaitAmFrames);
   EXPECT_EQ(std::get<script::Pose>(only("pose 3 2")).nth, 2);
   EXPECT_DOUBLE_EQ(std::get<script::Wheel>(only("wheel -3")).steps, -3);
+  EXPECT_TRUE(std::get<script::Shift>(only("shift down")).down);
+  EXPECT_FALSE(std::get<script::Shift>(only("shift up")).down);
   EXPECT_EQ(std::get<script::Key>(only("key F1")).key, ScriptKey::Help);
   EXPECT_EQ(std::get<script::Key>(only("key Esc")).key, ScriptKey::Quit);
   EXPECT_EQ(std::get<script::Key>(only("key I")).key, ScriptKey::AmSpace);
@@ -131,7 +133,7 @@ TEST(StudioScript, ErrorNamesOriginLineUsageAndProblem) {
   EXPECT_EQ(errorOf("wait 2\n\nwait 10001\n"), "s.txt:3: wait [FRAMES]: FRAMES must be an integer from 1 to 10000, not '10001'");
   EXPECT_EQ(errorOf("move 1 nan"), "s.txt:1: move X Y: Y must be a number from -100000 to 100000, not 'nan'");
   EXPECT_EQ(errorOf("jump 3"),
-            "s.txt:1: unknown command 'jump' (wait move down up click wheel drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
+            "s.txt:1: unknown command 'jump' (wait move down up click wheel shift drag drag-body-m key wait-am wait-plan record pose screenshot expect)");
   // The first bad line is reported, not a later one.
   EXPECT_EQ(errorOf("wait\nkey Q\nfly"), "s.txt:2: key NAME: unknown key 'Q' (H F1 F12 P F9 R I C T W Space L K Esc)");
 }
@@ -160,6 +162,8 @@ TEST(StudioScript, ArgumentCountsAreChecked) {
 
 TEST(StudioScript, RecordAndScreenshotArgumentsAreChecked) {
   EXPECT_EQ(errorOf("record pause"), "s.txt:1: record start|stop: not 'pause'");
+  EXPECT_EQ(errorOf("shift left"), "s.txt:1: shift down|up: not 'left'");
+  EXPECT_EQ(errorOf("shift"), "s.txt:1: shift down|up: missing argument");
   for (const char* name : {"shot", "shot.jpg", ".png", ".hidden.png", "../up.png", "dir/a.png", "/tmp/a.png", "a\\b.png"})
     EXPECT_NE(errorOf(std::string("screenshot ") + name).find("NAME must be a file name ending in .png"), std::string::npos) << name;
   EXPECT_EQ(std::get<script::Screenshot>(only("screenshot studio-start.png")).file_name, "studio-start.png");
