@@ -43,32 +43,40 @@ nlohmann::json groundJson(const GroundPlane& ground) {
   return {{"pitch_deg", ground.pitch_rad * 180.0 / M_PI}, {"roll_deg", ground.roll_rad * 180.0 / M_PI}};
 }
 
-GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
-  if (csv.empty()) return {};
-  const std::filesystem::path metrics = std::filesystem::path(csv).parent_path() / record;
-  std::ifstream in(metrics);
-  if (!in) return {};
+namespace {
+// The object `key` of the JSON record beside `csv` (metrics.json, sim.json), or nullopt: no csv,
+// no record, not JSON, no such object. `path` gets the record's path for error lines.
+std::optional<nlohmann::json> objectBeside(const std::string& csv, const std::string& record, const char* key, std::string& path) {
+  if (csv.empty()) return std::nullopt;
+  path = (std::filesystem::path(csv).parent_path() / record).string();
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("ground") || !j["ground"].is_object()) return {};
-  const nlohmann::json& g = j["ground"];
+  if (j.is_discarded() || !j.is_object() || !j.contains(key) || !j[key].is_object()) return std::nullopt;
+  return j[key];
+}
+}  // namespace
+
+GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
+  std::string metrics;
+  const std::optional<nlohmann::json> object = objectBeside(csv, record, "ground", metrics);
+  if (!object) return {};
+  const nlohmann::json& g = *object;
   const auto angle = [&](const char* key) {
     if (!g.contains(key)) return 0.0;
-    if (!g[key].is_number()) throw std::runtime_error(metrics.string() + ": ground." + key + " is not a number of degrees");
+    if (!g[key].is_number()) throw std::runtime_error(metrics + ": ground." + key + " is not a number of degrees");
     return g[key].get<double>();
   };
   return groundFromDegrees({angle("pitch_deg"), angle("roll_deg")});
 }
 
 std::optional<GroundPose> goalOfWalk(const std::string& csv) {
-  if (csv.empty()) return std::nullopt;
-  const std::filesystem::path metrics = std::filesystem::path(csv).parent_path() / "metrics.json";
-  std::ifstream in(metrics);
-  if (!in) return std::nullopt;
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("goal") || !j["goal"].is_object()) return std::nullopt;
-  const nlohmann::json& g = j["goal"];
+  std::string metrics;
+  const std::optional<nlohmann::json> object = objectBeside(csv, "metrics.json", "goal", metrics);
+  if (!object) return std::nullopt;
+  const nlohmann::json& g = *object;
   for (const char* key : {"x_m", "y_m", "yaw_rad"})
-    if (!g.contains(key) || !g[key].is_number()) throw std::runtime_error(metrics.string() + ": goal." + key + " is not a number");
+    if (!g.contains(key) || !g[key].is_number()) throw std::runtime_error(metrics + ": goal." + key + " is not a number");
   return GroundPose{g["x_m"].get<double>(), g["y_m"].get<double>(), g["yaw_rad"].get<double>()};
 }
 
@@ -139,10 +147,7 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, c
     w.geometry = w.goal->geometry;
   } else {
     w.plan = planWalk(model, robot.model, start, options, progress);
-    std::vector<FeatureVector> states;
-    states.reserve(w.plan.ticks.size());
-    for (const auto& t : w.plan.ticks) states.push_back(t.x);
-    w.geometry = judgeWalk(robot.model, robot.config, states, options.tick_hz, {}, options.ground);
+    w.geometry = judgePlan(robot.model, robot.config, w.plan, options.tick_hz, options.ground);
   }
   const WalkGeometry& g = w.geometry;
   w.trajectory = walkTrajectory(robot.model, robot.config, w.plan, g, options.tick_hz, options.ground);

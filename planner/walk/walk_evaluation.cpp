@@ -183,6 +183,13 @@ WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const
   return g;
 }
 
+WalkGeometry judgePlan(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, double tick_hz, const GroundPlane& ground) {
+  std::vector<FeatureVector> states;
+  states.reserve(plan.ticks.size());
+  for (const auto& t : plan.ticks) states.push_back(t.x);
+  return judgeWalk(model, config, states, tick_hz, {}, ground);
+}
+
 Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, const WalkGeometry& g,
                           double tick_hz, const GroundPlane& ground) {
   Trajectory traj;

@@ -45,6 +45,10 @@ struct WalkGeometry {
 WalkGeometry judgeWalk(const RobotModel& model, const RobotConfig& config, const std::vector<FeatureVector>& states,
                        double tick_hz, const ContactHysteresis& hysteresis = {}, const GroundPlane& ground = {});
 
+// judgeWalk of a plan's decoded states.
+WalkGeometry judgePlan(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, double tick_hz,
+                       const GroundPlane& ground = {});
+
 // The plan as a trajectory file's ticks (the layout of `latentwalk walk`'s trajectory.csv): the
 // decoded states with the judged contact set, stance and fitted base pose.
 Trajectory walkTrajectory(const RobotModel& model, const RobotConfig& config, const WalkPlan& plan, const WalkGeometry& geometry,

@@ -98,10 +98,7 @@ GoalWalk planWalkToGoal(const TrainedModel& model, const RobotModel& robot, cons
       if (progress) progress(plan, window, it);
     });
     seconds += w.plan.seconds;
-    std::vector<FeatureVector> states;
-    states.reserve(w.plan.ticks.size());
-    for (const auto& t : w.plan.ticks) states.push_back(t.x);
-    w.geometry = judgeWalk(robot, config, states, o.tick_hz, {}, o.ground);
+    w.geometry = judgePlan(robot, config, w.plan, o.tick_hz, o.ground);
     w.reached = reachedPose(w.geometry, o.ground);
     w.error = goalError(goal, w.reached);
     const bool closer = plan == 0 || w.error.position_m + w.error.yaw_rad < best.error.position_m + best.error.yaw_rad;
