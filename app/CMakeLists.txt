@@ -4,7 +4,7 @@
 #   common/  what both executables share: robot and model lookup, allocator tuning
 #   python/  the Python module `latentwalk` (pybind11), built into build/python/
 add_library(latentwalk_app_common STATIC common/allocator_tuning.cpp common/model_setup.cpp common/robot_setup.cpp
-  common/simulation_setup.cpp common/walk_setup.cpp common/push_report.cpp common/disturbance_report.cpp)
+  common/simulation_setup.cpp common/walk_setup.cpp common/command_model.cpp common/push_report.cpp common/disturbance_report.cpp)
 target_include_directories(latentwalk_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner nlohmann_json::nlohmann_json PRIVATE latentwalk_warnings)
 # Position-independent: the Python module links it (see planner/CMakeLists.txt).

@@ -88,7 +88,8 @@ foreach(script start dragged recovered stance_goal plan_walk walk_goal physics_p
   add_test(NAME StudioScreenshot.${script}
     COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/${script}.txt
             --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots
-            --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --plan-windows 1 --plan-iterations 20 --out ${CMAKE_BINARY_DIR}/test-studio/${script})
+            --walk ${CMAKE_BINARY_DIR}/test-data/no-walk.csv --plan-windows 1 --plan-iterations 20 --out ${CMAKE_BINARY_DIR}/test-studio/${script}
+            --model-cache ${CMAKE_BINARY_DIR}/test-studio/${script}/models --model-samples 2000 --model-epochs 2)
   set_tests_properties(StudioScreenshot.${script} PROPERTIES FIXTURES_REQUIRED studio_data TIMEOUT 600)
 endforeach()
 # Any robot out of the box: Go1 with ANYmal C's dataset samples its own latent map.

@@ -13,6 +13,7 @@
 #include "interrupt.h"
 #include "progress_bar.h"
 #include "robot_setup.h"
+#include "walk_setup.h"
 
 namespace lw::app {
 namespace {
@@ -25,6 +26,7 @@ struct GenerateOptions {
   std::string out = "out/dataset.lwds";
   std::string csv;
   double slope_range_deg = 0;
+  std::vector<double> slope_deg;  // pitch [roll], degrees: every pose on that one ground
   std::vector<double> step_range;  // min max, m
   std::vector<double> lateral_range;  // M (+-M) or MIN MAX, m
   std::vector<double> yaw_range_deg;  // DEG (+-DEG) or MIN MAX
@@ -60,6 +62,33 @@ void printSummary(const Dataset& data, const GenerationStats& stats, const std::
   std::printf("  time: %.1f s (%.0f samples/s)\n", stats.seconds, data.rows / std::max(stats.seconds, 1e-9));
 }
 
+// The command and ground each pose is drawn from, from the flags (printed as they are read).
+DrawRanges drawRanges(const GenerateOptions& o) {
+  if (!std::isfinite(o.slope_range_deg)) throw std::invalid_argument("--slope-range: not a number");
+  if (o.slope_range_deg > 0 && !o.slope_deg.empty()) throw std::invalid_argument("--slope and --slope-range: give one of them");
+  DrawRanges r = DrawRanges::slopeRange(o.slope_range_deg * M_PI / 180.0);
+  if (!o.slope_deg.empty()) {
+    const GroundPlane g = groundFromDegrees(o.slope_deg);
+    r.pitch_min_rad = r.pitch_max_rad = g.pitch_rad;
+    r.roll_min_rad = r.roll_max_rad = g.roll_rad;
+  }
+  if (o.step_range.size() == 2) {
+    if (!(o.step_range[0] <= o.step_range[1]) || !(o.step_range[1] > 0))
+      throw std::invalid_argument("--step-range: MIN must not exceed MAX, and MAX must be positive");
+    r.step_length_min = o.step_range[0], r.step_length_max = o.step_range[1];
+    std::printf("Steps drawn within %.3f-%.3f m per foot per cycle\n", o.step_range[0], o.step_range[1]);
+  }
+  const std::array<double, 2> lateral = commandRange(o.lateral_range, "--lateral-range"), yaw = commandRange(o.yaw_range_deg, "--yaw-range");
+  r.lateral_min = lateral[0], r.lateral_max = lateral[1];
+  r.yaw_min_rad = yaw[0] * M_PI / 180.0, r.yaw_max_rad = yaw[1] * M_PI / 180.0;
+  if (!o.lateral_range.empty() || !o.yaw_range_deg.empty())
+    std::printf("Lateral steps within %.3f..%.3f m and turns within %g..%g degrees per cycle\n", lateral[0], lateral[1], yaw[0], yaw[1]);
+  if (o.slope_range_deg > 0) std::printf("Grounds pitched and rolled within +-%g degrees\n", o.slope_range_deg);
+  if (!o.slope_deg.empty())
+    std::printf("Every pose on a ground pitched %g and rolled %g degrees\n", r.pitch_min_rad * 180.0 / M_PI, r.roll_min_rad * 180.0 / M_PI);
+  return r;
+}
+
 void runGenerate(const GenerateOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const auto parent = std::filesystem::path(o.out).parent_path();
@@ -73,20 +102,7 @@ void runGenerate(const GenerateOptions& o) {
   g.samples = o.samples;
   g.seed = o.seed;
   g.threads = o.threads;
-  if (!std::isfinite(o.slope_range_deg)) throw std::invalid_argument("--slope-range: not a number");
-  g.slope_range_rad = o.slope_range_deg * M_PI / 180.0;
-  if (o.step_range.size() == 2) {
-    if (!(o.step_range[0] <= o.step_range[1]) || !(o.step_range[1] > 0))
-      throw std::invalid_argument("--step-range: MIN must not exceed MAX, and MAX must be positive");
-    g.step_length_min = o.step_range[0], g.step_length_max = o.step_range[1];
-    std::printf("Steps drawn within %.3f-%.3f m per foot per cycle\n", o.step_range[0], o.step_range[1]);
-  }
-  const std::array<double, 2> lateral = commandRange(o.lateral_range, "--lateral-range"), yaw = commandRange(o.yaw_range_deg, "--yaw-range");
-  g.lateral_min = lateral[0], g.lateral_max = lateral[1];
-  g.yaw_min_rad = yaw[0] * M_PI / 180.0, g.yaw_max_rad = yaw[1] * M_PI / 180.0;
-  if (!o.lateral_range.empty() || !o.yaw_range_deg.empty())
-    std::printf("Lateral steps within %.3f..%.3f m and turns within %g..%g degrees per cycle\n", lateral[0], lateral[1], yaw[0], yaw[1]);
-  if (o.slope_range_deg > 0) std::printf("Grounds pitched and rolled within +-%g degrees\n", o.slope_range_deg);
+  g.ranges = drawRanges(o);
   g.progress = [&](int done, int) { bar.update(done); };
   g.cancel = &interruptRequested();
   GenerationStats stats;
@@ -113,6 +129,11 @@ void addGenerateCommand(CLI::App& app) {
                   "Draw each pose on a ground pitched and rolled uniformly within +-DEG degrees (0: level ground, the paper's dataset)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 30.0));
+  cmd->add_option("--slope", options->slope_deg,
+                  "Draw every pose on one ground pitched PITCH degrees (uphill ahead) and rolled ROLL (default 0): the data of a "
+                  "model that walks `walk --slope PITCH [ROLL]` (docs/experiments.md, \"Slopes\")")
+      ->expected(1, 2)
+      ->check(CLI::Range(-30.0, 30.0));
   cmd->add_option("--step-range", options->step_range,
                   "Draw each pose's step length uniformly within MIN MAX m per foot per gait cycle (default: the robot config's "
                   "step_length), so that one model walks at several commanded step lengths")

@@ -4,12 +4,15 @@
 #include <cstdio>
 #include <stdexcept>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
+#include "command_model.h"
 #include "commands.h"
+#include "interrupt.h"
 #include "model_setup.h"
 #include "progress_bar.h"
 #include "robot_setup.h"
@@ -30,6 +33,7 @@ struct WalkCliOptions {
   std::vector<double> slope_deg;  // pitch [roll], degrees
   std::vector<double> goal, velocity;  // x y yaw (m, m, rad); vx vy wz (m/s, m/s, rad/s)
   double duration_s = 0;
+  CommandModelOptions command_model;  // the cache of models made for a command
   CLI::Option* windows_option = nullptr;
   CLI::Option* duration_option = nullptr;
 };
@@ -46,17 +50,46 @@ std::optional<GroundPose> walkGoal(WalkCliOptions& o) {
   return resolveWalkTarget(target, o.walk);
 }
 
+// The model the walk plans with: --model, else the shipped model when it knows the command (level
+// ground, the config's straight step), else the command's own model from the cache, made there
+// first when absent (command_model.h).
+std::string walkModelPath(WalkCliOptions& o, const LoadedRobot& robot, const std::optional<GroundPose>& goal) {
+  if (!o.model.path.empty()) return o.model.path;
+  const std::optional<DrawRanges> ranges = walkCommandRanges(robot.config, o.walk, goal);
+  if (!ranges) return o.model.resolved(robot.config);
+  const std::string path = commandModelPath(o.command_model, robot.config, *ranges);
+  if (std::filesystem::exists(path)) return path;
+  std::printf("The shipped model knows the straight walk on level ground; making a model of this command: %d poses, %d epochs "
+              "(once; kept as %s)\n", o.command_model.samples, o.command_model.epochs, path.c_str());
+  std::fflush(stdout);
+  std::unique_ptr<ProgressBar> bar;
+  std::string stage;
+  o.command_model.cancel = &interruptRequested();
+  o.command_model.progress = [&](const char* now, long done, long total) {
+    if (stage != now) {
+      if (bar) bar->finish();
+      stage = now;
+      bar = std::make_unique<ProgressBar>(stage, total, stage == "train" ? "batches" : "samples");
+    }
+    bar->update(done);
+  };
+  ensureCommandModel(robot, *ranges, o.command_model);
+  if (bar) bar->finish();
+  return path;
+}
+
 void runWalk(WalkCliOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
-  const TrainedModel model = loadModel(o.model, robot.config);
   o.walk.optimiser = o.optimiser == "plain" ? WalkOptions::Optimiser::PlainGd : WalkOptions::Optimiser::NormalisedDecaying;
   applyRobotToWalk(o.walk, robot.config, o.plain, o.given);
   o.walk.ground = groundFromDegrees(o.slope_deg);
   if (o.given.step_length && !std::isfinite(*o.given.step_length)) throw std::invalid_argument("--step-length: not a number");
   const std::optional<GroundPose> goal = walkGoal(o);
   ensureDirectory(o.out);
+  const std::string model_path = walkModelPath(o, robot, goal);
+  const TrainedModel model = loadModel(ModelOptions{model_path}, robot.config);
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
-              o.walk.iterations, o.model.resolved(robot.config).c_str());
+              o.walk.iterations, model_path.c_str());
   const GoalTolerance tolerance;
   if (goal)
     std::printf("Goal: x %.3f m, y %.3f m, yaw %.3f rad in %.0f s (re-aimed up to %d time%s if it misses by over %.0f mm or %.2f rad)\n",
@@ -65,7 +98,7 @@ void runWalk(WalkCliOptions& o) {
   std::fflush(stdout);
   const int plans = goal ? 1 + tolerance.replans : 1;
   ProgressBar bar("walk", long(plans) * o.walk.windows * o.walk.iterations, "iterations");
-  const PlannedWalk walk = planRobotWalk(robot, model, o.walk, o.model.resolved(robot.config),
+  const PlannedWalk walk = planRobotWalk(robot, model, o.walk, model_path,
                                          [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); }, goal, tolerance);
   bar.finish();
   const WalkPlan& plan = walk.plan;
@@ -95,8 +128,8 @@ void addWalkCommand(CLI::App& app) {
       cmd->add_option("--windows", o->walk.windows, "Windows of 400 ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_option("--goal", o->goal,
                   "Walk to X Y YAW (m forward, m left, rad to the left, in the start's frame); the planner picks the step per cycle "
-                  "and, without --duration, the windows. Needs a model trained on the commands (`generate --step-range --lateral-range "
-                  "--yaw-range`, docs/experiments.md \"Walking to a goal\")")
+                  "and, without --duration, the windows. Without --model, a model of that step is made (once, about 25 s) and kept "
+                  "in --model-cache (docs/experiments.md \"Walking to a goal\")")
       ->expected(3);
   cmd->add_option("--velocity", o->velocity, "Walk at VX VY WZ (m/s, m/s, rad/s) for --duration seconds")->expected(3);
   o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
@@ -138,14 +171,16 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--end-hold", o->walk.end_hold_fraction, "Fraction of the last transition that holds the final stance")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--threads", o->walk.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_option("--step-length", o->given.step_length,
-                  "Step of each foot per gait cycle, m (default: the robot config's step_length, ANYmal C 0.14); a model trained "
-                  "on `generate --step-range` walks the steps it has seen")
+                  "Step of each foot per gait cycle, m (default: the robot config's step_length, ANYmal C 0.14); without --model, "
+                  "another step is walked with a model of that step, made once and kept in --model-cache")
       ->check(CLI::Range(0.0, 0.6));
   cmd->add_option("--slope", o->slope_deg,
                   "Walk on a ground pitched PITCH degrees (positive: uphill ahead) and rolled ROLL (positive: rising to the left). "
-                  "Experimental: no shipped model plans a good walk on a slope yet (docs/experiments.md, \"Slopes\")")
+                  "Without --model, a model of that slope is made (once, about 25 s) and kept in --model-cache (docs/experiments.md "
+                  "\"One model per slope\")")
       ->expected(1, 2)
       ->check(CLI::Range(-30.0, 30.0));
+  o->command_model.addFlags(*cmd);
   cmd->add_flag("--plain", o->plain, "Only the paper's terms (no ground, slip, clearance, footprint, sway or support terms)");
   o->robot.addFlags(*cmd);
   std::string terms = "\nLoss terms of a window (summed; each --<term>-weight, 0 switches a term off; metrics.json\n"

@@ -38,6 +38,10 @@ struct PyModel {
   std::shared_ptr<WorkerPool> pool;
 };
 
+// The model at `path` ("" : the robot's shipped one) for `robot_arg` (a Robot, or None: the
+// default robot); Model(path, robot).
+PyModel makeModel(const std::string& path, const py::object& robot_arg);
+
 // A leg given as an index 0..3 or a name ("LF", or the robot's own, e.g. Go1's "FL").
 int legIndex(const PyRobot& robot, const py::handle& leg);
 

@@ -14,9 +14,6 @@
 #include "numpy_conversions.h"
 
 namespace lw::python {
-namespace {
-
-using namespace pybind11::literals;
 
 PyModel makeModel(const std::string& path, const py::object& robot_arg) {
   if (!robot_arg.is_none() && !py::isinstance<PyRobot>(robot_arg)) throw py::value_error("robot: expected a latentwalk.Robot or None");
@@ -31,6 +28,10 @@ PyModel makeModel(const std::string& path, const py::object& robot_arg) {
   m.pool = std::make_shared<WorkerPool>(2);
   return m;
 }
+
+namespace {
+
+using namespace pybind11::literals;
 
 // Standardised states, one column each, as the networks take them.
 nn::Matrix<float> standardisedColumns(const TrainedModel& t, const RowMatrix& x) {

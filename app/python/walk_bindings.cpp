@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "command_model.h"
 #include "csv_table.h"
 #include "numpy_conversions.h"
 #include "push_recovery.h"
@@ -75,6 +76,39 @@ std::optional<GroundPose> poseArgument(const py::object& value, const char* name
   return GroundPose{v[0], v[1], v[2]};
 }
 
+// The walk's command from plan_walk's (and command_model's) arguments: the step length, the
+// ground and the target, into `o` (through applyRobotToWalk); the goal to plan towards.
+std::optional<GroundPose> commandedWalk(const RobotConfig& config, const py::object& slope, const py::object& step_length,
+                                        const app::WalkTarget& walk_target, app::WalkFromConfig given, WalkOptions& o) {
+  if (!step_length.is_none()) {
+    if (!py::isinstance<py::float_>(step_length) && !py::isinstance<py::int_>(step_length)) throw py::value_error("step_length: expected metres");
+    const double v = step_length.cast<double>();
+    if (!(v >= 0 && v <= 0.6)) throw py::value_error("step_length: expected 0..0.6 m");
+    given.step_length = v;
+  }
+  app::applyRobotToWalk(o, config, false, given);
+  o.ground = slopeArgument(slope);
+  if ((walk_target.goal || walk_target.velocity) && given.step_length) throw py::value_error("step_length: the goal sets the step; give one of them");
+  try {
+    return app::resolveWalkTarget(walk_target, o);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+// goal=, velocity=, duration= as a WalkTarget.
+app::WalkTarget walkTargetArgument(const py::object& goal, const py::object& velocity, const py::object& duration) {
+  app::WalkTarget target;
+  target.goal = poseArgument(goal, "goal");
+  target.velocity = poseArgument(velocity, "velocity");
+  if (!duration.is_none()) {
+    if ((!py::isinstance<py::float_>(duration) && !py::isinstance<py::int_>(duration)) || py::isinstance<py::bool_>(duration))
+      throw py::value_error("duration: expected seconds");
+    target.duration_s = duration.cast<double>();
+  }
+  return target;
+}
+
 py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads, const py::object& slope, const py::object& step_length,
                       const app::WalkTarget& walk_target, const py::dict& weights) {
   if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
@@ -96,21 +130,7 @@ py::dict planWalkDict(const PyModel& m, int windows, int iterations, int threads
     if (term->weight_option == &WalkOptions::support_weight) given.support_weight = w;  // else the robot config's
     else o.*term->weight_option = w;
   }
-  if (!step_length.is_none()) {
-    if (!py::isinstance<py::float_>(step_length) && !py::isinstance<py::int_>(step_length)) throw py::value_error("step_length: expected metres");
-    const double v = step_length.cast<double>();
-    if (!(v >= 0 && v <= 0.6)) throw py::value_error("step_length: expected 0..0.6 m");
-    given.step_length = v;
-  }
-  app::applyRobotToWalk(o, m.robot.config(), false, given);
-  o.ground = slopeArgument(slope);
-  if ((walk_target.goal || walk_target.velocity) && given.step_length) throw py::value_error("step_length: the goal sets the step; give one of them");
-  std::optional<GroundPose> goal;
-  try {
-    goal = app::resolveWalkTarget(walk_target, o);
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(e.what());
-  }
+  const std::optional<GroundPose> goal = commandedWalk(m.robot.config(), slope, step_length, walk_target, given, o);
   app::PlannedWalk walk;
   {
     py::gil_scoped_release release;
@@ -276,6 +296,31 @@ void bindWalk(py::module_& m) {
     for (const WalkTerm& term : walkTerms(WalkOptions{})) out[py::str(term.name)] = py::make_tuple(term.weight, term.description);
     return out;
   }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
+  m.def("command_model", [](const py::object& robot_arg, const py::object& goal, const py::object& velocity, const py::object& duration,
+                            const py::object& slope, const py::object& step_length, const std::string& cache_dir, int samples, int epochs) {
+    if (!robot_arg.is_none() && !py::isinstance<PyRobot>(robot_arg)) throw py::value_error("robot: expected a latentwalk.Robot or None");
+    const PyRobot robot = robot_arg.is_none() ? PyRobot{std::make_shared<const app::LoadedRobot>(app::loadRobot({}))} : robot_arg.cast<PyRobot>();
+    if (samples < 64) throw py::value_error("samples: expected at least 64");
+    if (epochs < 1) throw py::value_error("epochs: expected at least 1");
+    WalkOptions o;
+    const std::optional<GroundPose> walk_goal = commandedWalk(robot.config(), slope, step_length, walkTargetArgument(goal, velocity, duration), {}, o);
+    const std::optional<DrawRanges> ranges = app::walkCommandRanges(robot.config(), o, walk_goal);
+    std::string path;
+    if (ranges) {
+      app::CommandModelOptions c;
+      c.cache_dir = cache_dir, c.samples = samples, c.epochs = epochs;
+      py::gil_scoped_release release;
+      path = app::ensureCommandModel(*robot.loaded, *ranges, c);
+    }
+    return makeModel(path, py::cast(robot));
+  }, "robot"_a = py::none(), "goal"_a = py::none(), "velocity"_a = py::none(), "duration"_a = py::none(), "slope"_a = py::none(),
+     "step_length"_a = py::none(), "cache_dir"_a = "out/models", "samples"_a = 88000, "epochs"_a = 25,
+     R"(The Model a walk with this command plans with, as `latentwalk walk` picks it without --model:
+the robot's shipped model for the straight walk on level ground at the config's step; for a goal
+(or velocity and duration), a slope or another step_length, a model trained on that one step and
+ground (docs/experiments.md "One model per slope"), read from cache_dir, or made there first
+(`generate` with `samples` poses, `train` for `epochs`; about 25 s on 2 cores) and kept.
+Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)");
   py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
   model.def("plan_walk", [](const PyModel& mo, const py::object& windows_arg, int iterations, int threads, const py::object& slope,
                             const py::object& step_length, const py::object& goal, const py::object& velocity, const py::object& duration,
@@ -285,22 +330,14 @@ void bindWalk(py::module_& m) {
     if (!windows_arg.is_none() && !(goal.is_none() && velocity.is_none() && duration.is_none()))
       throw py::value_error("windows: a goal's windows come from its duration (or its steps); give one of them");
     const int windows = windows_arg.is_none() ? 3 : windows_arg.cast<int>();
-    app::WalkTarget target;
-    target.goal = poseArgument(goal, "goal");
-    target.velocity = poseArgument(velocity, "velocity");
-    if (!duration.is_none()) {
-      if ((!py::isinstance<py::float_>(duration) && !py::isinstance<py::int_>(duration)) || py::isinstance<py::bool_>(duration))
-        throw py::value_error("duration: expected seconds");
-      target.duration_s = duration.cast<double>();
-    }
-    return planWalkDict(mo, windows, iterations, threads, slope, step_length, target, weights);
+    return planWalkDict(mo, windows, iterations, threads, slope, step_length, walkTargetArgument(goal, velocity, duration), weights);
   }, "windows"_a = py::none(), "iterations"_a = 200, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
      "velocity"_a = py::none(), "duration"_a = py::none(),
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
-slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope` (experimental: no
-shipped model walks a slope well yet); step_length: m per foot per cycle, as `walk --step-length`
+slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope` (a model of that
+slope walks it: `generate --slope`; the shipped models know level ground); step_length: m per foot per cycle, as `walk --step-length`
 (default: the robot config's). goal=(x, y, yaw) (m, m, rad in the start's frame) or
 velocity=(vx, vy, wz) with duration=seconds, as `walk --goal / --velocity / --duration`: the
 planner picks the step per cycle (and, for a goal without a duration, the windows) and re-aims it

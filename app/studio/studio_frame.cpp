@@ -313,7 +313,7 @@ void walkSection(StudioState& s, float w) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(std::min(110.0f, w * 0.25f));
     ImGui::SliderFloat("##slope", &s.walk_goal.slope_deg, -15.0f, 15.0f, "slope %.0f deg");
-    tooltip("The ground's pitch the walk is planned on (experimental: docs/experiments.md, \"Slopes\")");
+    tooltip("The ground's pitch the walk is planned on, with a model of that slope (made once and kept in out/models; docs/experiments.md, \"One model per slope\")");
     ImGui::SameLine();
     if (ImGui::SmallButton("clear")) s.walk_goal = {};
   }
@@ -321,7 +321,9 @@ void walkSection(StudioState& s, float w) {
   if (busy) {
     const bool planning = s.job->kind == StudioJob::Kind::PlanWalk;
     char label[96];
-    if (planning)
+    if (const char* making = s.job->making.load(); planning && making)
+      std::snprintf(label, sizeof label, "a model of this goal: %s", making);
+    else if (planning)
       std::snprintf(label, sizeof label, "planning: window %ld of %d", std::min<long>(s.job->windows, s.job->done / std::max(1, WalkOptions{}.iterations) + 1),
                     s.job->windows);
     else

@@ -4,6 +4,7 @@ namespace lw::app {
 
 void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
   cmd.add_option("--model", o.model_path, "Model file (default: the robot's shipped model, assets/models/<robot>.lwmodel)");
+  o.command_model.addFlags(cmd);
   cmd.add_option("--data", o.data, "Dataset for the latent map")->capture_default_str();
   cmd.add_option("--walk", o.walk, "Walk plan shown on the timeline when the file exists")->capture_default_str();
   cmd.add_option("--simulation", o.simulation, "The walk's physics run (sim.csv), played on the timeline on request")->capture_default_str();

@@ -413,12 +413,29 @@ void startWalkPlanning(StudioState& s) {
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
   const TrainedModel& model = *s.model;
+  // The shipped model knows the straight walk on level ground; a goal or a slope beyond it is
+  // planned with a model of its command (command_model.h), made on the worker when not cached.
+  const std::optional<DrawRanges> ranges =
+      s.options.model_path.empty() ? walkCommandRanges(robot.config, options, goal) : std::optional<DrawRanges>{};
   const std::string model_path = s.options.model_path.empty() ? defaultModelPath(robot.config.name) : s.options.model_path;
-  j->worker = std::thread([j, &robot, &model, options, model_path, goal, tolerance] {
+  j->worker = std::thread([j, &robot, &model, options, model_path, goal, tolerance, ranges, cache = s.options.command_model] {
     lowerThisThreadsPriority();
     try {
+      std::optional<TrainedModel> own;
+      std::string path = model_path;
+      if (ranges) {
+        CommandModelOptions c = cache;
+        c.threads = kStudioPlanThreads;
+        c.cancel = &j->cancel;
+        c.progress = [j](const char* stage, long done, long total) { j->making = stage, j->total = total, j->done = done; };
+        path = ensureCommandModel(robot, *ranges, c);
+        own = readModel(path, robot.config.hash);
+        j->making = nullptr;
+        j->done = 0;
+        j->total = long(options.windows) * options.iterations * (goal ? 1 + tolerance.replans : 1);
+      }
       j->walk = planRobotWalk(
-          robot, model, options, model_path,
+          robot, own ? *own : model, options, path,
           [j, &options](int window, int iteration) {
             if (j->cancel) throw JobCancelled{};
             j->done = long(window) * options.iterations + iteration;
@@ -433,16 +450,18 @@ void startWalkPlanning(StudioState& s) {
       if (j->walk->goal)
         j->summary += "; " + std::to_string(int(std::lround(1e3 * j->walk->goal->error.position_m))) + " mm and " +
                       std::to_string(int(std::lround(180 / M_PI * j->walk->goal->error.yaw_rad))) + " deg from the goal";
+      if (own) j->summary += " (with " + std::filesystem::path(path).filename().string() + ")";
     } catch (const JobCancelled&) {
       j->error = "planning cancelled";
     } catch (const std::exception& e) {
-      j->error = std::string("planning failed: ") + e.what();
+      j->error = j->cancel ? std::string("planning cancelled") : std::string("planning failed: ") + e.what();
     }
     j->finished = true;
   });
   s.job = std::move(job);
   s.walk_playing = false;
-  showToast(s, "Planning a walk of " + std::to_string(options.windows) + " windows ...", 2.0);
+  showToast(s, ranges ? "Making a model of this goal's step and ground (once), then planning ..."
+                      : "Planning a walk of " + std::to_string(options.windows) + " windows ...", ranges ? 4.0 : 2.0);
 }
 
 void startWalkSimulation(StudioState& s) {
@@ -477,7 +496,7 @@ void startWalkSimulation(StudioState& s) {
 
 double studioJobProgress(const StudioState& s) {
   if (!s.job) return 0;
-  return std::clamp(double(s.job->done) / double(std::max(1L, s.job->total)), 0.0, 1.0);
+  return std::clamp(double(s.job->done) / double(std::max(1L, s.job->total.load())), 0.0, 1.0);
 }
 
 void pollStudioJob(StudioState& s, bool wait) {

@@ -15,6 +15,7 @@
 #include "am_session.h"
 #include "dataset.h"
 #include "camera.h"
+#include "command_model.h"
 #include "kernel_pca.h"
 #include "latent_map.h"
 #include "robot_setup.h"
@@ -42,6 +43,7 @@ inline constexpr int kStudioWorkerNice = 10;  // the worker's nice value (0 is t
 struct StudioOptions {
   RobotOptions robot;
   std::string model_path;  // empty: default model
+  CommandModelOptions command_model;  // a walk's goal or slope the shipped model does not know: its own model, kept here
   std::string data = "out/dataset.lwds";
   std::string walk = "out/walk/trajectory.csv";
   std::string simulation = "out/simulate/sim.csv";  // the walk's physics run, played on the timeline on request
@@ -85,8 +87,10 @@ enum StudioKey : int {
 struct StudioJob {
   enum class Kind { PlanWalk, Simulate } kind = Kind::PlanWalk;
   std::thread worker;
-  std::atomic<long> done{0};
-  long total = 1;
+  std::atomic<long> done{0}, total{1};
+  // Planning with a model of the goal's command that the cache lacks: it is made first (stage
+  // "generate" or "train", done of total), then planned with.
+  std::atomic<const char*> making{nullptr};
   std::atomic<bool> finished{false}, cancel{false};
   int windows = 0;
   std::optional<PlannedWalk> walk;    // PlanWalk's result

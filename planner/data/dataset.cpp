@@ -127,8 +127,7 @@ Dataset generateDataset(const RobotModel& model, const RobotConfig& config, cons
   auto worker = [&] {
     try {
       SelfCollisionChecker collisions(model, config.self_collision_excluded_pairs);
-      SamplingContext ctx{model, config, collisions, options.slope_range_rad, options.step_length_min, options.step_length_max,
-                           options.lateral_min, options.lateral_max, options.yaw_min_rad, options.yaw_max_rad};
+      SamplingContext ctx{model, config, collisions, options.ranges};
       std::array<long, 5> rejections{};
       for (;;) {
         if (failed || (options.cancel && *options.cancel)) return;

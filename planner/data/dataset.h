@@ -66,13 +66,8 @@ struct GenerationOptions {
   // Draws per sample before generation gives up with one line naming the stance, the
   // rejection reasons and the config value to look at (the nominal acceptance is > 50 %).
   int max_draws_per_sample = 2000;
-  // Poses on grounds pitched and rolled within +-this (sampling.h); 0: level ground.
-  double slope_range_rad = 0;
-  // Steps drawn within [min, max] m (sampling.h); max 0: the config's step_length.
-  double step_length_min = 0, step_length_max = 0;
-  // Lateral steps within [lateral_min, lateral_max] m and turns within [yaw_min_rad, yaw_max_rad]
-  // per cycle (sampling.h); all 0: none.
-  double lateral_min = 0, lateral_max = 0, yaw_min_rad = 0, yaw_max_rad = 0;
+  // What each pose's command and ground are drawn from (sampling.h); all 0: the paper's dataset.
+  DrawRanges ranges;
   std::function<void(int done, int total)> progress;  // called from the calling thread
   const std::atomic<bool>* cancel = nullptr;          // set to stop early (throws)
 };

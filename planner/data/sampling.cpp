@@ -145,9 +145,10 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
   const auto offsets = nominalFootOffsetSteps(stance);
   const int swing = swingLeg(stance);
   const double swing_height = c.swing_heights[rng.index(int(c.swing_heights.size()))];
-  StepCommand step{ctx.step_length_max > 0 ? rng.uniform(ctx.step_length_min, ctx.step_length_max) : c.step_length};
-  if (ctx.lateral_min != 0 || ctx.lateral_max != 0) step.lateral_m = rng.uniform(ctx.lateral_min, ctx.lateral_max);
-  if (ctx.yaw_min_rad != 0 || ctx.yaw_max_rad != 0) step.yaw_rad = rng.uniform(ctx.yaw_min_rad, ctx.yaw_max_rad);
+  const DrawRanges& r = ctx.ranges;
+  StepCommand step{r.step_length_min != 0 || r.step_length_max != 0 ? rng.uniform(r.step_length_min, r.step_length_max) : c.step_length};
+  if (r.lateral_min != 0 || r.lateral_max != 0) step.lateral_m = rng.uniform(r.lateral_min, r.lateral_max);
+  if (r.yaw_min_rad != 0 || r.yaw_max_rad != 0) step.yaw_rad = rng.uniform(r.yaw_min_rad, r.yaw_max_rad);
   if (step.straight()) {
     // The paper's dataset: this loop as it always was, so that the compiler's vectorised, fused
     // multiply-adds (and with them every level dataset's bits) stay.
@@ -170,9 +171,9 @@ std::optional<Snapshot> drawSnapshot(SamplingContext& ctx, int stance, Rng& rng,
   const double a = c.body_attitude_range;
   const double roll = rng.uniform(-a, a), pitch = rng.uniform(-a, a), yaw = rng.uniform(-a, a);
   t.attitude = rotationFromRollPitchYaw(roll, pitch, yaw);
-  if (ctx.slope_range_rad > 0) {
-    t.ground.pitch_rad = rng.uniform(-ctx.slope_range_rad, ctx.slope_range_rad);
-    t.ground.roll_rad = rng.uniform(-ctx.slope_range_rad, ctx.slope_range_rad);
+  if (r.sloped()) {
+    t.ground.pitch_rad = rng.uniform(r.pitch_min_rad, r.pitch_max_rad);
+    t.ground.roll_rad = rng.uniform(r.roll_min_rad, r.roll_max_rad);
   }
   auto s = solvePose(ctx, t, stanceContacts(stance), why);
   if (s) s->stance = stance;

@@ -16,20 +16,30 @@ namespace lw {
 
 enum class Rejection { None, Unreachable, JointLimits, KneeTooLow, SelfCollision };
 
+// What each draw's command and ground are drawn from (the Walk issue's commanded stances): one
+// declaration read by the sampler, the generator and `latentwalk generate`. A range of [0, 0] is
+// none, and the draw's random numbers are the paper dataset's.
+struct DrawRanges {
+  // The step (m per foot per gait cycle, negative: backwards) uniform within [min, max]; [0, 0]: the
+  // config's step_length.
+  double step_length_min = 0, step_length_max = 0;
+  // The lateral step (m per cycle, to the left) and the turn (rad per cycle, to the left)
+  // (StepCommand, commandedFootPosition).
+  double lateral_min = 0, lateral_max = 0, yaw_min_rad = 0, yaw_max_rad = 0;
+  // The ground's pitch (uphill ahead) and roll (docs/method.md "Slopes"), each uniform within its
+  // range: [-a, a] both for a slope range of a, or one slope ([p, p]) for a model of that slope.
+  double pitch_min_rad = 0, pitch_max_rad = 0, roll_min_rad = 0, roll_max_rad = 0;
+
+  bool sloped() const { return pitch_min_rad != 0 || pitch_max_rad != 0 || roll_min_rad != 0 || roll_max_rad != 0; }
+  // Pitch and roll both within +-a (`generate --slope-range`).
+  static DrawRanges slopeRange(double a_rad) { return {0, 0, 0, 0, 0, 0, -a_rad, a_rad, -a_rad, a_rad}; }
+};
+
 struct SamplingContext {
   const RobotModel& model;
   const RobotConfig& config;
   SelfCollisionChecker& collisions;
-  // Each draw stands on a ground pitched and rolled uniformly within +-slope_range_rad
-  // (docs/method.md "Slopes"); 0: level ground, and the draw's random numbers are today's.
-  double slope_range_rad = 0;
-  // Each draw's step (m per foot per gait cycle) uniform within [min, max] (the Walk issue's
-  // commanded step length); max 0: the config's step_length, and today's random numbers.
-  double step_length_min = 0, step_length_max = 0;
-  // Each draw's lateral step (m per cycle, to the left) uniform within [lateral_min, lateral_max],
-  // and its turn (rad per cycle, to the left) within [yaw_min_rad, yaw_max_rad] (StepCommand,
-  // commandedFootPosition); a range of [0, 0]: none, and the draw's random numbers are today's.
-  double lateral_min = 0, lateral_max = 0, yaw_min_rad = 0, yaw_max_rad = 0;
+  DrawRanges ranges = {};
 };
 
 // Forces, torques, gravity, CoM and the LP label for joint angles q with the base at

@@ -46,6 +46,9 @@ expect 1 "latentwalk: error: a duration" -- walk --goal 0.1 0 0 --duration nan -
 expect 1 "latentwalk: error: .*finite" -- walk --goal 0.1 0 nan --out "$work/walk6"
 expect 1 "latentwalk: error: --yaw-range: MIN" -- generate --yaw-range 10 5 --out "$work/gen1.lwds"
 expect 2 "latentwalk: error: --lateral-range" -- generate --lateral-range 1 --out "$work/gen2.lwds"
+expect 1 "latentwalk: error: --slope and --slope-range" -- generate --slope 10 --slope-range 5 --out "$work/gen3.lwds"
+expect 2 "latentwalk: error: --slope" -- generate --slope 10 0 3 --out "$work/gen4.lwds"
+expect 2 "latentwalk: error: --slope" -- generate --slope 45 --out "$work/gen5.lwds"
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --engine ode
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --tracking none
 expect 2 "latentwalk: error: --foot-placement" -- simulate --trajectory "$work/short.csv" --foot-placement 2

@@ -2,14 +2,25 @@
 # A walk pointed at a goal, end to end (the Walk issue): `walk --goal` records the goal, the step
 # per cycle, the pose reached and the error in metrics.json; `simulate` measures the engine's
 # pose against the same goal in sim.json; `render` draws it (the frame differs from the same walk
-# drawn without a goal). Few iterations: what is planned and recorded, not how well.
+# drawn without a goal). Without --model the walk makes a model of its command once, keeps it in
+# --model-cache and plans with it; the same command again reuses it. Few iterations and a small,
+# short-trained model: what is planned and recorded, not how well.
 set -euo pipefail
 cli="$1"
 work="$2"
 rm -rf "$work"
 mkdir -p "$work"
-"$cli" walk --goal 0.05 0.0 0.2 --duration 2 --iterations 5 --out "$work/walk" >"$work/walk.log"
+small=(--model-cache "$work/models" --model-samples 800 --model-epochs 1)
+"$cli" walk --goal 0.05 0.0 0.2 --duration 2 --iterations 5 "${small[@]}" --out "$work/walk" >"$work/walk.log"
 grep -q "from the goal" "$work/walk.log"
+grep -q "making a model of this command" "$work/walk.log"
+made=$(ls "$work"/models/anymal_c-step*-yaw*.lwmodel)
+[ "$(ls "$work/models" | wc -l)" = 1 ]
+grep -q "with $made" "$work/walk.log"
+"$cli" walk --goal 0.05 0.0 0.2 --duration 2 --iterations 5 "${small[@]}" --out "$work/walk_again" >"$work/walk_again.log"
+if grep -q "making a model" "$work/walk_again.log"; then echo "FAIL: the cached model was made again" >&2; exit 1; fi
+cmp "$work/walk/trajectory.csv" "$work/walk_again/trajectory.csv"
+echo "ok: a model of the command made once ($made) and reused"
 python3 - "$work/walk/metrics.json" <<'PY'
 import json, math, sys
 m = json.load(open(sys.argv[1]))
@@ -19,6 +30,7 @@ r, e = m["reached"], m["goal_error"]
 assert abs(e["position_m"] - math.hypot(r["x_m"] - 0.05, r["y_m"])) < 1e-9, (r, e)
 assert abs(e["yaw_rad"] - abs(0.2 - r["yaw_rad"])) < 1e-9, (r, e)
 assert m["plans"] in (1, 2) and m["step_per_cycle"]["yaw_rad"] != 0, m
+assert "/models/anymal_c-" in m["model"], m["model"]
 print("ok: metrics.json", r, e)
 PY
 "$cli" simulate --trajectory "$work/walk/trajectory.csv" --out "$work/sim" >"$work/sim.log"

@@ -78,7 +78,7 @@ TEST(SamplingSlopes, DrawsOnSlopesAreLabelledOnTheirGround) {
   RobotConfig slippery = test::robotConfig();
   slippery.friction_coefficient = 0.2;
   SelfCollisionChecker collisions(test::robotModel(), slippery.self_collision_excluded_pairs);
-  SamplingContext ctx{test::robotModel(), slippery, collisions, 15 * kSamplingTestDeg};
+  SamplingContext ctx{test::robotModel(), slippery, collisions, DrawRanges::slopeRange(15 * kSamplingTestDeg)};
   Rng rng(11);
   int drawn = 0, stable = 0, steep = 0, agree_ground = 0, agree_level = 0;
   for (int i = 0; i < 600 && drawn < 200; ++i) {
@@ -119,7 +119,7 @@ TEST(SamplingSlopes, LevelRangeLeavesTheDatasetAsItWas) {
   constexpr std::uint64_t kLevelDatasetDigest = 7411595677668896320ull;  // 300 samples, seed 5, ANYmal C
   EXPECT_EQ(fnv1a64(level.values.data(), level.values.size() * sizeof(double)), kLevelDatasetDigest);
 #endif
-  o.slope_range_rad = 10 * kSamplingTestDeg;
+  o.ranges = DrawRanges::slopeRange(10 * kSamplingTestDeg);
   const Dataset sloped = generateDataset(test::robotModel(), test::robotConfig(), o);
   EXPECT_NE(sloped.values, level.values);
   // Gravity in the base leans further from the level draws' 0.1 rad attitude range.
@@ -142,7 +142,7 @@ TEST(SamplingSlopes, StepRangeSpreadsTheFootprint) {
   // times its offset, around the nominal; the config's 0.14 m alone gives 2 cm of noise.
   SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
   SamplingContext fixed{test::robotModel(), test::robotConfig(), collisions};
-  SamplingContext ranged{test::robotModel(), test::robotConfig(), collisions, 0, 0.10, 0.30};
+  SamplingContext ranged{test::robotModel(), test::robotConfig(), collisions, {0.10, 0.30}};
   const auto spread = [](SamplingContext& ctx) {
     Rng rng(17);
     double lo = 1e9, hi = -1e9;
@@ -163,6 +163,33 @@ TEST(SamplingSlopes, StepRangeSpreadsTheFootprint) {
   EXPECT_LT(fixed_spread, 0.03);  // the feet's +-1 cm noise
   // The step's 0.2 m range moves the foot by |offset| x 0.2 m; most of it is drawn in 120 poses.
   EXPECT_GT(ranged_spread, fixed_spread + 0.6 * 0.2 * std::abs(nominalFootOffsetSteps(0)[std::size_t(LH)]));
+}
+
+TEST(SamplingSlopes, OneSlopePutsEveryDrawOnThatGround) {
+  // `generate --slope 10`: every pose stands on the one ground (the data of a model for that slope).
+  // The contact feet's plane is the ground's, whatever the draw's attitude; a range spreads it.
+  SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
+  DrawRanges one;
+  one.pitch_min_rad = one.pitch_max_rad = 10 * kSamplingTestDeg;
+  one.roll_min_rad = one.roll_max_rad = -3 * kSamplingTestDeg;
+  ASSERT_TRUE(one.sloped());
+  EXPECT_FALSE(DrawRanges{}.sloped());
+  SamplingContext fixed{test::robotModel(), test::robotConfig(), collisions, one};
+  SamplingContext ranged{test::robotModel(), test::robotConfig(), collisions, DrawRanges::slopeRange(10 * kSamplingTestDeg)};
+  const Eigen::Vector3d normal = GroundPlane{10 * kSamplingTestDeg, -3 * kSamplingTestDeg}.normal();
+  const auto worstAngle = [&normal](SamplingContext& ctx) {
+    Rng rng(23);
+    double worst = 0;
+    for (int i = 0, n = 0; i < 400 && n < 60; ++i) {
+      const auto s = drawSnapshot(ctx, 0, rng);  // four feet down: their plane is the ground's
+      if (!s) continue;
+      ++n;
+      worst = std::max(worst, std::acos(std::min(1.0, contactPlaneNormal(*s).dot(normal))));
+    }
+    return worst;
+  };
+  EXPECT_LT(worstAngle(fixed), 1e-6);
+  EXPECT_GT(worstAngle(ranged), 3 * kSamplingTestDeg);
 }
 
 }  // namespace lw

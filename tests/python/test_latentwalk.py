@@ -212,6 +212,26 @@ def test_plan_walk_takes_a_goal_or_a_velocity(model):
     assert ahead["goal"]["x_m"] == pytest.approx(0.2)  # 0.05 m/s for 4 s
     assert "goal" not in model.plan_walk(windows=1, iterations=5)
 
+def test_command_model_is_made_once_and_kept(robot, tmp_path):
+    """A goal or a slope the shipped model does not know gets its own model, made in cache_dir
+    (small and short-trained here), then read back; the level straight walk keeps the shipped one."""
+    shipped = lw.command_model(robot)
+    assert shipped.path == lw.Model(robot=robot).path
+    sloped = lw.command_model(robot, slope=10, cache_dir=str(tmp_path), samples=800, epochs=1)
+    made = list(tmp_path.iterdir())
+    assert [p.name for p in made] == [os.path.basename(sloped.path)]
+    assert "pitch10.0" in sloped.path and sloped.robot.name == robot.name
+    stamp = made[0].stat().st_mtime_ns
+    again = lw.command_model(robot, slope=10, cache_dir=str(tmp_path), samples=800, epochs=1)
+    assert again.path == sloped.path and made[0].stat().st_mtime_ns == stamp
+    turn = lw.command_model(robot, goal=(0.0, 0.0, np.pi / 2), cache_dir=str(tmp_path), samples=800, epochs=1)
+    assert "yaw30.0" in turn.path and len(list(tmp_path.iterdir())) == 2
+    walk = turn.plan_walk(iterations=5, goal=(0.0, 0.0, np.pi / 2))
+    assert walk["model"] == turn.path
+    with pytest.raises(ValueError):
+        lw.command_model(robot, slope=45)
+
+
 
 @pytest.mark.parametrize("call", [
     lambda r, m: m.plan_walk(goal=(1.0, 2.0)),

@@ -171,8 +171,8 @@ TEST(WalkGoal, SampledCommandsSpreadTheStancesFeet) {
   SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
   SamplingContext level{test::robotModel(), test::robotConfig(), collisions};
   SamplingContext turning = level;
-  turning.yaw_min_rad = -0.5, turning.yaw_max_rad = 0.5;
-  turning.lateral_min = -0.1, turning.lateral_max = 0.1;
+  turning.ranges.yaw_min_rad = -0.5, turning.ranges.yaw_max_rad = 0.5;
+  turning.ranges.lateral_min = -0.1, turning.ranges.lateral_max = 0.1;
   Rng rng_level(3), rng_turning(3);
   // The lateral spread of the stance feet around their nominal places grows with the commands.
   double spread_level = 0, spread_turning = 0;
