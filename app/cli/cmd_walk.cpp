@@ -34,6 +34,7 @@ struct WalkCliOptions {
   std::vector<double> goal, velocity;  // x y yaw (m, m, rad); vx vy wz (m/s, m/s, rad/s)
   double duration_s = 0;
   CommandModelOptions command_model;  // the cache of models made for a command
+  GoalTolerance tolerance;  // --replans
   CLI::Option* windows_option = nullptr;
   CLI::Option* duration_option = nullptr;
 };
@@ -50,32 +51,28 @@ std::optional<GroundPose> walkGoal(WalkCliOptions& o) {
   return resolveWalkTarget(target, o.walk);
 }
 
-// The model the walk plans with: --model, else the shipped model when it knows the command (level
-// ground, the config's straight step), else the command's own model from the cache, made there
-// first when absent (command_model.h).
-std::string walkModelPath(WalkCliOptions& o, const LoadedRobot& robot, const std::optional<GroundPose>& goal) {
-  if (!o.model.path.empty()) return o.model.path;
-  const std::optional<DrawRanges> ranges = walkCommandRanges(robot.config, o.walk, goal);
-  if (!ranges) return o.model.resolved(robot.config);
-  const std::string path = commandModelPath(o.command_model, robot.config, *ranges);
-  if (std::filesystem::exists(path)) return path;
-  std::printf("The shipped model knows the straight walk on level ground; making a model of this command: %d poses, %d epochs "
-              "(once; kept as %s)\n", o.command_model.samples, o.command_model.epochs, path.c_str());
-  std::fflush(stdout);
-  std::unique_ptr<ProgressBar> bar;
-  std::string stage;
-  o.command_model.cancel = &interruptRequested();
-  o.command_model.progress = [&](const char* now, long done, long total) {
-    if (stage != now) {
+// Without --model, each step is planned with the model of that step (command_model.h): the
+// shipped model where it knows it, else one made once and kept in --model-cache, with a line
+// and progress bars while it is made.
+CommandModelOptions commandModels(WalkCliOptions& o, std::unique_ptr<ProgressBar>& bar) {
+  CommandModelOptions c = o.command_model;
+  c.cancel = &interruptRequested();
+  c.on_make = [&bar, samples = c.samples, epochs = c.epochs](const std::string& path) {
+    bar.reset();
+    std::printf("The shipped model knows the straight walk on level ground; making a model of this step: %d poses, %d epochs "
+                "(once; kept as %s)\n", samples, epochs, path.c_str());
+    std::fflush(stdout);
+  };
+  c.progress = [&bar, stage = std::string()](const char* now, long done, long total) mutable {
+    if (stage != now || !bar) {
       if (bar) bar->finish();
       stage = now;
       bar = std::make_unique<ProgressBar>(stage, total, stage == "train" ? "batches" : "samples");
     }
     bar->update(done);
+    if (done == total && stage == "train") bar->finish();
   };
-  ensureCommandModel(robot, *ranges, o.command_model);
-  if (bar) bar->finish();
-  return path;
+  return c;
 }
 
 void runWalk(WalkCliOptions& o) {
@@ -86,11 +83,16 @@ void runWalk(WalkCliOptions& o) {
   if (o.given.step_length && !std::isfinite(*o.given.step_length)) throw std::invalid_argument("--step-length: not a number");
   const std::optional<GroundPose> goal = walkGoal(o);
   ensureDirectory(o.out);
-  const std::string model_path = walkModelPath(o, robot, goal);
-  const TrainedModel model = loadModel(ModelOptions{model_path}, robot.config);
+  std::optional<TrainedModel> given;
+  if (!o.model.path.empty()) given = loadModel(o.model, robot.config);
+  std::unique_ptr<ProgressBar> making;
+  WalkModels models = given ? WalkModels(*given, o.model.path) : WalkModels(robot, commandModels(o, making));
+  const StepCommand first_step = goal ? stepTowards(*goal, o.walk.windows * kCyclesPerWindow) : o.walk.command;
+  models.of(first_step, o.walk.ground);  // made now when it is not at hand, before the walk's bar
+  making.reset();
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
-              o.walk.iterations, model_path.c_str());
-  const GoalTolerance tolerance;
+              o.walk.iterations, models.pathOf(first_step, o.walk.ground).c_str());
+  const GoalTolerance& tolerance = o.tolerance;
   if (goal)
     std::printf("Goal: x %.3f m, y %.3f m, yaw %.3f rad in %.0f s (re-aimed up to %d time%s if it misses by over %.0f mm or %.2f rad)\n",
                 goal->x, goal->y, goal->yaw, o.walk.windows * o.walk.ticks_per_window / o.walk.tick_hz, tolerance.replans,
@@ -98,7 +100,7 @@ void runWalk(WalkCliOptions& o) {
   std::fflush(stdout);
   const int plans = goal ? 1 + tolerance.replans : 1;
   ProgressBar bar("walk", long(plans) * o.walk.windows * o.walk.iterations, "iterations");
-  const PlannedWalk walk = planRobotWalk(robot, model, o.walk, model_path,
+  const PlannedWalk walk = planRobotWalk(robot, models, o.walk,
                                          [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); }, goal, tolerance);
   bar.finish();
   const WalkPlan& plan = walk.plan;
@@ -132,6 +134,10 @@ void addWalkCommand(CLI::App& app) {
                   "in --model-cache (docs/experiments.md \"Walking to a goal\")")
       ->expected(3);
   cmd->add_option("--velocity", o->velocity, "Walk at VX VY WZ (m/s, m/s, rad/s) for --duration seconds")->expected(3);
+  cmd->add_option("--replans", o->tolerance.replans,
+                  "With a goal: plans again, the step re-aimed by the shortfall (and, without --model, with a model of the re-aimed "
+                  "step), up to N times while the plan misses by over 5 cm or 0.1 rad")
+      ->capture_default_str()->check(CLI::Range(0, 5));
   o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--iterations", o->walk.iterations, "Optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));

@@ -74,6 +74,7 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
   const std::string path = commandModelPath(o, robot.config, ranges);
   if (made) *made = false;
   if (std::filesystem::exists(path)) return path;
+  if (o.on_make) o.on_make(path);
   GenerationOptions g;
   g.samples = o.samples;
   g.seed = o.seed;
@@ -95,6 +96,24 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
   writeModel(path, model);
   if (made) *made = true;
   return path;
+}
+
+std::string WalkModels::pathOf(const StepCommand& step, const GroundPlane& ground) const {
+  if (fixed_) return fixed_path_;
+  const DrawRanges ranges = commandRanges(robot_->config, step, ground);
+  return shippedModelKnows(ranges) ? defaultModelPath(robot_->config.name) : commandModelPath(options_, robot_->config, ranges);
+}
+
+const TrainedModel& WalkModels::of(const StepCommand& step, const GroundPlane& ground) {
+  if (fixed_) return *fixed_;
+  std::string path = pathOf(step, ground);
+  auto& model = read_[path];
+  if (!model) {
+    const DrawRanges ranges = commandRanges(robot_->config, step, ground);
+    if (!shippedModelKnows(ranges)) path = ensureCommandModel(*robot_, ranges, options_);
+    model = std::make_unique<const TrainedModel>(readModel(path, robot_->config.hash));
+  }
+  return *model;
 }
 
 }  // namespace lw::app

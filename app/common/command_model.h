@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -15,6 +17,7 @@
 #include "robot_setup.h"
 #include "sampling.h"
 #include "stance.h"
+#include "training.h"
 #include "walk_goal.h"
 #include "walk_planner.h"
 
@@ -26,7 +29,9 @@ struct CommandModelOptions {
   int epochs = 25;      // `train`'s default
   std::uint64_t seed = 1;
   int threads = 2;
-  // Called as the model is made: stage "generate" (samples) or "train" (batches over all epochs).
+  // Called before a model is made (its path), and as it is made: stage "generate" (samples) or
+  // "train" (batches over all epochs).
+  std::function<void(const std::string& path)> on_make;
   std::function<void(const char* stage, long done, long total)> progress;
   const std::atomic<bool>* cancel = nullptr;
   // --model-cache, --model-samples, --model-epochs (`walk`, the studio).
@@ -52,5 +57,24 @@ std::string commandModelPath(const CommandModelOptions& options, const RobotConf
 // cache does not hold it; `made` tells which. Throws what generate and train throw.
 std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& ranges, const CommandModelOptions& options,
                                bool* made = nullptr);
+
+// The models a walk plans its steps with: one model for every step (--model, a Python Model), or
+// a model per step: the shipped model where it knows the step and the ground, else the step's
+// own from the cache (made there first), each read once. A re-aimed step (planWalkToGoal) asks
+// again and gets the model of the re-aimed step. Used from one thread.
+class WalkModels {
+ public:
+  WalkModels(const TrainedModel& model, std::string path) : fixed_(&model), fixed_path_(std::move(path)) {}
+  WalkModels(const LoadedRobot& robot, CommandModelOptions options) : robot_(&robot), options_(std::move(options)) {}
+  const TrainedModel& of(const StepCommand& step, const GroundPlane& ground);
+  std::string pathOf(const StepCommand& step, const GroundPlane& ground) const;
+
+ private:
+  const TrainedModel* fixed_ = nullptr;
+  std::string fixed_path_;
+  const LoadedRobot* robot_ = nullptr;
+  CommandModelOptions options_;
+  std::map<std::string, std::unique_ptr<const TrainedModel>> read_;
+};
 
 }  // namespace lw::app

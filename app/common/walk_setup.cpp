@@ -137,16 +137,26 @@ void addGoalMetrics(const GroundPose& goal, const GoalWalk& w, const WalkOptions
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
                           const std::string& model_path, const std::function<void(int window, int iteration)>& progress,
                           const std::optional<GroundPose>& goal, const GoalTolerance& tolerance) {
+  WalkModels models(model, model_path);
+  return planRobotWalk(robot, models, options, progress, goal, tolerance);
+}
+
+PlannedWalk planRobotWalk(const LoadedRobot& robot, WalkModels& models, const WalkOptions& options,
+                          const std::function<void(int window, int iteration)>& progress, const std::optional<GroundPose>& goal,
+                          const GoalTolerance& tolerance) {
   PlannedWalk w;
   const FeatureVector start = walkStartFeatures(robot, options.ground);
+  std::string model_path = models.pathOf(options.command, options.ground);
   if (goal) {
-    w.goal = planWalkToGoal(model, robot.model, robot.config, start, options, *goal, tolerance, [&](int plan, int window, int it) {
+    const auto model_of = [&](const StepCommand& step) -> const TrainedModel& { return models.of(step, options.ground); };
+    w.goal = planWalkToGoal(model_of, robot.model, robot.config, start, options, *goal, tolerance, [&](int plan, int window, int it) {
       if (progress) progress(plan * options.windows + window, it);
     });
     w.plan = w.goal->plan;
     w.geometry = w.goal->geometry;
+    model_path = models.pathOf(w.goal->command, options.ground);
   } else {
-    w.plan = planWalk(model, robot.model, start, options, progress);
+    w.plan = planWalk(models.of(options.command, options.ground), robot.model, start, options, progress);
     w.geometry = judgePlan(robot.model, robot.config, w.plan, options.tick_hz, options.ground);
   }
   const WalkGeometry& g = w.geometry;

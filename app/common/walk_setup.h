@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "command_model.h"
 #include "robot_setup.h"
 #include "trajectory_io.h"
 #include "walk_evaluation.h"
@@ -73,6 +74,11 @@ struct PlannedWalk {
 // With a goal, the plan is planWalkToGoal's (its re-aimed plans count on in `progress`'s windows:
 // plan p's window w is p * windows + w), and metrics.json gains the goal, the step per cycle, the
 // pose reached and the error.
+// With WalkModels, each plan's step is planned with its model (a re-aimed step with the model of
+// that step), and metrics.json names the model of the plan kept.
+PlannedWalk planRobotWalk(const LoadedRobot& robot, WalkModels& models, const WalkOptions& options,
+                          const std::function<void(int window, int iteration)>& progress = {},
+                          const std::optional<GroundPose>& goal = std::nullopt, const GoalTolerance& tolerance = {});
 PlannedWalk planRobotWalk(const LoadedRobot& robot, const TrainedModel& model, const WalkOptions& options,
                           const std::string& model_path, const std::function<void(int window, int iteration)>& progress = {},
                           const std::optional<GroundPose>& goal = std::nullopt, const GoalTolerance& tolerance = {});

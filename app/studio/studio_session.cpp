@@ -414,30 +414,26 @@ void startWalkPlanning(StudioState& s) {
   const LoadedRobot& robot = s.robot;
   const TrainedModel& model = *s.model;
   // The shipped model knows the straight walk on level ground; a goal or a slope beyond it is
-  // planned with a model of its command (command_model.h), made on the worker when not cached.
-  const std::optional<DrawRanges> ranges =
-      s.options.model_path.empty() ? walkCommandRanges(robot.config, options, goal) : std::optional<DrawRanges>{};
+  // planned with a model of its step (command_model.h), made on the worker when not cached.
   const std::string model_path = s.options.model_path.empty() ? defaultModelPath(robot.config.name) : s.options.model_path;
-  j->worker = std::thread([j, &robot, &model, options, model_path, goal, tolerance, ranges, cache = s.options.command_model] {
+  const bool per_step = s.options.model_path.empty();
+  const std::optional<DrawRanges> ranges = per_step ? walkCommandRanges(robot.config, options, goal) : std::nullopt;
+  const bool making = ranges && !std::filesystem::exists(commandModelPath(s.options.command_model, robot.config, *ranges));
+  j->worker = std::thread([j, &robot, &model, options, model_path, goal, tolerance, per_step, cache = s.options.command_model] {
     lowerThisThreadsPriority();
     try {
-      std::optional<TrainedModel> own;
-      std::string path = model_path;
-      if (ranges) {
-        CommandModelOptions c = cache;
-        c.threads = kStudioPlanThreads;
-        c.cancel = &j->cancel;
-        c.progress = [j](const char* stage, long done, long total) { j->making = stage, j->total = total, j->done = done; };
-        path = ensureCommandModel(robot, *ranges, c);
-        own = readModel(path, robot.config.hash);
-        j->making = nullptr;
-        j->done = 0;
-        j->total = long(options.windows) * options.iterations * (goal ? 1 + tolerance.replans : 1);
-      }
+      CommandModelOptions c = cache;
+      c.threads = kStudioPlanThreads;
+      c.cancel = &j->cancel;
+      c.progress = [j](const char* stage, long done, long total) { j->making = stage, j->total = total, j->done = done; };
+      WalkModels models = per_step ? WalkModels(robot, c) : WalkModels(model, model_path);
+      const long planning_total = j->total;
       j->walk = planRobotWalk(
-          robot, own ? *own : model, options, path,
-          [j, &options](int window, int iteration) {
+          robot, models, options,
+          [j, &options, planning_total](int window, int iteration) {
             if (j->cancel) throw JobCancelled{};
+            j->making = nullptr;
+            j->total = planning_total;
             j->done = long(window) * options.iterations + iteration;
           },
           goal, tolerance);
@@ -450,7 +446,8 @@ void startWalkPlanning(StudioState& s) {
       if (j->walk->goal)
         j->summary += "; " + std::to_string(int(std::lround(1e3 * j->walk->goal->error.position_m))) + " mm and " +
                       std::to_string(int(std::lround(180 / M_PI * j->walk->goal->error.yaw_rad))) + " deg from the goal";
-      if (own) j->summary += " (with " + std::filesystem::path(path).filename().string() + ")";
+      if (const std::string used = j->walk->metrics.value("model", ""); used != model_path)
+        j->summary += " (with " + std::filesystem::path(used).filename().string() + ")";
     } catch (const JobCancelled&) {
       j->error = "planning cancelled";
     } catch (const std::exception& e) {
@@ -460,8 +457,8 @@ void startWalkPlanning(StudioState& s) {
   });
   s.job = std::move(job);
   s.walk_playing = false;
-  showToast(s, ranges ? "Making a model of this goal's step and ground (once), then planning ..."
-                      : "Planning a walk of " + std::to_string(options.windows) + " windows ...", ranges ? 4.0 : 2.0);
+  showToast(s, making ? "Making a model of this goal's step and ground (once), then planning ..."
+                      : "Planning a walk of " + std::to_string(options.windows) + " windows ...", making ? 4.0 : 2.0);
 }
 
 void startWalkSimulation(StudioState& s) {

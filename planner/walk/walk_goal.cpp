@@ -74,14 +74,25 @@ GoalError goalError(const GroundPose& goal, const GroundPose& reached) {
 
 namespace {
 // The step moved by what the plan fell short of (or overshot) per cycle, component by component:
-// the next plan's step is this one plus the wanted step minus the realised one.
+// the next plan's step is this one plus the wanted step minus the realised one, kept within twice
+// StepLimits (what the front ends refuse beyond: no dataset here draws such a step).
 StepCommand reaimed(const StepCommand& commanded, const StepCommand& wanted, const StepCommand& realised) {
-  return {commanded.forward_m + wanted.forward_m - realised.forward_m, commanded.lateral_m + wanted.lateral_m - realised.lateral_m,
-          commanded.yaw_rad + wanted.yaw_rad - realised.yaw_rad};
+  const StepLimits l;
+  const auto within = [](double v, double limit) { return std::clamp(v, -2 * limit, 2 * limit); };
+  return {within(commanded.forward_m + wanted.forward_m - realised.forward_m, l.forward_m),
+          within(commanded.lateral_m + wanted.lateral_m - realised.lateral_m, l.lateral_m),
+          within(commanded.yaw_rad + wanted.yaw_rad - realised.yaw_rad, l.yaw_rad)};
 }
 }  // namespace
 
 GoalWalk planWalkToGoal(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
+                        const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance,
+                        const std::function<void(int, int, int)>& progress) {
+  return planWalkToGoal([&model](const StepCommand&) -> const TrainedModel& { return model; }, robot, config, start, options, goal,
+                        tolerance, progress);
+}
+
+GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
                         const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance,
                         const std::function<void(int, int, int)>& progress) {
   const double cycles = options.windows * kCyclesPerWindow;
@@ -94,7 +105,7 @@ GoalWalk planWalkToGoal(const TrainedModel& model, const RobotModel& robot, cons
     GoalWalk w;
     w.plans = plan + 1;
     w.command = o.command;
-    w.plan = planWalk(model, robot, start, o, [&](int window, int it) {
+    w.plan = planWalk(model_of(o.command), robot, start, o, [&](int window, int it) {
       if (progress) progress(plan, window, it);
     });
     seconds += w.plan.seconds;

@@ -51,7 +51,7 @@ GoalError goalError(const GroundPose& goal, const GroundPose& reached);
 // A walk planned towards `goal` over options.windows windows: the first plan takes the step
 // stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
 // `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
-// step minus the realised one) and planned again; the closest plan wins.
+// step minus the realised one, within twice StepLimits) and planned again; the closest plan wins.
 struct GoalWalk {
   WalkPlan plan;  // its seconds: of every plan made
   WalkGeometry geometry;
@@ -62,8 +62,14 @@ struct GoalWalk {
 };
 struct GoalTolerance {
   double position_m = 0.05, yaw_rad = 0.1;
-  int replans = 1;
+  int replans = 2;
 };
+// The model a step is planned with: one for every step, or a model of each step (a family of
+// models, one per command: app/common/command_model.h), asked again for a re-aimed step.
+using ModelOfStep = std::function<const TrainedModel&(const StepCommand& step)>;
+GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
+                        const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance = {},
+                        const std::function<void(int plan, int window, int iteration)>& progress = {});
 GoalWalk planWalkToGoal(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
                         const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance = {},
                         const std::function<void(int plan, int window, int iteration)>& progress = {});

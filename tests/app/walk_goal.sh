@@ -13,14 +13,18 @@ mkdir -p "$work"
 small=(--model-cache "$work/models" --model-samples 800 --model-epochs 1)
 "$cli" walk --goal 0.05 0.0 0.2 --duration 2 --iterations 5 "${small[@]}" --out "$work/walk" >"$work/walk.log"
 grep -q "from the goal" "$work/walk.log"
-grep -q "making a model of this command" "$work/walk.log"
-made=$(ls "$work"/models/anymal_c-step*-yaw*.lwmodel)
-[ "$(ls "$work/models" | wc -l)" = 1 ]
-grep -q "with $made" "$work/walk.log"
+grep -q "making a model of this step" "$work/walk.log"
+# The first plan's step has its model; a re-aimed plan (when the first misses) the re-aimed step's.
+made=$(sed -n 's/^Planning .* with \(.*\)$/\1/p' "$work/walk.log")
+case "$made" in "$work"/models/anymal_c-step*-yaw*.lwmodel) ;; *) echo "FAIL: planned with $made" >&2; exit 1 ;; esac
+[ -f "$made" ]
+models=$(ls "$work/models" | wc -l)
+[ "$models" = "$(grep -c "making a model of this step" "$work/walk.log")" ]
 "$cli" walk --goal 0.05 0.0 0.2 --duration 2 --iterations 5 "${small[@]}" --out "$work/walk_again" >"$work/walk_again.log"
 if grep -q "making a model" "$work/walk_again.log"; then echo "FAIL: the cached model was made again" >&2; exit 1; fi
 cmp "$work/walk/trajectory.csv" "$work/walk_again/trajectory.csv"
-echo "ok: a model of the command made once ($made) and reused"
+[ "$(ls "$work/models" | wc -l)" = "$models" ]
+echo "ok: a model of each step made once ($models, the first $made) and reused"
 python3 - "$work/walk/metrics.json" <<'PY'
 import json, math, sys
 m = json.load(open(sys.argv[1]))
@@ -29,7 +33,7 @@ assert m["goal"] == {"x_m": 0.05, "y_m": 0.0, "yaw_rad": 0.2}, m["goal"]
 r, e = m["reached"], m["goal_error"]
 assert abs(e["position_m"] - math.hypot(r["x_m"] - 0.05, r["y_m"])) < 1e-9, (r, e)
 assert abs(e["yaw_rad"] - abs(0.2 - r["yaw_rad"])) < 1e-9, (r, e)
-assert m["plans"] in (1, 2) and m["step_per_cycle"]["yaw_rad"] != 0, m
+assert m["plans"] in (1, 2, 3) and m["step_per_cycle"]["yaw_rad"] != 0, m
 assert "/models/anymal_c-" in m["model"], m["model"]
 print("ok: metrics.json", r, e)
 PY

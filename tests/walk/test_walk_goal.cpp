@@ -2,6 +2,8 @@
 // pose a judged walk reached, and the commanded footprints against the command.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -255,9 +257,30 @@ TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
   if (second.command.forward_m != first.command.forward_m) {
     // The second plan won: its step is the first's plus the shortfall per cycle.
     const StepCommand realised = stepTowards(first.reached, 0.5);
-    EXPECT_NEAR(second.command.forward_m, 2 * wanted.forward_m - realised.forward_m, 1e-12);
-    EXPECT_NEAR(second.command.yaw_rad, 2 * wanted.yaw_rad - realised.yaw_rad, 1e-12);
+    const StepLimits twice;
+    EXPECT_NEAR(second.command.forward_m, std::clamp(2 * wanted.forward_m - realised.forward_m, -2 * twice.forward_m, 2 * twice.forward_m), 1e-12);
+    EXPECT_NEAR(second.command.yaw_rad, std::clamp(2 * wanted.yaw_rad - realised.yaw_rad, -2 * twice.yaw_rad, 2 * twice.yaw_rad), 1e-12);
   }
+  // A model per step (a family, app/common/command_model.h): the re-aimed plan asks for the model
+  // of the re-aimed step, the first's shortfall added; with one model the plans are the same.
+  std::vector<StepCommand> asked;
+  const GoalWalk family = planWalkToGoal(
+      [&asked](const StepCommand& step) -> const TrainedModel& {
+        asked.push_back(step);
+        return test::smallModel();
+      },
+      test::robotModel(), test::robotConfig(), features(*stand), o, goal, strict);
+  ASSERT_EQ(asked.size(), 2u);
+  EXPECT_EQ(asked[0].forward_m, wanted.forward_m);
+  EXPECT_EQ(asked[0].yaw_rad, wanted.yaw_rad);
+  const StepCommand realised = stepTowards(first.reached, 0.5);
+  const StepLimits limits;  // a re-aimed step stays within twice the limits
+  const auto within = [](double v, double limit) { return std::clamp(v, -2 * limit, 2 * limit); };
+  EXPECT_NEAR(asked[1].forward_m, within(2 * wanted.forward_m - realised.forward_m, limits.forward_m), 1e-12);
+  EXPECT_NEAR(asked[1].lateral_m, within(2 * wanted.lateral_m - realised.lateral_m, limits.lateral_m), 1e-12);
+  EXPECT_NEAR(asked[1].yaw_rad, within(2 * wanted.yaw_rad - realised.yaw_rad, limits.yaw_rad), 1e-12);
+  EXPECT_EQ(family.plan.ticks.size(), second.plan.ticks.size());
+  EXPECT_EQ(family.error.position_m, second.error.position_m);
 }
 
 TEST(WalkGoal, RenderReadsTheGoalBesideTheTrajectory) {
