@@ -33,6 +33,8 @@ struct BenchOptions {
   std::string trajectory = "out/walk/trajectory.csv";  // simulated in both engines when it exists
   int simulate_repeats = 5;
   int walk_repeats = 3;  // plans of the default walk (0: none)
+  bool towr_walk = false;  // also TOWR's walk, 0.6 m in 6 s, with the model of its step
+  CommandModelOptions command_model;
 };
 
 struct SimulationSpeed {
@@ -173,6 +175,41 @@ nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& tr
           {"towr_seconds_per_metre", kTowrSecondsPerMetre}, {"windows", options.windows}, {"threads", options.threads}};
 }
 
+// TOWR's walk (0.6 m in 6 s) planned o.walk_repeats times as `walk --goal 0.6 0 0 --duration 6`
+// plans it: with the model of its step (made first when the cache lacks it) and its re-aims; every
+// plan's seconds count. Empty JSON unless --towr-walk.
+nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
+  if (!o.towr_walk || o.walk_repeats < 1) return nlohmann::json::object();
+  WalkOptions options;
+  applyRobotToWalk(options, robot.config);
+  WalkTarget target;
+  target.goal = GroundPose{0.6, 0.0, 0.0};
+  target.duration_s = 6.0;
+  const std::optional<GroundPose> goal = resolveWalkTarget(target, options);
+  CommandModelOptions c = o.command_model;
+  c.on_make = [](const std::string& path) {
+    std::printf("Making the model of TOWR's walk's step (once; %s) ...\n", path.c_str());
+    std::fflush(stdout);
+  };
+  WalkModels models(robot, c);
+  const StepCommand step = stepTowards(*goal, options.windows * kCyclesPerWindow);
+  models.of(step, options.ground);
+  std::vector<double> seconds;
+  PlannedWalk walk;
+  for (int r = 0; r < o.walk_repeats; ++r) {
+    walk = planRobotWalk(robot, models, options, {}, goal);
+    seconds.push_back(walk.plan.seconds);
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const double median = seconds[seconds.size() / 2], distance = walk.geometry.distance;
+  const double per_metre = distance > 1e-6 ? median / distance : 0.0;
+  std::printf("TOWR's walk (0.6 m in 6 s), %d windows, %d plans: %.2f s for %.3f m = %.2f s per metre walked, %.0f mm from the goal "
+              "(TOWR: %.2f s/m)\n", options.windows, walk.goal->plans, median, distance, per_metre, 1e3 * walk.goal->error.position_m,
+              0.905 / 0.6);
+  return {{"plan_seconds_median", median}, {"distance_m", distance}, {"seconds_per_metre", per_metre}, {"plans", walk.goal->plans},
+          {"goal_error_m", walk.goal->error.position_m}, {"model", walk.metrics.value("model", "")}, {"windows", options.windows}};
+}
+
 // The walk in o.trajectory simulated in both engines, printed and as JSON rows (the Physics
 // issue's target: Bullet at 20 x real time or more); nothing when the walk is missing.
 nlohmann::json timeWalkPhysics(const LoadedRobot& robot, const BenchOptions& o) {
@@ -300,10 +337,11 @@ void runBench(const BenchOptions& o) {
   const nlohmann::json push_json = reportPushRealTime(push_real_time);
   const nlohmann::json simulation = timeWalkPhysics(robot, o);
   const nlohmann::json walk_planning = timeWalkPlanning(robot, trained, o);
+  const nlohmann::json towr_walk = timeTowrWalk(robot, o);
   if (!o.json.empty()) {
     nlohmann::json j{{"predictor_us", predictor_us}, {"predictor_batch1000_us", batch_us}, {"lp_us", lp_us},
                      {"ratio", lp_us / predictor_us}, {"benchmarks", out}, {"simulation", simulation},
-                     {"push_real_time_factor", push_json}, {"walk_planning", walk_planning}};
+                     {"push_real_time_factor", push_json}, {"walk_planning", walk_planning}, {"towr_walk", towr_walk}};
     writeFileAtomically(o.json, [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
   }
 }
@@ -323,6 +361,10 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--walk-repeats", options->walk_repeats, "Plans of the default walk timed (seconds per metre walked; 0 skips them)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
+  cmd->add_flag("--towr-walk", options->towr_walk,
+               "Also plan TOWR's walk, 0.6 m in 6 s (`walk --goal 0.6 0 0 --duration 6`), --walk-repeats times, with the model of its "
+               "step from --model-cache (made first when absent, about 26 s)");
+  options->command_model.addFlags(*cmd);
   options->robot.addFlags(*cmd);
   options->model.addFlags(*cmd);
   cmd->callback([options] { runBench(*options); });

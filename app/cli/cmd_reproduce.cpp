@@ -1,6 +1,6 @@
 // `latentwalk reproduce`: the paper's experiments over several training seeds in one command
 // (the Research-grade evaluation issue): one dataset, N models (seeds 1..N), each evaluated
-// (Table I with the reviewer baselines), walking and tracked in Bullet; the stop-threshold
+// (Table I with the reviewer baselines), walking and tracked in Bullet and MuJoCo; the stop-threshold
 // sweep on seed 1; report.md (every table with mean, sd and per-seed values, the figures) and
 // results_seeds.json. Wiring of the same functions the other commands run.
 #include <chrono>
@@ -159,21 +159,31 @@ struct SeedWalk {
   PlannedWalk walk;
   SimulationResult sim;
   nlohmann::json sim_json;
+  SimulationResult mujoco;
+  nlohmann::json mujoco_json;
 };
 
-// 4. The seed's walk and its Bullet check, written to <dir>/walk/.
+// 4. The seed's walk and its checks in Bullet and MuJoCo, written to <dir>/walk/ (sim.json,
+// sim_mujoco.json).
 SeedWalk walkSeed(const ReproduceOptions& o, const LoadedRobot& robot, const TrainedModel& model, const std::string& dir) {
   WalkOptions w;
   w.windows = o.walk_windows;
   w.iterations = o.walk_iterations;
   w.threads = o.threads;
   applyRobotToWalk(w, robot.config);
-  SeedWalk out{planRobotWalk(robot, model, w, dir + "/model.lwmodel"), {}, {}};
+  SeedWalk out{planRobotWalk(robot, model, w, dir + "/model.lwmodel"), {}, {}, {}, {}};
   writeWalkFiles(out.walk, dir + "/walk");
-  const SimulationOptions sim_options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
-  out.sim = simulateTrajectory(robot.model, robot.config, out.walk.trajectory, sim_options);
-  out.sim_json = simulationJson(out.sim, sim_options, dir + "/walk/trajectory.csv", robot.config);
-  writeFileAtomically(dir + "/walk/sim.json", [&](std::ostream& s) { s << out.sim_json.dump(2) << '\n'; }, false);
+  for (const char* engine : {"bullet", "mujoco"}) {
+    SimulationChoices choices;
+    choices.engine = engine;
+    const SimulationOptions sim_options = simulationOptions(robot.config, choices, SimulationOptions{});
+    const bool bullet = choices.engine == "bullet";
+    SimulationResult& sim = bullet ? out.sim : out.mujoco;
+    nlohmann::json& json = bullet ? out.sim_json : out.mujoco_json;
+    sim = simulateTrajectory(robot.model, robot.config, out.walk.trajectory, sim_options);
+    json = simulationJson(sim, sim_options, dir + "/walk/trajectory.csv", robot.config);
+    writeFileAtomically(dir + (bullet ? "/walk/sim.json" : "/walk/sim_mujoco.json"), [&](std::ostream& s) { s << json.dump(2) << '\n'; }, false);
+  }
   return out;
 }
 
@@ -184,7 +194,7 @@ std::vector<double> methodSeries(const nlohmann::json& per_seed, const std::stri
   return v;
 }
 
-// One figure of every seed's walk ("walk") or Bullet check ("simulation").
+// One figure of every seed's walk ("walk") or its check in Bullet ("simulation") or MuJoCo ("simulation_mujoco").
 std::vector<double> walkSeries(const nlohmann::json& per_seed, const char* part, const char* key) {
   std::vector<double> v;
   for (const auto& s : per_seed) v.push_back(s[part][key].get<double>());
@@ -229,12 +239,13 @@ nlohmann::json acrossSeeds(const ReproduceOptions& o, const LoadedRobot& robot, 
                           {"stable_fraction_lp", summary(walkSeries(per_seed, "walk", "stable_fraction_lp"))},
                           {"stances_in_order", summary(seedFlags(per_seed, "walk", "stances_in_order"))},
                           {"max_joint_velocity", summary(walkSeries(per_seed, "walk", "max_joint_velocity"))}};
-  summary_json["simulation"] = {{"fell", summary(seedFlags(per_seed, "simulation", "fell"))},
-                                {"distance_m", summary(walkSeries(per_seed, "simulation", "distance_m"))},
-                                {"slip_median_m", summary(walkSeries(per_seed, "simulation", "slip_median_m"))},
-                                {"slip_max_m", summary(walkSeries(per_seed, "simulation", "slip_max_m"))},
-                                {"contact_breaks", summary(walkSeries(per_seed, "simulation", "contact_breaks"))},
-                                {"attitude_error_max_rad", summary(walkSeries(per_seed, "simulation", "attitude_error_max_rad"))}};
+  for (const char* part : {"simulation", "simulation_mujoco"})
+    summary_json[part] = {{"fell", summary(seedFlags(per_seed, part, "fell"))},
+                          {"distance_m", summary(walkSeries(per_seed, part, "distance_m"))},
+                          {"slip_median_m", summary(walkSeries(per_seed, part, "slip_median_m"))},
+                          {"slip_max_m", summary(walkSeries(per_seed, part, "slip_max_m"))},
+                          {"contact_breaks", summary(walkSeries(per_seed, part, "contact_breaks"))},
+                          {"attitude_error_max_rad", summary(walkSeries(per_seed, part, "attitude_error_max_rad"))}};
   return summary_json;
 }
 
@@ -282,17 +293,19 @@ void methodTablesMarkdown(std::ostream& md, const nlohmann::json& summary_json, 
 }
 
 void walkTableMarkdown(std::ostream& md, const ReproduceOptions& o, const nlohmann::json& per_seed) {
-  md << "\n## The walk (" << o.walk_windows << " windows, " << o.walk_iterations << " iterations each) and its Bullet check, per seed\n\n| figure | mean ± sd (per seed) |\n|---|---|\n"
+  md << "\n## The walk (" << o.walk_windows << " windows, " << o.walk_iterations << " iterations each) and its checks in Bullet and "
+     << "MuJoCo, per seed\n\n| figure | mean ± sd (per seed) |\n|---|---|\n"
      << "| stances visited in order (fraction of seeds) | " << cell(seedFlags(per_seed, "walk", "stances_in_order"), 1, "%.2f") << " |\n"
      << "| planned distance (mm) | " << cell(walkSeries(per_seed, "walk", "distance_m"), 1e3, "%.0f") << " |\n"
      << "| LP-stable ticks (%) | " << cell(walkSeries(per_seed, "walk", "stable_fraction_lp"), 100) << " |\n"
-     << "| max joint velocity (rad/s) | " << cell(walkSeries(per_seed, "walk", "max_joint_velocity"), 1, "%.2f") << " |\n"
-     << "| fell in Bullet (fraction of seeds) | " << cell(seedFlags(per_seed, "simulation", "fell"), 1, "%.2f") << " |\n"
-     << "| distance in Bullet (mm) | " << cell(walkSeries(per_seed, "simulation", "distance_m"), 1e3, "%.0f") << " |\n"
-     << "| slip per stance phase, median (mm) | " << cell(walkSeries(per_seed, "simulation", "slip_median_m"), 1e3) << " |\n"
-     << "| slip per stance phase, max (mm) | " << cell(walkSeries(per_seed, "simulation", "slip_max_m"), 1e3) << " |\n"
-     << "| contact breaks | " << cell(walkSeries(per_seed, "simulation", "contact_breaks"), 1, "%.0f") << " |\n"
-     << "| attitude error, max (rad) | " << cell(walkSeries(per_seed, "simulation", "attitude_error_max_rad"), 1, "%.3f") << " |\n";
+     << "| max joint velocity (rad/s) | " << cell(walkSeries(per_seed, "walk", "max_joint_velocity"), 1, "%.2f") << " |\n";
+  for (const auto& [part, engine] : {std::pair{"simulation", "Bullet"}, std::pair{"simulation_mujoco", "MuJoCo"}})
+    md << "| fell in " << engine << " (fraction of seeds) | " << cell(seedFlags(per_seed, part, "fell"), 1, "%.2f") << " |\n"
+       << "| distance in " << engine << " (mm) | " << cell(walkSeries(per_seed, part, "distance_m"), 1e3, "%.0f") << " |\n"
+       << "| " << engine << ": slip per stance phase, median (mm) | " << cell(walkSeries(per_seed, part, "slip_median_m"), 1e3) << " |\n"
+       << "| " << engine << ": slip per stance phase, max (mm) | " << cell(walkSeries(per_seed, part, "slip_max_m"), 1e3) << " |\n"
+       << "| " << engine << ": contact breaks | " << cell(walkSeries(per_seed, part, "contact_breaks"), 1, "%.0f") << " |\n"
+       << "| " << engine << ": attitude error, max (rad) | " << cell(walkSeries(per_seed, part, "attitude_error_max_rad"), 1, "%.3f") << " |\n";
 }
 
 // A plain reading of the table: does a baseline beat latent-AM on success and feasibility together?
@@ -341,13 +354,14 @@ void runReproduce(const ReproduceOptions& o) {
     const SeedWalk walked = walkSeed(o, robot, model, dir);
     const double walk_s = since(t_walk);
     std::printf("  seed %d: trained in %.0f s (stability AUC %.4f), evaluated in %.0f s (latent-AM %.1f / %.1f %% at margins 0 / 31), "
-                "walk %.0f mm %s, Bullet %s, slip max %.1f mm (%.0f s)\n",
+                "walk %.0f mm %s, Bullet %s, slip max %.1f mm, MuJoCo %s, slip max %.1f mm (%.0f s)\n",
                 seed, train_s, evaluateHeldOut(model, data).latent_stability_auc, eval_s, 100 * marginP(results["latent_am"], "0"),
                 100 * marginP(results["latent_am"], "31"), 1e3 * walked.walk.geometry.distance,
                 walked.walk.geometry.stances_in_order ? "stances in order" : "stances NOT in order", walked.sim.fell ? "FELL" : "stayed up",
-                1e3 * walked.sim.slip_max_m, walk_s);
+                1e3 * walked.sim.slip_max_m, walked.mujoco.fell ? "FELL" : "stayed up", 1e3 * walked.mujoco.slip_max_m, walk_s);
     std::fflush(stdout);
     per_seed.push_back({{"seed", seed}, {"results", results}, {"walk", walked.walk.metrics}, {"simulation", walked.sim_json},
+                        {"simulation_mujoco", walked.mujoco_json},
                         {"seconds", {{"train", train_s}, {"evaluate", eval_s}, {"walk_and_simulate", walk_s}}}});
   }
 

@@ -4,7 +4,8 @@
 set -euo pipefail
 lw=$1 walk=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
-"$lw" bench --repeats 5 --simulate-repeats 1 --walk-repeats 1 --trajectory "$walk" --json "$out/bench.json" > "$out/stdout.txt"
+"$lw" bench --repeats 5 --simulate-repeats 1 --walk-repeats 1 --trajectory "$walk" --json "$out/bench.json" \
+  --towr-walk --model-cache "$out/models" --model-samples 800 --model-epochs 1 > "$out/stdout.txt"
 grep -q '^bullet ' "$out/stdout.txt" || { echo "no Bullet row in the table"; exit 1; }
 grep -q '^mujoco ' "$out/stdout.txt" || { echo "no MuJoCo row in the table"; exit 1; }
 for engine in bullet mujoco; do
@@ -23,6 +24,11 @@ awk -v v="$factor" 'BEGIN { exit !(v > 0) }' || { echo "latent_am (bullet) push 
 grep -q '^walk plan, 3 windows' "$out/stdout.txt" || { echo "no walk-planning row"; exit 1; }
 per_metre=$(tr -d '\n ' < "$out/bench.json" | grep -o '"seconds_per_metre":[0-9.eE+-]*' | cut -d: -f2)
 awk -v v="$per_metre" 'BEGIN { exit !(v > 0) }' || { echo "walk planning seconds per metre is '$per_metre'"; exit 1; }
+# TOWR's walk, planned with the model of its step (a small one here, made in the cache)
+grep -q "^TOWR's walk (0.6 m in 6 s), 3 windows" "$out/stdout.txt" || { echo "no row for TOWR's walk"; exit 1; }
+ls "$out"/models/anymal_c-step0.400-*.lwmodel > /dev/null || { echo "no model of TOWR's step in the cache"; exit 1; }
+towr=$(tr -d '\n ' < "$out/bench.json" | grep -o '"towr_walk":{[^}]*}')
+echo "$towr" | grep -q '"plans":[123]' || { echo "TOWR's walk in bench.json: $towr"; exit 1; }
 "$lw" bench --repeats 5 --walk-repeats 0 --trajectory "$out/none.csv" > "$out/skipped.txt"
 grep -q "No walk at $out/none.csv" "$out/skipped.txt" || { echo "a missing walk is not reported"; exit 1; }
 if grep -q '^bullet ' "$out/skipped.txt"; then echo "a missing walk was timed"; exit 1; fi

@@ -39,5 +39,12 @@ for f in figures:
 for k in (1, 2):
     sim = json.load(open(os.path.join(out, f"seed_{k}", "walk", "sim.json")))
     assert sim["engine"] == "bullet" and "slip_max_m" in sim
+    mujoco = json.load(open(os.path.join(out, f"seed_{k}", "walk", "sim_mujoco.json")))
+    assert mujoco["engine"] == "mujoco" and "contact_breaks" in mujoco
+# MuJoCo's check beside Bullet's, per seed and across seeds, and in the report's table
+for part, name in (("simulation", "sim.json"), ("simulation_mujoco", "sim_mujoco.json")):
+    values = [json.load(open(os.path.join(out, f"seed_{k}", "walk", name)))["slip_max_m"] for k in (1, 2)]
+    assert s[part]["slip_max_m"]["per_seed"] == values, (part, s[part]["slip_max_m"], values)
+assert "| MuJoCo: contact breaks |" in report and "| Bullet: contact breaks |" in report
 print("reproduce: OK,", len(methods), "methods,", len(figures), "figures")
 PY
