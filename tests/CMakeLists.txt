@@ -111,6 +111,18 @@ foreach(size 1024x600 1920x1080)
             --width ${width} --height ${height} --out ${CMAKE_BINARY_DIR}/test-studio/layout_${size})
   set_tests_properties(StudioScreenshot.layout_${size} PROPERTIES FIXTURES_REQUIRED "studio_data;studio_walk" TIMEOUT 300)
 endforeach()
+# A walk planned on a slope (issue "Walk") is drawn on its inclined ground: the walk of a small
+# model of that slope (made into the test's cache), loaded with its metrics.json, played.
+add_test(NAME StudioTestSlopeWalk
+  COMMAND latentwalk walk --slope 10 --windows 1 --iterations 40 --model-cache ${CMAKE_BINARY_DIR}/test-data/models
+          --model-samples 8000 --model-epochs 5 --out ${CMAKE_BINARY_DIR}/test-data/slope-walk)
+set_tests_properties(StudioTestSlopeWalk PROPERTIES FIXTURES_SETUP studio_slope_walk)
+add_test(NAME StudioScreenshot.slope_walk
+  COMMAND latentwalk studio --headless --script ${CMAKE_CURRENT_SOURCE_DIR}/studio_scripts/slope_walk.txt
+          --data ${CMAKE_BINARY_DIR}/test-data/dataset.lwds --reference-dir ${LATENTWALK_SOURCE_DIR}/screenshots
+          --walk ${CMAKE_BINARY_DIR}/test-data/slope-walk/trajectory.csv --simulation ${CMAKE_BINARY_DIR}/test-data/no-sim.csv
+          --out ${CMAKE_BINARY_DIR}/test-studio/slope_walk)
+set_tests_properties(StudioScreenshot.slope_walk PROPERTIES FIXTURES_REQUIRED "studio_data;studio_slope_walk" TIMEOUT 300)
 # Drag-perturb recovery (issue "The studio"): of seeded random drags of 5-35 cm that make the
 # robot unstable by the LP, at least 90 % must be stable again within 1.5 s of robot time.
 add_test(NAME StudioDragRecovery

@@ -169,9 +169,10 @@ void drawViewport(StudioState& s, const StudioLayout& l, render::Renderer& rende
     scene.tint_strength = 0.55f;
   }
   scene.overlays.trail = s.com_trail;
+  if (s.show_walk && s.walk) scene.ground = s.walk_ground;  // a walk planned on a slope walks on it
   if (s.walk_goal.set) {
     scene.overlays.show_goal = true;
-    scene.overlays.goal = Eigen::Vector3d(s.walk_goal.x, s.walk_goal.y, 0.0);
+    scene.overlays.goal = Eigen::Vector3d(s.walk_goal.x, s.walk_goal.y, scene.ground.heightAt(s.walk_goal.x, s.walk_goal.y));
     scene.overlays.goal_heading = Eigen::Vector3d(std::cos(s.walk_goal.yaw), std::sin(s.walk_goal.yaw), 0.0);
   }
   if (physicsOn(s) && !(s.show_walk && s.walk)) {

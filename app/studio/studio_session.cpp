@@ -204,6 +204,7 @@ void loadStudio(StudioState& s) {
       s.walk_loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
       if (s.walk) {
         s.walk_source = s.options.walk;
+        s.walk_ground = groundOfWalk(s.options.walk);
         s.walk_curve_p_stable.clear();
         for (const TrajectoryTick& t : s.walk->ticks) s.walk_curve_p_stable.push_back(float(t.p_stable));
         for (auto& bits : s.walk_curve_stance) bits.clear();  // trajectory.csv has no stance probabilities
@@ -410,6 +411,7 @@ void startWalkPlanning(StudioState& s) {
     job->windows = options.windows;
   }
   job->total = long(options.windows) * options.iterations * (goal ? 1 + tolerance.replans : 1);
+  job->ground = options.ground;
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
   const TrainedModel& model = *s.model;
@@ -469,6 +471,7 @@ void startWalkSimulation(StudioState& s) {
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
   SimulationOptions options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
+  options.ground = s.walk_ground;  // a walk planned on a slope is tracked on it
   options.cancel = &j->cancel;  // Cancel, or quitting, stops the run between two ticks
   j->worker = std::thread([j, &robot, options, walk = *s.walk] {
     lowerThisThreadsPriority();
@@ -525,6 +528,7 @@ void pollStudioJob(StudioState& s, bool wait) {
       saved = std::string("; not saved: ") + e.what();
     }
     showWalk(s, w.trajectory, "planned in the studio");
+    s.walk_ground = j.ground;
     showToast(s, j.summary + saved, 6.0);
   } else if (j.kind == StudioJob::Kind::Simulate && j.physics) {
     s.walk_physics = std::move(j.physics);

@@ -94,6 +94,7 @@ struct StudioJob {
   std::atomic<bool> finished{false}, cancel{false};
   int windows = 0;
   std::optional<PlannedWalk> walk;    // PlanWalk's result
+  GroundPlane ground;                 // the ground it is planned on
   std::optional<Trajectory> physics;  // Simulate's result
   std::string summary, error;
   StudioJob() = default;
@@ -160,6 +161,7 @@ struct StudioState {
   int walk_tick = 0;
   double walk_clock = 0;
   std::string walk_source;  // the file it came from, or "planned in the studio"
+  GroundPlane walk_ground;  // the ground it was planned on (metrics.json's), drawn under it and simulated
   // The plan's curves along the timeline (p_stable; stance bits for a plan made here).
   std::vector<float> walk_curve_p_stable;
   std::array<std::vector<float>, 4> walk_curve_stance;
