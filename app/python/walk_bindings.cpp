@@ -336,13 +336,14 @@ Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
-slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope` (a model of that
-slope walks it: `generate --slope`; the shipped models know level ground); step_length: m per foot per cycle, as `walk --step-length`
-(default: the robot config's). goal=(x, y, yaw) (m, m, rad in the start's frame) or
-velocity=(vx, vy, wz) with duration=seconds, as `walk --goal / --velocity / --duration`: the
-planner picks the step per cycle (and, for a goal without a duration, the windows) and re-aims it
-once; the dict then has goal, reached, goal_error and step_per_cycle. A goal needs a model trained
-on commanded steps (`generate --step-range / --lateral-range / --yaw-range`).
+slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope`; step_length: m per
+foot per cycle, as `walk --step-length` (default: the robot config's). goal=(x, y, yaw) (m, m,
+rad in the start's frame) or velocity=(vx, vy, wz) with duration=seconds, as `walk --goal /
+--velocity / --duration`: the planner picks the step per cycle (and, for a goal without a
+duration, the windows) and re-aims it up to twice, with this model; the dict then has goal,
+reached, goal_error and step_per_cycle. The shipped models know the straight walk on level
+ground: for a slope, a turn or another step, plan with command_model(robot, slope=..., goal=...)
+(a model of that command, made once and cached), as `latentwalk walk` does without --model.
 
 Returns a dict: metrics.json's figures (distance_m, stances_visited, stable_fraction_lp,
 slip_median_m, loss_terms, ...) and trajectory.csv's columns as arrays: t (T,) s,
