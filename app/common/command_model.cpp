@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "atomic_file.h"
 #include "dataset.h"
 #include "hashing.h"
 #include "model_file.h"
@@ -74,6 +75,7 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
   const std::string path = commandModelPath(o, robot.config, ranges);
   if (made) *made = false;
   if (std::filesystem::exists(path)) return path;
+  ensureDirectory(o.cache_dir);  // before the work: a cache that cannot be made fails at once ("": the working directory)
   if (o.on_make) o.on_make(path);
   GenerationOptions g;
   g.samples = o.samples;
@@ -92,7 +94,6 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
   if (o.progress)
     t.on_batch = [&](int batch, int batches, const LatentLoss&) { o.progress("train", long(epoch) * batches + batch, long(o.epochs) * batches); };
   const TrainedModel model = trainModels(data, robot.config.hash, t, [&](const EpochReport&) { ++epoch; });
-  std::filesystem::create_directories(o.cache_dir);
   writeModel(path, model);
   if (made) *made = true;
   return path;

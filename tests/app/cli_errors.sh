@@ -49,6 +49,7 @@ expect 2 "latentwalk: error: --lateral-range" -- generate --lateral-range 1 --ou
 expect 1 "latentwalk: error: --slope and --slope-range" -- generate --slope 10 --slope-range 5 --out "$work/gen3.lwds"
 expect 2 "latentwalk: error: --slope" -- generate --slope 10 0 3 --out "$work/gen4.lwds"
 expect 2 "latentwalk: error: --slope" -- generate --slope 45 --out "$work/gen5.lwds"
+expect 1 "latentwalk: error: cannot create directory '/proc/no-cache'" -- walk --slope 3 --model-cache /proc/no-cache --out "$work/walk12"
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --engine ode
 expect 2 "latentwalk: error:" -- simulate --trajectory "$work/short.csv" --tracking none
 expect 2 "latentwalk: error: --foot-placement" -- simulate --trajectory "$work/short.csv" --foot-placement 2
