@@ -192,8 +192,7 @@ nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
     std::fflush(stdout);
   };
   WalkModels models(robot, c);
-  const StepCommand step = stepTowards(*goal, options.windows * kCyclesPerWindow);
-  models.of(step, options.ground);
+  models.of(firstStepOfWalk(options, goal), options.ground);
   std::vector<double> seconds;
   PlannedWalk walk;
   for (int r = 0; r < o.walk_repeats; ++r) {

@@ -87,7 +87,7 @@ void runWalk(WalkCliOptions& o) {
   if (!o.model.path.empty()) given = loadModel(o.model, robot.config);
   std::unique_ptr<ProgressBar> making;
   WalkModels models = given ? WalkModels(*given, o.model.path) : WalkModels(robot, commandModels(o, making));
-  const StepCommand first_step = goal ? stepTowards(*goal, o.walk.windows * kCyclesPerWindow) : o.walk.command;
+  const StepCommand first_step = firstStepOfWalk(o.walk, goal);
   models.of(first_step, o.walk.ground);  // made now when it is not at hand, before the walk's bar
   making.reset();
   std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,

@@ -35,8 +35,12 @@ DrawRanges commandRanges(const RobotConfig& config, const StepCommand& step, con
   return r;
 }
 
+StepCommand firstStepOfWalk(const WalkOptions& o, const std::optional<GroundPose>& goal) {
+  return goal ? stepTowards(*goal, o.windows * kCyclesPerWindow) : o.command;
+}
+
 std::optional<DrawRanges> walkCommandRanges(const RobotConfig& config, const WalkOptions& o, const std::optional<GroundPose>& goal) {
-  const DrawRanges r = commandRanges(config, goal ? stepTowards(*goal, o.windows * kCyclesPerWindow) : o.command, o.ground);
+  const DrawRanges r = commandRanges(config, firstStepOfWalk(o, goal), o.ground);
   if (shippedModelKnows(r)) return std::nullopt;
   return r;
 }
@@ -71,9 +75,8 @@ std::string commandModelPath(const CommandModelOptions& o, const RobotConfig& co
   return (std::filesystem::path(o.cache_dir) / (config.name + "-" + describe(r) + "-" + std::string(hex, 8) + ".lwmodel")).string();
 }
 
-std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& ranges, const CommandModelOptions& o, bool* made) {
+std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& ranges, const CommandModelOptions& o) {
   const std::string path = commandModelPath(o, robot.config, ranges);
-  if (made) *made = false;
   if (std::filesystem::exists(path)) return path;
   ensureDirectory(o.cache_dir);  // before the work: a cache that cannot be made fails at once ("": the working directory)
   if (o.on_make) o.on_make(path);
@@ -95,7 +98,6 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
     t.on_batch = [&](int batch, int batches, const LatentLoss&) { o.progress("train", long(epoch) * batches + batch, long(o.epochs) * batches); };
   const TrainedModel model = trainModels(data, robot.config.hash, t, [&](const EpochReport&) { ++epoch; });
   writeModel(path, model);
-  if (made) *made = true;
   return path;
 }
 

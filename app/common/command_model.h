@@ -45,6 +45,9 @@ DrawRanges commandRanges(const RobotConfig& config, const StepCommand& step, con
 inline bool shippedModelKnows(const DrawRanges& r) { return !r.sloped() && r.step_length_min == 0 && r.step_length_max == 0 &&
                                                             r.lateral_min == 0 && r.lateral_max == 0 && r.yaw_min_rad == 0 && r.yaw_max_rad == 0; }
 
+// The step a walk with `options` plans first: the goal's (stepTowards over its cycles), else the command.
+StepCommand firstStepOfWalk(const WalkOptions& options, const std::optional<GroundPose>& goal);
+
 // The ranges of the model a walk with `options` (its command and ground, through applyRobotToWalk
 // and resolveWalkTarget) towards `goal` needs, or nullopt when the shipped model knows it.
 std::optional<DrawRanges> walkCommandRanges(const RobotConfig& config, const WalkOptions& options, const std::optional<GroundPose>& goal);
@@ -54,9 +57,8 @@ std::optional<DrawRanges> walkCommandRanges(const RobotConfig& config, const Wal
 std::string commandModelPath(const CommandModelOptions& options, const RobotConfig& config, const DrawRanges& ranges);
 
 // The path of the model of `ranges`, generated and trained first (and written atomically) when the
-// cache does not hold it; `made` tells which. Throws what generate and train throw.
-std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& ranges, const CommandModelOptions& options,
-                               bool* made = nullptr);
+// cache does not hold it. Throws what generate and train throw.
+std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& ranges, const CommandModelOptions& options);
 
 // The models a walk plans its steps with: one model for every step (--model, a Python Model), or
 // a model per step: the shipped model where it knows the step and the ground, else the step's

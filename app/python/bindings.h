@@ -38,6 +38,9 @@ struct PyModel {
   std::shared_ptr<WorkerPool> pool;
 };
 
+// A robot= argument: a Robot, or None for the default robot; ValueError otherwise.
+PyRobot robotArgument(const py::object& robot_arg);
+
 // The model at `path` ("" : the robot's shipped one) for `robot_arg` (a Robot, or None: the
 // default robot); Model(path, robot).
 PyModel makeModel(const std::string& path, const py::object& robot_arg);

@@ -15,9 +15,13 @@
 
 namespace lw::python {
 
-PyModel makeModel(const std::string& path, const py::object& robot_arg) {
+PyRobot robotArgument(const py::object& robot_arg) {
   if (!robot_arg.is_none() && !py::isinstance<PyRobot>(robot_arg)) throw py::value_error("robot: expected a latentwalk.Robot or None");
-  PyRobot robot = robot_arg.is_none() ? PyRobot{std::make_shared<const app::LoadedRobot>(app::loadRobot({}))} : robot_arg.cast<PyRobot>();
+  return robot_arg.is_none() ? PyRobot{std::make_shared<const app::LoadedRobot>(app::loadRobot({}))} : robot_arg.cast<PyRobot>();
+}
+
+PyModel makeModel(const std::string& path, const py::object& robot_arg) {
+  PyRobot robot = robotArgument(robot_arg);
   app::ModelOptions options;
   options.path = path;
   PyModel m;

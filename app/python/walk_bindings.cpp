@@ -298,8 +298,7 @@ void bindWalk(py::module_& m) {
   }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
   m.def("command_model", [](const py::object& robot_arg, const py::object& goal, const py::object& velocity, const py::object& duration,
                             const py::object& slope, const py::object& step_length, const std::string& cache_dir, int samples, int epochs) {
-    if (!robot_arg.is_none() && !py::isinstance<PyRobot>(robot_arg)) throw py::value_error("robot: expected a latentwalk.Robot or None");
-    const PyRobot robot = robot_arg.is_none() ? PyRobot{std::make_shared<const app::LoadedRobot>(app::loadRobot({}))} : robot_arg.cast<PyRobot>();
+    const PyRobot robot = robotArgument(robot_arg);
     if (samples < 64) throw py::value_error("samples: expected at least 64");
     if (epochs < 1) throw py::value_error("epochs: expected at least 1");
     WalkOptions o;
