@@ -3,10 +3,12 @@
 #   studio/  the studio (its frame, session and capture code, and the window's main)
 #   common/  what both executables share: robot and model lookup, allocator tuning
 #   python/  the Python module `latentwalk` (pybind11), built into build/python/
-add_library(latentwalk_app_common STATIC common/allocator_tuning.cpp common/model_setup.cpp common/robot_setup.cpp
+add_library(latentwalk_app_common STATIC common/process_setup.cpp common/asset_paths.cpp common/model_setup.cpp common/robot_setup.cpp
   common/simulation_setup.cpp common/walk_setup.cpp common/command_model.cpp common/push_report.cpp common/disturbance_report.cpp)
 target_include_directories(latentwalk_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner nlohmann_json::nlohmann_json PRIVATE latentwalk_warnings)
+target_link_libraries(latentwalk_app_common PUBLIC latentwalk_planner nlohmann_json::nlohmann_json PRIVATE latentwalk_warnings latentwalk_mujoco)
+# Only the app knows where the source tree's assets/ and ../shared/ are (asset_paths.h).
+target_compile_definitions(latentwalk_app_common PRIVATE LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
 # Position-independent: the Python module links it (see planner/CMakeLists.txt).
 set_target_properties(latentwalk_app_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(latentwalk

@@ -75,7 +75,6 @@ set(LATENTWALK_PLANNER_ROOMS util robot stability data learning control walk phy
 foreach(room ${LATENTWALK_PLANNER_ROOMS})
   target_include_directories(latentwalk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${room})
 endforeach()
-target_compile_definitions(latentwalk_planner PUBLIC LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
 target_link_libraries(latentwalk_planner
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE latentwalk_warnings nlohmann_json::nlohmann_json PkgConfig::URDFDOM PkgConfig::CLP PkgConfig::BULLET latentwalk_mujoco)

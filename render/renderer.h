@@ -29,6 +29,4 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
-std::string defaultShaderDirectory();  // assets/shaders
-
 }  // namespace lw::render

@@ -45,6 +45,9 @@ set(LATENTWALK_TEST_SOURCES
 )
 add_executable(latentwalk_tests ${LATENTWALK_TEST_SOURCES} support/test_support.cpp)
 target_include_directories(latentwalk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The tests read the shipped models and references of the source tree (the library knows no
+# source path: the app passes asset paths in).
+target_compile_definitions(latentwalk_tests PRIVATE LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
 # Digests of whole outputs hold for the Release build's rounding only (-O3 -march=x86-64-v3).
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT LATENTWALK_SANITIZE)
   target_compile_definitions(latentwalk_tests PRIVATE LATENTWALK_REFERENCE_BUILD)
@@ -67,7 +70,8 @@ add_executable(latentwalk_render_tests
   render/test_video_export.cpp
   support/test_support.cpp)
 target_include_directories(latentwalk_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${CMAKE_CURRENT_SOURCE_DIR}/render)
-target_link_libraries(latentwalk_render_tests PRIVATE latentwalk_render_offscreen latentwalk_render latentwalk_planner
+target_compile_definitions(latentwalk_render_tests PRIVATE LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
+target_link_libraries(latentwalk_render_tests PRIVATE latentwalk_render_offscreen latentwalk_render latentwalk_planner latentwalk_app_common
   latentwalk_warnings PkgConfig::URDFDOM GTest::gtest_main)
 gtest_discover_tests(latentwalk_render_tests DISCOVERY_TIMEOUT 120)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one-way arrows of docs/architecture.md, checked on the sources: every project header a file in
 # planner/<room>/ includes must live in a room that room may use. Prints each offending include
-# and exits 1; exits 0 when every arrow points down.
+# and exits 1; exits 0 when every arrow points down. Also refuses a library that reads the
+# environment, sets a global hook or knows the source tree's path.
 #   usage: planner_layering.sh [SOURCE_DIR]
 set -euo pipefail
 root="${1:-$(dirname "$0")/..}"
@@ -50,5 +51,12 @@ for room in "${!allowed[@]}"; do
   done
 done
 [ "$checked" -gt 0 ] || { echo "no includes found: wrong directory?" >&2; exit 1; }
+# The library keeps no process-wide state of its own making and knows no place on disk: it reads
+# no environment variable, sets no library's global hook and bakes in no source path; the app
+# passes asset paths in and installs handlers (app/common/asset_paths.h, process_setup.h).
+while IFS= read -r hit; do
+  echo "planner/$hit: the library reads the environment, a global hook or the source tree" >&2
+  bad=1
+done < <(grep -rnE 'getenv|mju_user_(warning|error)|LATENTWALK_SOURCE_DIR' --include='*.h' --include='*.cpp' . | sed 's|^\./||')
 [ "$bad" -eq 0 ] && echo "planner layering: $checked includes, every arrow points down"
 exit "$bad"

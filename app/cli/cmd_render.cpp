@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "asset_paths.h"
 #include "atomic_file.h"
 #include "commands.h"
 #include "kinematics.h"
@@ -121,7 +122,7 @@ void runRender(const RenderOptions& o) {
   const render::RobotGeometry geometry = o.primitives ? render::primitiveGeometry(robot.model) : render::loadRobotGeometry(robot.model);
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
   if (!geometry.notice.empty() && !o.primitives) std::fprintf(stderr, "latentwalk: notice: %s\n", geometry.notice.c_str());
-  render::Renderer renderer(geometry, render::primitiveGeometry(robot.model), render::defaultShaderDirectory());
+  render::Renderer renderer(geometry, render::primitiveGeometry(robot.model), app::shaderDirectory());
   std::printf("Robot: %zu visuals, %zu triangles, %zu textures, loaded in %.2f s%s\n", geometry.visuals.size(),
               geometry.triangleCount(), geometry.textures.size(), load_seconds, geometry.fallback ? " (primitive fallback)" : "");
 

@@ -3,12 +3,13 @@
 #include <cstdio>
 #include <exception>
 
-#include "allocator_tuning.h"
+#include "process_setup.h"
 #include "commands.h"
 #include "interrupt.h"
 
 int main(int argc, char** argv) {
   lw::app::keepFreedMemoryForReuse();
+  lw::app::sendMujocoWarningsToStderr();
   CLI::App app{"LatentWalk: latent-space control with semantic constraints for quadrupeds (Mitchell et al., IROS 2020); ANYmal C, ANYmal B, Go1 or yours (docs/robots.md)",
                "latentwalk"};
   app.require_subcommand(1);

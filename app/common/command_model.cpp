@@ -8,6 +8,7 @@
 #include "dataset.h"
 #include "hashing.h"
 #include "model_file.h"
+#include "model_setup.h"
 #include "training.h"
 
 namespace lw::app {
@@ -104,7 +105,7 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
 std::string WalkModels::pathOf(const StepCommand& step, const GroundPlane& ground) const {
   if (fixed_) return fixed_path_;
   const DrawRanges ranges = commandRanges(robot_->config, step, ground);
-  return shippedModelKnows(ranges) ? defaultModelPath(robot_->config.name) : commandModelPath(options_, robot_->config, ranges);
+  return shippedModelKnows(ranges) ? shippedModelPath(robot_->config.name) : commandModelPath(options_, robot_->config, ranges);
 }
 
 const TrainedModel& WalkModels::of(const StepCommand& step, const GroundPlane& ground) {
@@ -114,7 +115,7 @@ const TrainedModel& WalkModels::of(const StepCommand& step, const GroundPlane& g
   if (!model) {
     const DrawRanges ranges = commandRanges(robot_->config, step, ground);
     if (!shippedModelKnows(ranges)) path = ensureCommandModel(*robot_, ranges, options_);
-    model = std::make_unique<const TrainedModel>(readModel(path, robot_->config.hash));
+    model = std::make_unique<const TrainedModel>(readModelFor(path, robot_->config));
   }
   return *model;
 }

@@ -6,13 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "robot_config.h"
+#include "asset_paths.h"
 
 namespace lw::app {
 
 const nlohmann::json& paperTableOne() {
   static const nlohmann::json table = [] {
-    const std::string path = lw::assetsDirectory() + "/paper/table_one.json";
+    const std::string path = assetsDirectory() + "/paper/table_one.json";
     std::ifstream in(path);
     if (!in) throw std::runtime_error("cannot read the paper's Table I '" + path + "'");
     nlohmann::json j;
@@ -29,6 +29,71 @@ const nlohmann::json& paperTableOne() {
     return j;
   }();
   return table;
+}
+
+namespace {
+nlohmann::json interval(const WilsonInterval& w) { return {{"p", w.p}, {"lo", w.lo}, {"hi", w.hi}, {"n", w.n}}; }
+}  // namespace
+
+nlohmann::json methodJson(const MethodSummary& m) {
+  nlohmann::json j;
+  nlohmann::json margins;
+  for (std::size_t k = 0; k < kSuccessMargins.size(); ++k) margins[kSuccessMarginNames[k]] = interval(m.success_by_margin[k]);
+  j["success_by_margin"] = margins;
+  j["success_lp"] = interval(m.success_lp);
+  j["success_predicted_contacts"] = interval(m.success_predicted_contacts);
+  j["kin_feasible"] = interval(m.kin_feasible);
+  j["within_joint_limits"] = interval(m.within_joint_limits);
+  j["collision_free"] = interval(m.collision_free);
+  j["dyn_feasible"] = interval(m.dyn_feasible);
+  j["dyn_feasible_urdf"] = interval(m.dyn_feasible_urdf);
+  j["dyn_feasible_12"] = interval(m.dyn_feasible_12);
+  j["success_and_feasible"] = interval(m.success_and_feasible);
+  j["max_joint_velocity_median"] = m.max_joint_velocity_median;
+  j["max_joint_velocity_max"] = m.max_joint_velocity_max;
+  j["max_joint_acceleration_median"] = m.max_joint_acceleration_median;
+  j["joint_change_median"] = m.joint_change_median_rad;  // the older key, kept for readers of earlier results
+  j["joint_change_median_rad"] = m.joint_change_median_rad;
+  j["time_to_stable_median_s"] = m.time_to_stable_median_s ? nlohmann::json(*m.time_to_stable_median_s) : nlohmann::json(nullptr);
+  j["time_to_stable_episodes"] = m.time_to_stable_episodes;
+  j["com_shift_median"] = m.com_shift_median;
+  j["stance_foot_drift_median"] = m.stance_foot_drift_median;
+  j["held_fraction"] = m.held_fraction;
+  j["hold_tick_median"] = m.hold_tick_median;
+  j["episodes"] = m.episodes;
+  j["seconds"] = m.seconds;
+  return j;
+}
+
+nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig& config) {
+  nlohmann::json j;
+  j["episodes"] = r.episode_rows.size();
+  j["steps"] = r.latent_am.trajectories.empty() ? 0 : r.latent_am.trajectories.front().size() - 1;
+  for (const MethodRun* run : methodRuns(r)) j[run->name] = methodJson(summariseMethod(*run, config));
+  std::vector<int> active;
+  for (std::size_t u = 0; u < r.posterior_variance.size(); ++u)
+    if (r.posterior_variance[u] < 0.5) active.push_back(int(u));
+  j["latent_variance"] = {{"active_units", active},
+                          {"posterior_variance", r.posterior_variance},
+                          {"latent_am_mean_abs_motion", r.latent_motion},
+                          {"latent_am_motion_fraction_in_active_units", r.motion_fraction_in_active_units}};
+  j["kernel_pca"] = {{"landmarks", r.map.landmarks.rows()},
+                     {"bandwidth", r.map.bandwidth},
+                     {"eigenvalues", {r.map.eigenvalues[0], r.map.eigenvalues[1]}}};
+  j["robot"] = config.name;
+  j["velocity_limits_rad_s"] = {{"feasibility", config.velocity_limit_paper}, {"urdf", config.velocity_limit_urdf}};
+  return j;
+}
+
+nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const TradeoffPoint& p : points) {
+    nlohmann::json e = {{"success_0", p.success_0}, {"success_31", p.success_31}, {"joint_change_median_rad", p.joint_change_median_rad},
+                        {"time_to_stable_median_s", p.time_to_stable_median_s}};
+    if (p.stop_probability >= 0) e["stop_probability"] = p.stop_probability;
+    j[p.method].push_back(e);
+  }
+  return j;
 }
 
 nlohmann::json tableOneResults(const DisturbanceReport& report, const RobotConfig& config) {

@@ -17,7 +17,15 @@ namespace lw::app {
 // is missing or malformed.
 const nlohmann::json& paperTableOne();
 
-// results.json: the planner's figures (disturbanceResults) and the paper's under "paper".
+// A method's record in results.json (proportions as {p, lo, hi, n}; time_to_stable_median_s
+// null when no episode ended stable).
+nlohmann::json methodJson(const MethodSummary& summary);
+// results.json's figures of a report: each method's record, the latent variance analysis, the
+// kernel-PCA map's size, the robot and its velocity limits.
+nlohmann::json disturbanceResults(const DisturbanceReport& report, const RobotConfig& config);
+// results.json's "tradeoff": each method's points (a NaN time is null).
+nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points);
+// results.json: disturbanceResults and the paper's figures under "paper".
 nlohmann::json tableOneResults(const DisturbanceReport& report, const RobotConfig& config);
 // Our Table I beside the paper's, with intervals, plus feasibility rows.
 std::string tableOneMarkdown(const nlohmann::json& results);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "asset_paths.h"
 #include "robot_path.h"
 
 namespace lw::app {
@@ -14,10 +15,10 @@ std::string configForFolder(const std::string& dir) {
   std::error_code ec;
   const std::string package = descriptionPackageName(dir);
   std::vector<std::string> exact, contained;
-  for (const std::string& name : knownRobots()) {
+  for (const std::string& name : knownRobots(assetsDirectory())) {
     RobotConfig c;
     try {
-      c = loadRobotConfig(robotConfigPath(name));
+      c = loadRobotConfig(robotConfigPath(assetsDirectory(), name));
     } catch (const RobotConfigError&) {
       continue;  // a broken config of another robot does not stand in the way
     }
@@ -25,7 +26,7 @@ std::string configForFolder(const std::string& dir) {
     else if (std::filesystem::is_directory(dir + "/" + c.description_package, ec)) contained.push_back(name);
   }
   const std::vector<std::string>& found = exact.empty() ? contained : exact;
-  if (found.size() == 1) return robotConfigPath(found.front());
+  if (found.size() == 1) return robotConfigPath(assetsDirectory(), found.front());
   std::string names;
   for (const std::string& n : found) names += (names.empty() ? "" : ", ") + n;
   if (found.empty())
@@ -37,7 +38,7 @@ std::string configForFolder(const std::string& dir) {
 
 void RobotOptions::addFlags(CLI::App& command) {
   std::string known;
-  for (const std::string& n : knownRobots()) known += (known.empty() ? "" : ", ") + n;
+  for (const std::string& n : knownRobots(assetsDirectory())) known += (known.empty() ? "" : ", ") + n;
   command.add_option("--robot", robot,
                      "Robot: a name in assets/robots/ (" + known + "; default anymal_c) or the directory of its description "
                      "(else found in $LATENTWALK_ROBOT_PATH, assets/<package>, ../shared/<package>)");
@@ -47,13 +48,13 @@ void RobotOptions::addFlags(CLI::App& command) {
 LoadedRobot loadRobot(const RobotOptions& options) {
   std::string config_path = options.config_path, dir;
   const std::string robot = options.robot.empty() ? kDefaultRobot : options.robot;
-  const std::vector<std::string> known = knownRobots();
+  const std::vector<std::string> known = knownRobots(assetsDirectory());
   std::error_code ec;
   if (std::find(known.begin(), known.end(), robot) == known.end() && std::filesystem::is_directory(robot, ec)) {
     dir = robot;  // a description folder
     if (config_path.empty()) config_path = configForFolder(dir);
   } else if (config_path.empty()) {
-    config_path = robotConfigPath(robot);  // a name; unknown names get one line listing the known ones
+    config_path = robotConfigPath(assetsDirectory(), robot);  // a name; unknown names get one line listing the known ones
   }
   RobotConfig config = loadRobotConfig(config_path);
   if (dir.empty() && options.config_path.empty() && config.name != robot)
@@ -63,7 +64,7 @@ LoadedRobot loadRobot(const RobotOptions& options) {
   if (dir.empty() && !options.robot.empty() && !options.config_path.empty() && config.name != options.robot)
     throw RobotConfigError("--robot " + options.robot + " and --config " + options.config_path + " (robot '" + config.name +
                            "') name different robots");
-  const std::string package = findRobotPackage(dir, config);
+  const std::string package = findRobotPackage(dir, config, robotPackageFolders());
   RobotModel model = loadRobotModel(package + "/" + config.urdf_relative_path, package, config);
   return {std::move(config), std::move(model)};
 }

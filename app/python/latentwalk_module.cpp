@@ -7,6 +7,7 @@
 #include "bindings.h"
 #include "csv_table.h"
 #include "model_file.h"
+#include "process_setup.h"
 #include "robot_config.h"
 #include "trajectory_io.h"
 
@@ -47,6 +48,7 @@ gravity (N) in the base frame, in Robot.feature_names order. Long calls release 
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
+  app::sendMujocoWarningsToStderr();  // MUJOCO_LOG.TXT stays out of the user's working directory
   bindRobot(m);
   bindDataset(m);
   bindModel(m);

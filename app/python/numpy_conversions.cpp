@@ -1,5 +1,7 @@
 #include "numpy_conversions.h"
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <sstream>
 
@@ -73,6 +75,29 @@ py::array_t<double> toArray(const RowMatrix& m, bool single) {
 
 py::array_t<double> toArray(const std::vector<double>& values) { return toArray(values.data(), {py::ssize_t(values.size())}); }
 
-py::object fromJson(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+py::object fromJson(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = fromJson(value);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const nlohmann::json& value : j) l.append(fromJson(value));
+      return l;
+    }
+    case nlohmann::json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: {
+      const double v = j.get<double>();
+      if (!std::isfinite(v)) return py::none();  // as the JSON files hold it: null
+      return py::float_(v);
+    }
+    default: return py::none();
+  }
+}
 
 }  // namespace lw::python

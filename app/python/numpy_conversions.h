@@ -36,7 +36,8 @@ py::array_t<double> toArray(const RowMatrix& m, bool single);
 // A 1-D array of the values.
 py::array_t<double> toArray(const std::vector<double>& values);
 
-// A JSON record (results.json, sim.json) as the Python objects json.loads makes of it.
+// A JSON record (results.json, sim.json) as the Python objects json.loads makes of its file,
+// converted node by node (no text in between; a non-finite number is None, as the file's null).
 py::object fromJson(const nlohmann::json& j);
 
 }  // namespace lw::python

@@ -2,6 +2,7 @@
 // lw.Dataset / lw.generate (the dataset of the paper, IV-A).
 #include <pybind11/stl.h>
 
+#include "asset_paths.h"
 #include "bindings.h"
 #include "dataset.h"
 #include "kinematics.h"
@@ -163,7 +164,7 @@ the base frame. Raises ValueError for an unknown robot or a broken config.)")
       }, "stance"_a, "The feet on the ground in stance 0..7 of the walk gait, in leg order.")
       .def("__repr__", [](const PyRobot& r) { return "<latentwalk.Robot '" + r.config().name + "' (" + r.model().urdf_path + ")>"; });
 
-  m.def("robots", &knownRobots, "The robot names with a config in assets/robots/.");
+  m.def("robots", [] { return knownRobots(app::assetsDirectory()); }, "The robot names with a config in assets/robots/.");
   m.def("is_stable", &isStable, "robot"_a, "x"_a, "contact"_a = py::none(),
         R"(Static stability by the dataset's LP (COIN-OR Clp): can contact forces within friction 
 pyramids and the torque limits hold the robot? Feet, Jacobians and CoM come from q by forward

@@ -177,9 +177,10 @@ Trajectory trajectoryOf(const PyRobot& robot, const py::handle& plan, double tic
   return parseTrajectoryCsv(trajectoryCsv(walkTrajectory(robot.model(), robot.config(), walk, g, tick_hz)), "the plan's states");
 }
 
-// sim.csv's columns as arrays, in `out["columns"]` and (where no figure has the name) at the top.
+// sim.csv's columns as arrays (full precision), in `out["columns"]` and (where no figure has
+// the name) at the top.
 void addSimulationColumns(const SimulationResult& r, py::dict& out) {
-  const CsvTable table = parseCsvTable(simulationCsv(r), "sim.csv");
+  const CsvTable table = simulationTable(r);
   py::dict columns;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     std::vector<double> v;

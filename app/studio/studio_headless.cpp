@@ -15,6 +15,7 @@
 #include <sstream>
 #include <variant>
 
+#include "asset_paths.h"
 #include "gl.h"
 #include "offscreen_context.h"
 #include "robot_geometry.h"
@@ -72,7 +73,7 @@ class HeadlessStudio {
     const render::RobotGeometry geometry =
         state_.options.primitives ? render::primitiveGeometry(state_.robot.model) : render::loadRobotGeometry(state_.robot.model);
     if (geometry.fallback || !geometry.notice.empty()) state_.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
-    renderer_ = std::make_unique<render::Renderer>(geometry, render::primitiveGeometry(state_.robot.model), render::defaultShaderDirectory());
+    renderer_ = std::make_unique<render::Renderer>(geometry, render::primitiveGeometry(state_.robot.model), app::shaderDirectory());
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;

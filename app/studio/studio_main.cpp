@@ -3,6 +3,7 @@
 // after N frames and prints the frame rate (used by the Xvfb test and the fps figure).
 #include <imgui.h>
 
+#include "asset_paths.h"
 #include "gl.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -14,7 +15,7 @@
 #include <vector>
 #include <cstdio>
 
-#include "allocator_tuning.h"
+#include "process_setup.h"
 #include "studio_capture.h"
 #include "studio_frame.h"
 #include "studio_options.h"
@@ -66,7 +67,7 @@ int runWindow(lw::app::StudioOptions o) {
   const lw::render::RobotGeometry geometry =
       o.primitives ? lw::render::primitiveGeometry(s.robot.model) : lw::render::loadRobotGeometry(s.robot.model);
   if (geometry.fallback || !geometry.notice.empty()) s.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
-  lw::render::Renderer renderer(geometry, lw::render::primitiveGeometry(s.robot.model), lw::render::defaultShaderDirectory());
+  lw::render::Renderer renderer(geometry, lw::render::primitiveGeometry(s.robot.model), lw::app::shaderDirectory());
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
@@ -148,6 +149,7 @@ int runWindow(lw::app::StudioOptions o) {
 
 int main(int argc, char** argv) {
   lw::app::keepFreedMemoryForReuse();
+  lw::app::sendMujocoWarningsToStderr();
   CLI::App app{"LatentWalk Studio: explore the latent space, drag-perturb the robot (--robot NAME), watch latent-AM live", "latentwalk-studio"};
   lw::app::StudioOptions o;
   lw::app::addStudioFlags(app, o);

@@ -114,7 +114,7 @@ std::vector<Snapshot> datasetMapPoses(StudioState& s, std::string& why_not) {
   }
   Dataset data = readDataset(s.options.data);
   if (datasetRobotMismatch(data, s.robot.config, s.options.data) != "") {
-    const std::string other = robotNamedByHash(data.config_hash);
+    const std::string other = robotNamedByHash(assetsDirectory(), data.config_hash);
     why_not = "'" + s.options.data + "' is " + (other.empty() ? "another robot config" : other) + "'s, not " + s.robot.config.name + "'s";
     return {};
   }
@@ -417,7 +417,7 @@ void startWalkPlanning(StudioState& s) {
   const TrainedModel& model = *s.model;
   // The shipped model knows the straight walk on level ground; a goal or a slope beyond it is
   // planned with a model of its step (command_model.h), made on the worker when not cached.
-  const std::string model_path = s.options.model_path.empty() ? defaultModelPath(robot.config.name) : s.options.model_path;
+  const std::string model_path = s.options.model_path.empty() ? shippedModelPath(robot.config.name) : s.options.model_path;
   const bool per_step = s.options.model_path.empty();
   const std::optional<DrawRanges> ranges = per_step ? walkCommandRanges(robot.config, options, goal) : std::nullopt;
   const bool making = ranges && !std::filesystem::exists(commandModelPath(s.options.command_model, robot.config, *ranges));

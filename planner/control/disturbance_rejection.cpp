@@ -22,13 +22,11 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-nlohmann::json interval(const WilsonInterval& w) { return {{"p", w.p}, {"lo", w.lo}, {"hi", w.hi}, {"n", w.n}}; }
-
 template <typename Pred>
-nlohmann::json proportion(const std::vector<EpisodeOutcome>& outcomes, Pred pred) {
+WilsonInterval proportion(const std::vector<EpisodeOutcome>& outcomes, Pred pred) {
   int k = 0;
   for (const auto& o : outcomes) k += pred(o);
-  return interval(wilsonInterval(k, int(outcomes.size())));
+  return wilsonInterval(k, int(outcomes.size()));
 }
 
 // Mean stable training pose of each stance: the "stance prototype" baseline of docs/method.md.
@@ -294,24 +292,21 @@ std::vector<const MethodRun*> methodRuns(const DisturbanceReport& r) {
   return runs;
 }
 
-nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) {
+MethodSummary summariseMethod(const MethodRun& run, const RobotConfig& config) {
   const auto& out = run.outcomes;
-  nlohmann::json j;
-  nlohmann::json margins;
-  for (std::size_t m = 0; m < kSuccessMargins.size(); ++m)
-    margins[kSuccessMarginNames[m]] = proportion(out, [m](const EpisodeOutcome& o) { return o.success_by_margin[m]; });
-  j["success_by_margin"] = margins;
-  j["success_lp"] = proportion(out, [](const EpisodeOutcome& o) { return o.success_lp; });
-  j["success_predicted_contacts"] = proportion(out, [](const EpisodeOutcome& o) { return o.success_predicted_contacts; });
-  j["kin_feasible"] = proportion(out, [](const EpisodeOutcome& o) { return o.kinematically_feasible(); });
-  j["within_joint_limits"] = proportion(out, [](const EpisodeOutcome& o) { return o.within_joint_limits; });
-  j["collision_free"] = proportion(out, [](const EpisodeOutcome& o) { return o.collision_free; });
+  MethodSummary m;
+  for (std::size_t k = 0; k < kSuccessMargins.size(); ++k)
+    m.success_by_margin[k] = proportion(out, [k](const EpisodeOutcome& o) { return o.success_by_margin[k]; });
+  m.success_lp = proportion(out, [](const EpisodeOutcome& o) { return o.success_lp; });
+  m.success_predicted_contacts = proportion(out, [](const EpisodeOutcome& o) { return o.success_predicted_contacts; });
+  m.kin_feasible = proportion(out, [](const EpisodeOutcome& o) { return o.kinematically_feasible(); });
+  m.within_joint_limits = proportion(out, [](const EpisodeOutcome& o) { return o.within_joint_limits; });
+  m.collision_free = proportion(out, [](const EpisodeOutcome& o) { return o.collision_free; });
   const double v12 = config.velocity_limit_paper, v75 = config.velocity_limit_urdf;
-  j["dyn_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) { return o.max_joint_velocity <= v12; });
-  j["dyn_feasible_urdf"] = proportion(out, [v75](const EpisodeOutcome& o) { return o.max_joint_velocity <= v75; });
-  // The paper's own threshold, whatever the robot's (its Table I is at 12 rad/s).
-  j["dyn_feasible_12"] = proportion(out, [](const EpisodeOutcome& o) { return o.max_joint_velocity <= kPaperVelocityLimit; });
-  j["success_and_feasible"] = proportion(out, [v12](const EpisodeOutcome& o) {
+  m.dyn_feasible = proportion(out, [v12](const EpisodeOutcome& o) { return o.max_joint_velocity <= v12; });
+  m.dyn_feasible_urdf = proportion(out, [v75](const EpisodeOutcome& o) { return o.max_joint_velocity <= v75; });
+  m.dyn_feasible_12 = proportion(out, [](const EpisodeOutcome& o) { return o.max_joint_velocity <= kPaperVelocityLimit; });
+  m.success_and_feasible = proportion(out, [v12](const EpisodeOutcome& o) {
     return o.success_by_margin[0] && o.kinematically_feasible() && o.max_joint_velocity <= v12;
   });
   std::vector<double> vel, acc, change, shift, drift, hold;
@@ -323,44 +318,22 @@ nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config) 
     drift.push_back(o.stance_foot_drift);
     if (o.hold_tick >= 0) hold.push_back(o.hold_tick);
   }
-  j["max_joint_velocity_median"] = median(vel);
-  j["max_joint_velocity_max"] = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
-  j["max_joint_acceleration_median"] = median(acc);
-  j["joint_change_median"] = median(change);
-  j["joint_change_median_rad"] = median(change);
+  m.max_joint_velocity_median = median(vel);
+  m.max_joint_velocity_max = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
+  m.max_joint_acceleration_median = median(acc);
+  m.joint_change_median_rad = median(change);
   std::vector<double> to_stable;
   for (const auto& o : out)
     if (o.stable_tick >= 0) to_stable.push_back(o.stable_tick / run.tick_hz);
-  // Over the episodes that end inside the support polygon (margin 0); their count beside it.
-  j["time_to_stable_median_s"] = to_stable.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(to_stable));
-  j["time_to_stable_episodes"] = to_stable.size();
-  j["com_shift_median"] = median(shift);
-  j["stance_foot_drift_median"] = median(drift);
-  j["held_fraction"] = out.empty() ? 0.0 : double(hold.size()) / double(out.size());
-  j["hold_tick_median"] = median(hold);
-  j["episodes"] = out.size();
-  j["seconds"] = run.seconds;
-  return j;
-}
-
-nlohmann::json disturbanceResults(const DisturbanceReport& r, const RobotConfig& config) {
-  nlohmann::json j;
-  j["episodes"] = r.episode_rows.size();
-  j["steps"] = r.latent_am.trajectories.empty() ? 0 : r.latent_am.trajectories.front().size() - 1;
-  for (const MethodRun* run : methodRuns(r)) j[run->name] = summariseMethod(*run, config);
-  std::vector<int> active;
-  for (std::size_t u = 0; u < r.posterior_variance.size(); ++u)
-    if (r.posterior_variance[u] < 0.5) active.push_back(int(u));
-  j["latent_variance"] = {{"active_units", active},
-                          {"posterior_variance", r.posterior_variance},
-                          {"latent_am_mean_abs_motion", r.latent_motion},
-                          {"latent_am_motion_fraction_in_active_units", r.motion_fraction_in_active_units}};
-  j["kernel_pca"] = {{"landmarks", r.map.landmarks.rows()},
-                     {"bandwidth", r.map.bandwidth},
-                     {"eigenvalues", {r.map.eigenvalues[0], r.map.eigenvalues[1]}}};
-  j["robot"] = config.name;
-  j["velocity_limits_rad_s"] = {{"feasibility", config.velocity_limit_paper}, {"urdf", config.velocity_limit_urdf}};
-  return j;
+  if (!to_stable.empty()) m.time_to_stable_median_s = median(to_stable);
+  m.time_to_stable_episodes = to_stable.size();
+  m.com_shift_median = median(shift);
+  m.stance_foot_drift_median = median(drift);
+  m.held_fraction = out.empty() ? 0.0 : double(hold.size()) / double(out.size());
+  m.hold_tick_median = median(hold);
+  m.episodes = out.size();
+  m.seconds = run.seconds;
+  return m;
 }
 
 std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
@@ -371,14 +344,14 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
   episodeStarts(data, report.episode_rows, x0, contact0);
   const std::vector<AmTerm> terms{stabilityTerm()};
   auto point = [&](const MethodRun& run, double stop) {
-    const nlohmann::json j = summariseMethod(run, config);
+    const MethodSummary m = summariseMethod(run, config);
     TradeoffPoint p;
     p.method = run.name;
     p.stop_probability = stop;
-    p.success_0 = j["success_by_margin"]["0"]["p"];
-    p.success_31 = j["success_by_margin"]["31"]["p"];
-    p.joint_change_median_rad = j["joint_change_median_rad"];
-    p.time_to_stable_median_s = j["time_to_stable_median_s"].is_null() ? std::nan("") : j["time_to_stable_median_s"].get<double>();
+    p.success_0 = m.success_by_margin.front().p;
+    p.success_31 = m.success_by_margin.back().p;
+    p.joint_change_median_rad = m.joint_change_median_rad;
+    p.time_to_stable_median_s = m.time_to_stable_median_s.value_or(std::nan(""));
     return p;
   };
   std::vector<TradeoffPoint> points;
@@ -416,17 +389,6 @@ std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotM
   for (const MethodRun* run : {&report.stance_prototype, &report.stance_prototype_limited, &report.nearest_stable})
     if (!run->outcomes.empty()) points.push_back(point(*run, -1));
   return points;
-}
-
-nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const TradeoffPoint& p : points) {
-    nlohmann::json e = {{"success_0", p.success_0}, {"success_31", p.success_31}, {"joint_change_median_rad", p.joint_change_median_rad},
-                        {"time_to_stable_median_s", p.time_to_stable_median_s}};
-    if (p.stop_probability >= 0) e["stop_probability"] = p.stop_probability;
-    j[p.method].push_back(e);
-  }
-  return j;
 }
 
 }  // namespace lw

@@ -1,10 +1,11 @@
 // The disturbance-rejection experiment of the paper (IV-C): unstable test configurations
 // driven to stability by latent-AM and input-AM, beside the stance-prototype baseline,
 // judged by am_evaluation.h, with the latent variance analysis and the kernel-PCA map.
-// Returns results (typed, and as results.json's figures); the Markdown tables and the paper's
-// own Table I are the app's (app/common/disturbance_report.h, assets/paper/table_one.json).
+// Returns typed results; results.json, the Markdown tables and the paper's own Table I are the
+// app's (app/common/disturbance_report.h, assets/paper/table_one.json).
 #pragma once
-#include <nlohmann/json.hpp>
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -98,9 +99,26 @@ std::vector<const MethodRun*> methodRuns(const DisturbanceReport& report);
 std::vector<TradeoffPoint> tradeoffCurve(const TrainedModel& model, const RobotModel& robot, const RobotConfig& config,
                                          const Dataset& data, const DisturbanceOptions& options, const std::vector<double>& stops,
                                          const DisturbanceReport& report);
-nlohmann::json tradeoffJson(const std::vector<TradeoffPoint>& points);
 
-nlohmann::json summariseMethod(const MethodRun& run, const RobotConfig& config);
-nlohmann::json disturbanceResults(const DisturbanceReport& report, const RobotConfig& config);
+// A method's figures over its episodes: proportions with their Wilson intervals, medians over
+// the episodes (results.json's record of the method, written by the app).
+struct MethodSummary {
+  std::array<WilsonInterval, kSuccessMargins.size()> success_by_margin{};  // kSuccessMarginNames' order
+  WilsonInterval success_lp, success_predicted_contacts, kin_feasible, within_joint_limits, collision_free;
+  WilsonInterval dyn_feasible;          // at the robot's feasibility limit (velocity_limit_paper)
+  WilsonInterval dyn_feasible_urdf;     // at the URDF's limit
+  WilsonInterval dyn_feasible_12;       // at the paper's own 12 rad/s, whatever the robot's
+  WilsonInterval success_and_feasible;  // margin 0, kinematically and dynamically feasible
+  double max_joint_velocity_median = 0, max_joint_velocity_max = 0, max_joint_acceleration_median = 0;  // rad/s, rad/s^2
+  double joint_change_median_rad = 0;
+  // Over the episodes that end inside the support polygon (margin 0); none: no value.
+  std::optional<double> time_to_stable_median_s;
+  std::size_t time_to_stable_episodes = 0;
+  double com_shift_median = 0, stance_foot_drift_median = 0;  // m
+  double held_fraction = 0, hold_tick_median = 0;
+  std::size_t episodes = 0;
+  double seconds = 0;
+};
+MethodSummary summariseMethod(const MethodRun& run, const RobotConfig& config);
 
 }  // namespace lw

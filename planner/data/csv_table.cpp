@@ -31,6 +31,21 @@ int CsvTable::findColumn(const std::string& name) const {
   return it == columns.end() ? -1 : int(it - columns.begin());
 }
 
+std::string csvText(const CsvTable& table, int significant_digits) {
+  std::ostringstream s;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) s << (c ? "," : "") << table.columns[c];
+  s << '\n';
+  s.precision(significant_digits);
+  for (const std::vector<double>& row : table.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) s << ',';
+      s << row[c];
+    }
+    s << '\n';
+  }
+  return s.str();
+}
+
 CsvTable parseCsvTable(const std::string& text, const std::string& origin) {
   CsvTable table;
   table.origin = origin;

@@ -23,6 +23,9 @@ struct CsvTable {
 };
 
 CsvTable parseCsvTable(const std::string& text, const std::string& origin);
+// The table as CSV text: the header, then each row at `significant_digits` (an integer value
+// prints as one: 3, not 3.00000000).
+std::string csvText(const CsvTable& table, int significant_digits);
 CsvTable readCsvTable(const std::string& path);
 
 }  // namespace lw

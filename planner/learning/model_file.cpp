@@ -5,7 +5,6 @@
 
 #include "atomic_file.h"
 #include "binary_io.h"
-#include "robot_config.h"
 
 namespace lw {
 namespace {
@@ -62,8 +61,6 @@ std::vector<int> readSizes(BinaryReader& r, const std::string& path) {
 }
 }  // namespace
 
-std::string defaultModelPath(const std::string& robot_name) { return assetsDirectory() + "/models/" + robot_name + ".lwmodel"; }
-
 void writeModel(const std::string& path, const TrainedModel& m) {
   BinaryWriter w;
   w.bytes(kMagic, sizeof kMagic);
@@ -119,9 +116,8 @@ TrainedModel parseModel(const std::string& bytes, const std::string& path, std::
     m.sizes.predictor_hidden = readSizes(r, path);
     m.robot_config_hash = r.u64();
     if (expected_config_hash != 0 && m.robot_config_hash != expected_config_hash) {
-      const std::string robot = robotNamedByHash(m.robot_config_hash);
-      throw ModelFileError("'" + path + "' was trained for " + (robot.empty() ? "another robot config (hash mismatch)" : "robot '" + robot + "' (pass --robot " + robot + ")") +
-                           ", not the robot config loaded; retrain with `latentwalk train`");
+      throw ModelRobotMismatch("'" + path + "' was trained for another robot config (hash mismatch), not the robot config loaded; retrain with `latentwalk train`",
+                               m.robot_config_hash);
     }
     r.doubles(m.standardizer.mean.data(), kFeatureDim);
     r.doubles(m.standardizer.std_dev.data(), kFeatureDim);

@@ -2,7 +2,6 @@
 
 #include <mujoco/mujoco.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -88,13 +87,6 @@ void writeLeg(std::ostringstream& s, const RobotModel& model, int leg) {
   for (int k = 0; k < kJointsPerLeg; ++k) s << "</body>\n";
 }
 
-// MuJoCo's warnings go to MUJOCO_LOG.TXT in the working directory unless a handler takes
-// them: the first five of a process go to stderr instead (a diverging step is an error, below).
-void warnOnce(const char* message) {
-  static std::atomic<int> warnings{0};
-  if (warnings++ < 5) std::fprintf(stderr, "MuJoCo warning: %s\n", message);
-}
-
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
 };
@@ -124,7 +116,6 @@ class MujocoEngine final : public PhysicsEngine {
  public:
   MujocoEngine(const RobotModel& model, const RobotConfig& config, double dt_s, const GroundPlane& ground)
       : PhysicsEngine(config, ground), dt_(dt_s) {
-    mju_user_warning = warnOnce;
     char error[1024] = "";
     model_.reset(loadModelFromText(mujocoModelXml(model, config, dt_s, ground), error, sizeof error));
     if (!model_) throw std::runtime_error(std::string("MuJoCo refused the robot model: ") + error);

@@ -7,50 +7,54 @@
 
 namespace lw {
 
-std::string simulationCsv(const SimulationResult& r) {
-  std::ostringstream s;
-  s << "tick,t";
-  for (int j = 0; j < kJoints; ++j) s << ",q_" << jointName(j);
-  for (int j = 0; j < kJoints; ++j) s << ",plan_q_" << jointName(j);
-  s << ",base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz";
+CsvTable simulationTable(const SimulationResult& r) {
+  CsvTable t;
+  t.origin = "sim.csv";
+  auto col = [&t](const std::string& name) { t.columns.push_back(name); };
+  col("tick");
+  col("t");
+  for (int j = 0; j < kJoints; ++j) col("q_" + jointName(j));
+  for (int j = 0; j < kJoints; ++j) col("plan_q_" + jointName(j));
+  for (const char* k : {"x", "y", "z", "qw", "qx", "qy", "qz"}) col(std::string("base_") + k);
   for (const char* axis : {"x", "y", "z"})
-    for (const char* leg : kLegNames) s << ",foot_" << axis << '_' << leg;
-  for (const char* leg : kLegNames) s << ",force_" << leg;
-  for (const char* leg : kLegNames) s << ",contact_" << leg;
-  for (const char* leg : kLegNames) s << ",slip_" << leg;
-  for (const char* leg : kLegNames) s << ",plan_standing_" << leg;
-  s << ",plan_base_x,plan_base_y,plan_base_z,plan_base_qw,plan_base_qx,plan_base_qy,plan_base_qz";
+    for (const char* leg : kLegNames) col(std::string("foot_") + axis + '_' + leg);
+  for (const char* prefix : {"force_", "contact_", "slip_", "plan_standing_"})
+    for (const char* leg : kLegNames) col(prefix + std::string(leg));
+  for (const char* k : {"x", "y", "z", "qw", "qx", "qy", "qz"}) col(std::string("plan_base_") + k);
   for (const char* axis : {"x", "y", "z"})
-    for (const char* leg : kLegNames) s << ",force_" << axis << '_' << leg;
-  s << ",push_fx,push_fy,push_fz,p_stable,base_vx,base_vy,base_vz";
-  s << '\n';
-  s.precision(9);
+    for (const char* leg : kLegNames) col(std::string("force_") + axis + '_' + leg);
+  for (const char* name : {"push_fx", "push_fy", "push_fz", "p_stable", "base_vx", "base_vy", "base_vz"}) col(name);
+  auto pose = [](std::vector<double>& v, const Eigen::Isometry3d& x) {
+    const Eigen::Vector3d p = x.translation();
+    const Eigen::Quaterniond q(x.linear());
+    v.insert(v.end(), {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()});
+  };
+  t.rows.reserve(r.rows.size());
   for (const SimulationRow& row : r.rows) {
     const MeasuredState& m = row.measured;
-    s << row.tick << ',' << row.time_s;
-    for (int j = 0; j < kJoints; ++j) s << ',' << m.q[j];
-    for (int j = 0; j < kJoints; ++j) s << ',' << row.q_planned[j];
-    const Eigen::Vector3d p = m.base_in_world.translation();
-    const Eigen::Quaterniond q(m.base_in_world.linear());
-    s << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z();
+    std::vector<double> v{double(row.tick), row.time_s};
+    v.reserve(t.columns.size());
+    for (int j = 0; j < kJoints; ++j) v.push_back(m.q[j]);
+    for (int j = 0; j < kJoints; ++j) v.push_back(row.q_planned[j]);
+    pose(v, m.base_in_world);
     for (int axis = 0; axis < 3; ++axis)
-      for (int leg = 0; leg < kLegs; ++leg) s << ',' << m.feet_in_world(axis, leg);
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_normal_force_n[leg];
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << int(row.contact[std::size_t(leg)]);
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.slip_m[leg];
-    for (int leg = 0; leg < kLegs; ++leg) s << ',' << int(row.plan_standing[std::size_t(leg)]);
-    const Eigen::Vector3d pp = row.plan_base_in_world.translation();
-    const Eigen::Quaterniond pq(row.plan_base_in_world.linear());
-    s << ',' << pp.x() << ',' << pp.y() << ',' << pp.z() << ',' << pq.w() << ',' << pq.x() << ',' << pq.y() << ',' << pq.z();
+      for (int leg = 0; leg < kLegs; ++leg) v.push_back(m.feet_in_world(axis, leg));
+    for (int leg = 0; leg < kLegs; ++leg) v.push_back(row.mean_foot_normal_force_n[leg]);
+    for (int leg = 0; leg < kLegs; ++leg) v.push_back(row.contact[std::size_t(leg)] ? 1.0 : 0.0);
+    for (int leg = 0; leg < kLegs; ++leg) v.push_back(row.slip_m[leg]);
+    for (int leg = 0; leg < kLegs; ++leg) v.push_back(row.plan_standing[std::size_t(leg)] ? 1.0 : 0.0);
+    pose(v, row.plan_base_in_world);
     for (int axis = 0; axis < 3; ++axis)
-      for (int leg = 0; leg < kLegs; ++leg) s << ',' << row.mean_foot_force_in_world(axis, leg);
-    for (int axis = 0; axis < 3; ++axis) s << ',' << row.push_force_in_world[axis];
-    s << ',' << row.p_stable;
-    for (int axis = 0; axis < 3; ++axis) s << ',' << m.base_velocity_in_world[axis];
-    s << '\n';
+      for (int leg = 0; leg < kLegs; ++leg) v.push_back(row.mean_foot_force_in_world(axis, leg));
+    for (int axis = 0; axis < 3; ++axis) v.push_back(row.push_force_in_world[axis]);
+    v.push_back(row.p_stable);
+    for (int axis = 0; axis < 3; ++axis) v.push_back(m.base_velocity_in_world[axis]);
+    t.rows.push_back(std::move(v));
   }
-  return s.str();
+  return t;
 }
+
+std::string simulationCsv(const SimulationResult& r) { return csvText(simulationTable(r), 9); }
 
 std::vector<SimulationRow> readSimulationCsv(const std::string& path) {
   const CsvTable table = readCsvTable(path);

@@ -12,6 +12,9 @@
 
 namespace lw {
 
+// sim.csv's columns and rows at full precision (what the Python module returns), and the file's
+// text: the same table at 9 significant digits.
+CsvTable simulationTable(const SimulationResult& result);
 std::string simulationCsv(const SimulationResult& result);
 
 // The rows of a sim.csv (measured state, forces, contacts, slip, plan standing and base; the

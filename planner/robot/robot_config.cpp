@@ -217,36 +217,29 @@ RobotConfig loadRobotConfig(const std::string& path) {
   return parseRobotConfig(ss.str(), path);
 }
 
-std::string assetsDirectory() {
-  if (const char* env = std::getenv("LATENTWALK_ASSETS"); env && *env) return env;
-  return std::string(LATENTWALK_SOURCE_DIR) + "/assets";
-}
-
-std::vector<std::string> knownRobots() {
+std::vector<std::string> knownRobots(const std::string& assets_dir) {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(assetsDirectory() + "/robots", ec))
+  for (const auto& e : std::filesystem::directory_iterator(assets_dir + "/robots", ec))
     if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
 }
 
-std::string robotConfigPath(const std::string& name) {
-  const std::string path = assetsDirectory() + "/robots/" + name + ".json";
+std::string robotConfigPath(const std::string& assets_dir, const std::string& name) {
+  const std::string path = assets_dir + "/robots/" + name + ".json";
   std::error_code ec;
   if (std::filesystem::is_regular_file(path, ec)) return path;
   std::string known;
-  for (const std::string& n : knownRobots()) known += (known.empty() ? "" : ", ") + n;
+  for (const std::string& n : knownRobots(assets_dir)) known += (known.empty() ? "" : ", ") + n;
   throw RobotConfigError("unknown robot '" + name + "' (known: " + (known.empty() ? "none" : known) +
                          "; or pass a description folder, or --config FILE)");
 }
 
-std::string defaultRobotConfigPath() { return robotConfigPath(kDefaultRobot); }
-
-std::string robotNamedByHash(std::uint64_t hash) {
-  for (const std::string& name : knownRobots()) {
+std::string robotNamedByHash(const std::string& assets_dir, std::uint64_t hash) {
+  for (const std::string& name : knownRobots(assets_dir)) {
     try {
-      if (loadRobotConfig(robotConfigPath(name)).hash == hash) return name;
+      if (loadRobotConfig(robotConfigPath(assets_dir, name)).hash == hash) return name;
     } catch (const RobotConfigError&) {
     }
   }

@@ -85,13 +85,12 @@ RobotConfig loadRobotConfig(const std::string& path);
 RobotConfig parseRobotConfig(const std::string& json_text, const std::string& origin);
 
 inline constexpr const char* kDefaultRobot = "anymal_c";
-std::string assetsDirectory();  // $LATENTWALK_ASSETS or the source tree's assets/
-// assets/robots/<name>.json; throws RobotConfigError listing the known robots when absent.
-std::string robotConfigPath(const std::string& name);
-std::string defaultRobotConfigPath();  // robotConfigPath(kDefaultRobot)
-// The names of the configs in assets/robots/, sorted.
-std::vector<std::string> knownRobots();
+// The robots of an assets folder (the app says where it is): <assets>/robots/<name>.json;
+// throws RobotConfigError listing the known robots when absent.
+std::string robotConfigPath(const std::string& assets_dir, const std::string& name);
+// The names of the configs in <assets>/robots/, sorted.
+std::vector<std::string> knownRobots(const std::string& assets_dir);
 // The name of the known robot whose config hashes to `hash`, or "" (for error messages).
-std::string robotNamedByHash(std::uint64_t hash);
+std::string robotNamedByHash(const std::string& assets_dir, std::uint64_t hash);
 
 }  // namespace lw

@@ -1,6 +1,5 @@
 #include "robot_path.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -33,27 +32,21 @@ std::string descriptionPackageName(const std::string& dir) {
   return std::filesystem::weakly_canonical(dir, ec).filename().string();
 }
 
-std::vector<std::string> robotSearchPath(const std::string& explicit_dir, const std::string& package_name) {
+std::vector<std::string> robotSearchPath(const std::string& explicit_dir, const std::string& package_name,
+                                         const std::vector<std::string>& folders) {
   std::vector<std::string> out;
   if (!explicit_dir.empty()) {
     addCandidates(out, explicit_dir, package_name);
     return out;  // an explicit --robot is the only place looked at
   }
-  if (const char* env = std::getenv("LATENTWALK_ROBOT_PATH"); env && *env) {
-    std::stringstream ss(env);
-    std::string item;
-    while (std::getline(ss, item, ':')) addCandidates(out, item, package_name);
-  }
-  out.push_back(assetsDirectory() + "/" + package_name);
-  out.push_back(std::string(LATENTWALK_SOURCE_DIR) + "/../shared/" + package_name);
-  out.push_back(std::string("../shared/") + package_name);
+  for (const std::string& folder : folders) addCandidates(out, folder, package_name);
   return out;
 }
 
-std::string findRobotPackage(const std::string& explicit_dir, const RobotConfig& config) {
+std::string findRobotPackage(const std::string& explicit_dir, const RobotConfig& config, const std::vector<std::string>& folders) {
   const std::string& urdf_relative_path = config.urdf_relative_path;
   const std::string suffix = "/" + config.description_package;
-  for (const std::string& dir : robotSearchPath(explicit_dir, config.description_package)) {
+  for (const std::string& dir : robotSearchPath(explicit_dir, config.description_package, folders)) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(dir + "/" + urdf_relative_path, ec)) continue;
     const bool named = dir.size() >= suffix.size() && dir.compare(dir.size() - suffix.size(), suffix.size(), suffix) == 0;

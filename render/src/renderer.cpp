@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "gl.h"
-#include "robot_config.h"
 
 namespace lw::render {
 namespace {
@@ -179,8 +178,6 @@ struct Renderer::Impl {
       drawFlat(unit_cylinder, segmentMatrix(poly[i], poly[(i + 1) % poly.size()], radius), colour);
   }
 };
-
-std::string defaultShaderDirectory() { return lw::assetsDirectory() + "/shaders"; }
 
 Renderer::Renderer(const RobotGeometry& robot, const RobotGeometry& shadow_casters, const std::string& shader_dir)
     : impl_(std::make_unique<Impl>()) {

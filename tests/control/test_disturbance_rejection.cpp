@@ -46,10 +46,10 @@ int unstableTestRows() {
 }  // namespace
 
 TEST(DisturbanceRejection, SameSeedSameResults) {
-  const nlohmann::json a = disturbanceResults(report(), test::robotConfig());
+  const nlohmann::json a = app::disturbanceResults(report(), test::robotConfig());
   const DisturbanceReport again =
       runDisturbanceRejection(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), smallOptions());
-  const nlohmann::json b = disturbanceResults(again, test::robotConfig());
+  const nlohmann::json b = app::disturbanceResults(again, test::robotConfig());
   EXPECT_EQ(withoutTimes(a).dump(), withoutTimes(b).dump());
   EXPECT_EQ(report().episode_rows, again.episode_rows);
   EXPECT_EQ(report().latent_am.trajectories, again.latent_am.trajectories);
@@ -59,7 +59,7 @@ TEST(DisturbanceRejection, SameSeedSameResults) {
 }
 
 TEST(DisturbanceRejection, ResultsHaveTheRightShape) {
-  const nlohmann::json j = disturbanceResults(report(), test::robotConfig());
+  const nlohmann::json j = app::disturbanceResults(report(), test::robotConfig());
   for (const char* method : {"latent_am", "input_am", "stance_prototype"}) {
     SCOPED_TRACE(method);
     EXPECT_EQ(j[method]["episodes"].get<int>(), kRejectionEpisodes);

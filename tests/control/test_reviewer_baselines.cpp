@@ -176,7 +176,7 @@ TEST(DisturbanceRejection, ReviewerBaselinesAreReportedAndFeasibleByConstruction
   o.am.ticks = o.input_am.ticks = 60;
   o.kpca_landmarks = 100;
   const DisturbanceReport r = runDisturbanceRejection(test::smallModel(), test::robotModel(), test::robotConfig(), test::smallDataset(), o);
-  const nlohmann::json j = disturbanceResults(r, test::robotConfig());
+  const nlohmann::json j = app::disturbanceResults(r, test::robotConfig());
   for (const char* method : {"stance_prototype_limited", "nearest_stable", "input_am_geometric"}) {
     SCOPED_TRACE(method);
     ASSERT_TRUE(j.contains(method));
@@ -203,7 +203,7 @@ TEST(DisturbanceRejection, ReviewerBaselinesAreReportedAndFeasibleByConstruction
   };
   // A later stop moves further: at least as much joint change.
   EXPECT_GE(latent(0.999).joint_change_median_rad, latent(0.9).joint_change_median_rad);
-  EXPECT_EQ(tradeoffJson(curve)["latent_am"].size(), 2u);
+  EXPECT_EQ(app::tradeoffJson(curve)["latent_am"].size(), 2u);
 }
 
 }  // namespace lw

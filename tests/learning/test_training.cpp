@@ -11,6 +11,7 @@
 
 #include "binary_io.h"
 #include "model_file.h"
+#include "model_setup.h"
 #include "random.h"
 #include "test_support.h"
 
@@ -320,15 +321,39 @@ TEST(ModelFileValidators, OtherRobotIsNamedWhenKnown) {
   TrainedModel m = tinyModel();
   m.robot_config_hash = test::robotConfig("anymal_c").hash;
   const std::string for_anymal_c = modelBytes(m);
-  const std::string message = modelError(for_anymal_c, test::robotConfig("go1").hash);
+  // The library says the config differs and which hash the model was trained for...
+  try {
+    parseModel(for_anymal_c, "corrupt.lwmodel", test::robotConfig("go1").hash);
+    ADD_FAILURE() << "a model of ANYmal C was accepted for Go1";
+  } catch (const ModelRobotMismatch& e) {
+    EXPECT_EQ(e.trained_for, test::robotConfig("anymal_c").hash);
+    EXPECT_NE(std::string(e.what()).find("another robot config (hash mismatch)"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(modelError(for_anymal_c, test::robotConfig("anymal_c").hash), "(accepted)");
+  // ...and the app names the robot of the assets folder with that hash.
+  const std::string path = tempPath("for_anymal_c.lwmodel");
+  std::ofstream(path, std::ios::binary) << for_anymal_c;
+  std::string message;
+  try {
+    app::readModelFor(path, test::robotConfig("go1"));
+  } catch (const ModelFileError& e) {
+    message = e.what();
+  }
   EXPECT_NE(message.find("was trained for robot 'anymal_c'"), std::string::npos) << message;
   EXPECT_NE(message.find("--robot anymal_c"), std::string::npos) << message;
-  EXPECT_EQ(modelError(for_anymal_c, test::robotConfig("anymal_c").hash), "(accepted)");
+  EXPECT_NO_THROW(app::readModelFor(path, test::robotConfig("anymal_c")));
   // A hash no known config has: the mismatch is reported without a name.
   m.robot_config_hash = test::robotConfig("anymal_c").hash ^ 0x10;
-  const std::string unknown = modelError(modelBytes(m), test::robotConfig("anymal_c").hash);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << modelBytes(m);
+  std::string unknown;
+  try {
+    app::readModelFor(path, test::robotConfig("anymal_c"));
+  } catch (const ModelFileError& e) {
+    unknown = e.what();
+  }
   EXPECT_NE(unknown.find("another robot config (hash mismatch)"), std::string::npos) << unknown;
   EXPECT_EQ(unknown.find("robot '"), std::string::npos) << unknown;
+  std::filesystem::remove(path);
 }
 
 }  // namespace lw

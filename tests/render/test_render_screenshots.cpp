@@ -16,8 +16,8 @@ struct RenderFixture {
   render::OffscreenContext context{kWidth, kHeight};
   render::RobotGeometry meshes = render::loadRobotGeometry(test::robotModel());
   render::RobotGeometry primitives = render::primitiveGeometry(test::robotModel());
-  render::Renderer full{meshes, primitives, render::defaultShaderDirectory()};
-  render::Renderer fallback{primitives, primitives, render::defaultShaderDirectory()};
+  render::Renderer full{meshes, primitives, app::shaderDirectory()};
+  render::Renderer fallback{primitives, primitives, app::shaderDirectory()};
 };
 
 RenderFixture& fixture() {
@@ -99,7 +99,7 @@ TEST_P(RobotNominalScreenshot, MatchesItsReference) {
   const render::RobotGeometry meshes = render::loadRobotGeometry(model);
   EXPECT_FALSE(meshes.fallback) << meshes.notice;
   EXPECT_NE(meshes.notice.find("drawn as collision primitives"), std::string::npos) << meshes.notice;
-  render::Renderer renderer{meshes, render::primitiveGeometry(model), render::defaultShaderDirectory()};
+  render::Renderer renderer{meshes, render::primitiveGeometry(model), app::shaderDirectory()};
   SelfCollisionChecker collisions(model, config.self_collision_excluded_pairs);
   SamplingContext ctx{model, config, collisions};
   const auto s = nominalSnapshot(ctx);

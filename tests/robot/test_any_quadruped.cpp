@@ -17,6 +17,7 @@
 #include "inverse_kinematics.h"
 #include "kinematics.h"
 #include "model_file.h"
+#include "model_setup.h"
 #include "random.h"
 #include "sampling.h"
 #include "stability_lp.h"
@@ -35,20 +36,20 @@ class AnyQuadruped : public ::testing::TestWithParam<std::string> {
 };
 
 TEST(AnyQuadrupedConfigs, EveryConfigLoadsUnderItsOwnName) {
-  const std::vector<std::string> names = knownRobots();
+  const std::vector<std::string> names = knownRobots(app::assetsDirectory());
   for (const char* shipped : {"anymal_b", "anymal_c", "go1"})  // and any config a user adds
     EXPECT_NE(std::find(names.begin(), names.end(), shipped), names.end()) << shipped;
   std::set<std::uint64_t> hashes;
   for (const std::string& name : names) {
-    const RobotConfig c = loadRobotConfig(robotConfigPath(name));
+    const RobotConfig c = loadRobotConfig(robotConfigPath(app::assetsDirectory(), name));
     EXPECT_EQ(c.name, name);
     EXPECT_FALSE(c.display_name.empty());
     hashes.insert(c.hash);
-    EXPECT_EQ(robotNamedByHash(c.hash), name);
+    EXPECT_EQ(robotNamedByHash(app::assetsDirectory(), c.hash), name);
   }
   EXPECT_EQ(hashes.size(), names.size());
   try {
-    robotConfigPath("spot");
+    robotConfigPath(app::assetsDirectory(), "spot");
     ADD_FAILURE() << "an unknown robot name must be refused";
   } catch (const RobotConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("unknown robot 'spot' (known: "), std::string::npos) << e.what();
@@ -56,7 +57,7 @@ TEST(AnyQuadrupedConfigs, EveryConfigLoadsUnderItsOwnName) {
 }
 
 TEST(AnyQuadrupedConfigs, NamingThatGivesTwoSlotsOneNameIsRefused) {
-  std::ifstream in(robotConfigPath("go1"));
+  std::ifstream in(robotConfigPath(app::assetsDirectory(), "go1"));
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
@@ -185,7 +186,7 @@ TEST_P(AnyQuadruped, LpAgreesWithTheSupportPolygonWhereNothingElseBinds) {
 }
 
 // Every config in assets/robots/, a user's new one included (docs/robots.md).
-INSTANTIATE_TEST_SUITE_P(Robots, AnyQuadruped, ::testing::ValuesIn(knownRobots()), [](const ::testing::TestParamInfo<std::string>& param_info) {
+INSTANTIATE_TEST_SUITE_P(Robots, AnyQuadruped, ::testing::ValuesIn(knownRobots(app::assetsDirectory())), [](const ::testing::TestParamInfo<std::string>& param_info) {
   std::string name = param_info.param;  // gtest names: letters, digits and _
   for (char& c : name)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -269,13 +270,13 @@ TEST(AnyQuadrupedModels, AModelIsRefusedForAnotherRobotNamingItsOwn) {
   const std::string go1_model = std::string(LATENTWALK_SOURCE_DIR) + "/assets/models/go1.lwmodel";
   EXPECT_NO_THROW(readModel(go1_model, test::robotConfig("go1").hash));
   try {
-    readModel(go1_model, test::robotConfig("anymal_c").hash);
+    app::readModelFor(go1_model, test::robotConfig("anymal_c"));
     ADD_FAILURE() << "the Go1 model must be refused for ANYmal C";
   } catch (const ModelFileError& e) {
     EXPECT_NE(std::string(e.what()).find("robot 'go1'"), std::string::npos) << e.what();
   }
-  for (const std::string& name : knownRobots())
-    EXPECT_LE(std::filesystem::file_size(defaultModelPath(name)), 1u << 20) << name << ": shipped models stay under 1 MB";
+  for (const std::string& name : knownRobots(app::assetsDirectory()))
+    EXPECT_LE(std::filesystem::file_size(app::shippedModelPath(name)), 1u << 20) << name << ": shipped models stay under 1 MB";
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 namespace lw {
 namespace {
 std::string assetText() {
-  std::ifstream in(defaultRobotConfigPath());
+  std::ifstream in(robotConfigPath(app::assetsDirectory(), kDefaultRobot));
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -27,7 +27,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }  // namespace
 
 TEST(RobotConfig, LoadsAssetValues) {
-  const RobotConfig c = loadRobotConfig(defaultRobotConfigPath());
+  const RobotConfig c = loadRobotConfig(robotConfigPath(app::assetsDirectory(), kDefaultRobot));
   EXPECT_DOUBLE_EQ(c.friction_coefficient, 0.5);
   EXPECT_EQ(c.torque_limits_nm, (std::array<double, 3>{80.0, 80.0, 80.0}));
   EXPECT_EQ(c.name, "anymal_c");

@@ -8,18 +8,24 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "asset_paths.h"
+#include "process_setup.h"
 #include "robot_path.h"
 #include "sampling.h"
 #include "self_collision.h"
 
 namespace lw::test {
+namespace {
+// As the executables do (process_setup.h): MuJoCo's warnings to stderr, not MUJOCO_LOG.TXT.
+[[maybe_unused]] const bool kMujocoWarningsToStderr = (app::sendMujocoWarningsToStderr(), true);
+}  // namespace
 const RobotConfig& robotConfig() {
-  static const RobotConfig config = loadRobotConfig(defaultRobotConfigPath());
+  static const RobotConfig config = loadRobotConfig(robotConfigPath(app::assetsDirectory(), kDefaultRobot));
   return config;
 }
 const RobotModel& robotModel() {
   static const RobotModel model = [] {
-    const std::string package = findRobotPackage("", robotConfig());
+    const std::string package = findRobotPackage("", robotConfig(), app::robotPackageFolders());
     return loadRobotModel(package + "/" + robotConfig().urdf_relative_path, package, robotConfig());
   }();
   return model;
@@ -34,7 +40,7 @@ const RobotConfig& robotConfig(const std::string& name) {
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
   auto& c = configs[name];
-  if (!c) c = std::make_unique<RobotConfig>(loadRobotConfig(robotConfigPath(name)));
+  if (!c) c = std::make_unique<RobotConfig>(loadRobotConfig(robotConfigPath(app::assetsDirectory(), name)));
   return *c;
 }
 const RobotModel& robotModel(const std::string& name) {
@@ -44,7 +50,7 @@ const RobotModel& robotModel(const std::string& name) {
   std::lock_guard<std::mutex> lock(mutex);
   auto& m = models[name];
   if (!m) {
-    const std::string package = findRobotPackage("", config);
+    const std::string package = findRobotPackage("", config, app::robotPackageFolders());
     m = std::make_unique<RobotModel>(loadRobotModel(package + "/" + config.urdf_relative_path, package, config));
   }
   return *m;

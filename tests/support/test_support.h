@@ -1,6 +1,7 @@
 // Shared fixtures for the tests: the real ANYmal C model, loaded once; a small generated
 // dataset and a small model trained on it in a few epochs (for the AM and experiment tests).
 #pragma once
+#include "asset_paths.h"
 #include "robot_config.h"
 #include "robot_model.h"
 #include "snapshot.h"

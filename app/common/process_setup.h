@@ -1,5 +1,6 @@
-// Process set-up for the executables: glibc's allocator tuned for solvers that allocate and
-// free the same few hundred kilobytes thousands of times per second.
+// Process set-up for the executables and the Python module: what a process decides once for
+// itself and the library never does behind its back (glibc's allocator, MuJoCo's warning
+// handler, both process-wide).
 #pragma once
 
 namespace lw::app {
@@ -10,5 +11,10 @@ namespace lw::app {
 // the LP 4-6x slower (docs/experiments.md, "The timing claim"). The process keeps up to
 // 256 MB of freed memory instead and maps only blocks over 32 MB.
 void keepFreedMemoryForReuse();
+
+// MuJoCo writes its warnings to MUJOCO_LOG.TXT in the working directory unless the process
+// installs a handler (a global, mju_user_warning): the first five of the process go to stderr
+// instead. A diverging step is an error of its own (the engine checks mjWARN_BADQACC).
+void sendMujocoWarningsToStderr();
 
 }  // namespace lw::app
