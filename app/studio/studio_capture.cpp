@@ -20,22 +20,22 @@ cv::Mat readWindowBgr(int width, int height) {
 }
 
 void stopRecording(StudioState& s) {
-  s.recording = false;
-  if (!s.video) return;
+  s.capture.recording = false;
+  if (!s.capture.video) return;
   try {
-    s.video->finish();
-    showToast(s, "Recorded " + std::to_string(s.video->frames()) + " frames to " + s.video_path);
-    std::printf("Wrote %s (%d frames)\n", s.video_path.c_str(), s.video->frames());
+    s.capture.video->finish();
+    showToast(s, "Recorded " + std::to_string(s.capture.video->frames()) + " frames to " + s.capture.video_path);
+    std::printf("Wrote %s (%d frames)\n", s.capture.video_path.c_str(), s.capture.video->frames());
   } catch (const std::exception& e) {
     showToast(s, std::string("Video not written: ") + e.what(), 6.0);
   }
-  s.video.reset();
+  s.capture.video.reset();
 }
 
 void serviceCapture(StudioState& s, int width, int height, const std::string& out_dir, double fps) {
-  if (s.screenshot_requested) {
-    s.screenshot_requested = false;
-    const std::string path = out_dir + "/screenshot-" + std::to_string(++s.screenshots_taken) + ".png";
+  if (s.capture.screenshot_requested) {
+    s.capture.screenshot_requested = false;
+    const std::string path = out_dir + "/screenshot-" + std::to_string(++s.capture.screenshots_taken) + ".png";
     try {
       std::filesystem::create_directories(out_dir);
       render::writePng(path, readWindowBgr(width, height));
@@ -45,29 +45,29 @@ void serviceCapture(StudioState& s, int width, int height, const std::string& ou
       showToast(s, std::string("Screenshot not written: ") + e.what(), 6.0);
     }
   }
-  if (s.recording && !s.video) {
-    s.video_path = out_dir + "/session-" + std::to_string(++s.recordings) + ".mp4";
+  if (s.capture.recording && !s.capture.video) {
+    s.capture.video_path = out_dir + "/session-" + std::to_string(++s.capture.recordings) + ".mp4";
     try {
       std::error_code ec;
       std::filesystem::create_directories(out_dir, ec);
-      s.video = std::make_unique<render::VideoExport>(s.video_path, fps, width & ~1, height & ~1);
-      showToast(s, "Recording to " + s.video_path);
+      s.capture.video = std::make_unique<render::VideoExport>(s.capture.video_path, fps, width & ~1, height & ~1);
+      showToast(s, "Recording to " + s.capture.video_path);
     } catch (const std::exception& e) {
-      s.recording = false;
+      s.capture.recording = false;
       showToast(s, std::string("Cannot record: ") + e.what(), 6.0);
     }
   }
-  if (s.recording && s.video) {
+  if (s.capture.recording && s.capture.video) {
     try {
       cv::Mat img = readWindowBgr(width, height);
-      s.video->add(img(cv::Rect(0, 0, width & ~1, height & ~1)).clone());
+      s.capture.video->add(img(cv::Rect(0, 0, width & ~1, height & ~1)).clone());
     } catch (const std::exception& e) {
-      s.video.reset();
-      s.recording = false;
+      s.capture.video.reset();
+      s.capture.recording = false;
       showToast(s, std::string("Recording stopped: ") + e.what(), 6.0);
     }
   }
-  if (!s.recording && s.video) stopRecording(s);
+  if (!s.capture.recording && s.capture.video) stopRecording(s);
 }
 
 void autoPerturb(StudioState& s, std::uint64_t seed) {
@@ -76,14 +76,14 @@ void autoPerturb(StudioState& s, std::uint64_t seed) {
   for (int attempt = 0; attempt < 20; ++attempt) {
     const double a = rng.uniform(0, 2 * M_PI), r = render::framingScale(s.robot.config) * rng.uniform(0.12, 0.3);
     resetToNominal(s);
-    const Eigen::Vector3d anchor = s.current.base_position_in_world;
+    const Eigen::Vector3d anchor = s.pose.current.base_position_in_world;
     beginDrag(s, anchor);
     updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));
-    if (!s.current.stable || attempt == 19) break;
-    s.dragging = false;  // stable: let go without AM and try another drag
+    if (!s.pose.current.stable || attempt == 19) break;
+    s.drag.active = false;  // stable: let go without AM and try another drag
   }
   endDrag(s);
-  if (!s.am) startAm(s);
+  if (!s.am.session) startAm(s);
 }
 
 }  // namespace lw::app

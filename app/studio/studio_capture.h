@@ -10,7 +10,7 @@
 namespace lw::app {
 
 cv::Mat readWindowBgr(int width, int height);  // top row first
-// Services state.screenshot_requested and state.recording after a frame was drawn.
+// Services state.capture.screenshot_requested and state.capture.recording after a frame was drawn.
 void serviceCapture(StudioState& s, int width, int height, const std::string& out_dir, double fps);
 void stopRecording(StudioState& s);
 // Applies a random drag of the body and releases it (the --auto-perturb load for fps).

@@ -72,7 +72,7 @@ class HeadlessStudio {
     }
     const render::RobotGeometry geometry =
         state_.options.primitives ? render::primitiveGeometry(state_.robot.model) : render::loadRobotGeometry(state_.robot.model);
-    if (geometry.fallback || !geometry.notice.empty()) state_.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
+    if (geometry.fallback || !geometry.notice.empty()) state_.ui.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
     renderer_ = std::make_unique<render::Renderer>(geometry, render::primitiveGeometry(state_.robot.model), app::shaderDirectory());
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -97,7 +97,7 @@ class HeadlessStudio {
     input_.dt = 1.0 / kHeadlessFps;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
-    state_.fps = kHeadlessFps;
+    state_.ui.fps = kHeadlessFps;
     studioFrame(state_, input_, w, h, *renderer_);
     ImGui::Render();
     glViewport(0, 0, w, h);
@@ -105,8 +105,8 @@ class HeadlessStudio {
     glFinish();
     serviceCapture(state_, w, h, out_dir_, kHeadlessFps);
     // Whatever the user did, the robot's state stays finite (the monkey test relies on it).
-    const Snapshot& c = state_.current;
-    if (!c.q.allFinite() || !c.base_position_in_world.allFinite() || !c.com_in_base.allFinite() || !std::isfinite(state_.p_stable))
+    const Snapshot& c = state_.pose.current;
+    if (!c.q.allFinite() || !c.base_position_in_world.allFinite() || !c.com_in_base.allFinite() || !std::isfinite(state_.pose.p_stable))
       throw std::runtime_error("internal error: NaN or infinity in the studio state at frame " + std::to_string(frames_));
     input_.keys_pressed.clear();
     input_.wheel = 0;
@@ -164,7 +164,7 @@ class HeadlessStudio {
   }
   void play(const script::Drag& a) { drag(float(a.x0_px), float(a.y0_px), float(a.x1_px), float(a.y1_px), a.frames); }
   void play(const script::DragBody& a) {
-    const Eigen::Vector3d b = state_.current.base_position_in_world;
+    const Eigen::Vector3d b = state_.pose.current.base_position_in_world;
     const ImVec2 p0 = worldToWindow(state_, b, state_.options.width, state_.options.height);
     const ImVec2 p1 = worldToWindow(state_, b + Eigen::Vector3d(a.dx_m, a.dy_m, 0), state_.options.width, state_.options.height);
     drag(p0.x, p0.y, p1.x, p1.y, a.frames);
@@ -177,7 +177,7 @@ class HeadlessStudio {
     setPhysicsController(state_, a.name);
     if (!state_.physics || state_.physics->controller != a.name) {
       std::fprintf(stderr, "latentwalk: %s:%zu: controller %s failed: %s\n", origin_.c_str(), line_, a.name.c_str(),
-                   state_.physics ? state_.toast.c_str() : "live physics is off");
+                   state_.physics ? state_.ui.toast.c_str() : "live physics is off");
       ++failures_;
     }
     frame();
@@ -188,7 +188,7 @@ class HeadlessStudio {
     frame();
   }
   void play(const script::WaitAm& a) {
-    for (int i = 0; i < a.max_frames && state_.am; ++i) frame();
+    for (int i = 0; i < a.max_frames && state_.am.session; ++i) frame();
   }
   // Frames while the worker plans or simulates (a real window would keep drawing), then the
   // rest of the job waited for: a script's next line sees its result however slow the build.
@@ -200,7 +200,7 @@ class HeadlessStudio {
     }
   }
   void play(const script::Record& a) {
-    state_.recording = a.start;
+    state_.capture.recording = a.start;
     if (!a.start) {
       frame();
       stopRecording(state_);
@@ -208,7 +208,7 @@ class HeadlessStudio {
   }
   void play(const script::Pose& a) {
     const int i = stablePoseOfStance(state_, a.stance, a.nth);
-    if (i >= 0) resetToPose(state_, state_.map_snapshots[std::size_t(i)]);
+    if (i >= 0) resetToPose(state_, state_.latent.snapshots[std::size_t(i)]);
     frame();
   }
   void play(const script::Screenshot& a) { failures_ += screenshot(a.file_name) ? 0 : 1; }
@@ -216,29 +216,29 @@ class HeadlessStudio {
     using What = script::Expect::What;
     const StudioState& s = state_;
     char observed[160];
-    std::snprintf(observed, sizeof observed, "LP %s, p_stable %.4f, AM %s, predicted stance %d", s.current.stable ? "stable" : "unstable",
-                  s.p_stable, s.am ? "running" : "idle", s.predicted_stance);
+    std::snprintf(observed, sizeof observed, "LP %s, p_stable %.4f, AM %s, predicted stance %d", s.pose.current.stable ? "stable" : "unstable",
+                  s.pose.p_stable, s.am.session ? "running" : "idle", s.pose.predicted_stance);
     bool ok = false;
     std::string wanted;
     switch (a.what) {
-      case What::Stable: ok = s.current.stable, wanted = "stable"; break;
-      case What::Unstable: ok = !s.current.stable, wanted = "unstable"; break;
-      case What::AmRunning: ok = bool(s.am), wanted = "am-running"; break;
-      case What::AmIdle: ok = !s.am, wanted = "am-idle"; break;
-      case What::Stance: ok = s.predicted_stance == int(a.value), wanted = "stance " + std::to_string(int(a.value)); break;
-      case What::PStableAbove: ok = s.p_stable > a.value, wanted = "p-stable-above " + std::to_string(a.value); break;
-      case What::PStableBelow: ok = s.p_stable < a.value, wanted = "p-stable-below " + std::to_string(a.value); break;
+      case What::Stable: ok = s.pose.current.stable, wanted = "stable"; break;
+      case What::Unstable: ok = !s.pose.current.stable, wanted = "unstable"; break;
+      case What::AmRunning: ok = bool(s.am.session), wanted = "am-running"; break;
+      case What::AmIdle: ok = !s.am.session, wanted = "am-idle"; break;
+      case What::Stance: ok = s.pose.predicted_stance == int(a.value), wanted = "stance " + std::to_string(int(a.value)); break;
+      case What::PStableAbove: ok = s.pose.p_stable > a.value, wanted = "p-stable-above " + std::to_string(a.value); break;
+      case What::PStableBelow: ok = s.pose.p_stable < a.value, wanted = "p-stable-below " + std::to_string(a.value); break;
       case What::PhysicsShown:
-        ok = s.walk && shownWalk(s) != &*s.walk, wanted = "physics-shown";
-        std::snprintf(observed, sizeof observed, "the timeline plays %s", s.walk ? (shownWalk(s) == &*s.walk ? "the plan" : "a physics run") : "nothing");
+        ok = s.timeline.walk && shownWalk(s) != &*s.timeline.walk, wanted = "physics-shown";
+        std::snprintf(observed, sizeof observed, "the timeline plays %s", s.timeline.walk ? (shownWalk(s) == &*s.timeline.walk ? "the plan" : "a physics run") : "nothing");
         break;
       case What::MapPoints:
-        ok = int(s.map_points.size()) == int(a.value), wanted = "map-points " + std::to_string(int(a.value));
-        std::snprintf(observed, sizeof observed, "the map has %zu points", s.map_points.size());
+        ok = int(s.latent.points.size()) == int(a.value), wanted = "map-points " + std::to_string(int(a.value));
+        std::snprintf(observed, sizeof observed, "the map has %zu points", s.latent.points.size());
         break;
       case What::MapSampled:
-        ok = !s.map_notice.empty() && !s.map_points.empty(), wanted = "map-sampled";
-        std::snprintf(observed, sizeof observed, "%s", s.map_notice.empty() ? "the map's poses come from the dataset" : "the map is empty");
+        ok = !s.latent.notice.empty() && !s.latent.points.empty(), wanted = "map-sampled";
+        std::snprintf(observed, sizeof observed, "%s", s.latent.notice.empty() ? "the map's poses come from the dataset" : "the map is empty");
         break;
       case What::Fell:
       case What::Standing: {
@@ -248,8 +248,8 @@ class HeadlessStudio {
         break;
       }
       case What::WalkTicks:
-        ok = s.walk && int(s.walk->ticks.size()) == int(a.value), wanted = "walk-ticks " + std::to_string(int(a.value));
-        std::snprintf(observed, sizeof observed, "the walk has %d ticks", s.walk ? int(s.walk->ticks.size()) : 0);
+        ok = s.timeline.walk && int(s.timeline.walk->ticks.size()) == int(a.value), wanted = "walk-ticks " + std::to_string(int(a.value));
+        std::snprintf(observed, sizeof observed, "the walk has %d ticks", s.timeline.walk ? int(s.timeline.walk->ticks.size()) : 0);
         break;
     }
     if (ok) return;
@@ -345,16 +345,16 @@ int runHeadlessStudio(StudioOptions o) {
   if (demo) {
     std::string video = out + "/demo.mp4";
     std::error_code ec;
-    if (!s.video_path.empty() && std::filesystem::exists(s.video_path)) std::filesystem::rename(s.video_path, video, ec);
-    if (ec || s.video_path.empty()) video = "(no video: " + (s.video_path.empty() ? std::string("not recorded") : ec.message()) + ")";
+    if (!s.capture.video_path.empty() && std::filesystem::exists(s.capture.video_path)) std::filesystem::rename(s.capture.video_path, video, ec);
+    if (ec || s.capture.video_path.empty()) video = "(no video: " + (s.capture.video_path.empty() ? std::string("not recorded") : ec.message()) + ")";
     std::printf("\nHeadless studio demo (no display): drag-perturb and %s recovery\n",
-                s.am_space == AmSpace::Latent ? "latent-AM" : "input-AM");
+                s.am.space == AmSpace::Latent ? "latent-AM" : "input-AM");
     if (!s.model) std::printf("  %s\n", s.model_message.c_str());
-    std::printf("  p_stable before %.3f (LP: %s), after %.3f (LP: %s)\n", s.p_before, s.lp_before ? "stable" : "unstable", s.p_after,
-                s.lp_after ? "stable" : "unstable");
-    if (s.recovered_tick >= 0) std::printf("  time to recover: %.3f s of robot time (%d ticks at 200 Hz)\n", s.recovered_tick / kStudioTickHz, s.recovered_tick);
+    std::printf("  p_stable before %.3f (LP: %s), after %.3f (LP: %s)\n", s.am.p_before, s.am.lp_before ? "stable" : "unstable", s.am.p_after,
+                s.am.lp_after ? "stable" : "unstable");
+    if (s.am.recovered_tick >= 0) std::printf("  time to recover: %.3f s of robot time (%d ticks at 200 Hz)\n", s.am.recovered_tick / kStudioTickHz, s.am.recovered_tick);
     else std::printf("  not recovered\n");
-    std::printf("  max joint velocity %.2f rad/s (limit %.0f)\n", s.max_velocity_episode, s.robot.config.velocity_limit_paper);
+    std::printf("  max joint velocity %.2f rad/s (limit %.0f)\n", s.am.max_velocity_episode, s.robot.config.velocity_limit_paper);
     std::printf("  files: %s\n", video.c_str());
     for (const auto& f : studio.written()) std::printf("         %s\n", f.c_str());
     std::printf("  %d frames in %.1f s\n", studio.frames(), seconds);

@@ -66,7 +66,7 @@ int runWindow(lw::app::StudioOptions o) {
   loadStudio(s);
   const lw::render::RobotGeometry geometry =
       o.primitives ? lw::render::primitiveGeometry(s.robot.model) : lw::render::loadRobotGeometry(s.robot.model);
-  if (geometry.fallback || !geometry.notice.empty()) s.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
+  if (geometry.fallback || !geometry.notice.empty()) s.ui.geometry_notice = geometry.notice.empty() ? "primitives" : geometry.notice;
   lw::render::Renderer renderer(geometry, lw::render::primitiveGeometry(s.robot.model), lw::app::shaderDirectory());
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -86,7 +86,7 @@ int runWindow(lw::app::StudioOptions o) {
     if (!state_log) throw std::runtime_error("cannot write the state log '" + o.state_log + "'");
   }
   double next_perturb = 0.5;
-  while (!glfwWindowShouldClose(window) && !s.quit && (o.frames == 0 || frames < o.frames)) {
+  while (!glfwWindowShouldClose(window) && !s.ui.quit && (o.frames == 0 || frames < o.frames)) {
     glfwPollEvents();
     const auto now = std::chrono::steady_clock::now();
     StudioInput input;
@@ -107,14 +107,14 @@ int runWindow(lw::app::StudioOptions o) {
         for (const KeyBinding& binding : kKeys)
           if (binding.glfw_key == pressed) input.keys_pressed.push_back(binding.studio_key);
     g_pressed_keys.clear();
-    if (o.auto_perturb && !s.dragging) {
-      if (s.am) next_perturb = s.clock + kAutoPerturbPauseS;
+    if (o.auto_perturb && !s.drag.active) {
+      if (s.am.session) next_perturb = s.clock + kAutoPerturbPauseS;
       else if (s.clock >= next_perturb) {
         autoPerturb(s, std::uint64_t(++perturbs));
         next_perturb = s.clock + kAutoPerturbPauseS;
       }
     }
-    am_frames += s.am != nullptr;
+    am_frames += s.am.session != nullptr;
     int fb_w, fb_h;
     glfwGetFramebufferSize(window, &fb_w, &fb_h);
     studioFrame(s, input, fb_w, fb_h, renderer);
@@ -127,7 +127,7 @@ int runWindow(lw::app::StudioOptions o) {
     if (state_log.is_open()) state_log << studioStateJson(s, frames, fb_w, fb_h) << std::endl;  // flushed: a test reads it live
     const double window_s = std::chrono::duration<double>(now - fps_window_start).count();
     if (window_s >= 1.0) {
-      s.fps = fps_window_frames / window_s;
+      s.ui.fps = fps_window_frames / window_s;
       fps_window_frames = 0;
       fps_window_start = now;
     }

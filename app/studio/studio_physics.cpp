@@ -20,7 +20,7 @@ std::string controllerProblem(const StudioState& s, const std::string& name) {
   const FeedbackControllerEntry* entry = findFeedbackController(name);
   if (!entry) return "unknown controller '" + name + "'";
   if (entry->needs_model && !s.model) return name + " needs a model";
-  if (entry->needs_dataset && !s.map_dataset) return name + " needs a dataset (--data)";
+  if (entry->needs_dataset && !s.latent.dataset) return name + " needs a dataset (--data)";
   return "";
 }
 
@@ -34,7 +34,7 @@ void showPhysicsState(StudioState& s) {
   pose.base_position_in_world = m.base_in_world.translation();
   pose.base_orientation_in_world = Eigen::Quaterniond(m.base_in_world.linear());
   pose.stable = session.lastTick().observed_stable && !session.fell();
-  pose.stance = s.predicted_stance;
+  pose.stance = s.pose.predicted_stance;
   showLivePose(s, pose, m.feet_in_world, m.qd.cwiseAbs().maxCoeff(), physicsForce(s).norm());
 }
 
@@ -55,11 +55,11 @@ void startPhysics(StudioState& s, PhysicsEngineKind engine) {
   p->options.calibration_every_ticks = 0;
   p->options.settle_s = 0.3;
   p->context = std::make_unique<ControllerContext>(
-      ControllerContext{s.robot.model, s.robot.config, s.model ? &*s.model : nullptr, s.map_dataset ? &*s.map_dataset : nullptr});
-  s.am.reset();
-  s.dragging = false;
-  s.show_walk = false, s.walk_playing = false;
-  const Snapshot start = s.current.stable ? s.current : s.nominal;
+      ControllerContext{s.robot.model, s.robot.config, s.model ? &*s.model : nullptr, s.latent.dataset ? &*s.latent.dataset : nullptr});
+  s.am.session.reset();
+  s.drag.active = false;
+  s.timeline.shown = false, s.timeline.playing = false;
+  const Snapshot start = s.pose.current.stable ? s.pose.current : s.pose.nominal;
   try {
     p->session = std::make_unique<ClosedLoopSession>(*p->context, engine, p->options);
     p->session->settle(start, p->controller);
@@ -70,18 +70,18 @@ void startPhysics(StudioState& s, PhysicsEngineKind engine) {
   s.physics.reset();  // the old session reads the old context: gone before the new one is in
   s.physics = std::move(p);
   s.options.physics = engine == PhysicsEngineKind::Mujoco ? "mujoco" : "bullet";  // L comes back to this engine
-  s.z_trail.clear(), s.com_trail.clear();
-  s.hist_p_stable.clear(), s.hist_velocity.clear(), s.hist_force.clear();
+  s.history.z_trail.clear(), s.history.com_trail.clear();
+  s.history.p_stable.clear(), s.history.velocity.clear(), s.history.force.clear();
   showPhysicsState(s);
   showToast(s, std::string("Live physics in ") + engineLabel(engine) + ": Ctrl+drag the body to pull it, K pushes, R resets, L leaves");
 }
 
 void stopPhysics(StudioState& s) {
   if (!s.physics) return;
-  const Snapshot shown = s.current;
+  const Snapshot shown = s.pose.current;
   s.physics.reset();
-  s.hist_force.clear();
-  resetToPose(s, shown.stable ? shown : s.nominal);
+  s.history.force.clear();
+  resetToPose(s, shown.stable ? shown : s.pose.nominal);
   showToast(s, "Kinematic mode");
 }
 
@@ -93,7 +93,7 @@ void togglePhysics(StudioState& s) {
 void resetPhysics(StudioState& s) {
   if (!s.physics) return;
   const int resets = s.physics->resets + 1;
-  s.current = s.nominal;
+  s.pose.current = s.pose.nominal;
   startPhysics(s, s.physics->engine);
   if (s.physics) s.physics->resets = resets;
 }

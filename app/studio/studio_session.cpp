@@ -33,73 +33,73 @@ void pushCapped(std::vector<float>& v, float x) {
 }
 
 void updateZ(StudioState& s, const Eigen::VectorXd& z, bool trail) {
-  if (s.map_points.empty()) return;
-  const Eigen::Vector2d p = projectKernelPca(s.map, z);
-  s.z_now = ImVec2(float(p.x()), float(p.y()));
-  s.has_z = true;
-  if (trail) s.z_trail.push_back(s.z_now);
+  if (s.latent.points.empty()) return;
+  const Eigen::Vector2d p = projectKernelPca(s.latent.projection, z);
+  s.history.z_now = ImVec2(float(p.x()), float(p.y()));
+  s.history.has_z = true;
+  if (trail) s.history.z_trail.push_back(s.history.z_now);
 }
 
 void recordCom(StudioState& s) {
-  const Eigen::Vector3d com = s.current.base_position_in_world + s.current.base_orientation_in_world * s.current.com_in_base;
-  s.com_trail.push_back(Eigen::Vector3d(com.x(), com.y(), 0.004));
+  const Eigen::Vector3d com = s.pose.current.base_position_in_world + s.pose.current.base_orientation_in_world * s.pose.current.com_in_base;
+  s.history.com_trail.push_back(Eigen::Vector3d(com.x(), com.y(), 0.004));
 }
 
 std::vector<AmTerm> amTerms(const StudioState& s) {
   std::vector<AmTerm> terms{stabilityTerm()};
-  if (s.goal_stance >= 0) terms.push_back(stanceTerm(s.goal_stance));
+  if (s.am.goal_stance >= 0) terms.push_back(stanceTerm(s.am.goal_stance));
   return terms;
 }
 }  // namespace
 
 void showToast(StudioState& s, const std::string& message, double seconds) {
-  s.toast = message;
-  s.toast_until = s.clock + seconds;
+  s.ui.toast = message;
+  s.ui.toast_until = s.clock + seconds;
 }
 
 void setPose(StudioState& s, const Snapshot& pose, bool reset_trails) {
-  s.current = pose;
-  s.feet_world = feetInWorld(s.robot.model, pose);
-  s.last_q = pose.q;
-  s.p_stable = s.model ? latentStableProbability(*s.model, features(pose)) : 0.0;
-  s.predicted_stance = pose.stance;
+  s.pose.current = pose;
+  s.pose.feet_world = feetInWorld(s.robot.model, pose);
+  s.am.last_q = pose.q;
+  s.pose.p_stable = s.model ? latentStableProbability(*s.model, features(pose)) : 0.0;
+  s.pose.predicted_stance = pose.stance;
   if (reset_trails) {
-    s.z_trail.clear();
-    s.com_trail.clear();
+    s.history.z_trail.clear();
+    s.history.com_trail.clear();
   }
   if (s.model) updateZ(s, latentCodes(*s.model, {features(pose)}).row(0).transpose(), false);
 }
 
 void showLivePose(StudioState& s, const Snapshot& pose, const FootPositions& feet_world, double max_joint_velocity, double force_n) {
-  s.current = pose;
-  s.feet_world = feet_world;
-  s.last_q = pose.q;
-  s.p_stable = s.model ? latentStableProbability(*s.model, features(pose)) : 0.0;
+  s.pose.current = pose;
+  s.pose.feet_world = feet_world;
+  s.am.last_q = pose.q;
+  s.pose.p_stable = s.model ? latentStableProbability(*s.model, features(pose)) : 0.0;
   if (s.model) updateZ(s, latentCodes(*s.model, {features(pose)}).row(0).transpose(), true);
-  if (s.z_trail.size() > std::size_t(kPlotCapacity)) s.z_trail.erase(s.z_trail.begin(), s.z_trail.begin() + kPlotCapacity / 2);
+  if (s.history.z_trail.size() > std::size_t(kPlotCapacity)) s.history.z_trail.erase(s.history.z_trail.begin(), s.history.z_trail.begin() + kPlotCapacity / 2);
   recordCom(s);
-  if (s.com_trail.size() > std::size_t(kPlotCapacity)) s.com_trail.erase(s.com_trail.begin(), s.com_trail.begin() + kPlotCapacity / 2);
-  pushCapped(s.hist_p_stable, float(s.p_stable));
-  pushCapped(s.hist_velocity, float(max_joint_velocity));
-  pushCapped(s.hist_force, float(force_n));
+  if (s.history.com_trail.size() > std::size_t(kPlotCapacity)) s.history.com_trail.erase(s.history.com_trail.begin(), s.history.com_trail.begin() + kPlotCapacity / 2);
+  pushCapped(s.history.p_stable, float(s.pose.p_stable));
+  pushCapped(s.history.velocity, float(max_joint_velocity));
+  pushCapped(s.history.force, float(force_n));
 }
 
-void resetToNominal(StudioState& s) { resetToPose(s, s.nominal); }
+void resetToNominal(StudioState& s) { resetToPose(s, s.pose.nominal); }
 
 int stablePoseOfStance(const StudioState& s, int stance, int nth) {
-  for (std::size_t i = 0; i < s.map_snapshots.size(); ++i)
-    if (s.map_snapshots[i].stable && (stance < 0 || s.map_snapshots[i].stance == stance) && nth-- <= 0) return int(i);
+  for (std::size_t i = 0; i < s.latent.snapshots.size(); ++i)
+    if (s.latent.snapshots[i].stable && (stance < 0 || s.latent.snapshots[i].stance == stance) && nth-- <= 0) return int(i);
   return -1;
 }
 
 void resetToPose(StudioState& s, Snapshot pose) {
-  ++s.resets;
-  pose.base_position_in_world.head<2>() = s.nominal.base_position_in_world.head<2>();
-  s.am.reset();
-  s.goal_stance = -1;
-  s.am_done = false;
-  s.recovered_tick = -1;
-  s.hist_p_stable.clear(), s.hist_velocity.clear(), s.hist_loss_stability.clear(), s.hist_loss_stance.clear();
+  ++s.am.resets;
+  pose.base_position_in_world.head<2>() = s.pose.nominal.base_position_in_world.head<2>();
+  s.am.session.reset();
+  s.am.goal_stance = -1;
+  s.am.done = false;
+  s.am.recovered_tick = -1;
+  s.history.p_stable.clear(), s.history.velocity.clear(), s.history.loss_stability.clear(), s.history.loss_stance.clear();
   setPose(s, pose, true);
 }
 
@@ -118,7 +118,7 @@ std::vector<Snapshot> datasetMapPoses(StudioState& s, std::string& why_not) {
     why_not = "'" + s.options.data + "' is " + (other.empty() ? "another robot config" : other) + "'s, not " + s.robot.config.name + "'s";
     return {};
   }
-  const Dataset& kept = s.map_dataset.emplace(std::move(data));
+  const Dataset& kept = s.latent.dataset.emplace(std::move(data));
   std::vector<Snapshot> poses;
   for (int i = 0; i < kept.rows && int(poses.size()) < kMapPoints; ++i)
     if (kept.isTest(i)) poses.push_back(loadSnapshot(kept.row(i)));
@@ -133,7 +133,7 @@ std::vector<Snapshot> sampledMapPoses(StudioState& s) {
   g.samples = kMapPoints;
   g.seed = 1;
   g.threads = 2;
-  const Dataset& data = s.map_dataset.emplace(generateDataset(s.robot.model, s.robot.config, g));
+  const Dataset& data = s.latent.dataset.emplace(generateDataset(s.robot.model, s.robot.config, g));
   std::vector<Snapshot> poses;
   for (int i = 0; i < data.rows; ++i) poses.push_back(loadSnapshot(data.row(i)));
   return poses;
@@ -144,11 +144,11 @@ void buildLatentMap(StudioState& s, std::vector<Snapshot> poses) {
   std::vector<FeatureVector> xs;
   for (const Snapshot& p : poses) xs.push_back(features(p));
   const Eigen::MatrixXd z = latentCodes(*s.model, xs);
-  s.map = fitKernelPca(z, kMapLandmarks, 1);
-  const Eigen::MatrixXd p = projectKernelPca(s.map, z);
-  s.map_snapshots = std::move(poses);
+  s.latent.projection = fitKernelPca(z, kMapLandmarks, 1);
+  const Eigen::MatrixXd p = projectKernelPca(s.latent.projection, z);
+  s.latent.snapshots = std::move(poses);
   for (std::size_t i = 0; i < xs.size(); ++i)
-    s.map_points.push_back({float(p(Eigen::Index(i), 0)), float(p(Eigen::Index(i), 1)), s.map_snapshots[i].stance, s.map_snapshots[i].stable});
+    s.latent.points.push_back({float(p(Eigen::Index(i), 0)), float(p(Eigen::Index(i), 1)), s.latent.snapshots[i].stance, s.latent.snapshots[i].stable});
 }
 
 }  // namespace
@@ -159,7 +159,7 @@ void loadStudio(StudioState& s) {
   SamplingContext ctx{s.robot.model, s.robot.config, collisions};
   auto nominal = nominalSnapshot(ctx);
   if (!nominal) throw std::runtime_error("the nominal stance is not reachable with this robot config");
-  s.nominal = *nominal;
+  s.pose.nominal = *nominal;
   try {
     ModelOptions mo;
     mo.path = s.options.model_path;
@@ -180,97 +180,97 @@ void loadStudio(StudioState& s) {
         char note[512];
         std::snprintf(note, sizeof note, "%s: map sampled now (%zu poses, %.1f s); latentwalk generate --robot %s",
                       why_not.c_str(), poses.size(), seconds, s.robot.config.name.c_str());
-        s.map_notice = note;
+        s.latent.notice = note;
       }
       buildLatentMap(s, std::move(poses));
     } catch (const std::exception& e) {
-      s.map_message = std::string("Cannot read the dataset: ") + e.what();
-      s.map_snapshots.clear();
-      s.map_points.clear();
+      s.latent.message = std::string("Cannot read the dataset: ") + e.what();
+      s.latent.snapshots.clear();
+      s.latent.points.clear();
     }
   } else {
-    s.map_message = "The latent map needs a model.";
+    s.latent.message = "The latent map needs a model.";
   }
   if (std::filesystem::exists(s.options.walk)) {
     try {
-      s.walk = readTrajectoryCsv(s.options.walk);
-      if (s.walk->ticks.empty()) s.walk.reset();
+      s.timeline.walk = readTrajectoryCsv(s.options.walk);
+      if (s.timeline.walk->ticks.empty()) s.timeline.walk.reset();
       // metrics.json beside a plan names its robot: another robot's walk is not played.
       const std::string walk_robot = walkRobotName((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
-      if (s.walk && !walk_robot.empty() && walk_robot != s.robot.config.name) {
-        s.walk.reset();
+      if (s.timeline.walk && !walk_robot.empty() && walk_robot != s.robot.config.name) {
+        s.timeline.walk.reset();
         throw std::runtime_error("'" + s.options.walk + "' is a walk of " + walk_robot + ", not " + s.robot.config.name);
       }
-      s.walk_loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
-      if (s.walk) {
-        s.walk_source = s.options.walk;
-        s.walk_ground = groundOfWalk(s.options.walk);
-        s.walk_curve_p_stable.clear();
-        for (const TrajectoryTick& t : s.walk->ticks) s.walk_curve_p_stable.push_back(float(t.p_stable));
-        for (auto& bits : s.walk_curve_stance) bits.clear();  // trajectory.csv has no stance probabilities
+      s.timeline.loss_terms = readLossTerms((std::filesystem::path(s.options.walk).parent_path() / "metrics.json").string());
+      if (s.timeline.walk) {
+        s.timeline.source = s.options.walk;
+        s.timeline.ground = groundOfWalk(s.options.walk);
+        s.timeline.curve_p_stable.clear();
+        for (const TrajectoryTick& t : s.timeline.walk->ticks) s.timeline.curve_p_stable.push_back(float(t.p_stable));
+        for (auto& bits : s.timeline.curve_stance) bits.clear();  // trajectory.csv has no stance probabilities
       }
-      if (s.walk && std::filesystem::exists(s.options.simulation)) {
-        s.walk_physics = simulationTrajectory(readSimulationCsv(s.options.simulation));
-        if (s.walk_physics->ticks.size() != s.walk->ticks.size()) {
-          s.walk_message = "The physics run '" + s.options.simulation + "' is not of this walk (" +
-                           std::to_string(s.walk_physics->ticks.size()) + " ticks, the plan " + std::to_string(s.walk->ticks.size()) + ")";
-          s.walk_physics.reset();
+      if (s.timeline.walk && std::filesystem::exists(s.options.simulation)) {
+        s.timeline.physics = simulationTrajectory(readSimulationCsv(s.options.simulation));
+        if (s.timeline.physics->ticks.size() != s.timeline.walk->ticks.size()) {
+          s.timeline.message = "The physics run '" + s.options.simulation + "' is not of this walk (" +
+                           std::to_string(s.timeline.physics->ticks.size()) + " ticks, the plan " + std::to_string(s.timeline.walk->ticks.size()) + ")";
+          s.timeline.physics.reset();
         }
       }
     } catch (const std::exception& e) {
-      s.walk_message = e.what();
+      s.timeline.message = e.what();
     }
   }
-  s.plan_windows = s.options.plan_windows;
+  s.timeline.plan_windows = s.options.plan_windows;
   const double framing = render::framingScale(s.robot.config);
-  s.camera = render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3 * framing));
-  s.camera.distance = 2.0 * framing;
+  s.ui.camera = render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3 * framing));
+  s.ui.camera.distance = 2.0 * framing;
   resetToNominal(s);
   if (!s.options.physics.empty()) startPhysics(s, s.options.physics == "mujoco" ? PhysicsEngineKind::Mujoco : PhysicsEngineKind::Bullet);
 }
 
 void loadMapPoint(StudioState& s, int index) {
-  if (index < 0 || index >= int(s.map_snapshots.size())) return;
-  Snapshot pose = s.map_snapshots[std::size_t(index)];
+  if (index < 0 || index >= int(s.latent.snapshots.size())) return;
+  Snapshot pose = s.latent.snapshots[std::size_t(index)];
   // Put it where the robot stands now, so the camera stays on it.
-  pose.base_position_in_world.head<2>() = s.current.base_position_in_world.head<2>();
-  s.am.reset();
-  s.am_done = false;
+  pose.base_position_in_world.head<2>() = s.pose.current.base_position_in_world.head<2>();
+  s.am.session.reset();
+  s.am.done = false;
   setPose(s, pose, true);
   showToast(s, "Loaded test pose " + std::to_string(index) + (pose.stable ? " (stable)" : " (unstable): release AM with Space"));
 }
 
 void beginDrag(StudioState& s, const Eigen::Vector3d& anchor_world) {
-  s.am.reset();
-  s.goal_stance = -1;
-  s.dragging = true;
-  s.drag_start = s.current;
-  s.drag_anchor = anchor_world;
-  s.com_trail.clear();
-  s.z_trail.clear();
+  s.am.session.reset();
+  s.am.goal_stance = -1;
+  s.drag.active = true;
+  s.drag.start = s.pose.current;
+  s.drag.anchor = anchor_world;
+  s.history.com_trail.clear();
+  s.history.z_trail.clear();
 }
 
 void updateDrag(StudioState& s, const Eigen::Vector3d& point_world) {
-  if (!s.dragging) return;
-  const Eigen::Vector2d offset = (point_world - s.drag_anchor).head<2>();
-  const BaseDragResult r = dragBase(s.robot.model, s.robot.config, s.drag_start, offset);
-  s.drag_clamped = r.clamped;
-  s.current = r.snapshot;
-  s.p_stable = s.model ? latentStableProbability(*s.model, features(s.current)) : 0.0;
-  if (s.model) updateZ(s, latentCodes(*s.model, {features(s.current)}).row(0).transpose(), false);
-  pushCapped(s.hist_p_stable, float(s.p_stable));
-  pushCapped(s.hist_velocity, 0.0f);
+  if (!s.drag.active) return;
+  const Eigen::Vector2d offset = (point_world - s.drag.anchor).head<2>();
+  const BaseDragResult r = dragBase(s.robot.model, s.robot.config, s.drag.start, offset);
+  s.drag.clamped = r.clamped;
+  s.pose.current = r.snapshot;
+  s.pose.p_stable = s.model ? latentStableProbability(*s.model, features(s.pose.current)) : 0.0;
+  if (s.model) updateZ(s, latentCodes(*s.model, {features(s.pose.current)}).row(0).transpose(), false);
+  pushCapped(s.history.p_stable, float(s.pose.p_stable));
+  pushCapped(s.history.velocity, 0.0f);
 }
 
 void endDrag(StudioState& s) {
-  if (!s.dragging) return;
-  s.dragging = false;
-  s.feet_world = feetInWorld(s.robot.model, s.current);
-  if (!s.current.stable || s.p_stable < 0.5) startAm(s);
+  if (!s.drag.active) return;
+  s.drag.active = false;
+  s.pose.feet_world = feetInWorld(s.robot.model, s.pose.current);
+  if (!s.pose.current.stable || s.pose.p_stable < 0.5) startAm(s);
 }
 
 void startAm(StudioState& s) {
-  ++s.am_starts;
+  ++s.am.starts;
   if (!s.model) {
     showToast(s, "AM needs a model: " + s.model_message);
     return;
@@ -278,22 +278,22 @@ void startAm(StudioState& s) {
   AmOptions o;
   o.ticks = kStudioAmMaxTicks;
   o.stop_probability = 0;  // the studio stops on the LP verdict instead (amTick), not on the prediction alone
-  s.am = std::make_unique<AmSession>(*s.model, s.am_space, std::vector<FeatureVector>{features(s.current)}, o);
-  s.feet_world = feetInWorld(s.robot.model, s.current);
-  s.am_accumulator = 0;
-  s.am_tick = 0;
-  s.recovered_tick = -1;
-  s.am_done = false;
-  s.p_before = s.p_stable;
-  s.lp_before = s.current.stable;
-  s.max_velocity_episode = 0;
-  s.z_trail.clear();
-  s.com_trail.clear();
-  s.last_q = s.current.q;
+  s.am.session = std::make_unique<AmSession>(*s.model, s.am.space, std::vector<FeatureVector>{features(s.pose.current)}, o);
+  s.pose.feet_world = feetInWorld(s.robot.model, s.pose.current);
+  s.am.accumulator = 0;
+  s.am.tick = 0;
+  s.am.recovered_tick = -1;
+  s.am.done = false;
+  s.am.p_before = s.pose.p_stable;
+  s.am.lp_before = s.pose.current.stable;
+  s.am.max_velocity_episode = 0;
+  s.history.z_trail.clear();
+  s.history.com_trail.clear();
+  s.am.last_q = s.pose.current.q;
 }
 
 void setGoalStance(StudioState& s, int stance) {
-  s.goal_stance = stance;
+  s.am.goal_stance = stance;
   if (stance >= 0) {
     startAm(s);
     showToast(s, "Stance goal " + std::to_string(stance) + ": stance term added to the AM loss");
@@ -311,57 +311,57 @@ int stanceOfContacts(const ContactSet& contact, int current) {
 }  // namespace
 
 void amTick(StudioState& s) {
-  if (!s.am) return;
+  if (!s.am.session) return;
   const auto t_am = std::chrono::steady_clock::now();
-  const AmTickResult r = s.am->tick(amTerms(s)).front();
-  s.last_am_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
+  const AmTickResult r = s.am.session->tick(amTerms(s)).front();
+  s.am.last_tick_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_am).count();
   JointVector q = r.commanded.segment<kJoints>(kGroupQ);
-  if (!q.allFinite()) q = s.current.q;
+  if (!q.allFinite()) q = s.pose.current.q;
   FeatureVector x = r.commanded;
   x.segment<kJoints>(kGroupQ) = q;
   // What the user sees decides contact and stability (commanded_placement.h); gravity in the base
   // frame follows from the placed base.
   Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
-  previous.linear() = s.current.base_orientation_in_world.normalized().toRotationMatrix();
-  previous.translation() = s.current.base_position_in_world;
+  previous.linear() = s.pose.current.base_orientation_in_world.normalized().toRotationMatrix();
+  previous.translation() = s.pose.current.base_position_in_world;
   // A goal's lifted feet count as lifted (the conservative LP).
-  const std::optional<ContactSet> allowed = s.goal_stance >= 0 ? std::optional<ContactSet>(predictedContacts(r.stance_probability)) : std::nullopt;
-  const PlacedPose placed = placeCommandedPose(s.robot.model, s.robot.config, q, previous, s.current.contact, s.feet_world, allowed,
+  const std::optional<ContactSet> allowed = s.am.goal_stance >= 0 ? std::optional<ContactSet>(predictedContacts(r.stance_probability)) : std::nullopt;
+  const PlacedPose placed = placeCommandedPose(s.robot.model, s.robot.config, q, previous, s.pose.current.contact, s.pose.feet_world, allowed,
                                                kPredictedContactTolerance);
   const Eigen::Isometry3d& base = placed.base;
   const ContactSet& contact = placed.contact;
   const double g_norm = x.segment<3>(kGroupGravity).norm();
   x.segment<3>(kGroupGravity) = base.linear().transpose() * Eigen::Vector3d(0, 0, -(std::isfinite(g_norm) && g_norm > 0 ? g_norm : 1.0));
-  const int stance = s.goal_stance >= 0 ? likeliestStance(r.stance_probability) : stanceOfContacts(contact, s.current.stance);
+  const int stance = s.am.goal_stance >= 0 ? likeliestStance(r.stance_probability) : stanceOfContacts(contact, s.pose.current.stance);
   Snapshot snap = snapshotFromFeatures(s.robot.model, s.robot.config, x, contact, stance, base);
-  const double velocity = (q - s.last_q).cwiseAbs().maxCoeff() * kStudioTickHz;
-  s.last_q = q;
-  s.current = snap;
-  s.p_stable = r.p_stable;
-  s.predicted_stance = likeliestStance(r.stance_probability);
-  s.max_velocity_episode = std::max(s.max_velocity_episode, velocity);
-  pushCapped(s.hist_p_stable, float(r.p_stable));
-  pushCapped(s.hist_velocity, float(velocity));
-  pushCapped(s.hist_loss_stability, r.term_values.empty() ? 0.f : float(r.term_values[0]));
-  pushCapped(s.hist_loss_stance, r.term_values.size() > 1 ? float(r.term_values[1]) : 0.f);
-  updateZ(s, s.am->latentCode(), true);
+  const double velocity = (q - s.am.last_q).cwiseAbs().maxCoeff() * kStudioTickHz;
+  s.am.last_q = q;
+  s.pose.current = snap;
+  s.pose.p_stable = r.p_stable;
+  s.pose.predicted_stance = likeliestStance(r.stance_probability);
+  s.am.max_velocity_episode = std::max(s.am.max_velocity_episode, velocity);
+  pushCapped(s.history.p_stable, float(r.p_stable));
+  pushCapped(s.history.velocity, float(velocity));
+  pushCapped(s.history.loss_stability, r.term_values.empty() ? 0.f : float(r.term_values[0]));
+  pushCapped(s.history.loss_stance, r.term_values.size() > 1 ? float(r.term_values[1]) : 0.f);
+  updateZ(s, s.am.session->latentCode(), true);
   recordCom(s);
-  ++s.am_tick;
+  ++s.am.tick;
   bool goal_reached = true;
-  if (s.goal_stance >= 0) {
-    const StanceBits b = stanceBits(s.goal_stance);
+  if (s.am.goal_stance >= 0) {
+    const StanceBits b = stanceBits(s.am.goal_stance);
     for (int k = 0; k < kStanceOutputs; ++k)
       goal_reached = goal_reached && std::abs(b[std::size_t(k)] - r.stance_probability[std::size_t(k)]) < 1 - kStanceReachedProbability;
   }
-  if (s.recovered_tick < 0 && snap.stable && goal_reached) s.recovered_tick = s.am_tick;  // ticks of robot time
-  const bool finished = (s.goal_stance < 0 && snap.stable && r.p_stable > kStudioDoneProbability) ||
-                        (s.goal_stance >= 0 && goal_reached && snap.stable && r.p_stable > 0.95) || s.am_tick > kStudioAmMaxTicks;
+  if (s.am.recovered_tick < 0 && snap.stable && goal_reached) s.am.recovered_tick = s.am.tick;  // ticks of robot time
+  const bool finished = (s.am.goal_stance < 0 && snap.stable && r.p_stable > kStudioDoneProbability) ||
+                        (s.am.goal_stance >= 0 && goal_reached && snap.stable && r.p_stable > 0.95) || s.am.tick > kStudioAmMaxTicks;
   if (finished) {
-    s.p_after = r.p_stable;
-    s.lp_after = snap.stable;
-    s.am_done = true;
-    s.feet_world = feetInWorld(s.robot.model, s.current);
-    s.am.reset();
+    s.am.p_after = r.p_stable;
+    s.am.lp_after = snap.stable;
+    s.am.done = true;
+    s.pose.feet_world = feetInWorld(s.robot.model, s.pose.current);
+    s.am.session.reset();
   }
 }
 
@@ -374,15 +374,15 @@ void lowerThisThreadsPriority() { setpriority(PRIO_PROCESS, id_t(gettid()), kStu
 }  // namespace
 
 void showWalk(StudioState& s, Trajectory walk, const std::string& source) {
-  s.walk = std::move(walk);
-  s.walk_source = source;
-  s.walk_physics.reset();
-  s.show_physics = false;
-  s.show_walk = true;
-  s.walk_playing = true;
-  s.walk_tick = 0;
-  s.walk_clock = 0;
-  s.camera_snap = true;
+  s.timeline.walk = std::move(walk);
+  s.timeline.source = source;
+  s.timeline.physics.reset();
+  s.timeline.show_physics = false;
+  s.timeline.shown = true;
+  s.timeline.playing = true;
+  s.timeline.tick = 0;
+  s.timeline.clock = 0;
+  s.ui.camera_snap = true;
 }
 
 void startWalkPlanning(StudioState& s) {
@@ -390,7 +390,7 @@ void startWalkPlanning(StudioState& s) {
   if (s.job) return showToast(s, "Busy: wait for the running job");
   auto job = std::make_unique<StudioJob>();
   job->kind = StudioJob::Kind::PlanWalk;
-  job->windows = std::clamp(s.plan_windows, 1, kStudioMaxPlanWindows);
+  job->windows = std::clamp(s.timeline.plan_windows, 1, kStudioMaxPlanWindows);
   WalkOptions options;
   options.windows = job->windows;
   options.threads = kStudioPlanThreads;
@@ -399,12 +399,12 @@ void startWalkPlanning(StudioState& s) {
   // A goal set on the ground (Shift+click): its windows and step come from it, on its slope.
   std::optional<GroundPose> goal;
   const GoalTolerance tolerance;
-  if (s.walk_goal.set) {
+  if (s.timeline.goal.set) {
     try {
       WalkTarget target;
-      target.goal = GroundPose{s.walk_goal.x, s.walk_goal.y, s.walk_goal.yaw};
+      target.goal = GroundPose{s.timeline.goal.x, s.timeline.goal.y, s.timeline.goal.yaw};
       goal = resolveWalkTarget(target, options);
-      options.ground = groundFromDegrees({double(s.walk_goal.slope_deg)});
+      options.ground = groundFromDegrees({double(s.timeline.goal.slope_deg)});
     } catch (const std::invalid_argument& e) {
       return showToast(s, std::string("Cannot walk to that goal: ") + e.what(), 5.0);
     }
@@ -458,22 +458,22 @@ void startWalkPlanning(StudioState& s) {
     j->finished = true;
   });
   s.job = std::move(job);
-  s.walk_playing = false;
+  s.timeline.playing = false;
   showToast(s, making ? "Making a model of this goal's step and ground (once), then planning ..."
                       : "Planning a walk of " + std::to_string(options.windows) + " windows ...", making ? 4.0 : 2.0);
 }
 
 void startWalkSimulation(StudioState& s) {
-  if (!s.walk) return showToast(s, "No walk to simulate: plan one (W) or pass --walk FILE");
+  if (!s.timeline.walk) return showToast(s, "No walk to simulate: plan one (W) or pass --walk FILE");
   if (s.job) return showToast(s, "Busy: wait for the running job");
   auto job = std::make_unique<StudioJob>();
   job->kind = StudioJob::Kind::Simulate;
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
   SimulationOptions options = simulationOptions(robot.config, SimulationChoices{}, SimulationOptions{});
-  options.ground = s.walk_ground;  // a walk planned on a slope is tracked on it
+  options.ground = s.timeline.ground;  // a walk planned on a slope is tracked on it
   options.cancel = &j->cancel;  // Cancel, or quitting, stops the run between two ticks
-  j->worker = std::thread([j, &robot, options, walk = *s.walk] {
+  j->worker = std::thread([j, &robot, options, walk = *s.timeline.walk] {
     lowerThisThreadsPriority();
     try {
       const SimulationResult r = simulateTrajectory(robot.model, robot.config, walk, options);
@@ -507,15 +507,15 @@ void pollStudioJob(StudioState& s, bool wait) {
     showToast(s, j.error, 6.0);
   } else if (j.kind == StudioJob::Kind::PlanWalk && j.walk) {
     const PlannedWalk& w = *j.walk;
-    s.walk_loss_terms = lossTermSeries(w.plan);
-    s.walk_ticks_per_window = WalkOptions{}.ticks_per_window;
-    s.walk_curve_p_stable.clear();
-    for (auto& bits : s.walk_curve_stance) bits.clear();
+    s.timeline.loss_terms = lossTermSeries(w.plan);
+    s.timeline.ticks_per_window = WalkOptions{}.ticks_per_window;
+    s.timeline.curve_p_stable.clear();
+    for (auto& bits : s.timeline.curve_stance) bits.clear();
     for (const WalkTick& t : w.plan.ticks) {
-      s.walk_curve_p_stable.push_back(float(t.p_stable));
-      for (int b = 0; b < kStanceOutputs; ++b) s.walk_curve_stance[std::size_t(b)].push_back(float(t.stance_probability[std::size_t(b)]));
+      s.timeline.curve_p_stable.push_back(float(t.p_stable));
+      for (int b = 0; b < kStanceOutputs; ++b) s.timeline.curve_stance[std::size_t(b)].push_back(float(t.stance_probability[std::size_t(b)]));
     }
-    ++s.walks_planned;
+    ++s.timeline.walks_planned;
     // Kept beside the studio's other outputs, as `latentwalk walk` writes them.
     std::string saved;
     try {
@@ -528,16 +528,16 @@ void pollStudioJob(StudioState& s, bool wait) {
       saved = std::string("; not saved: ") + e.what();
     }
     showWalk(s, w.trajectory, "planned in the studio");
-    s.walk_ground = j.ground;
+    s.timeline.ground = j.ground;
     showToast(s, j.summary + saved, 6.0);
   } else if (j.kind == StudioJob::Kind::Simulate && j.physics) {
-    s.walk_physics = std::move(j.physics);
-    s.show_physics = true;
-    s.show_walk = true;
-    s.walk_playing = true;
-    s.walk_tick = 0;
-    s.walk_clock = 0;
-    ++s.simulations_run;
+    s.timeline.physics = std::move(j.physics);
+    s.timeline.show_physics = true;
+    s.timeline.shown = true;
+    s.timeline.playing = true;
+    s.timeline.tick = 0;
+    s.timeline.clock = 0;
+    ++s.timeline.simulations_run;
     showToast(s, j.summary, 6.0);
   }
   s.job.reset();
@@ -548,19 +548,19 @@ void advanceStudio(StudioState& s, double dt) {
   pollStudioJob(s);
   if (physicsOn(s)) {
     advancePhysics(s, dt);
-  } else if (s.am) {
-    s.am_accumulator += dt * kStudioTickHz;
-    int ticks = int(s.am_accumulator);
-    s.am_accumulator -= ticks;
+  } else if (s.am.session) {
+    s.am.accumulator += dt * kStudioTickHz;
+    int ticks = int(s.am.accumulator);
+    s.am.accumulator -= ticks;
     ticks = std::min(ticks, 40);  // a stalled frame does not burst more than 0.2 s of AM
-    for (int i = 0; i < ticks && s.am; ++i) amTick(s);
+    for (int i = 0; i < ticks && s.am.session; ++i) amTick(s);
   }
-  if (s.walk && s.show_walk && s.walk_playing) {
-    s.walk_clock += dt;
-    const double t0 = s.walk->ticks.front().time;
-    while (s.walk_tick + 1 < int(s.walk->ticks.size()) && s.walk->ticks[std::size_t(s.walk_tick + 1)].time - t0 <= s.walk_clock)
-      ++s.walk_tick;
-    if (s.walk_tick + 1 >= int(s.walk->ticks.size())) s.walk_playing = false;
+  if (s.timeline.walk && s.timeline.shown && s.timeline.playing) {
+    s.timeline.clock += dt;
+    const double t0 = s.timeline.walk->ticks.front().time;
+    while (s.timeline.tick + 1 < int(s.timeline.walk->ticks.size()) && s.timeline.walk->ticks[std::size_t(s.timeline.tick + 1)].time - t0 <= s.timeline.clock)
+      ++s.timeline.tick;
+    if (s.timeline.tick + 1 >= int(s.timeline.walk->ticks.size())) s.timeline.playing = false;
   }
 }
 
@@ -571,29 +571,29 @@ DragTrialStats runDragTrials(StudioState& s, int trials, std::uint64_t seed, dou
   std::vector<double> recovery_times;
   for (int t = 0; t < trials; ++t) {
     // Start from a stable test pose (any stance) when the map is loaded, else the nominal one.
-    const int n = int(s.map_snapshots.size());
+    const int n = int(s.latent.snapshots.size());
     const int pick = n ? stablePoseOfStance(s, -1, int(rng.uniform(0, n / 2))) : -1;
-    if (pick >= 0) resetToPose(s, s.map_snapshots[std::size_t(pick)]);
+    if (pick >= 0) resetToPose(s, s.latent.snapshots[std::size_t(pick)]);
     else resetToNominal(s);
     const double a = rng.uniform(0, 2 * M_PI), r = render::framingScale(s.robot.config) * rng.uniform(0.05, 0.35);
-    const Eigen::Vector3d anchor = s.current.base_position_in_world;
+    const Eigen::Vector3d anchor = s.pose.current.base_position_in_world;
     beginDrag(s, anchor);
     updateDrag(s, anchor + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0));
     ++st.trials;
-    const bool unstable = !s.current.stable;
+    const bool unstable = !s.pose.current.stable;
     endDrag(s);
     if (!unstable) continue;
     ++st.unstable;
-    if (!s.am) startAm(s);
-    while (s.am) {
+    if (!s.am.session) startAm(s);
+    while (s.am.session) {
       const auto t0 = std::chrono::steady_clock::now();
       amTick(s);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       sum_tick += ms, st.max_tick_ms = std::max(st.max_tick_ms, ms), ++st.ticks;
-      sum_am += s.last_am_tick_ms, st.max_am_ms = std::max(st.max_am_ms, s.last_am_tick_ms);
+      sum_am += s.am.last_tick_ms, st.max_am_ms = std::max(st.max_am_ms, s.am.last_tick_ms);
     }
-    if (s.recovered_tick >= 0) {
-      const double seconds = s.recovered_tick / kStudioTickHz;
+    if (s.am.recovered_tick >= 0) {
+      const double seconds = s.am.recovered_tick / kStudioTickHz;
       if (seconds <= limit_s) ++st.recovered;
       sum_recovery += seconds;
       recovery_times.push_back(seconds);

@@ -32,7 +32,7 @@ void amTick(StudioState& s);
 void advanceStudio(StudioState& s, double dt);
 void showToast(StudioState& s, const std::string& message, double seconds = 4.0);
 
-// A walk of s.plan_windows windows planned on a worker thread, then played; the shown walk
+// A walk of s.timeline.plan_windows windows planned on a worker thread, then played; the shown walk
 // tracked in Bullet on a worker thread, then played as the physics run. Refused with a toast
 // without a model or a walk, or while a job runs.
 void startWalkPlanning(StudioState& s);

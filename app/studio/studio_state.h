@@ -1,6 +1,7 @@
-// The studio's state, owned by the app and shared by both backends (window and headless):
-// robot, model, latent map, the pose being dragged or recovered by AM, histories for the
-// plots, the walk timeline and UI flags. Widgets only ever see parts of it.
+// The studio's state, owned by the app and shared by both backends (window and headless), in
+// parts by concern: the latent map, the shown pose, the drag, live AM, the plots' histories,
+// the walk timeline, view and UI, capture, live physics and the worker's job. Widgets only
+// ever see parts of it.
 #pragma once
 #include <Eigen/Geometry>
 #include <array>
@@ -106,92 +107,127 @@ struct StudioJob {
   }
 };
 
-struct StudioState {
-  StudioOptions options;
-  LoadedRobot robot;
-  std::optional<TrainedModel> model;
-  std::string model_message, map_message, walk_message;
-  std::string map_notice;  // the map's poses were sampled now: why, and how to make the full set
-  // Latent map.
-  KernelPcaMap map;
-  std::vector<widgets::LatentMapPoint> map_points;
-  std::vector<Snapshot> map_snapshots;  // the pose of each map point
+// The latent map: the kernel-PCA projection, the dataset's test poses drawn on it, and where
+// they came from.
+struct StudioLatentMap {
+  KernelPcaMap projection;
+  std::vector<widgets::LatentMapPoint> points;
+  std::vector<Snapshot> snapshots;  // the pose of each map point
   bool colour_by_stance = true;
-  // The robot.
+  std::string message;
+  std::string notice;  // the map's poses were sampled now: why, and how to make the full set
+  std::optional<Dataset> dataset;  // the dataset the poses came from (nearest_stable's poses in live physics)
+};
+
+// The pose the studio shows and edits (kinematic mode), with the model's verdict on it.
+struct StudioPose {
   Snapshot nominal, current;
   FootPositions feet_world = FootPositions::Zero();
   double p_stable = 0;
   int predicted_stance = 0;
-  // Drag.
-  bool dragging = false, orbiting = false;
-  Snapshot drag_start;
-  Eigen::Vector3d drag_anchor = Eigen::Vector3d::Zero();
+};
+
+// A mouse drag in progress: of the base (left), of the camera (right).
+struct StudioDrag {
+  bool active = false, orbiting = false;
+  Snapshot start;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
   float last_mouse_x = 0, last_mouse_y = 0;
   bool last_down_left = false, last_down_right = false;
-  bool camera_snap = true;
-  bool drag_clamped = false;
-  // AM.
-  AmSpace am_space = AmSpace::Latent;
-  std::unique_ptr<AmSession> am;
+  bool clamped = false;
+};
+
+// Live activation maximisation on the shown pose, and what it did.
+struct StudioAm {
+  AmSpace space = AmSpace::Latent;
+  std::unique_ptr<AmSession> session;
   int goal_stance = -1;
-  double am_accumulator = 0;
-  int am_tick = 0, recovered_tick = -1;
+  double accumulator = 0;
+  int tick = 0, recovered_tick = -1;
   double p_before = 0, p_after = 0;
   bool lp_before = true, lp_after = true;
-  bool am_done = false;
-  int am_starts = 0, resets = 0;  // counted for the state log (--state-log)
-  double last_am_tick_ms = 0;
-  // Histories (one sample per AM tick, or per frame while dragging).
-  std::vector<float> hist_p_stable, hist_velocity, hist_loss_stability, hist_loss_stance;
-  std::vector<float> hist_force;  // live physics: the force on the base, N
+  bool done = false;
+  int starts = 0, resets = 0;  // counted for the state log (--state-log)
+  double last_tick_ms = 0;
+  JointVector last_q = JointVector::Zero();
+  double max_velocity_episode = 0;
+};
+
+// The live plots' histories: one sample per AM tick, or per frame while dragging.
+struct StudioHistory {
+  std::vector<float> p_stable, velocity, loss_stability, loss_stance;
+  std::vector<float> force;  // live physics: the force on the base, N
   std::vector<ImVec2> z_trail;
   std::vector<Eigen::Vector3d> com_trail;
   bool has_z = false;
   ImVec2 z_now{0, 0};
-  JointVector last_q = JointVector::Zero();
-  double max_velocity_episode = 0;
-  // Walk timeline.
+};
+
+// The walk timeline: the walk shown and played, its physics run, and where Plan walk points
+// the next one.
+struct StudioTimeline {
   std::optional<Trajectory> walk;
-  std::optional<Trajectory> walk_physics;  // the same walk as the engine ran it (sim.csv), tick for tick
-  std::string walk_physics_engine;
+  std::optional<Trajectory> physics;  // the same walk as the engine ran it (sim.csv), tick for tick
+  std::string physics_engine;
   bool show_physics = false;
-  std::vector<WalkTermSeries> walk_loss_terms;  // metrics.json beside the trajectory, if any
-  int walk_ticks_per_window = 400;
-  bool show_walk = false, walk_playing = false;
-  int walk_tick = 0;
-  double walk_clock = 0;
-  std::string walk_source;  // the file it came from, or "planned in the studio"
-  GroundPlane walk_ground;  // the ground it was planned on (metrics.json's), drawn under it and simulated
+  std::vector<WalkTermSeries> loss_terms;  // metrics.json beside the trajectory, if any
+  int ticks_per_window = 400;
+  bool shown = false, playing = false;
+  int tick = 0;
+  double clock = 0;
+  std::string source;   // the file it came from, or "planned in the studio"
+  std::string message;  // why there is no walk, or what was loaded
+  GroundPlane ground;   // the ground it was planned on (metrics.json's), drawn under it and simulated
   // The plan's curves along the timeline (p_stable; stance bits for a plan made here).
-  std::vector<float> walk_curve_p_stable;
-  std::array<std::vector<float>, 4> walk_curve_stance;
+  std::vector<float> curve_p_stable;
+  std::array<std::vector<float>, 4> curve_stance;
   int plan_windows = 3;
   // Where Plan walk points the walk (the Walk issue): Shift+click on the ground sets the goal,
   // Shift+drag from there its heading; the planned walk starts at the world origin facing +x.
-  struct WalkGoal {
+  struct Goal {
     bool set = false;
     double x = 0, y = 0, yaw = 0;  // m, m, rad: world, i.e. the start's frame
     float slope_deg = 0;           // the ground's pitch the walk is planned on
     bool aiming = false;           // the Shift+press is held: the drag turns the heading
-  } walk_goal;
+  } goal;
   int walks_planned = 0, simulations_run = 0;  // counted for the state log
-  // View and UI.
+};
+
+// View and UI: the camera, the help overlay, the toast line, the frame rate.
+struct StudioUi {
   render::OrbitCamera camera;
+  bool camera_snap = true;
   bool show_help = false;
   bool quit = false;
   std::string toast;
   double toast_until = 0;
-  double clock = 0;  // s of wall (or simulated) time since start
   double fps = 0;
   std::string geometry_notice;
-  // Recording and screenshots (serviced by the backend after the frame is drawn).
+};
+
+// Recording and screenshots (serviced by the backend after the frame is drawn).
+struct StudioCapture {
   bool recording = false;
   std::unique_ptr<render::VideoExport> video;
   std::string video_path;
   int screenshots_taken = 0, recordings = 0;
   bool screenshot_requested = false;
-  // The dataset the map's poses came from (nearest_stable's poses in live physics).
-  std::optional<Dataset> map_dataset;
+};
+
+struct StudioState {
+  StudioOptions options;
+  LoadedRobot robot;
+  std::optional<TrainedModel> model;
+  std::string model_message;
+  double clock = 0;  // s of wall (or simulated) time since start
+  StudioLatentMap latent;
+  StudioPose pose;
+  StudioDrag drag;
+  StudioAm am;
+  StudioHistory history;
+  StudioTimeline timeline;
+  StudioUi ui;
+  StudioCapture capture;
   // Live physics (studio_physics.h); before the job, after everything it reads.
   std::unique_ptr<StudioPhysics> physics;
   // Last: destroyed first, so a worker still running is joined while the robot and the model
@@ -202,9 +238,10 @@ struct StudioState {
 // The walk the timeline plays: the physics run when it is asked for and matches the plan tick
 // for tick, else the plan; nullptr without a walk.
 inline const Trajectory* shownWalk(const StudioState& s) {
-  if (!s.walk) return nullptr;
-  if (s.show_physics && s.walk_physics && s.walk_physics->ticks.size() == s.walk->ticks.size()) return &*s.walk_physics;
-  return &*s.walk;
+  const StudioTimeline& t = s.timeline;
+  if (!t.walk) return nullptr;
+  if (t.show_physics && t.physics && t.physics->ticks.size() == t.walk->ticks.size()) return &*t.physics;
+  return &*t.walk;
 }
 
 }  // namespace lw::app
