@@ -40,6 +40,7 @@ set(LATENTWALK_TEST_SOURCES
   closed_loop/test_push_recovery.cpp
   closed_loop/test_posture_tracker.cpp
   closed_loop/test_closed_loop_session.cpp
+  util/test_settings.cpp
   util/test_worker_pool.cpp
   app/test_studio_script.cpp
 )

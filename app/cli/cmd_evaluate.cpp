@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "disturbance_figures.h"
 #include "disturbance_report.h"
+#include "settings_io.h"
 #include "disturbance_rejection.h"
 #include "kinematics.h"
 #include "model_setup.h"
@@ -25,15 +26,12 @@ struct EvaluateOptions {
   std::string data = "out/dataset.lwds";
   std::string out = "out/evaluate";
   int episodes = 1000;
-  int steps = 300;
   std::uint64_t seed = 1;
   int threads = 2;
   int save_trajectories = 0;
   std::string optimiser = "normalised";
-  double step = 0.01;
+  AmOptions am = evaluationAmOptions();  // latent-AM's; input-AM's differs in its step alone
   double input_step = 0.01;
-  double stop = kEvaluationStopProbability;
-  int ramp = 100;
   bool figures = true;
   bool timings = true;
   bool baselines = true;
@@ -67,31 +65,6 @@ std::string episodesCsv(const DisturbanceReport& r, const Dataset& data) {
   return s.str();
 }
 
-// Replays one episode as a trajectory file: the contact feet stay where they stood at x0 and
-// the base is fitted to them every tick.
-Trajectory episodeTrajectory(const RobotModel& model, const RobotConfig& config, const MethodRun& run, std::size_t e,
-                             const Dataset& data, int row, double tick_hz) {
-  const Snapshot start = loadSnapshot(data.row(row));
-  Eigen::Isometry3d base0 = Eigen::Isometry3d::Identity();
-  base0.translation() = start.base_position_in_world;
-  base0.linear() = start.base_orientation_in_world.toRotationMatrix();
-  const FootPositions feet_world = base0 * start.feet_in_base.colwise().homogeneous();
-  Trajectory traj;
-  const auto& states = run.trajectories[e];
-  for (std::size_t t = 0; t < states.size(); ++t) {
-    FootPositions feet;
-    forwardKinematics(model, states[t].segment<kJoints>(kGroupQ), feet);
-    const RigidFit fit = fitRigidTransform(feet, feet_world, start.contact);
-    TrajectoryTick tick;
-    tick.tick = int(t);
-    tick.time = double(t) / tick_hz;
-    tick.p_stable = run.p_stable[e].empty() ? 0.0 : run.p_stable[e][t];
-    tick.state = snapshotFromFeatures(model, config, states[t], start.contact, start.stance, fit.transform);
-    traj.ticks.push_back(std::move(tick));
-  }
-  return traj;
-}
-
 void runEvaluate(const EvaluateOptions& o) {
   LoadedRobot robot = loadRobot(o.robot);
   const TrainedModel model = loadModel(o.model, robot.config);
@@ -100,17 +73,15 @@ void runEvaluate(const EvaluateOptions& o) {
   DisturbanceOptions d;
   d.episodes = o.episodes;
   d.seed = o.seed;
+  d.am = o.am;
   d.am.optimiser = parseOptimiser(o.optimiser);
-  d.am.step = o.step;
-  d.am.stop_probability = o.stop;
-  d.am.ticks = o.steps;
-  d.am.offset_ramp_ticks = o.ramp;
   d.am.threads = o.threads;
   d.input_am = d.am;
   d.input_am.step = o.input_step;
   d.reviewer_baselines = o.baselines;
   std::printf("Evaluating %s on %d unstable test configurations of %s (%d ticks, %s steps of %.3g, stop at p > %.4g)\n",
-              o.model.resolved(robot.config).c_str(), o.episodes, o.data.c_str(), o.steps, o.optimiser.c_str(), o.step, o.stop);
+              o.model.resolved(robot.config).c_str(), o.episodes, o.data.c_str(), o.am.ticks, o.optimiser.c_str(), o.am.step,
+              o.am.stop_probability);
   std::fflush(stdout);
   const auto start = std::chrono::steady_clock::now();
   DisturbanceReport report = runDisturbanceRejection(model, robot.model, robot.config, data, d, [](const std::string& stage) {
@@ -120,10 +91,11 @@ void runEvaluate(const EvaluateOptions& o) {
   results["model"] = o.model.resolved(robot.config);
   results["dataset"] = o.data;
   results["episodes"] = o.episodes;
-  results["steps"] = o.steps;
+  results["steps"] = o.am.ticks;
   results["seed"] = o.seed;
-  results["optimiser"] = {{"name", o.optimiser}, {"step", o.step}, {"input_step", o.input_step}, {"stop_probability", o.stop},
-                          {"offset_ramp_ticks", o.ramp}};
+  // Latent-AM's settings (amSettings(): step, stop_probability, offset_ramp_ticks, ticks, ...).
+  results["optimiser"] = {{"name", o.optimiser}, {"input_step", o.input_step}};
+  addSettingsJson(results["optimiser"], amSettings(), o.am);
   std::vector<TradeoffPoint> tradeoff;
   if (o.tradeoff) {
     std::fprintf(stderr, "  stop-threshold sweep ...\n");
@@ -144,8 +116,9 @@ void runEvaluate(const EvaluateOptions& o) {
       for (int e = 0; e < std::min<int>(o.save_trajectories, int(run->trajectories.size())); ++e) {
         char name[64];
         std::snprintf(name, sizeof name, "/trajectories/%s_%03d.csv", run->name.c_str(), e);
-        writeTrajectoryCsv(o.out + name, episodeTrajectory(robot.model, robot.config, *run, std::size_t(e), data,
-                                                          report.episode_rows[std::size_t(e)], d.am.tick_hz));
+        const Snapshot x0 = loadSnapshot(data.row(report.episode_rows[std::size_t(e)]));
+        writeTrajectoryCsv(o.out + name, amEpisodeTrajectory(robot.model, robot.config, x0, run->trajectories[std::size_t(e)],
+                                                            run->p_stable[std::size_t(e)], d.am.tick_hz));
       }
   }
   std::vector<std::string> figures;
@@ -173,7 +146,6 @@ void addEvaluateCommand(CLI::App& app) {
   o->model.addFlags(*cmd);
   cmd->add_option("--data", o->data, "Dataset (its test split supplies the unstable starts)")->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Unstable test configurations")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--steps", o->steps, "AM updates per episode (one per 200 Hz tick)")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", o->seed, "Seed for the choice of episodes and the map landmarks")->capture_default_str();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--save-trajectories", o->save_trajectories, "Write the first N episodes of each method tick by tick")
@@ -181,10 +153,9 @@ void addEvaluateCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_option("--optimiser", o->optimiser, "normalised (z -= step g/|g|), plain (z -= step g) or adam")
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain", "adam"}));
-  cmd->add_option("--step", o->step, "Latent-AM step per tick")->capture_default_str()->check(CLI::Range(1e-9, 100.0));
-  cmd->add_option("--input-step", o->input_step, "Input-AM step per tick (standardised x)")->capture_default_str()->check(CLI::Range(1e-9, 100.0));
-  cmd->add_option("--stop", o->stop, "Hold the code once p_stable exceeds this (0: never)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--ramp", o->ramp, "Ticks over which the start offset x0 - decode(z0) ramps out")->capture_default_str()->check(CLI::Range(0, 100000));
+  addSettingFlags(*cmd, amSettings(), o->am);
+  cmd->add_option("--input-step", o->input_step, "Input-AM's step per tick (standardised x); --step is latent-AM's")
+      ->capture_default_str()->check(CLI::Range(1e-9, 100.0));
   cmd->add_flag("!--no-figures", o->figures, "Skip the PNG figures");
   cmd->add_flag("!--no-baselines", o->baselines,
                 "Skip the reviewer's baselines (the prototype and the nearest stable pose at the speed limit, input-AM on q)");

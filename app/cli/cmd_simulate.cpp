@@ -13,6 +13,7 @@
 #include "physics_simulation.h"
 #include "simulation_io.h"
 #include "robot_setup.h"
+#include "settings_io.h"
 #include "simulation_setup.h"
 #include "tracking_schedule.h"
 #include "trajectory_io.h"
@@ -76,22 +77,6 @@ void runSimulate(SimulateCliOptions& o) {
               r.realTimeFactor(), o.out.c_str());
 }
 
-// One flag per setting of the stance tracker's table (tracking_schedule.h), with its range.
-void addStanceTrackingFlags(CLI::App& cmd, StanceTrackingGains& gains) {
-  for (const StanceTrackingSetting& setting : stanceTrackingSettings()) {
-    if (!*setting.flag) continue;
-    const std::string help = std::string("stance tracking: ") + setting.doc;
-    if (const auto* d = std::get_if<double StanceTrackingGains::*>(&setting.field))
-      cmd.add_option(setting.flag, gains.**d, help)->capture_default_str()->check(CLI::Range(setting.min, setting.max));
-    else if (const auto* i = std::get_if<int StanceTrackingGains::*>(&setting.field))
-      cmd.add_option(setting.flag, gains.**i, help)->capture_default_str()->check(CLI::Range(int(setting.min), int(setting.max)));
-    else if (std::string(setting.flag).find(",!") != std::string::npos)
-      cmd.add_flag(setting.flag, gains.*std::get<bool StanceTrackingGains::*>(setting.field), help);
-    else
-      cmd.add_option(setting.flag, gains.*std::get<bool StanceTrackingGains::*>(setting.field), help)->capture_default_str();
-  }
-}
-
 }  // namespace
 
 void addSimulateCommand(CLI::App& app) {
@@ -114,7 +99,7 @@ void addSimulateCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--standing-kd", o->choices.standing_kd, "stance tracking: joint PD of standing legs, N m s / rad (default: tracking.standing_kd; ANYmal C 8)")
       ->check(CLI::Range(0.0, 1e4));
-  addStanceTrackingFlags(*cmd, o->sim.stance);
+  addSettingFlags(*cmd, stanceTrackingSettings(), o->sim.stance, "stance tracking: ");
   cmd->add_option("--randomize", o->randomize,
                   "Model mismatch drawn from this seed: each body's mass +-15 % and CoM +-1 cm, the ground's friction in [0.4, 1], each motor's strength +-10 % (the tracker keeps the nominal robot)");
   cmd->add_option("--slope", o->slope_deg,

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "settings_io.h"
 #include "walk_setup.h"
 
 namespace lw::app {
@@ -76,8 +77,7 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
     nlohmann::json& record = j["stance_tracking"];
     record["standing_kp"] = g.standing_joint.kp_nm_per_rad;
     record["standing_kd"] = g.standing_joint.kd_nm_s_per_rad;
-    for (const StanceTrackingSetting& setting : stanceTrackingSettings())
-      std::visit([&](auto field) { record[setting.key] = g.*field; }, setting.field);
+    addSettingsJson(record, stanceTrackingSettings(), g);
   }
   // Only where they were asked for: a default run's sim.json stays as it was.
   if (o.mismatch) j["model_mismatch"] = modelMismatchJson(*o.mismatch, config);

@@ -8,10 +8,12 @@
 #include "bindings.h"
 #include "command_model.h"
 #include "csv_table.h"
+#include "settings_keywords.h"
 #include "numpy_conversions.h"
 #include "push_recovery.h"
 #include "simulation_io.h"
 #include "simulation_setup.h"
+#include "tracking_schedule.h"
 #include "walk_setup.h"
 
 namespace lw::python {
@@ -259,11 +261,12 @@ py::dict simulateClosedLoop(const PyRobot& robot, const py::handle& plan, const 
 
 py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::string& engine, const std::string& tracking, double dt,
                   double settle, bool feedforward, double tick_hz, const py::object& controller, const py::object& push,
-                  const py::object& model, const std::optional<std::uint64_t>& randomize, double latency_ms) {
+                  const py::object& model, const std::optional<std::uint64_t>& randomize, double latency_ms, const py::kwargs& gains) {
   if (!(dt >= 1e-5 && dt <= 0.05)) throw py::value_error("dt: expected 1e-5..0.05 s");
   if (!(settle >= 0 && settle <= 60)) throw py::value_error("settle: expected 0..60 s");
   if (!(tick_hz > 0)) throw py::value_error("tick_hz: expected > 0");
   if (!(latency_ms >= 0 && latency_ms <= 1000)) throw py::value_error("latency_ms: expected 0..1000");
+  if (!controller.is_none() && !gains.empty()) throw py::value_error("stance tracking keywords: the closed loop tracks no plan");
   if (!controller.is_none())
     return simulateClosedLoop(robot, plan, engine, dt, settle, controller.cast<std::string>(), push, model, randomize, latency_ms);
   if (!push.is_none()) throw py::value_error("push: a push needs a controller (controller='hold', 'latent_am', ...)");
@@ -277,6 +280,7 @@ py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::strin
   base.dt_s = dt;
   base.settle_seconds = settle;
   SimulationOptions options = app::simulationOptions(robot.config(), choices, base);
+  applySettingKeywords(stanceTrackingSettings(), gains, options.stance, "stance tracking");
   if (randomize) options.mismatch = drawModelMismatch(*randomize);
   options.latency_s = 1e-3 * latency_ms;
   SimulationResult r;
@@ -292,6 +296,8 @@ py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::strin
 }  // namespace
 
 void bindWalk(py::module_& m) {
+  m.def("stance_tracking_settings", [] { return settingsTable(stanceTrackingSettings(), StanceTrackingGains{}); },
+        "The stance tracker's settings, simulate's keywords: {keyword: (default, min, max, doc)}.");
   m.def("walk_terms", [] {
     py::dict out;
     for (const WalkTerm& term : walkTerms(WalkOptions{})) out[py::str(term.name)] = py::make_tuple(term.weight, term.description);
@@ -363,7 +369,9 @@ contact_breaks, attitude_error_max_rad, real_time_factor, stance_phases_per_leg,
 sim.csv's columns as arrays (tick, t, base_x, ..., contact_LF, slip_LF, ...), both at the top
 level and in "columns".
 randomize: a seed of model mismatch (masses, CoMs, friction, motors); latency_ms: the tracker
-sees the base and contacts this late.
+sees the base and contacts this late. The stance tracker's settings are keywords named as
+`latentwalk simulate`'s flags (base_kp=, min_normal_load=, foot_placement=, ...):
+lw.stance_tracking_settings() lists them with their defaults, ranges and units.
 Closed loop (the Closed loop issue): controller='latent_am' | 'hold' | 'input_am' (model=lw.Model()
 for the AM ones) stands the robot on plan (one state x, or None for the nominal stance), pushes
 it with push=(impulse_mps, direction_rad[, duration_s]) and returns the trial's figures (fell,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "am_terms.h"
+#include "settings.h"
 #include "training.h"
 
 namespace lw {
@@ -34,6 +35,13 @@ struct AmEpisode {
   int hold_tick = -1;                            // first tick at which the code was held
   Eigen::VectorXd z0, z_final;                   // latent codes (latent-AM), empty otherwise
 };
+
+// AmOptions' numbers, declared once (settings.h): `latentwalk evaluate`'s --step, --stop, --steps
+// and --ramp, results.json's "optimiser" record, and the check runActivationMaximisation and
+// AmSession make (std::invalid_argument naming the setting). The optimiser and the thread count
+// are not numbers of the method and are not in it.
+using AmSetting = Setting<AmOptions>;
+const std::vector<AmSetting>& amSettings();
 
 std::vector<AmEpisode> runActivationMaximisation(const TrainedModel& model, AmSpace space,
                                                  const std::vector<FeatureVector>& x0, const std::vector<AmTerm>& terms,

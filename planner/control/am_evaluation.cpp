@@ -10,6 +10,7 @@
 #include "rigid_fit.h"
 #include "stability_lp.h"
 #include "support_polygon.h"
+#include "trajectory_io.h"
 
 namespace lw {
 namespace {
@@ -148,6 +149,27 @@ std::vector<EpisodeOutcome> evaluateTrajectories(const RobotModel& model, const 
   work(0);
   for (auto& th : pool) th.join();
   return out;
+}
+
+Trajectory amEpisodeTrajectory(const RobotModel& model, const RobotConfig& config, const Snapshot& start,
+                               const std::vector<FeatureVector>& states, const std::vector<double>& p_stable, double tick_hz) {
+  Eigen::Isometry3d base0 = Eigen::Isometry3d::Identity();
+  base0.translation() = start.base_position_in_world;
+  base0.linear() = start.base_orientation_in_world.toRotationMatrix();
+  const FootPositions feet_world = base0 * start.feet_in_base.colwise().homogeneous();
+  Trajectory traj;
+  for (std::size_t t = 0; t < states.size(); ++t) {
+    FootPositions feet;
+    forwardKinematics(model, states[t].segment<kJoints>(kGroupQ), feet);
+    const RigidFit fit = fitRigidTransform(feet, feet_world, start.contact);
+    TrajectoryTick tick;
+    tick.tick = int(t);
+    tick.time = double(t) / tick_hz;
+    tick.p_stable = t < p_stable.size() ? p_stable[t] : 0.0;
+    tick.state = snapshotFromFeatures(model, config, states[t], start.contact, start.stance, fit.transform);
+    traj.ticks.push_back(std::move(tick));
+  }
+  return traj;
 }
 
 }  // namespace lw

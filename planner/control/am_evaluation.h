@@ -9,6 +9,7 @@
 #include "activation_maximisation.h"
 #include "robot_config.h"
 #include "self_collision.h"
+#include "trajectory_io.h"
 
 namespace lw {
 
@@ -65,5 +66,11 @@ std::vector<EpisodeOutcome> evaluateTrajectories(const RobotModel& model, const 
                                                  const std::vector<ContactSet>& contact0,
                                                  const std::vector<std::optional<ContactSet>>& predicted, int threads,
                                                  double tick_hz = 200.0);
+
+// One episode replayed as a trajectory (evaluate --save-trajectories): the start's contact feet
+// stay where they stood and the base is fitted to them every tick (p_stable per tick, 0 where
+// the method has none).
+Trajectory amEpisodeTrajectory(const RobotModel& model, const RobotConfig& config, const Snapshot& start,
+                               const std::vector<FeatureVector>& states, const std::vector<double>& p_stable, double tick_hz);
 
 }  // namespace lw

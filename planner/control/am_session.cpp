@@ -9,6 +9,7 @@ using MatF = nn::Matrix<float>;
 
 AmSession::AmSession(const TrainedModel& model, AmSpace space, const std::vector<FeatureVector>& x0, const AmOptions& options)
     : model_(model), space_(space), options_(options), x0_(x0) {
+  checkSettings(amSettings(), options, "AM");
   const int n = int(x0.size());
   MatF x0_std(kFeatureDim, n);
   for (int c = 0; c < n; ++c) x0_std.col(c) = model.standardizer.apply(x0[std::size_t(c)]).cast<float>();

@@ -1,7 +1,6 @@
 #include "tracking_schedule.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <stdexcept>
 
 #include "kinematics.h"
@@ -146,19 +145,7 @@ const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
   return table;
 }
 
-void checkStanceTrackingGains(const StanceTrackingGains& gains) {
-  for (const StanceTrackingSetting& setting : stanceTrackingSettings()) {
-    double value = 0;
-    if (const auto* d = std::get_if<double StanceTrackingGains::*>(&setting.field)) value = gains.**d;
-    else if (const auto* i = std::get_if<int StanceTrackingGains::*>(&setting.field)) value = gains.**i;
-    else continue;  // a switch
-    if (!(value >= setting.min && value <= setting.max)) {
-      char text[200];
-      std::snprintf(text, sizeof text, "stance tracking: %s must be in [%g, %g], not %g", setting.key, setting.min, setting.max, value);
-      throw std::invalid_argument(text);
-    }
-  }
-}
+void checkStanceTrackingGains(const StanceTrackingGains& gains) { checkSettings(stanceTrackingSettings(), gains, "stance tracking"); }
 
 TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& plan, const StanceTrackingGains& gains,
                                   const GroundPlane& plane) {

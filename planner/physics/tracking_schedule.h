@@ -11,6 +11,7 @@
 
 #include "physics_engine.h"
 #include "robot_model.h"
+#include "settings.h"
 #include "trajectory_io.h"
 
 namespace lw {
@@ -66,16 +67,11 @@ struct StanceTrackingGains {
   double touchdown_speed_mps = 0.2;
 };
 
-// One setting of StanceTrackingGains, declared once: `latentwalk simulate`'s flag, sim.json's
-// stance_tracking record and checkStanceTrackingGains() are made from the table (the Shape issue).
-// The standing legs' joint PD (standing_joint) comes from the robot config and is not in it.
-struct StanceTrackingSetting {
-  const char* key;   // its member's name, sim.json's key
-  const char* flag;  // the CLI flag ("--base-kp"; "--x,!--no-x" for a switch), "" for none
-  std::variant<double StanceTrackingGains::*, int StanceTrackingGains::*, bool StanceTrackingGains::*> field;
-  double min = 0, max = 0;  // the range it is checked against (numbers only)
-  const char* doc;          // one line, with its unit
-};
+// The settings of StanceTrackingGains, declared once (settings.h): `latentwalk simulate`'s flags,
+// Python's simulate(..., base_kp=...) keywords, sim.json's stance_tracking record and
+// checkStanceTrackingGains() are made from the table (the Shape issue). The standing legs' joint
+// PD (standing_joint) comes from the robot config and is not in it.
+using StanceTrackingSetting = Setting<StanceTrackingGains>;
 const std::vector<StanceTrackingSetting>& stanceTrackingSettings();
 
 // Throws std::invalid_argument naming the first setting out of its range.

@@ -176,6 +176,27 @@ def test_simulate_is_the_cli_simulate(robot, plan, walk_dir, engine):
     assert not sim["fell"] and sim["slip_max_m"] < 0.015
 
 
+def test_simulate_takes_the_stance_trackers_settings(robot, plan):
+    """The stance tracker's settings are simulate's keywords, named as the CLI's flags, recorded
+    in the result's stance_tracking and checked against their ranges."""
+    settings = lw.stance_tracking_settings()
+    assert settings["base_kp"][0] > 0 and "1/s^2" in settings["base_kp"][3]
+    assert settings["least_load_counts_pd"][0] is True
+    default = lw.simulate(robot, plan["x"])
+    assert default["stance_tracking"]["foot_placement_gain"] == settings["foot_placement"][0]
+    tuned = lw.simulate(robot, plan["x"], min_normal_load=0.1, foot_placement=0.0, load_ramp=30)
+    assert tuned["stance_tracking"]["min_normal_load"] == 0.1
+    assert tuned["stance_tracking"]["foot_placement_gain"] == 0.0
+    assert tuned["stance_tracking"]["load_ramp_ticks"] == 30
+    assert not np.array_equal(tuned["columns"]["force_LF"], default["columns"]["force_LF"])
+    with pytest.raises(ValueError, match="unknown keyword 'base_kpp'"):
+        lw.simulate(robot, plan["x"], base_kpp=1.0)
+    with pytest.raises(ValueError, match="min_normal_load: expected 0.0..0.25"):
+        lw.simulate(robot, plan["x"], min_normal_load=0.5)
+    with pytest.raises(ValueError, match="load_ramp: expected a whole number"):
+        lw.simulate(robot, plan["x"], load_ramp=2.5)
+
+
 # --- Bad input ----------------------------------------------------------------------------------
 
 def test_plan_walk_takes_the_step_and_the_slope(model):

@@ -1,0 +1,63 @@
+// A settings table (planner/util/settings.h) as Python keywords: each setting with a flag is the
+// keyword of its flag in snake case (simulate(..., base_kp=...)), checked against its range.
+#pragma once
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+#include "settings.h"
+#include "settings_io.h"
+
+namespace lw::python {
+namespace py = pybind11;
+
+// Sets `options` from the keywords the table knows; an unknown keyword raises ValueError listing
+// the known ones, a value out of range one naming the keyword and its range.
+template <class Options>
+void applySettingKeywords(const std::vector<Setting<Options>>& table, const py::kwargs& keywords, Options& options, const char* group) {
+  for (auto item : keywords) {
+    const std::string name = py::str(item.first);
+    const Setting<Options>* found = nullptr;
+    for (const Setting<Options>& setting : table)
+      if (*setting.flag && app::settingKeyword(setting.flag) == name) found = &setting;
+    if (!found) {
+      std::string known;
+      for (const Setting<Options>& setting : table)
+        if (*setting.flag) known += (known.empty() ? "" : ", ") + app::settingKeyword(setting.flag);
+      throw py::value_error("unknown keyword '" + name + "' (" + group + ": " + known + ")");
+    }
+    const py::handle value = item.second;
+    if (const auto* b = std::get_if<bool Options::*>(&found->field)) {
+      if (!py::isinstance<py::bool_>(value)) throw py::value_error(name + ": expected True or False");
+      options.**b = value.cast<bool>();
+      continue;
+    }
+    if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)))
+      throw py::value_error(name + ": expected a number");
+    const double v = value.cast<double>();
+    if (!(v >= found->min && v <= found->max))
+      throw py::value_error(name + ": expected " + py::str(py::float_(found->min)).cast<std::string>() + ".." +
+                            py::str(py::float_(found->max)).cast<std::string>() + " (" + found->doc + ")");
+    if (const auto* d = std::get_if<double Options::*>(&found->field)) {
+      options.**d = v;
+    } else {
+      if (v != double(int(v))) throw py::value_error(name + ": expected a whole number");
+      options.*std::get<int Options::*>(found->field) = int(v);
+    }
+  }
+}
+
+// {keyword: (default, min, max, doc)} of the table's settings with a flag.
+template <class Options>
+py::dict settingsTable(const std::vector<Setting<Options>>& table, const Options& defaults) {
+  py::dict out;
+  for (const Setting<Options>& setting : table) {
+    if (!*setting.flag) continue;
+    py::object value = isSwitch(setting) ? py::object(py::bool_(settingValue(setting, defaults) != 0)) : py::object(py::float_(settingValue(setting, defaults)));
+    out[py::str(app::settingKeyword(setting.flag))] = py::make_tuple(value, setting.min, setting.max, setting.doc);
+  }
+  return out;
+}
+
+}  // namespace lw::python
