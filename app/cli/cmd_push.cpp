@@ -19,8 +19,9 @@
 #include "model_setup.h"
 #include "progress_bar.h"
 #include "push_figures.h"
-#include "push_report.h"
 #include "push_recovery.h"
+#include "push_report.h"
+#include "settings_io.h"
 #include "robot_setup.h"
 #include "simulation_io.h"
 #include "simulation_setup.h"
@@ -188,10 +189,10 @@ void runPush(PushCliOptions& o) {
   saveSampleSims(o, context, starts, trials);
   nlohmann::json run = {{"starts", starts.size()}, {"directions", o.directions}, {"impulses_mps", o.impulses}, {"duration_s", o.push.duration_s},
                         {"after_s", o.push.after_s}, {"control_hz", o.push.control_hz}, {"dt_s", o.push.dt_s}, {"seed", o.seed},
-                        {"am_steps_per_tick", o.push.feedback.am_steps_per_tick}, {"am_step", o.push.feedback.am_step},
-                        {"stop_probability", o.push.feedback.stop_probability}, {"static_forces", o.push.feedback.static_forces}, {"shard", std::to_string(shard.first) + "/" + std::to_string(shard.second)},
+                        {"shard", std::to_string(shard.first) + "/" + std::to_string(shard.second)},
                         {"sensor_noise", o.sensor_noise}, {"latency_ms", o.latency_ms},
                         {"randomize", o.randomize ? randomizeJson(all, *o.randomize, robot.config) : nlohmann::json(nullptr)}, {"seconds", seconds}};
+  addSettingsJson(run, feedbackSettings(), o.push.feedback);  // am_steps_per_tick, am_step, stop_probability, ...
   writePushOutputs(results, robot.config, run, o.out);
   const nlohmann::json j = pushResults(results, robot.config, run);
   std::printf("%s", pushMarkdown(j).c_str());
@@ -244,25 +245,12 @@ void addPushCommand(CLI::App& app) {
   cmd->add_option("--after", o->push.after_s, "Physics after the push, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
   cmd->add_option("--control-hz", o->push.control_hz, "Controller rate, Hz (at most the physics rate)")->capture_default_str();
   cmd->add_option("--dt", o->push.dt_s, "Physics step, s")->capture_default_str()->check(CLI::Range(1e-5, 0.01));
-  cmd->add_option("--am-steps", o->push.feedback.am_steps_per_tick, "latent_am / input_am: gradient steps per control tick")->capture_default_str();
-  cmd->add_option("--am-step", o->push.feedback.am_step, "latent_am / input_am: normalised step size")->capture_default_str();
-  cmd->add_option("--stop", o->push.feedback.stop_probability, "latent_am / input_am: correct while p_stable is at or below this")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  cmd->add_flag("--static-forces", o->push.feedback.static_forces,
-                "latent_am / input_am: encode the observed pose with its statics (minimum-norm lambda, tau = -J^T lambda) instead of the measured lambda and tau");
-  cmd->add_flag("--steps,!--no-steps", o->push.feedback.steps,
-                "latent_am / input_am: a target that raises a standing foot is executed as a step (a swing); --no-steps keeps every foot down")
-      ->capture_default_str();
-  cmd->add_option("--step-lift", o->push.feedback.step_lift_m, "latent_am / input_am: the target's raise of a standing foot that makes a step, m")
-      ->capture_default_str()->check(CLI::Range(0.001, 0.5));
+  addSettingFlags(*cmd, feedbackSettings(), o->push.feedback);
   cmd->add_option("--step-shift", o->step_shift_s,
                   "A step first moves the CoM over the other feet for this long, s (default " + std::to_string(PostureTrackingGains{}.step_shift_s) + ")")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--step-duration", o->step_duration_s, "A step's swing, s (default " + std::to_string(PostureTrackingGains{}.step_duration_s) + ")")
       ->check(CLI::Range(0.05, 2.0));
-  cmd->add_option("--step-goal-weight", o->push.feedback.step_goal_weight, "latent_am_step: weight of the stance goal that steps")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--max-joint-velocity", o->push.feedback.max_joint_velocity, "nearest_stable: joint speed to its pose, rad/s")->capture_default_str();
   cmd->add_option("--sensor-noise", o->sensor_noise, "Observation noise, five deviations: q rad, feet m, tau N m, lambda N, gravity N")
       ->delimiter(',')->expected(5);
   cmd->add_option("--randomize", o->randomize,

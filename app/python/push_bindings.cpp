@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "settings_keywords.h"
 #include "model_setup.h"
 #include "numpy_conversions.h"
 #include "push_recovery.h"
@@ -87,8 +88,10 @@ struct PushSettings {
   PushOptions options;
 };
 
-PushSettings settingsOf(int starts, std::uint64_t seed, double duration, double after, double control_hz, double dt, int am_steps,
-                        double stop, const std::optional<std::uint64_t>& randomize, double latency_ms) {
+// The controllers' settings (feedbackSettings(): am_steps=, stop=, am_step=, steps=, ...) come as
+// keywords named as `latentwalk push`'s flags.
+PushSettings settingsOf(int starts, std::uint64_t seed, double duration, double after, double control_hz, double dt,
+                        const std::optional<std::uint64_t>& randomize, double latency_ms, const py::kwargs& feedback) {
   PushSettings s;
   if (starts < 1 || starts > 1000) throw py::value_error("starts: expected 1..1000");
   s.starts = starts;
@@ -97,8 +100,7 @@ PushSettings settingsOf(int starts, std::uint64_t seed, double duration, double 
   s.options.after_s = after;
   s.options.control_hz = control_hz;
   s.options.dt_s = dt;
-  s.options.feedback.am_steps_per_tick = am_steps;
-  s.options.feedback.stop_probability = stop;
+  applySettingKeywords(feedbackSettings(), feedback, s.options.feedback, "push controller");
   s.options.randomize_seed = randomize;
   s.options.latency_s = 1e-3 * latency_ms;
   s.options.noise_seed = seed;
@@ -168,23 +170,24 @@ void bindPush(py::module_& m) {
      "The trials of a push sweep, numbered as `latentwalk push` numbers them: a list of dicts (trial, start, direction, "
      "direction_rad, impulse_mps, method, engine).");
   m.def("push_trials", [](const PyModel& model, const py::list& trials, const py::object& dataset, int starts, std::uint64_t seed,
-                          double duration, double after, double control_hz, double dt, int am_steps, double stop,
-                          const std::optional<std::uint64_t>& randomize, double latency_ms, int threads) {
+                          double duration, double after, double control_hz, double dt, const std::optional<std::uint64_t>& randomize,
+                          double latency_ms, int threads, const py::kwargs& feedback) {
     std::vector<PushTrial> list;
     for (const auto& t : trials) list.push_back(trialOf(t));
-    const PushSettings s = settingsOf(starts, seed, duration, after, control_hz, dt, am_steps, stop, randomize, latency_ms);
+    const PushSettings s = settingsOf(starts, seed, duration, after, control_hz, dt, randomize, latency_ms, feedback);
     py::list out;
     for (const PushTrialResult& r : runTrials(model, list, dataset, s, threads)) out.append(resultDict(r));
     return out;
   }, "model"_a, "trials"_a, "dataset"_a = py::none(), "starts"_a = 3, "seed"_a = 1, "duration"_a = 0.1, "after"_a = 3.0,
-     "control_hz"_a = 200.0, "dt"_a = 1e-3, "am_steps"_a = 1, "stop"_a = 0.999, "randomize"_a = py::none(), "latency_ms"_a = 0.0,
-     "threads"_a = 1,
+     "control_hz"_a = 200.0, "dt"_a = 1e-3, "randomize"_a = py::none(), "latency_ms"_a = 0.0, "threads"_a = 1,
      R"(Runs the given push trials (push_sweep's dicts, any subset, in any process): each a push
 on the base of the standing robot in Bullet or MuJoCo, caught by its method on the observed
 state. `starts` and `seed` pick the start poses as `latentwalk push` does (the dataset's stable
 four-foot test poses after the nominal stance), so trials run anywhere give the single run's
 results. Returns one dict per trial: fell, stable, success, time_to_stable_s, steps,
-max_joint_velocity_rad_s, slip_max_m, calibration [(p_stable, lp_stable)]. Releases the GIL.)");
+max_joint_velocity_rad_s, slip_max_m, calibration [(p_stable, lp_stable)]. The controllers'
+settings are keywords named as `latentwalk push`'s flags (am_steps=1, stop=0.999, am_step=,
+steps=, step_lift=, static_forces=, ...): lw.push_controller_settings() lists them. Releases the GIL.)");
   m.def("push_results", [](const PyModel& model, const py::list& results) {
     std::vector<PushTrialResult> list;
     for (const auto& r : results) list.push_back(resultOf(r));
@@ -193,17 +196,19 @@ max_joint_velocity_rad_s, slip_max_m, calibration [(p_stable, lp_stable)]. Relea
                               "of trial results gathered from push_trials calls.");
   m.def("push", [](const PyModel& model, const py::object& dataset, int starts, int directions, const std::vector<double>& impulses,
                    const std::vector<std::string>& methods, const std::string& engine, std::uint64_t seed, double duration, double after,
-                   double control_hz, int am_steps, double stop, const std::optional<std::uint64_t>& randomize, double latency_ms,
-                   int threads) {
-    const PushSettings s = settingsOf(starts, seed, duration, after, control_hz, 1e-3, am_steps, stop, randomize, latency_ms);
+                   double control_hz, const std::optional<std::uint64_t>& randomize, double latency_ms, int threads,
+                   const py::kwargs& feedback) {
+    const PushSettings s = settingsOf(starts, seed, duration, after, control_hz, 1e-3, randomize, latency_ms, feedback);
     const int n_starts = dataset.is_none() ? 1 : starts;
     const std::vector<PushTrial> trials = sweep(n_starts, directions, impulses, methods, {engine});
     return fromJson(app::pushResults(runTrials(model, trials, dataset, s, threads), model.robot.config(), nlohmann::json::object()));
   }, "model"_a, "dataset"_a = py::none(), "starts"_a = 3, "directions"_a = 8, "impulses"_a = kDefaultImpulses, "methods"_a = kAllMethods,
-     "engine"_a = "both", "seed"_a = 1, "duration"_a = 0.1, "after"_a = 3.0, "control_hz"_a = 200.0, "am_steps"_a = 1, "stop"_a = 0.999,
-     "randomize"_a = py::none(), "latency_ms"_a = 0.0, "threads"_a = 2,
+     "engine"_a = "both", "seed"_a = 1, "duration"_a = 0.1, "after"_a = 3.0, "control_hz"_a = 200.0, "randomize"_a = py::none(),
+     "latency_ms"_a = 0.0, "threads"_a = 2,
      "The push experiment of `latentwalk push`: returns results.json's figures. Without a dataset only the nominal stance starts "
-     "(and nearest_stable cannot run). Releases the GIL.");
+     "(and nearest_stable cannot run). The controllers' settings are push_trials' keywords. Releases the GIL.");
+  m.def("push_controller_settings", [] { return settingsTable(feedbackSettings(), FeedbackOptions{}); },
+        "The closed-loop controllers' settings, push_trials' and push's keywords: {keyword: (default, min, max, doc)}.");
 }
 
 }  // namespace lw::python

@@ -183,6 +183,24 @@ class CaptureStepController final : public FeedbackController {
 
 }  // namespace
 
+const std::vector<FeedbackSetting>& feedbackSettings() {
+  using F = FeedbackOptions;
+  static const std::vector<FeedbackSetting> table = {
+      {"am_steps_per_tick", "--am-steps", &F::am_steps_per_tick, 1, 1000, "latent_am / input_am: gradient steps per control tick"},
+      {"am_step", "--am-step", &F::am_step, 1e-9, 100, "latent_am / input_am: normalised step size"},
+      {"stop_probability", "--stop", &F::stop_probability, 0, 1, "latent_am / input_am: correct while p_stable is at or below this"},
+      {"static_forces", "--static-forces,!--no-static-forces", &F::static_forces, 0, 0,
+       "latent_am / input_am: encode the observed pose with its statics (minimum-norm lambda, tau = -J^T lambda) instead of the "
+       "measured lambda and tau"},
+      {"steps", "--steps,!--no-steps", &F::steps, 0, 0,
+       "latent_am / input_am: a target that raises a standing foot is executed as a step (a swing); --no-steps keeps every foot down"},
+      {"step_lift_m", "--step-lift", &F::step_lift_m, 0.001, 0.5, "latent_am / input_am: the target's raise of a standing foot that makes a step, m"},
+      {"step_goal_weight", "--step-goal-weight", &F::step_goal_weight, 0, 100, "latent_am_step: weight of the stance goal that steps"},
+      {"max_joint_velocity", "--max-joint-velocity", &F::max_joint_velocity, 1e-3, 1000, "nearest_stable: joint speed to its pose, rad/s"},
+  };
+  return table;
+}
+
 const std::vector<FeedbackControllerEntry>& feedbackControllers() {
   static const std::vector<FeedbackControllerEntry> entries{
       {"latent_am", "latent-AM on the observed state, re-encoded every tick (the paper's method in the loop)", true, false, true,

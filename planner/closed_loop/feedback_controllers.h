@@ -14,6 +14,7 @@
 #include "dataset.h"
 #include "robot_config.h"
 #include "robot_model.h"
+#include "settings.h"
 #include "snapshot.h"
 #include "training.h"
 
@@ -42,6 +43,11 @@ struct FeedbackOptions {
   // term (weighted this) of the walk stance that lifts the least-loaded standing foot.
   double step_goal_weight = 1.0;
 };
+
+// FeedbackOptions' settings, declared once (settings.h): `latentwalk push`'s flags, its
+// results.json record, Python's push keywords and validatePushOptions' check.
+using FeedbackSetting = Setting<FeedbackOptions>;
+const std::vector<FeedbackSetting>& feedbackSettings();
 
 // What a controller may use: the robot, the trained model (latent_am, input_am) and the dataset
 // (nearest_stable: its stable training poses).

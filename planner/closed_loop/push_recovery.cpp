@@ -64,11 +64,9 @@ void validatePushOptions(const PushOptions& o) {
   if (o.control_hz * o.dt_s > 1 + 1e-9)
     throw std::invalid_argument("the control rate (" + std::to_string(o.control_hz) + " Hz) is above the physics rate (" +
                                 std::to_string(1 / o.dt_s) + " Hz)");
-  if (o.feedback.am_steps_per_tick < 1) throw std::invalid_argument("the AM steps per tick must be >= 1");
-  if (!(o.feedback.am_step > 0)) throw std::invalid_argument("the AM step must be > 0");
   if (!(o.contact_debounce_s >= 0) || !(o.lift_height_m >= 0)) throw std::invalid_argument("the contact debounce and lift height must be >= 0");
   if (!(o.latency_s >= 0) || o.latency_s > 1) throw std::invalid_argument("the latency must be in [0, 1] s");
-  if (!(o.feedback.max_joint_velocity > 0)) throw std::invalid_argument("the joint speed limit must be > 0 rad/s");
+  checkSettings(feedbackSettings(), o.feedback, "push controller");
 }
 
 std::uint64_t mismatchSeed(std::uint64_t randomize_seed, const PushTrial& trial) {

@@ -197,6 +197,21 @@ def test_simulate_takes_the_stance_trackers_settings(robot, plan):
         lw.simulate(robot, plan["x"], load_ramp=2.5)
 
 
+def test_push_takes_the_controllers_settings_as_keywords(model):
+    """The closed-loop controllers' settings are push_trials' keywords, named as `latentwalk push`'s
+    flags and checked against the table's ranges before any trial runs."""
+    settings = lw.push_controller_settings()
+    assert settings["am_steps"][0] == 1 and settings["stop"][0] == pytest.approx(0.999)
+    assert settings["steps"][0] is True and "swing" in settings["steps"][3]
+    trials = lw.push_sweep(starts=1, directions=1, impulses=[0.5], methods=["hold"], engines=["bullet"])
+    with pytest.raises(ValueError, match="am_steps: expected 1.0..1000.0"):
+        lw.push_trials(model, trials, am_steps=0)
+    with pytest.raises(ValueError, match="unknown keyword 'am_stepz'"):
+        lw.push_trials(model, trials, am_stepz=2)
+    with pytest.raises(ValueError, match="steps: expected True or False"):
+        lw.push_trials(model, trials, steps=1)
+
+
 # --- Bad input ----------------------------------------------------------------------------------
 
 def test_plan_walk_takes_the_step_and_the_slope(model):
