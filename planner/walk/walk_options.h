@@ -42,6 +42,11 @@ struct WalkOptions {
   // before it lifts and load it after it lands without tipping onto a diagonal).
   double support_weight = 3e4;       // on the squared shortfall, m^2
   double support_margin = 0.03;      // m
+  // Joint speeds over speed_limit_rad_s, penalised per tick and joint on the squared excess (rad
+  // per tick): the velocity term above keeps every joint slow on average, this one takes the
+  // peaks (docs/experiments.md, "The overspeed term": it brings every seed's walk under 12 rad/s).
+  double speed_limit_weight = 3e5;   // on the squared excess, rad^2 per tick
+  double speed_limit_rad_s = 11.0;   // under the paper's 12 rad/s feasibility limit, with a margin
   // The step per gait cycle: forward (the robot config's step_length), lateral and turn.
   StepCommand command;
   double nominal_foot_x = 0.36;      // m (assets/robots/<robot>.json)

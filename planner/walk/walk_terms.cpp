@@ -30,6 +30,29 @@ WalkTerm walkVelocityTerm() {
   return term;
 }
 
+WalkTerm walkSpeedLimitTerm(const WalkOptions& o) {
+  WalkTerm term{"overspeed", "decoded joint speeds over the speed limit (11 rad/s): the squared excess per tick and joint (rad^2)", 0,
+                false, {}};
+  term.weight_option = &WalkOptions::speed_limit_weight;
+  const double limit = o.speed_limit_rad_s / o.tick_hz;  // rad per tick
+  term.evaluate = [limit](const WalkWindow& w, double weight, WalkGradient& g) {
+    double value = 0;
+    for (int t = 0; t < w.ticks; ++t) {
+      const JointVector v = w.q[std::size_t(t)] - w.qAt(t - 1);
+      for (int j = 0; j < kJoints; ++j) {
+        const double excess = std::abs(v[j]) - limit;
+        if (excess <= 0) continue;
+        value += weight * excess * excess;
+        const double d = 2 * weight * excess * (v[j] > 0 ? 1.0 : -1.0);
+        g.q[std::size_t(t)][j] += d;
+        if (t >= 1) g.q[std::size_t(t - 1)][j] -= d;
+      }
+    }
+    return value;
+  };
+  return term;
+}
+
 WalkTerm walkAccelerationTerm() {
   WalkTerm term{"acceleration", "per-tick second differences of the decoded joint angles (rad^2)", 0, false, {}};
   term.weight_option = &WalkOptions::acceleration_weight;
@@ -287,7 +310,7 @@ std::vector<WalkTerm> walkTerms(const WalkOptions& o) {
   std::vector<WalkTerm> terms = {walkVelocityTerm(),       walkAccelerationTerm(), walkStabilityTerm(),
                                  walkStanceTerm(),         walkGroundTerm(),       walkClearanceTerm(o),
                                  walkSlipTerm(o),          walkFootprintTerm(o),   walkSwayTerm(),
-                                 walkSupportTerm(o)};
+                                 walkSupportTerm(o),       walkSpeedLimitTerm(o)};
   for (WalkTerm& term : terms) term.weight = o.*term.weight_option;
   return terms;
 }

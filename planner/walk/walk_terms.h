@@ -37,9 +37,9 @@ struct WalkTermValue {
   double value = 0;  // weighted; 0 for a term switched off
 };
 
-// The ten terms of the default walk with the weights (and parameters) of `options`, in the
-// order they are summed: velocity, acceleration, stability, stance, ground, clearance, slip,
-// footprint, sway, support. A new term: its factory here (which names its weight's WalkOptions
+// The eleven terms of the walk with the weights (and parameters) of `options`, in the order
+// they are summed: velocity, acceleration, stability, stance, ground, clearance, slip,
+// footprint, sway, support, overspeed. A new term: its factory here (which names its weight's WalkOptions
 // field) and one entry in walkTerms(); the CLI flag, the Python keyword, the --help footer and
 // metrics.json's loss_terms follow from the list.
 std::vector<WalkTerm> walkTerms(const WalkOptions& options);
@@ -55,6 +55,7 @@ WalkTerm walkSlipTerm(const WalkOptions& options);
 WalkTerm walkFootprintTerm(const WalkOptions& options);
 WalkTerm walkSwayTerm();
 WalkTerm walkSupportTerm(const WalkOptions& options);
+WalkTerm walkSpeedLimitTerm(const WalkOptions& options);
 
 // Sums the enabled terms (weight > 0) over one window; `values` gets one entry per term (0 for
 // the switched-off ones), in the order of `terms`.

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "activation_maximisation.h"
+#include "feedback_controllers.h"
 #include "settings_io.h"
 #include "tracking_schedule.h"
 
@@ -31,6 +32,7 @@ void expectSound(const std::vector<Setting<Options>>& table, const Options& defa
 TEST(Settings, EveryTableIsSound) {
   expectSound(amSettings(), AmOptions{}, "AM");
   expectSound(stanceTrackingSettings(), StanceTrackingGains{}, "stance tracking");
+  expectSound(feedbackSettings(), FeedbackOptions{}, "push controller");
 }
 
 TEST(Settings, AValueOutOfRangeIsRefusedNamingIt) {

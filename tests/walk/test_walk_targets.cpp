@@ -49,8 +49,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   EXPECT_GE(g.distance, 0.15);
 
   // The plan itself, byte for byte: trajectory.csv as `latentwalk walk` writes it, against the
-  // digest of the last intended change (Physics issue: the support term in the loss, the base fit
-  // weighing each foot by how firmly it stands, touch-downs anchored on the flat ground). Only the
+  // digest of the last intended change (Walk issue: the overspeed term in the loss). Only the
   // Release build (-O3 -march=x86-64-v3) rounds like the reference; other builds skip this part.
   const std::string csv = (std::filesystem::temp_directory_path() / ("latentwalk-walk-digest-" + std::to_string(getpid()) + ".csv")).string();
   writeTrajectoryCsv(csv, walkTrajectory(robot, config, plan, g, o.tick_hz));
@@ -59,18 +58,23 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   std::filesystem::remove(csv);
   ASSERT_GT(bytes.size(), 100000u);
 #ifdef LATENTWALK_REFERENCE_BUILD
-  EXPECT_EQ(fnv1a64(bytes), 0x7e31bef58d00d007ull) << "the default walk's trajectory.csv changed: if intended, move the digest "
+  EXPECT_EQ(fnv1a64(bytes), 0x81700c70d0c79d13ull) << "the default walk's trajectory.csv changed: if intended, move the digest "
                                                       "and say why in docs/experiments.md";
   // The loss per window of that plan.
-  const double loss_before[] = {13728.668575390404, 13321.481720484335, 12581.507503247518};
+  const double loss_before[] = {13827.076042097178, 13334.468367440501, 12597.10941230252};
   ASSERT_EQ(plan.loss_per_window.size(), 3u);
   for (int w = 0; w < 3; ++w) EXPECT_NEAR(plan.loss_per_window[std::size_t(w)], loss_before[w], 1e-12 * loss_before[w]) << "window " << w;
 #endif
-  // The breakdown sums to the window loss, and every default term contributes.
+  // The breakdown sums to the window loss, and every default term contributes (overspeed adds
+  // nothing to a plan under the speed limit).
   ASSERT_EQ(plan.loss_terms_per_window.size(), 3u);
   for (std::size_t w = 0; w < 3; ++w) {
     double sum = 0;
     for (const auto& term : plan.loss_terms_per_window[w]) {
+      if (term.name == "overspeed") {
+        EXPECT_EQ(term.value, 0.0) << "window " << w;
+        continue;
+      }
       EXPECT_GT(term.value, 0.0) << term.name << " in window " << w;
       sum += term.value;
     }
@@ -80,8 +84,10 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
   // Physics (the Physics issue): the stance-aware controller in both engines. The issue's
   // targets: no fall, slip per stance phase (median <= 3 mm, max <= 15 mm), distance within 10 %,
   // heading and sideways drift, the attitude within 0.02 rad of the plan's (0.016 in both
-  // engines), and no contact break (in the Release build, which rounds like the reference).
-  const Trajectory trajectory = walkTrajectory(robot, config, plan, g, o.tick_hz);
+  // engines), and no contact break (in the Release build, which rounds like the reference). The
+  // engines track trajectory.csv as written, as `latentwalk simulate` and Python's simulate do:
+  // MuJoCo's count of breaks turns on 1e-9 of the plan (docs/experiments.md, "The overspeed term").
+  const Trajectory trajectory = parseTrajectoryCsv(bytes, "the default walk's trajectory.csv");
   std::size_t plan_phases = 0;  // the plan's own contact phases: each foot's first, then every touch-down
   for (int leg = 0; leg < kLegs; ++leg)
     for (std::size_t t = 0; t < g.contact.size(); ++t)

@@ -113,6 +113,25 @@ void expectTermGradientMatches(const WalkTerm& term, std::uint64_t seed, const s
 
 TEST(WalkTerms, VelocityGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkVelocityTerm(), 1); }
 TEST(WalkTerms, AccelerationGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkAccelerationTerm(), 2); }
+TEST(WalkTerms, SpeedLimitGradientMatchesFiniteDifferences) {
+  // A limit the random window's joints pass now and then (the default 11 rad/s they may not).
+  WalkOptions o = termOptions();
+  o.speed_limit_rad_s = 2.0;
+  expectTermGradientMatches(walkSpeedLimitTerm(o), 12);
+}
+TEST(WalkTerms, SpeedLimitIsZeroUnderTheLimitAndCountsOnlyTheExcess) {
+  WalkOptions o = termOptions();
+  WalkWindowInputs in = randomInputs(13, false);
+  for (std::size_t t = 0; t < in.q.size(); ++t) in.q[t] = in.q.front();  // standing still
+  in.q_before_1 = in.q_before_2 = in.q.front();
+  in.q[5][0] += 0.1;  // one joint out by 0.1 rad for one tick: 20 rad/s there and back
+  o.speed_limit_rad_s = 11.0;
+  const double value = termValue(walkSpeedLimitTerm(o), in, o);
+  const double excess = 0.1 - 11.0 / o.tick_hz;
+  EXPECT_NEAR(value, 2 * excess * excess, 1e-12) << "up and back down: two ticks over the limit";
+  o.speed_limit_rad_s = 21.0;
+  EXPECT_EQ(termValue(walkSpeedLimitTerm(o), in, o), 0.0);
+}
 TEST(WalkTerms, StabilityGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkStabilityTerm(), 3); }
 TEST(WalkTerms, StanceGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkStanceTerm(), 4); }
 TEST(WalkTerms, ClearanceGradientMatchesFiniteDifferences) { expectTermGradientMatches(walkClearanceTerm(termOptions()), 6); }
@@ -225,14 +244,15 @@ TEST(WalkTerms, TheWindowHoldsSwingsRampsAndFullContacts) {
   EXPECT_GT(full, 100);
 }
 
-TEST(WalkTerms, TheDefaultTermsAreTenInOrderWithTheOptionsWeights) {
+TEST(WalkTerms, TheTermsAreElevenInOrderWithTheOptionsWeights) {
   WalkOptions o;
   o.sway_weight = 7;
   const auto terms = walkTerms(o);
   std::vector<std::string> names;
   for (const auto& t : terms) names.push_back(t.name);
   EXPECT_EQ(names, (std::vector<std::string>{"velocity", "acceleration", "stability", "stance", "ground", "clearance", "slip",
-                                             "footprint", "sway", "support"}));
+                                             "footprint", "sway", "support", "overspeed"}));
+  EXPECT_EQ(terms[10].weight, o.speed_limit_weight);
   EXPECT_EQ(terms[0].weight, o.velocity_weight);
   EXPECT_EQ(terms[8].weight, 7.0);
   EXPECT_EQ(terms[9].weight, o.support_weight);
@@ -241,6 +261,7 @@ TEST(WalkTerms, TheDefaultTermsAreTenInOrderWithTheOptionsWeights) {
 
 TEST(WalkTerms, TheSumIsTheTermsAndASwitchedOffTermAddsNothing) {
   WalkOptions o = termOptions();
+  o.speed_limit_weight = 1e3, o.speed_limit_rad_s = 2.0;  // on, and passed by the random window
   const WalkWindowInputs in = randomInputs(12);
   const WalkWindow w = makeWalkWindow(test::robotModel(), in, o, true);
   auto terms = walkTerms(o);
