@@ -19,7 +19,8 @@ void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain, con
   o.nominal_foot_x = config.nominal_foot_x;
   o.nominal_foot_y = config.nominal_foot_y;
   o.support_weight = given.support_weight.value_or(config.walk_support_weight);
-  if (plain) o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = 0;
+  if (plain)
+    o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = o.speed_limit_weight = 0;
 }
 
 FeatureVector walkStartFeatures(const LoadedRobot& robot, const GroundPlane& ground) {

@@ -96,7 +96,7 @@ py::dict runAm(const PyModel& m, const py::handle& x0_in, const std::string& spa
   AmOptions o;
   o.optimiser = optimiserOf(optimiser);
   o.step = step;
-  o.stop_probability = stop;
+  o.stop_probability = std::max(0.0, stop);  // <= 0: never, which amSettings() writes as 0
   o.ticks = steps;
   o.offset_ramp_ticks = ramp;
   o.threads = threads;

@@ -28,14 +28,20 @@ void applySettingKeywords(const std::vector<Setting<Options>>& table, const py::
       throw py::value_error("unknown keyword '" + name + "' (" + group + ": " + known + ")");
     }
     const py::handle value = item.second;
+    // Python's and numpy's scalars alike (np.int64(2), np.float32, np.bool_).
+    const bool is_bool = py::isinstance<py::bool_>(value) ||
+                         (py::hasattr(value, "dtype") && py::str(value.attr("dtype").attr("kind")).cast<std::string>() == "b");
     if (const auto* b = std::get_if<bool Options::*>(&found->field)) {
-      if (!py::isinstance<py::bool_>(value)) throw py::value_error(name + ": expected True or False");
-      options.**b = value.cast<bool>();
+      if (!is_bool) throw py::value_error(name + ": expected True or False");
+      options.**b = PyObject_IsTrue(value.ptr()) == 1;
       continue;
     }
-    if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)))
+    if (is_bool || !PyNumber_Check(value.ptr()) || py::isinstance<py::str>(value)) throw py::value_error(name + ": expected a number");
+    const double v = PyFloat_AsDouble(value.ptr());
+    if (PyErr_Occurred()) {
+      PyErr_Clear();
       throw py::value_error(name + ": expected a number");
-    const double v = value.cast<double>();
+    }
     if (!(v >= found->min && v <= found->max))
       throw py::value_error(name + ": expected " + py::str(py::float_(found->min)).cast<std::string>() + ".." +
                             py::str(py::float_(found->max)).cast<std::string>() + " (" + found->doc + ")");

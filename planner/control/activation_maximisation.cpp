@@ -40,7 +40,7 @@ const std::vector<AmSetting>& amSettings() {
       {"step", "--step", &AmOptions::step, 1e-9, 1e6, "AM step per tick (latent-AM: in latent units; input-AM: in standardised x)"},
       {"stop_probability", "--stop", &AmOptions::stop_probability, 0, 1, "Hold the code once p_stable exceeds this (0: never)"},
       {"stop_term_value", "", &AmOptions::stop_term_value, 0, 1e9, "...and once every other term (a stance goal) is below this"},
-      {"ticks", "--steps", &AmOptions::ticks, 1, 1000000, "AM updates per episode (one per control tick)"},
+      {"ticks", "--steps", &AmOptions::ticks, 0, 1000000, "AM updates per episode (one per control tick; 0: the start alone)"},
       {"tick_hz", "", &AmOptions::tick_hz, 1, 1e5, "Control rate, Hz"},
       {"offset_ramp_ticks", "--ramp", &AmOptions::offset_ramp_ticks, 0, 2147483647,
        "Ticks over which latent-AM's start offset x0 - decode(z0) ramps out"},

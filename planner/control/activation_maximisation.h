@@ -17,7 +17,7 @@ enum class AmOptimiser { NormalisedGd, PlainGd, Adam };
 struct AmOptions {
   AmOptimiser optimiser = AmOptimiser::NormalisedGd;  // docs/method.md: z -= step * g / |g|
   double step = 0.01;                                 // per tick
-  double stop_probability = 0.999;  // hold the code once p_stable exceeds it (<= 0: never); docs/experiments.md
+  double stop_probability = 0.999;  // hold the code once p_stable exceeds it (0: never); docs/experiments.md
   double stop_term_value = 0.05;  // ...and once every other term (a stance goal) is below this
   int ticks = 300;                                    // 1.5 s at 200 Hz
   double tick_hz = 200.0;

@@ -46,7 +46,9 @@ struct WalkOptions {
   // per tick): the velocity term above keeps every joint slow on average, this one takes the
   // peaks (docs/experiments.md, "The overspeed term": it brings every seed's walk under 12 rad/s).
   double speed_limit_weight = 3e5;   // on the squared excess, rad^2 per tick
-  double speed_limit_rad_s = 11.0;   // under the paper's 12 rad/s feasibility limit, with a margin
+  // The paper's 12 rad/s feasibility limit with a margin, for every robot (the Walk issue's
+  // target), not the robot's own velocity_limit_paper (Go1's is 20 rad/s).
+  double speed_limit_rad_s = 11.0;
   // The step per gait cycle: forward (the robot config's step_length), lateral and turn.
   StepCommand command;
   double nominal_foot_x = 0.36;      // m (assets/robots/<robot>.json)

@@ -111,6 +111,17 @@ def test_table_one_row_matches_results_json(robot, model, data, evaluation):
             assert judged["success_by_margin"][:, k].sum() == round(expected[margin]["p"] * expected[margin]["n"]), (method, margin)
 
 
+def test_am_never_holds_below_zero_and_takes_no_steps(model, data):
+    """stop <= 0 never holds (as 0 does), and steps=0 returns the start alone."""
+    x0 = data.x[lw.episode_rows(data, episodes=4, seed=1)]
+    never = model.am(x0, steps=20, stop=0.0, threads=1)
+    below = model.am(x0, steps=20, stop=-1.0, threads=1)
+    np.testing.assert_array_equal(never["x"], below["x"])
+    start = model.am(x0, steps=0, threads=1)
+    assert start["x"].shape == (4, 1, 51)
+    np.testing.assert_array_equal(start["x"][:, 0], x0)
+
+
 def test_predictors_and_codes(model, data, evaluation):
     x0 = data.x[lw.episode_rows(data, episodes=EPISODES, seed=1)]
     z = model.encode(x0)
@@ -195,6 +206,13 @@ def test_simulate_takes_the_stance_trackers_settings(robot, plan):
         lw.simulate(robot, plan["x"], min_normal_load=0.5)
     with pytest.raises(ValueError, match="load_ramp: expected a whole number"):
         lw.simulate(robot, plan["x"], load_ramp=2.5)
+    # numpy's scalars are numbers and switches too.
+    numpy_tuned = lw.simulate(robot, plan["x"], min_normal_load=np.float64(0.1), foot_placement=np.float32(0.0),
+                              load_ramp=np.int64(30), least_load_counts_pd=np.bool_(True))
+    assert numpy_tuned["stance_tracking"]["load_ramp_ticks"] == 30
+    np.testing.assert_array_equal(numpy_tuned["columns"]["force_LF"], tuned["columns"]["force_LF"])
+    with pytest.raises(ValueError, match="min_normal_load: expected a number"):
+        lw.simulate(robot, plan["x"], min_normal_load="0.1")
 
 
 def test_push_takes_the_controllers_settings_as_keywords(model):

@@ -45,10 +45,12 @@ TEST(Settings, AValueOutOfRangeIsRefusedNamingIt) {
     EXPECT_STREQ(e.what(), "AM: stop_probability must be in [0, 1], not 1.5");
   }
   o = AmOptions{};
-  o.ticks = 0;
+  o.ticks = -1;
   EXPECT_THROW(checkSettings(amSettings(), o, "AM"), std::invalid_argument);
-  o.ticks = 1;
+  o.ticks = 0;  // the start alone
   EXPECT_NO_THROW(checkSettings(amSettings(), o, "AM"));
+  o.stop_probability = -0.5;
+  EXPECT_THROW(checkSettings(amSettings(), o, "AM"), std::invalid_argument) << "below 0 is the front ends' to map to 0";
   StanceTrackingGains g;
   g.min_normal_load = 0.3;
   EXPECT_THROW(checkStanceTrackingGains(g), std::invalid_argument);
