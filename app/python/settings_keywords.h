@@ -60,7 +60,8 @@ py::dict settingsTable(const std::vector<Setting<Options>>& table, const Options
   py::dict out;
   for (const Setting<Options>& setting : table) {
     if (!*setting.flag) continue;
-    py::object value = isSwitch(setting) ? py::object(py::bool_(settingValue(setting, defaults) != 0)) : py::object(py::float_(settingValue(setting, defaults)));
+    // Each as its member's type: a switch a bool, a count an int, a number a float.
+    const py::object value = std::visit([&](auto field) { return py::object(py::cast(defaults.*field)); }, setting.field);
     out[py::str(app::settingKeyword(setting.flag))] = py::make_tuple(value, setting.min, setting.max, setting.doc);
   }
   return out;

@@ -220,6 +220,7 @@ def test_push_takes_the_controllers_settings_as_keywords(model):
     flags and checked against the table's ranges before any trial runs."""
     settings = lw.push_controller_settings()
     assert settings["am_steps"][0] == 1 and settings["stop"][0] == pytest.approx(0.999)
+    assert type(settings["am_steps"][0]) is int and type(settings["stop"][0]) is float
     assert settings["steps"][0] is True and "swing" in settings["steps"][3]
     trials = lw.push_sweep(starts=1, directions=1, impulses=[0.5], methods=["hold"], engines=["bullet"])
     with pytest.raises(ValueError, match="am_steps: expected 1.0..1000.0"):
