@@ -110,7 +110,7 @@ void showGoal(const std::optional<GoalInWorld>& goal, render::SceneOverlays& ove
 void runRender(const RenderOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   render::OrbitCamera camera = render::cameraPreset(o.camera);  // validates the name first
-  LoadedRobot robot = loadRobot(o.robot);
+  LoadedRobot robot = o.simulation.empty() ? loadRobotOfWalk(o.robot, o.trajectory) : loadRobotOfWalk(o.robot, o.simulation, "sim.json");
   const double framing = render::framingScale(robot.config);
   camera.distance *= framing;
   std::vector<SimulationRow> sim_rows;

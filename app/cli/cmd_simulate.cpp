@@ -30,15 +30,17 @@ struct SimulateCliOptions {
   SimulationChoices choices;  // engine, tracking, feed-forward and the gains given on the command line
   std::optional<std::uint64_t> randomize;
   double latency_ms = 0;
+  double contact_bridge_ms = 5;
   std::vector<double> slope_deg;  // pitch [roll]; else the walk's metrics.json, else level
 };
 
 void runSimulate(SimulateCliOptions& o) {
-  LoadedRobot robot = loadRobot(o.robot);
+  LoadedRobot robot = loadRobotOfWalk(o.robot, o.trajectory);
   const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
   o.sim = simulationOptions(robot.config, o.choices, o.sim);
   if (o.randomize) o.sim.mismatch = drawModelMismatch(*o.randomize);
   o.sim.latency_s = 1e-3 * o.latency_ms;
+  o.sim.contact_bridge_s = 1e-3 * o.contact_bridge_ms;
   o.sim.ground = o.slope_deg.empty() ? groundOfWalk(o.trajectory) : groundFromDegrees(o.slope_deg);
   if (!o.sim.ground.flat())
     std::printf("On a ground pitched %.1f and rolled %.1f degrees\n", o.sim.ground.pitch_rad * 180 / M_PI, o.sim.ground.roll_rad * 180 / M_PI);
@@ -107,6 +109,10 @@ void addSimulateCommand(CLI::App& app) {
                   "trajectory; else level)")
       ->expected(1, 2)
       ->check(CLI::Range(-30.0, 30.0));
+  cmd->add_option("--contact-bridge-ms", o->contact_bridge_ms,
+                  "A foot's contact ends where its force stays under the lower threshold this long, ms (0: a single engine step)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--latency-ms", o->latency_ms, "The tracker sees the base, feet and contact forces this late, ms (its joints at once)")
       ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");

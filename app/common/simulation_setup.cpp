@@ -88,6 +88,7 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
   j["gravity_feedforward"] = o.gravity_feedforward;
   j["contact_on_n"] = o.contact_on_n;
   j["contact_off_n"] = o.contact_off_n;
+  j["contact_bridge_s"] = o.contact_bridge_s;
   j["friction_coefficient"] = config.friction_coefficient;
   j["torque_limits_nm"] = config.torque_limits_nm;
   j["robot"] = config.name;

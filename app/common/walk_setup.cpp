@@ -7,6 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "asset_paths.h"
 #include "atomic_file.h"
 #include "sampling.h"
 #include "self_collision.h"
@@ -69,6 +70,18 @@ GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
     return g[key].get<double>();
   };
   return groundFromDegrees({angle("pitch_deg"), angle("roll_deg")});
+}
+
+LoadedRobot loadRobotOfWalk(RobotOptions options, const std::string& csv, const std::string& record) {
+  const std::string named = csv.empty() ? "" : walkRobotName((std::filesystem::path(csv).parent_path() / record).string());
+  const std::vector<std::string> known = knownRobots(assetsDirectory());
+  if (options.robot.empty() && options.config_path.empty() && std::find(known.begin(), known.end(), named) != known.end())
+    options.robot = named;
+  LoadedRobot robot = loadRobot(options);
+  if (!named.empty() && robot.config.name != named)
+    throw std::runtime_error("'" + csv + "' is a walk of " + named + " (its " + record + "), not of " + robot.config.name + ": give --robot " +
+                             named);
+  return robot;
 }
 
 std::optional<GroundPose> goalOfWalk(const std::string& csv) {

@@ -39,6 +39,10 @@ nlohmann::json groundJson(const GroundPlane& ground);
 // The ground a walk was planned (or simulated) on: the "ground" of `record` (metrics.json, or
 // sim.json) beside `csv`, else level.
 GroundPlane groundOfWalk(const std::string& csv, const std::string& record = "metrics.json");
+// The robot a walk's CSV belongs to: the one `options` name, else the one `record` beside the
+// CSV names ("robot"), else ANYmal C. Throws std::runtime_error when the record names another
+// robot than the one loaded (a Go1 plan tracked or drawn as ANYmal C).
+LoadedRobot loadRobotOfWalk(RobotOptions options, const std::string& csv, const std::string& record = "metrics.json");
 
 // Where a front end points a walk (`walk --goal / --velocity / --duration`, plan_walk(goal=...)):
 // a goal pose in the start's frame, or a velocity (m/s, m/s, rad/s) held for the duration; a

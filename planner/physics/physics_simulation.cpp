@@ -87,6 +87,7 @@ void checkSimulationInput(const Trajectory& trajectory, const SimulationOptions&
   if (!(options.settle_seconds >= 0)) throw std::invalid_argument("settle time must not be negative");
   if (!(options.contact_on_n > options.contact_off_n) || options.contact_off_n < 0)
     throw std::invalid_argument("the contact hysteresis needs on > off >= 0 N");
+  if (!(options.contact_bridge_s >= 0) || options.contact_bridge_s > 1) throw std::invalid_argument("the contact dropout bridge must be in [0, 1] s");
   if (!(options.latency_s >= 0) || options.latency_s > 1) throw std::invalid_argument("the latency must be in [0, 1] s");
 }
 
@@ -219,7 +220,8 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   }
   result.settle_drift_m = (m.base_in_world.translation() - settle_start).norm();
 
-  ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n, options.ground);
+  ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n, options.ground,
+                          int(std::lround(options.contact_bridge_s / options.dt_s)));
   contacts.reset(m);
   std::array<int, kLegs> phase_first{};
   auto endPhase = [&](int leg, double slip, int last_tick) {

@@ -44,6 +44,10 @@ struct SimulationOptions {
   // ground pushes it with more than contact_on_n and lifts when that falls under contact_off_n.
   double contact_on_n = 20;
   double contact_off_n = 5;
+  // ... for longer than this (the tracker's 5 ms tick; 0: a single engine step). MuJoCo's lightly
+  // loaded feet drop to 0 N for single 1 ms steps while they stay on the ground
+  // (docs/experiments.md, "Contact breaks that were not").
+  double contact_bridge_s = 0.005;
   // Model mismatch: the engine simulates this robot, the tracker knows the nominal one.
   std::optional<ModelMismatch> mismatch;
   // The tracker sees the base, feet and contact forces this late (its joints at once).

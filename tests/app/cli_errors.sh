@@ -70,6 +70,12 @@ expect 1 "latentwalk: error: .*missing.*generate" -- push --starts 2 --methods h
 expect 2 "latentwalk: error:" -- merge "$work/nonexistent-dir"
 expect 1 "latentwalk: error: .*nonexistent" -- simulate --trajectory "$work/nonexistent.csv" --out "$work/sim1"
 expect 1 "latentwalk: error: .*short.csv" -- simulate --trajectory "$work/short.csv" --out "$work/sim2"
+# A walk's metrics.json names its robot: tracking or drawing it as another robot is refused.
+mkdir -p "$work/go1walk" && printf 'tick,t\n0,0\n' > "$work/go1walk/trajectory.csv" && echo '{"robot": "go1"}' > "$work/go1walk/metrics.json"
+expect 1 "latentwalk: error: .*is a walk of go1 (its metrics.json), not of anymal_c: give --robot go1" -- simulate --robot anymal_c --trajectory "$work/go1walk/trajectory.csv" --out "$work/sim3"
+# Without --robot the walk's own robot is loaded: the error is the file's, not its robot's.
+expect 1 "latentwalk: error: .*go1walk/trajectory.csv: missing column" -- simulate --trajectory "$work/go1walk/trajectory.csv" --out "$work/sim4"
+expect 1 "latentwalk: error: .*is a walk of go1 (its metrics.json), not of anymal_b" -- render --robot anymal_b --trajectory "$work/go1walk/trajectory.csv" --out "$work/render3" --frame 0
 expect 1 "latentwalk: error: .*garbage.csv" -- render --simulation "$work/garbage.csv" --out "$work/render1" --frame 0
 expect 1 "latentwalk: error: .*short.csv.*missing column" -- render --simulation "$work/short.csv" --out "$work/render2" --frame 0
 expect 1 "latentwalk: error: .*bad.lwds" -- train --data "$work/bad.lwds" --out "$work/model.lwmodel" --epochs 1

@@ -408,6 +408,47 @@ TEST(PhysicsSimulation, RollingIsNotSlip) {
   EXPECT_NEAR(contactPointSlide(a, b, 0, r), 0.0, 1e-12);
 }
 
+TEST(PhysicsSimulation, ContactDropoutsShorterThanTheBridgeAreOneContact) {
+  // Foot 0 slides 1 mm per step along x under 100 N; its force drops to 0 for `drop` steps.
+  auto run = [](int bridge, int drop, int& phases, double& first_slip) {
+    ContactTracker contacts(0.03, 20, 5, {}, bridge);
+    MeasuredState m;
+    for (int leg = 0; leg < kLegs; ++leg) m.shank_rotation_in_world[std::size_t(leg)].setIdentity();
+    m.foot_normal_force_n = Eigen::Vector4d::Constant(100);
+    contacts.reset(m);
+    phases = 0;
+    first_slip = -1;
+    auto ended = [&](int leg, double slip) {
+      if (leg != 0) return;
+      if (phases++ == 0) first_slip = slip;
+    };
+    for (int step = 1; step <= 20; ++step) {
+      m.time_s = 0.001 * step;
+      m.feet_in_world.col(0).x() = 0.001 * step;
+      m.foot_normal_force_n[0] = step > 10 && step <= 10 + drop ? 0.0 : 100.0;
+      contacts.update(m, ended);
+    }
+    m.foot_normal_force_n[0] = 0;
+    for (int step = 0; step < bridge; ++step) contacts.update(m, ended);
+  };
+  int phases = 0;
+  double slip = 0;
+  // Bridged: one phase, every step's slide counted (20 steps and the bridge's, all 1 mm).
+  run(5, 1, phases, slip);
+  EXPECT_EQ(phases, 1);
+  EXPECT_NEAR(slip, 0.020, 1e-9);
+  run(5, 4, phases, slip);
+  EXPECT_EQ(phases, 1);
+  // As long as the bridge: the phase ends at the dropout's first step, its slide not counted.
+  run(5, 5, phases, slip);
+  EXPECT_EQ(phases, 2) << "the force came back over 20 N after the dropout: a second phase";
+  EXPECT_NEAR(slip, 0.010, 1e-9);
+  // No bridge (1 step): a single step at 0 N ends the contact.
+  run(1, 1, phases, slip);
+  EXPECT_EQ(phases, 2);
+  EXPECT_NEAR(slip, 0.010, 1e-9);
+}
+
 TEST(PhysicsSimulation, SimCsvRoundTrips) {
   SimulationOptions options;
   options.settle_seconds = 0.05;
