@@ -191,7 +191,7 @@ void TrackingController::start(const MeasuredState& m) {
   PlanTracker::start(m);
   reference_offset_ = m.base_in_world.translation() - schedule_.smoothed_base.front().translation();
   for (int leg = 0; leg < kLegs; ++leg)
-    anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = false;
+    anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = landed_[std::size_t(leg)] = false;
   last_measured_ = &m;
   reference_tick_ = -1;
   reference_ = previous_reference_ = referenceAt(0);
@@ -338,7 +338,10 @@ JointVector TrackingController::torques(int k, double alpha, const MeasuredState
   const Eigen::Vector3d omega_ref = k > 0 ? Eigen::Vector3d(rotationError(base_b.linear(), base_a.linear()) / span) : Eigen::Vector3d::Zero();
   JointVector pd;
   for (int leg = 0; leg < kLegs; ++leg) {
-    const JointPdGains& g = planStanding(k, leg) ? gains_.standing_joint : gains_.joint;
+    bool& landed = landed_[std::size_t(leg)];
+    landed = planStanding(k, leg) &&
+             (landed || gains_.landing_height_m <= 0 || heightOf(m.feet_in_world.col(leg)) <= model_.foot_radius + gains_.landing_height_m);
+    const JointPdGains& g = landed ? gains_.standing_joint : gains_.joint;
     const auto j = Eigen::seqN(kJointsPerLeg * leg, kJointsPerLeg);
     pd(j) = g.kp_nm_per_rad * (q_target(j) - m.q(j)) + g.kd_nm_s_per_rad * (qd_target(j) - m.qd(j));
   }

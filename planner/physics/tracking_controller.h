@@ -106,6 +106,7 @@ class TrackingController final : public PlanTracker {
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
+  std::array<bool, kLegs> landed_{};  // standing in the plan and down to landing_height_m since
   FootPositions lift_anchor_ = FootPositions::Zero(), plan_lift_foot_ = FootPositions::Zero();  // world, at the last standing tick
   std::array<bool, kLegs> has_lift_anchor_{};
   FootPositions foot_target_ = FootPositions::Zero();  // world, the last reference's

@@ -141,6 +141,8 @@ const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
        "share of a swing foot's lift-off error (against the plan) corrected by its touch-down (0: off)"},
       {"touchdown_speed_mps", "--touchdown-speed", &G::touchdown_speed_mps, 0, 10,
        "a foot set down above the ground is lowered at most this fast, m/s (0: at once)"},
+      {"landing_height_m", "--landing-height", &G::landing_height_m, 0, 0.05,
+       "a foot set down keeps the swing legs' stiff joint PD until it is this close to the ground, m (0: soft from the plan's touch-down)"},
   };
   return table;
 }

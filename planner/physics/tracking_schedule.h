@@ -65,6 +65,12 @@ struct StanceTrackingGains {
   // A foot the plan sets down while it is still above the ground (up to 6 mm) is lowered onto it
   // at most this fast (m/s), not in one tick, where it bounced off (0: at once).
   double touchdown_speed_mps = 0.2;
+  // A foot the plan sets down keeps the swing legs' stiff joint PD until it is within this height
+  // of the ground (m), and the standing legs' soft one from then on (0: soft from the plan's
+  // touch-down, in the air). Soft in the air, a foot set down 8 mm up drifted 10 mm back and was
+  // dragged to its anchor on the ground at the friction limit (docs/experiments.md, "Stiff until
+  // it lands": the largest slides of 3 of 5 seeds and of 6 of 8 other walks fell with 2 mm).
+  double landing_height_m = 0.002;
 };
 
 // The settings of StanceTrackingGains, declared once (settings.h): `latentwalk simulate`'s flags,

@@ -376,12 +376,33 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
     EXPECT_NEAR(soft[std::size_t(k)].z(), std::max(robot.foot_radius, soft[std::size_t(k - 1)].z() - 0.2 / kHz), 1e-12) << k;
   EXPECT_GT(soft[kLand + 5].z(), robot.foot_radius + 0.003);
   EXPECT_NEAR(soft[kLand + 12].z(), robot.foot_radius, 1e-12);
+  // A foot the plan sets down while the engine has it 10 mm up keeps the stiff swing PD until it
+  // is within landing_height_m of the ground; on the ground, the standing legs' soft PD either way.
+  MeasuredState in_air = m;
+  in_air.q.segment<3>(kJointsPerLeg * kLeg) = *raised;
+  in_air.feet_in_world(2, kLeg) = robot.foot_radius + kRaise;
+  const auto landing = [&](double height, const MeasuredState& at_touch_down) {
+    StanceTrackingGains g;
+    g.landing_height_m = height;
+    g.least_load_counts_pd = false;  // the feet's forces then do not depend on the PD
+    TrackingController c(robot, test::robotConfig(), plan, g);
+    c.start(m);
+    for (int k = 1; k < kLand; ++k) c.torques(k, 1.0, k < kLift ? m : in_air);
+    return c.torques(kLand, 1.0, at_touch_down);
+  };
+  const JointVector soft_in_air = landing(0, in_air), stiff_in_air = landing(0.002, in_air);
+  EXPECT_GT((stiff_in_air - soft_in_air).segment<3>(kJointsPerLeg * kLeg).norm(), 1.0);
+  EXPECT_LT((stiff_in_air - soft_in_air).head<kJointsPerLeg * kLeg>().norm(), 1e-9) << "only the landing leg's gains change";
+  EXPECT_LT((landing(0, m) - landing(0.002, m)).norm(), 1e-9) << "a foot on the ground has landed";
   // Out of range: refused.
   StanceTrackingGains bad;
   bad.foot_placement_gain = 1.5;
   EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, bad), std::invalid_argument);
   bad = StanceTrackingGains{};
   bad.touchdown_speed_mps = -0.1;
+  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, bad), std::invalid_argument);
+  bad = StanceTrackingGains{};
+  bad.landing_height_m = -0.001;
   EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, bad), std::invalid_argument);
 }
 

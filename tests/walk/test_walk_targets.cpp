@@ -119,8 +119,8 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_LE(joint.tracking_rms_rad, 0.05) << name;
     EXPECT_LT(sim.attitude_error_max_rad, 0.5 * joint.attitude_error_max_rad) << name;
     EXPECT_LT(sim.contact_breaks, joint.contact_breaks) << name;
-    // Without the support shift, the PD's share of the least load, foot placement and the soft
-    // touch-down (and with the earlier least load), the last break comes back (1 in each engine;
+    // Without the support shift, the PD's share of the least load, foot placement, the soft
+    // touch-down and the stiff landing (and with the earlier least load), the last break comes back (1 in each engine;
     // docs/experiments.md, "The last break").
     SimulationOptions earlier;
     earlier.engine = engine;
@@ -128,6 +128,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     earlier.stance.least_load_counts_pd = false;
     earlier.stance.foot_placement_gain = 0;
     earlier.stance.touchdown_speed_mps = 0;
+    earlier.stance.landing_height_m = 0;
     earlier.stance.min_normal_load = 0.03;
     const SimulationResult before = simulateTrajectory(robot, config, trajectory, earlier);
     EXPECT_FALSE(before.fell) << name;
