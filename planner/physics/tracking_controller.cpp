@@ -78,6 +78,25 @@ double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eige
   return std::max(0.0, -(ground.flat() ? f_world.z() : ground.normal().dot(f_world)));
 }
 
+double jointPdShareWithinFriction(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
+                                  const Eigen::Vector3d& pd_torque_nm, const Eigen::Vector3d& force_world, double friction,
+                                  const GroundPlane& ground) {
+  const Eigen::Matrix3d jt = leg_jacobian_in_base.transpose();
+  if (!(std::abs(jt.determinant()) > 1e-6)) return 1;
+  const Eigen::Vector3d f_pd = base_rotation_in_world * Eigen::Vector3d(-jt.partialPivLu().solve(pd_torque_nm));
+  const Eigen::Vector3d n = ground.flat() ? Eigen::Vector3d::UnitZ() : ground.normal();
+  const auto fits = [&](double s) {
+    const Eigen::Vector3d f = force_world + s * f_pd;
+    const double normal = n.dot(f);
+    return normal > 0 && (f - normal * n).norm() <= friction * normal;
+  };
+  if (fits(1)) return 1;
+  if (!fits(0)) return 1;  // the distribution's force alone slides: the PD is left as it is
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 20; ++i) (fits(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+  return lo;
+}
+
 JointVector gravityFeedforwardTorques(const RobotModel& model, const RobotConfig& config, const JointVector& q,
                                       const Eigen::Quaterniond& base_in_world, const ContactSet& contact) {
   BodyPoses poses;
@@ -277,7 +296,7 @@ Eigen::Isometry3d TrackingController::baseReference(int k) const {
 
 JointVector TrackingController::feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
                                             const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k,
-                                            const JointVector& pd) {
+                                            JointVector& pd) {
   const Snapshot& s = plan_.ticks[std::size_t(k)].state;
   const Eigen::Matrix3d& rotation = m.base_in_world.linear();
   std::vector<int> standing;
@@ -314,7 +333,15 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   const std::vector<Eigen::Vector3d> forces =
       distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient, ground_});
   ContactForces forces_in_base = ContactForces::Zero();
-  for (std::size_t i = 0; i < standing.size(); ++i) forces_in_base.col(standing[i]) = rotation.transpose() * forces[i];
+  for (std::size_t i = 0; i < standing.size(); ++i) {
+    const int leg = standing[i];
+    forces_in_base.col(leg) = rotation.transpose() * forces[i];
+    if (gains_.pd_friction_share_min < 1 && landed_[std::size_t(leg)])
+      pd.segment<3>(kJointsPerLeg * leg) *=
+          std::max(gains_.pd_friction_share_min, jointPdShareWithinFriction(kinematics.jacobians[std::size_t(leg)], rotation,
+                                                                            pd.segment<3>(kJointsPerLeg * leg), forces[i],
+                                                                            config_.friction_coefficient, ground_));
+  }
   return contactFeedforwardTorques(model_, config_, kinematics, rotation, forces_in_base);
 }
 
@@ -345,7 +372,8 @@ JointVector TrackingController::torques(int k, double alpha, const MeasuredState
     const auto j = Eigen::seqN(kJointsPerLeg * leg, kJointsPerLeg);
     pd(j) = g.kp_nm_per_rad * (q_target(j) - m.q(j)) + g.kd_nm_s_per_rad * (qd_target(j) - m.qd(j));
   }
-  return feedforward(m.q, m, base_ref, v_ref, omega_ref, k, pd) + pd;
+  const JointVector ff = feedforward(m.q, m, base_ref, v_ref, omega_ref, k, pd);  // may scale pd
+  return ff + pd;
 }
 
 }  // namespace lw

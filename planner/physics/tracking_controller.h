@@ -90,7 +90,7 @@ class TrackingController final : public PlanTracker {
   Eigen::Isometry3d baseReference(int k) const;
   void computeSupportShift();
   JointVector feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
-                          const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k, const JointVector& pd);
+                          const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k, JointVector& pd);
 
   const RobotModel& model_;
   const RobotConfig& config_;
@@ -132,6 +132,14 @@ JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig
 // force down (N, >= 0; 0 at a singular leg): the normal part of -J^-T tau_pd in the world.
 double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
                          const Eigen::Vector3d& pd_torque_nm, const GroundPlane& ground = {});
+
+// The share s in [0, 1] of a standing leg's joint PD torques that keeps the ground's force on its
+// foot, the distribution's `force_world` plus s times the PD's (-J^-T tau_pd in the world),
+// inside the friction cone of coefficient `friction` (1 where all of it fits or the leg is
+// singular; the largest fitting share by bisection, else 0).
+double jointPdShareWithinFriction(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
+                                  const Eigen::Vector3d& pd_torque_nm, const Eigen::Vector3d& force_world, double friction,
+                                  const GroundPlane& ground = {});
 
 // Joint torques that hold pose q still with the base at orientation `base_in_world` on the
 // feet in `contact`: minimum-norm contact forces (statics.h) plus the legs' own weight.

@@ -143,6 +143,9 @@ const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
        "a foot set down above the ground is lowered at most this fast, m/s (0: at once)"},
       {"landing_height_m", "--landing-height", &G::landing_height_m, 0, 0.05,
        "a foot set down keeps the swing legs' stiff joint PD until it is this close to the ground, m (0: soft from the plan's touch-down)"},
+      {"pd_friction_share_min", "--pd-friction-share", &G::pd_friction_share_min, 0, 1,
+       "a standing leg's joint PD is scaled down, to no less than this share, where it would push its foot's force outside the "
+       "friction cone (1: never)"},
   };
   return table;
 }

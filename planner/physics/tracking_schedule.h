@@ -71,6 +71,11 @@ struct StanceTrackingGains {
   // dragged to its anchor on the ground at the friction limit (docs/experiments.md, "Stiff until
   // it lands": the largest slides of 3 of 5 seeds and of 6 of 8 other walks fell with 2 mm).
   double landing_height_m = 0.002;
+  // A landed standing leg's joint PD is scaled down where, added to the distribution's force, it
+  // would push its foot outside the friction cone (the config's coefficient), to no less than this
+  // share of it (1: never scaled). Scaled to 0, the PD's pull on the base through the feet went
+  // with it: up 10 degrees Go1 fell (docs/experiments.md, "The standing PD within the cone").
+  double pd_friction_share_min = 1;
 };
 
 // The settings of StanceTrackingGains, declared once (settings.h): `latentwalk simulate`'s flags,

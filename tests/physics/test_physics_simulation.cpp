@@ -470,6 +470,23 @@ TEST(PhysicsSimulation, ContactDropoutsShorterThanTheBridgeAreOneContact) {
   EXPECT_NEAR(slip, 0.010, 1e-9);
 }
 
+TEST(PhysicsSimulation, StandingPdShareKeepsTheFootInsideTheFrictionCone) {
+  // A leg whose Jacobian is the identity: the PD's ground force is -tau. 20 N on the foot, mu 0.5.
+  const Eigen::Matrix3d j = Eigen::Matrix3d::Identity(), r = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d f(0, 0, 20);
+  EXPECT_EQ(jointPdShareWithinFriction(j, r, Eigen::Vector3d(-5, 0, 0), f, 0.5), 1.0) << "5 N along the ground fits";
+  EXPECT_NEAR(jointPdShareWithinFriction(j, r, Eigen::Vector3d(-20, 0, 0), f, 0.5), 0.5, 1e-5) << "20 N: half of it reaches the cone";
+  EXPECT_NEAR(jointPdShareWithinFriction(j, r, Eigen::Vector3d(0, 0, 30), f, 0.5), 2.0 / 3.0, 1e-5) << "lifting the foot off";
+  EXPECT_EQ(jointPdShareWithinFriction(j, r, Eigen::Vector3d(-5, 0, 0), Eigen::Vector3d(15, 0, 20), 0.5), 1.0)
+      << "the distribution's force alone slides: the PD is left alone";
+  EXPECT_EQ(jointPdShareWithinFriction(Eigen::Matrix3d::Zero(), r, Eigen::Vector3d(-20, 0, 0), f, 0.5), 1.0) << "singular leg";
+  // On a slope the cone is about the ground's normal: 20 N along the plane's normal, the same cases.
+  GroundPlane slope;
+  slope.pitch_rad = 0.2;
+  const Eigen::Vector3d n = slope.normal(), t = Eigen::Vector3d::UnitY().cross(n).normalized();
+  EXPECT_NEAR(jointPdShareWithinFriction(j, r, Eigen::Vector3d(-20 * t), 20 * n, 0.5, slope), 0.5, 1e-5);
+}
+
 TEST(PhysicsSimulation, SimCsvRoundTrips) {
   SimulationOptions options;
   options.settle_seconds = 0.05;

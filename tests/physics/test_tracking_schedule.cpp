@@ -161,7 +161,7 @@ TEST(TrackingSchedule, EverySettingOfTheTableIsCheckedAgainstItsOwnRange) {
       EXPECT_NE(std::string(e.what()).find(setting.key), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(keys.size(), 19u) << "StanceTrackingGains' settings less its standing-leg PD";
+  EXPECT_EQ(keys.size(), 20u) << "StanceTrackingGains' settings less its standing-leg PD";
 }
 
 }  // namespace
