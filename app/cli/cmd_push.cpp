@@ -113,7 +113,8 @@ void saveSampleSims(const PushCliOptions& o, const ControllerContext& context, c
     writeFileAtomically(dir + "/sim.csv", [&](std::ostream& s) { s << simulationCsv(sim); }, false);
     const nlohmann::json j = {{"trial", t.trial}, {"method", t.method}, {"engine", sim.engine}, {"impulse_mps", t.impulse_mps},
                               {"direction_rad", t.direction_rad}, {"start", t.start}, {"fell", r.fell}, {"stable", r.stable},
-                              {"steps", r.steps}, {"slip_max_m", r.slip_max_m}, {"max_joint_velocity_rad_s", r.max_joint_velocity_rad_s}};
+                              {"steps", r.steps}, {"slip_max_m", r.slip_max_m}, {"max_joint_velocity_rad_s", r.max_joint_velocity_rad_s},
+                              {"robot", context.config.name}};
     writeFileAtomically(dir + "/sim.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }, false);
   }
 }

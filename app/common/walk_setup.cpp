@@ -78,9 +78,11 @@ LoadedRobot loadRobotOfWalk(RobotOptions options, const std::string& csv, const 
   if (options.robot.empty() && options.config_path.empty() && std::find(known.begin(), known.end(), named) != known.end())
     options.robot = named;
   LoadedRobot robot = loadRobot(options);
-  if (!named.empty() && robot.config.name != named)
-    throw std::runtime_error("'" + csv + "' is a walk of " + named + " (its " + record + "), not of " + robot.config.name + ": give --robot " +
-                             named);
+  if (!named.empty() && robot.config.name != named) {
+    const bool known_name = std::find(known.begin(), known.end(), named) != known.end();
+    throw std::runtime_error("'" + csv + "' is a walk of " + named + " (its " + record + "), not of " + robot.config.name + ": give " +
+                             (known_name ? "--robot " + named : "--robot with its description folder or --config with its config"));
+  }
   return robot;
 }
 

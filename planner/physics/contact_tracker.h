@@ -1,6 +1,7 @@
 // A foot's contact as the engine's own force decides it, with hysteresis, and the slide of its
-// contact point over the ground while the contact lasts: what every physics run (a tracked plan,
-// a push trial) reports as contacts, contact breaks and slip. Engine-agnostic.
+// contact point over the ground while the contact lasts: what every physics run (a tracked plan
+// with a 5 ms bridge, a push trial with none) reports as contacts, contact breaks and slip.
+// Engine-agnostic.
 #pragma once
 #include <algorithm>
 #include <array>

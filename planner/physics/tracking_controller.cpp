@@ -325,7 +325,7 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
     foot.weight = std::max(1e-3, schedule_.load_share[std::size_t(k)][std::size_t(leg)]);
     foot.nominal_n = foot.weight * (plan_rotation * s.lambda_in_base.col(leg));
     double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
-    if (gains_.least_load_counts_pd)
+    if (gains_.least_load_counts_pd && landed_[std::size_t(leg)])  // a foot still in the air has the swing PD
       pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, pd.segment<3>(kJointsPerLeg * leg), ground_);
     foot.least_normal_n = (min_normal_n + pd_pull) * schedule_.load_share[std::size_t(k)][std::size_t(leg)];
     wrench_feet.push_back(foot);

@@ -74,7 +74,8 @@ struct StanceTrackingGains {
   // A landed standing leg's joint PD is scaled down where, added to the distribution's force, it
   // would push its foot outside the friction cone (the config's coefficient), to no less than this
   // share of it (1: never scaled). Scaled to 0, the PD's pull on the base through the feet went
-  // with it: up 10 degrees Go1 fell (docs/experiments.md, "The standing PD within the cone").
+  // with it: up 10 degrees Go1 fell (docs/experiments.md, "The standing PD within the cone"). The
+  // least load counts the PD before it is scaled.
   double pd_friction_share_min = 1;
 };
 

@@ -120,8 +120,8 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_LT(sim.attitude_error_max_rad, 0.5 * joint.attitude_error_max_rad) << name;
     EXPECT_LT(sim.contact_breaks, joint.contact_breaks) << name;
     // Without the support shift, the PD's share of the least load, foot placement, the soft
-    // touch-down and the stiff landing (and with the earlier least load), the last break comes back (1 in each engine;
-    // docs/experiments.md, "The last break").
+    // touch-down and the stiff landing (and with the earlier least load), breaks come back (with
+    // the 5 ms contact rule too; docs/experiments.md, "The last break").
     SimulationOptions earlier;
     earlier.engine = engine;
     earlier.stance.support_margin_m = 0;
