@@ -30,7 +30,7 @@ struct SimulateCliOptions {
   SimulationChoices choices;  // engine, tracking, feed-forward and the gains given on the command line
   std::optional<std::uint64_t> randomize;
   double latency_ms = 0;
-  double contact_bridge_ms = 5;
+  double contact_bridge_ms = 1e3 * SimulationOptions{}.contact_bridge_s;
   std::vector<double> slope_deg;  // pitch [roll]; else the walk's metrics.json, else level
 };
 

@@ -75,11 +75,10 @@ GroundPlane groundOfWalk(const std::string& csv, const std::string& record) {
 LoadedRobot loadRobotOfWalk(RobotOptions options, const std::string& csv, const std::string& record) {
   const std::string named = csv.empty() ? "" : walkRobotName((std::filesystem::path(csv).parent_path() / record).string());
   const std::vector<std::string> known = knownRobots(assetsDirectory());
-  if (options.robot.empty() && options.config_path.empty() && std::find(known.begin(), known.end(), named) != known.end())
-    options.robot = named;
+  const bool known_name = std::find(known.begin(), known.end(), named) != known.end();
+  if (options.robot.empty() && options.config_path.empty() && known_name) options.robot = named;
   LoadedRobot robot = loadRobot(options);
   if (!named.empty() && robot.config.name != named) {
-    const bool known_name = std::find(known.begin(), known.end(), named) != known.end();
     throw std::runtime_error("'" + csv + "' is a walk of " + named + " (its " + record + "), not of " + robot.config.name + ": give " +
                              (known_name ? "--robot " + named : "--robot with its description folder or --config with its config"));
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 
 #include "inverse_kinematics.h"
@@ -69,22 +70,29 @@ JointVector contactFeedforwardTorques(const RobotModel& model, const RobotConfig
   return contactFeedforwardTorques(model, config, PoseKinematics(model, q), base_rotation_in_world, forces_in_base);
 }
 
+namespace {
+// The ground's force on a standing foot that its leg's joint torques `pd_torque_nm` make, world
+// frame (-J^-T tau), or nothing at a singular leg.
+std::optional<Eigen::Vector3d> jointPdGroundForce(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
+                                                  const Eigen::Vector3d& pd_torque_nm) {
+  const Eigen::Matrix3d jt = leg_jacobian_in_base.transpose();
+  if (!(std::abs(jt.determinant()) > 1e-6)) return std::nullopt;
+  return Eigen::Vector3d(base_rotation_in_world * Eigen::Vector3d(-jt.partialPivLu().solve(pd_torque_nm)));
+}
+}  // namespace
+
 double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
                          const Eigen::Vector3d& pd_torque_nm, const GroundPlane& ground) {
-  const Eigen::Matrix3d jt = leg_jacobian_in_base.transpose();
-  if (!(std::abs(jt.determinant()) > 1e-6)) return 0;
-  const Eigen::Vector3d f_pd = -jt.partialPivLu().solve(pd_torque_nm);
-  const Eigen::Vector3d f_world = base_rotation_in_world * f_pd;
-  return std::max(0.0, -(ground.flat() ? f_world.z() : ground.normal().dot(f_world)));
+  const std::optional<Eigen::Vector3d> f_world = jointPdGroundForce(leg_jacobian_in_base, base_rotation_in_world, pd_torque_nm);
+  return f_world ? std::max(0.0, -(ground.flat() ? f_world->z() : ground.normal().dot(*f_world))) : 0.0;
 }
 
 double jointPdShareWithinFriction(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
                                   const Eigen::Vector3d& pd_torque_nm, const Eigen::Vector3d& force_world, double friction,
                                   const GroundPlane& ground) {
-  const Eigen::Matrix3d jt = leg_jacobian_in_base.transpose();
-  if (!(std::abs(jt.determinant()) > 1e-6)) return 1;
-  const Eigen::Vector3d f_pd = base_rotation_in_world * Eigen::Vector3d(-jt.partialPivLu().solve(pd_torque_nm));
-  const Eigen::Vector3d n = ground.flat() ? Eigen::Vector3d::UnitZ() : ground.normal();
+  const std::optional<Eigen::Vector3d> pd_force = jointPdGroundForce(leg_jacobian_in_base, base_rotation_in_world, pd_torque_nm);
+  if (!pd_force) return 1;
+  const Eigen::Vector3d f_pd = *pd_force, n = ground.flat() ? Eigen::Vector3d::UnitZ() : ground.normal();
   const auto fits = [&](double s) {
     const Eigen::Vector3d f = force_world + s * f_pd;
     const double normal = n.dot(f);

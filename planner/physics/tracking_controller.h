@@ -106,7 +106,7 @@ class TrackingController final : public PlanTracker {
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
-  std::array<bool, kLegs> landed_{};  // standing in the plan and down to landing_height_m since
+  std::array<bool, kLegs> landed_{};  // standing in the plan, and within landing_height_m of the ground since its touch-down
   FootPositions lift_anchor_ = FootPositions::Zero(), plan_lift_foot_ = FootPositions::Zero();  // world, at the last standing tick
   std::array<bool, kLegs> has_lift_anchor_{};
   FootPositions foot_target_ = FootPositions::Zero();  // world, the last reference's
@@ -135,8 +135,9 @@ double jointPdNormalPull(const Eigen::Matrix3d& leg_jacobian_in_base, const Eige
 
 // The share s in [0, 1] of a standing leg's joint PD torques that keeps the ground's force on its
 // foot, the distribution's `force_world` plus s times the PD's (-J^-T tau_pd in the world),
-// inside the friction cone of coefficient `friction` (1 where all of it fits or the leg is
-// singular; the largest fitting share by bisection, else 0).
+// inside the friction cone of coefficient `friction`: 1 where all of it fits, where the
+// distribution's force alone is outside the cone (the PD is then left as it is) or the leg is
+// singular; else the largest share that fits, by bisection.
 double jointPdShareWithinFriction(const Eigen::Matrix3d& leg_jacobian_in_base, const Eigen::Matrix3d& base_rotation_in_world,
                                   const Eigen::Vector3d& pd_torque_nm, const Eigen::Vector3d& force_world, double friction,
                                   const GroundPlane& ground = {});
