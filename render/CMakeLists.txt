@@ -9,8 +9,10 @@ find_package(meshoptimizer REQUIRED)
 add_library(latentwalk_render STATIC
   src/camera.cpp
   src/image_compare.cpp
+  src/image_texture.cpp
   src/plot.cpp
   src/renderer.cpp
+  src/resolution_governor.cpp
   src/robot_geometry.cpp
   src/scene.cpp
   src/video_export.cpp

@@ -21,6 +21,11 @@ class Renderer {
 
   // Draws into the current framebuffer's viewport (x, y, width, height in pixels).
   void draw(const Scene& scene, const OrbitCamera& camera, int x, int y, int width, int height);
+  // Below 1, draw() renders into an off-screen target of `scale` times the viewport's size and
+  // stretches it (linear filtering) onto the viewport: a software rasteriser's cost is mostly
+  // per pixel, so a window can hold its frame rate (ResolutionGovernor). Clamped to [0.25, 1].
+  void setResolutionScale(double scale);
+  double resolutionScale() const;
   bool fallback() const;
   const std::string& notice() const;
 

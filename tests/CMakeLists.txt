@@ -62,17 +62,19 @@ include(GoogleTest)
 gtest_discover_tests(latentwalk_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LATENTWALK_SOURCE=${LATENTWALK_SOURCE_DIR}")
 
 # Rendering tests: their own executable, because it links OSMesa (the main test executable
-# links no GL at all). Screenshot references live in screenshots/; refresh them with
+# links no GL at all), with the studio's widgets (Dear ImGui). Screenshot references live in screenshots/; refresh them with
 #   LATENTWALK_UPDATE_SCREENSHOTS=1 ctest --test-dir build -R Screenshot
 add_executable(latentwalk_render_tests
   render/screenshot_compare.cpp
   render/test_render_screenshots.cpp
+  render/test_resolution_governor.cpp
   render/test_robot_geometry.cpp
   render/test_video_export.cpp
+  widgets/test_latent_scatter.cpp
   support/test_support.cpp)
 target_include_directories(latentwalk_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${CMAKE_CURRENT_SOURCE_DIR}/render)
 target_compile_definitions(latentwalk_render_tests PRIVATE LATENTWALK_SOURCE_DIR="${LATENTWALK_SOURCE_DIR}")
-target_link_libraries(latentwalk_render_tests PRIVATE latentwalk_render_offscreen latentwalk_render latentwalk_planner latentwalk_app_common
+target_link_libraries(latentwalk_render_tests PRIVATE latentwalk_render_offscreen latentwalk_widgets latentwalk_render latentwalk_planner latentwalk_app_common
   latentwalk_warnings PkgConfig::URDFDOM GTest::gtest_main)
 gtest_discover_tests(latentwalk_render_tests DISCOVERY_TIMEOUT 120)
 

@@ -3,6 +3,8 @@
 // point under the cursor; returns the point clicked. Draws what it is given; owns nothing.
 #pragma once
 #include <imgui.h>
+
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,7 +23,19 @@ struct LatentMapView {
   ImVec2 current{0, 0};
   const std::vector<ImVec2>* trail = nullptr;  // oldest first
   std::string message;                         // why there is no map
+  // The scatter as a texture of latentScatterImage(this view, the same size), or null: the
+  // map then draws two triangles a point (thousands; a software rasteriser's cost is per triangle).
+  ImTextureID scatter_texture = nullptr;
 };
+
+// The map's points alone as an opaque picture of its inside, blended over its background as the
+// draw list blends them, for a caller to keep as a texture while the points, the colouring and
+// the size stay the same.
+struct LatentScatterImage {
+  int x = 0, y = 0, width = 0, height = 0;  // where it goes, in pixels from the map's top-left corner
+  std::vector<std::uint32_t> rgba;          // IM_COL32 values (R in the low byte), top row first
+};
+LatentScatterImage latentScatterImage(const LatentMapView& view, ImVec2 size);
 
 struct LatentMapEvents {
   int picked = -1;   // index of the point clicked

@@ -159,6 +159,22 @@ void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayo
   s.drag.last_down_right = in.mouse_down[1];
 }
 
+// The map's points as one texture (widgets::latentScatterImage), remade when the points, their
+// colouring or the map's size change: a few thousand quads a frame cost the software
+// rasteriser more than the rest of the panel.
+ImTextureID scatterTexture(StudioLatentMap& map, const widgets::LatentMapView& view, ImVec2 size) {
+  if (map.points.empty() || size.x < 16 || size.y < 16) return nullptr;
+  char key[160];
+  std::snprintf(key, sizeof key, "%p %zu %d %.0f %.0f", static_cast<const void*>(map.points.data()), map.points.size(), int(view.colour_by_stance),
+                std::floor(size.x), std::floor(size.y));
+  if (map.scatter_key != key || !map.scatter.id()) {
+    const widgets::LatentScatterImage image = widgets::latentScatterImage(view, size);
+    map.scatter.update(image.width, image.height, image.rgba);
+    map.scatter_key = key;
+  }
+  return reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(map.scatter.id()));
+}
+
 void drawViewport(StudioState& s, const StudioLayout& l, render::Renderer& renderer) {
   const Snapshot& pose = s.timeline.shown && s.timeline.walk ? shownWalk(s)->ticks[std::size_t(s.timeline.tick)].state : s.pose.current;
   render::SceneOptions options;
@@ -445,6 +461,7 @@ void rightPanel(StudioState& s, const StudioLayout& l) {
   view.trail = &s.history.z_trail;
   view.message = s.latent.message;
   const float map_h = std::clamp(l.viewport_h * 0.30f, 120.0f, 300.0f);
+  view.scatter_texture = scatterTexture(s.latent, view, ImVec2(w, map_h));
   const widgets::LatentMapEvents map_events = widgets::latentMap("map", view, ImVec2(w, map_h));
   if (map_events.picked >= 0) loadMapPoint(s, map_events.picked);
   if (ImGui::RadioButton("by stance", s.latent.colour_by_stance)) s.latent.colour_by_stance = true;
@@ -558,7 +575,7 @@ std::string studioStateJson(const StudioState& s, int frame, int width, int heig
                 "\"planning\":%s,\"job_progress\":%.3f,\"walks_planned\":%d,\"simulations\":%d,\"walk_ticks\":%d,"
                 "\"show_physics\":%s,\"physics\":%s,\"controller\":\"%s\",\"push_force_n\":%.1f,\"fell\":%s,"
                 "\"pulling\":%s,\"pushes\":%d,\"physics_time\":%.3f,\"real_time_factor\":%.3f,\"physics_ms\":%.2f,"
-                "\"walk_goal\":%s,\"goal_m\":[%.3f,%.3f],\"goal_yaw\":%.3f}",
+                "\"walk_goal\":%s,\"goal_m\":[%.3f,%.3f],\"goal_yaw\":%.3f,\"render_scale\":%.2f}",
                 frame, s.clock, width, height, flag(s.ui.show_help), flag(s.drag.active), flag(bool(s.am.session)),
                 s.am.space == AmSpace::Latent ? "latent" : "input", s.am.starts, s.am.resets, s.pose.p_stable, flag(s.pose.current.stable),
                 s.pose.predicted_stance, s.am.goal_stance, flag(s.latent.colour_by_stance), flag(s.timeline.shown), flag(s.timeline.playing), s.timeline.tick,
@@ -569,7 +586,7 @@ std::string studioStateJson(const StudioState& s, int frame, int width, int heig
                 physics ? s.physics->controller.c_str() : "", physicsForce(s).norm(), flag(physics && s.physics->session->fell()),
                 flag(physics && s.physics->pulling), physics ? s.physics->pushes : 0, physics ? s.physics->session->time() : 0.0,
                 physics && s.physics->wall_s > 0 ? s.physics->simulated_s / s.physics->wall_s : 0.0, physics ? s.physics->last_frame_ms : 0.0,
-                flag(s.timeline.goal.set), s.timeline.goal.x, s.timeline.goal.y, s.timeline.goal.yaw);
+                flag(s.timeline.goal.set), s.timeline.goal.x, s.timeline.goal.y, s.timeline.goal.yaw, s.ui.render_scale);
   return line;
 }
 
@@ -599,9 +616,10 @@ void studioFrame(StudioState& s, const StudioInput& input, int width, int height
   else
     std::snprintf(left, sizeof left, "Ready. Drag the robot's body to perturb it.");
   sb.left = left;
-  char right[160];
-  std::snprintf(right, sizeof right, "%s  |  %s  |  %.1f fps", s.am.space == AmSpace::Latent ? "latent-AM" : "input-AM",
-                s.ui.geometry_notice.empty() ? "meshes" : "primitives", s.ui.fps);
+  char right[160], scale[32] = "";
+  if (s.ui.render_scale < 1) std::snprintf(scale, sizeof scale, " at %.0f %%", 100 * s.ui.render_scale);
+  std::snprintf(right, sizeof right, "%s  |  %s%s  |  %.1f fps", s.am.space == AmSpace::Latent ? "latent-AM" : "input-AM",
+                s.ui.geometry_notice.empty() ? "meshes" : "primitives", scale, s.ui.fps);
   sb.right = right;
   if (!s.latent.message.empty() && s.model) sb.warning = "no latent map";
   if (!s.model_message.empty()) sb.warning = "no model";

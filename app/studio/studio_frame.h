@@ -22,7 +22,8 @@ ImVec2 worldToWindow(const StudioState& s, const Eigen::Vector3d& p, int width, 
 // The studio's state after frame `frame` as one line of JSON (no newline), keys in a fixed
 // order: frame, t, width, height, show_help, dragging, am_running, am_space, am_starts, resets,
 // p_stable, lp_stable, predicted_stance, stance_goal, colour_by_stance, walk_shown,
-// walk_playing, walk_tick, recording, screenshots, camera_distance, fps, base_px [x, y].
+// walk_playing, walk_tick, recording, screenshots, camera_distance, fps, base_px [x, y], then the
+// planning, physics and goal keys, and render_scale (the 3D view's resolution, 1 = full).
 std::string studioStateJson(const StudioState& s, int frame, int width, int height);
 
 }  // namespace lw::app

@@ -16,6 +16,7 @@
 #include <cstdio>
 
 #include "process_setup.h"
+#include "resolution_governor.h"
 #include "studio_capture.h"
 #include "studio_frame.h"
 #include "studio_options.h"
@@ -47,8 +48,8 @@ void onKey(GLFWwindow*, int key, int, int action, int) {
   if (action == GLFW_PRESS) g_pressed_keys.push_back(key);
 }
 
-int runWindow(lw::app::StudioOptions o) {
-  using namespace lw::app;
+// GLFW started and an OpenGL 3.3 core window made current, without vsync.
+GLFWwindow* openWindow(const lw::app::StudioOptions& o) {
   glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "latentwalk-studio: GLFW error %d: %s\n", code, text); });
   if (!glfwInit()) throw std::runtime_error("GLFW could not start (is $DISPLAY set? try `latentwalk studio --headless`)");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -61,6 +62,12 @@ int runWindow(lw::app::StudioOptions o) {
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(0);
+  return window;
+}
+
+int runWindow(lw::app::StudioOptions o) {
+  using namespace lw::app;
+  GLFWwindow* window = openWindow(o);
   StudioState s;
   s.options = o;
   loadStudio(s);
@@ -86,6 +93,11 @@ int runWindow(lw::app::StudioOptions o) {
     if (!state_log) throw std::runtime_error("cannot write the state log '" + o.state_log + "'");
   }
   double next_perturb = 0.5;
+  // The 3D view's resolution: fixed by --render-scale, or held at --target-fps by the governor.
+  lw::render::ResolutionGovernorOptions governor_options;
+  governor_options.target_fps = o.target_fps;
+  lw::render::ResolutionGovernor governor(governor_options);
+  if (o.render_scale > 0) renderer.setResolutionScale(o.render_scale);
   while (!glfwWindowShouldClose(window) && !s.ui.quit && (o.frames == 0 || frames < o.frames)) {
     glfwPollEvents();
     const auto now = std::chrono::steady_clock::now();
@@ -124,6 +136,8 @@ int runWindow(lw::app::StudioOptions o) {
     serviceCapture(s, fb_w, fb_h, out, kRecordFps);
     glfwSwapBuffers(window);
     ++frames, ++fps_window_frames;
+    if (o.render_scale == 0 && o.target_fps > 0) renderer.setResolutionScale(governor.frame(input.dt));
+    s.ui.render_scale = renderer.resolutionScale();
     if (state_log.is_open()) state_log << studioStateJson(s, frames, fb_w, fb_h) << std::endl;  // flushed: a test reads it live
     const double window_s = std::chrono::duration<double>(now - fps_window_start).count();
     if (window_s >= 1.0) {

@@ -19,6 +19,11 @@ void addStudioFlags(CLI::App& cmd, StudioOptions& o) {
       ->check(CLI::Range(1, 100000));
   cmd.add_option("--physics", o.physics, "Start in live physics mode in this engine (L toggles it; default engine of L: bullet)")
       ->check(CLI::IsMember({"bullet", "mujoco"}));
+  cmd.add_option("--target-fps", o.target_fps,
+                 "The window draws its 3D view at down to half resolution while the frame rate is under this (0: always full)")
+      ->capture_default_str()->check(CLI::Range(0.0, 240.0));
+  cmd.add_option("--render-scale", o.render_scale, "Draw the window's 3D view at this fraction of its size instead (overrides --target-fps)")
+      ->check(CLI::Range(0.25, 1.0));
   cmd.add_flag("--headless", o.headless, "Draw off-screen (OSMesa) even when a display is present");
   cmd.add_flag("--primitives", o.primitives, "Draw the URDF collision primitives instead of the meshes");
   cmd.add_flag("--auto-perturb", o.auto_perturb, "Drag the robot unstable again whenever AM has recovered (AM runs nearly all the time; for measuring fps)");

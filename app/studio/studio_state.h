@@ -24,6 +24,7 @@
 #include "trajectory_io.h"
 #include "walk_planner.h"
 #include "walk_setup.h"
+#include "image_texture.h"
 #include "video_export.h"
 
 namespace lw::app {
@@ -65,6 +66,8 @@ struct StudioOptions {
   double tolerance = 40, max_fraction = 0.02;
   std::string state_log;  // one JSON object per frame (studioStateJson), "" = none
   std::string physics;    // "bullet" or "mujoco": start in live physics mode ("" = kinematic)
+  double target_fps = 30;  // the window draws its 3D view at a lower resolution to hold this (0: never)
+  double render_scale = 0;  // a fixed resolution scale of the window's 3D view instead (0: the governor's)
 };
 
 struct StudioInput {
@@ -117,6 +120,9 @@ struct StudioLatentMap {
   std::string message;
   std::string notice;  // the map's poses were sampled now: why, and how to make the full set
   std::optional<Dataset> dataset;  // the dataset the poses came from (nearest_stable's poses in live physics)
+  // The points drawn once into a texture, remade when what they look like changes (scatter_key).
+  render::ImageTexture scatter;
+  std::string scatter_key;
 };
 
 // The pose the studio shows and edits (kinematic mode), with the model's verdict on it.
@@ -202,6 +208,7 @@ struct StudioUi {
   std::string toast;
   double toast_until = 0;
   double fps = 0;
+  double render_scale = 1;  // the 3D view's resolution against the window's (the window's governor sets it)
   std::string geometry_notice;
 };
 

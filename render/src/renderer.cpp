@@ -1,5 +1,6 @@
 #include "renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -139,6 +140,10 @@ struct Renderer::Impl {
   GpuMesh unit_cylinder, unit_sphere, ground;
   GLuint mesh_program = 0, flat_program = 0, ground_program = 0;
   GLuint fan_vao = 0, fan_vbo = 0;
+  // The reduced-resolution target of setResolutionScale (0 until first used).
+  double scale = 1.0;
+  GLuint scaled_fbo = 0, scaled_colour = 0, scaled_depth = 0;
+  int scaled_w = 0, scaled_h = 0;
   bool fallback = false;
   std::string notice;
 
@@ -173,6 +178,11 @@ struct Renderer::Impl {
   }
   // Support polygon, CoM, forces, the push, foot targets and the trail (flat program bound).
   void drawOverlays(const SceneOverlays& o);
+  // The whole scene into the bound framebuffer's viewport.
+  void drawScene(const Scene& scene, const OrbitCamera& camera, int x, int y, int width, int height);
+  // Binds the reduced-resolution target, (re)made at width x height.
+  void bindScaledTarget(int width, int height);
+  void releaseScaledTarget();
   void drawLoop(const std::vector<Eigen::Vector3d>& poly, double radius, const Eigen::Vector4f& colour) {
     for (std::size_t i = 0; i < poly.size(); ++i)
       drawFlat(unit_cylinder, segmentMatrix(poly[i], poly[(i + 1) % poly.size()], radius), colour);
@@ -233,6 +243,7 @@ Renderer::~Renderer() {
   glDeleteProgram(r.mesh_program);
   glDeleteProgram(r.flat_program);
   glDeleteProgram(r.ground_program);
+  r.releaseScaledTarget();
 }
 
 bool Renderer::fallback() const { return impl_->fallback; }
@@ -295,8 +306,57 @@ void Renderer::Impl::drawOverlays(const SceneOverlays& o) {
   }
 }
 
+void Renderer::setResolutionScale(double scale) { impl_->scale = std::clamp(scale, 0.25, 1.0); }
+double Renderer::resolutionScale() const { return impl_->scale; }
+
+void Renderer::Impl::releaseScaledTarget() {
+  if (!scaled_fbo) return;
+  glDeleteFramebuffers(1, &scaled_fbo);
+  glDeleteRenderbuffers(1, &scaled_colour);
+  glDeleteRenderbuffers(1, &scaled_depth);
+  scaled_fbo = scaled_colour = scaled_depth = 0;
+  scaled_w = scaled_h = 0;
+}
+
+void Renderer::Impl::bindScaledTarget(int width, int height) {
+  if (scaled_fbo && (scaled_w != width || scaled_h != height)) releaseScaledTarget();
+  if (!scaled_fbo) {
+    glGenFramebuffers(1, &scaled_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, scaled_fbo);
+    glGenRenderbuffers(1, &scaled_colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, scaled_colour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, scaled_colour);
+    glGenRenderbuffers(1, &scaled_depth);  // the shadow counts its pixels in the stencil
+    glBindRenderbuffer(GL_RENDERBUFFER, scaled_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, scaled_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("the reduced-resolution 3D target is incomplete");
+    scaled_w = width, scaled_h = height;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, scaled_fbo);
+}
+
 void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int x, int y, int width, int height) {
   Impl& r = *impl_;
+  const int scaled_w = std::max(1, int(std::lround(width * r.scale))), scaled_h = std::max(1, int(std::lround(height * r.scale)));
+  if (r.scale >= 1.0 || (scaled_w == width && scaled_h == height)) {
+    r.drawScene(scene, camera, x, y, width, height);
+    return;
+  }
+  GLint target = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  r.bindScaledTarget(scaled_w, scaled_h);
+  r.drawScene(scene, camera, 0, 0, scaled_w, scaled_h);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
+  glBlitFramebuffer(0, 0, scaled_w, scaled_h, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+  glViewport(x, y, width, height);
+}
+
+void Renderer::Impl::drawScene(const Scene& scene, const OrbitCamera& camera, int x, int y, int width, int height) {
+  Impl& r = *this;
   glViewport(x, y, width, height);
   glEnable(GL_SCISSOR_TEST);
   glScissor(x, y, width, height);

@@ -33,6 +33,8 @@ echo "not a dataset" > "$work/bad.lwds"
 expect 2 "latentwalk: error:" -- bogus-command
 expect 2 "latentwalk: error:" -- generate --samples -5
 expect 2 "latentwalk: error:" -- walk --windows 0
+expect 2 "latentwalk: error: --render-scale" -- studio --headless --render-scale 2
+expect 2 "latentwalk: error: --target-fps" -- studio --headless --target-fps -1
 expect 2 "latentwalk: error: --goal" -- walk --goal 1 2 --out "$work/walk1"
 expect 1 "latentwalk: error: a velocity needs a duration" -- walk --velocity 0.1 0 0 --out "$work/walk2"
 expect 1 "latentwalk: error: give a goal or a velocity" -- walk --goal 0.1 0 0 --velocity 0.1 0 0 --duration 4 --out "$work/walk3"

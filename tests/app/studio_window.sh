@@ -134,6 +134,11 @@ tap k; wait_for "K pushes" 5 is pushes $((n + 1))
 sleep 2
 grep '"physics":"bullet"' "$log" | sed -n 's/.*"fps":\([0-9.]*\).*/\1/p' | sort -n | awk '{v[NR]=$1} END {if (NR) printf "fps in live physics: min %.1f, median %.1f over %d frames\n", v[1], v[int((NR+1)/2)], NR}'
 echo "real time in live physics: x$(field real_time_factor)"
+# The 3D view's resolution (the window's governor holds 30 fps): within [0.5, 1] on every frame.
+scales=$(sed -n 's/.*"render_scale":\([0-9.]*\).*/\1/p' "$log" | sort -n | uniq | tr '\n' ' ')
+[ -n "$scales" ] || fail "the state log has no render_scale"
+awk -v s="$scales" 'BEGIN{n=split(s,v," "); for(i=1;i<=n;i++) if (v[i] < 0.5 || v[i] > 1) exit 1}' || fail "render_scale outside [0.5, 1]: $scales"
+echo "3D view's resolution scales seen: $scales"
 tap l; wait_for "L leaves live physics" 5 is physics false
 
 # A goal for the walk (issue "Walk"): Shift+click on the ground in front of the robot sets it,

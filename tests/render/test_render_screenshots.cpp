@@ -2,6 +2,8 @@
 // compared with the references in screenshots/ (see screenshot_compare.h for the tolerance).
 #include <gtest/gtest.h>
 
+#include "gl.h"
+#include "image_compare.h"
 #include "offscreen_context.h"
 #include "renderer.h"
 #include "sampling.h"
@@ -115,5 +117,36 @@ TEST_P(RobotNominalScreenshot, MatchesItsReference) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, RobotNominalScreenshot, ::testing::Values("anymal_b", "go1"),
                          [](const ::testing::TestParamInfo<std::string>& param_info) { return param_info.param; });
+
+// The 3D view drawn at a reduced resolution and stretched onto the viewport (the studio's
+// frame-rate governor): the same picture, softer. At half scale it still matches the full-size
+// reference within the screenshot tolerance, but it is not the full-size image (fine edges
+// blur), and it covers the viewport only (the pixels outside keep their colour).
+TEST(RenderScreenshot, ReducedResolutionStretchesOntoTheViewport) {
+  render::Renderer& r = fixture().full;
+  const cv::Mat full = draw(r, nominal(), "three-quarter");
+  r.setResolutionScale(0.5);
+  EXPECT_DOUBLE_EQ(r.resolutionScale(), 0.5);
+  const cv::Mat half = draw(r, nominal(), "three-quarter");
+  r.setResolutionScale(0.1);
+  EXPECT_DOUBLE_EQ(r.resolutionScale(), 0.25);
+  r.setResolutionScale(1.0);
+  EXPECT_TRUE(render::compareImages(half, full, 40, 0.02).match);
+  EXPECT_GT(cv::norm(half, full, cv::NORM_L1), 0.0);
+  const cv::Mat again = draw(r, nominal(), "three-quarter");
+  EXPECT_EQ(cv::norm(again, full, cv::NORM_L1), 0.0);  // back at full size, byte for byte
+
+  // Into a viewport of part of the frame (x 100-419, y 60-239 from the bottom).
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  r.setResolutionScale(0.5);
+  const render::Scene scene = render::sceneFromSnapshot(test::robotModel(), nominal());
+  r.draw(scene, render::cameraPreset("three-quarter", Eigen::Vector3d(0, 0, 0.3)), 100, 60, 320, 180);
+  r.setResolutionScale(1.0);
+  const cv::Mat part = fixture().context.readBgr();
+  const int top = kHeight - 240;  // the image's rows run top down
+  EXPECT_EQ(cv::countNonZero(part.reshape(1)), cv::countNonZero(part(cv::Rect(100, top, 320, 180)).clone().reshape(1)));
+  EXPECT_GT(cv::countNonZero(part(cv::Rect(100, top, 320, 180)).clone().reshape(1)), 0.9 * 320 * 180 * 3);  // the sky is not black
+}
 
 }  // namespace lw
