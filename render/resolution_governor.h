@@ -4,7 +4,9 @@
 //
 // Every `window_s` of frames it takes the median frame time (one slow frame, a model loading,
 // does not count): under the target the scale steps down, above the target by `headroom` it
-// steps back up; between the two it stays, so it does not hunt.
+// steps back up; between the two it stays, so it does not hunt. Scales between `reduced_max`
+// and 1 are skipped: on llvmpipe the stretch onto the viewport costs as much as a 0.6 view saves
+// (docs/experiments.md, "Studio frame rate on slow days").
 #pragma once
 #include <vector>
 
@@ -13,6 +15,8 @@ namespace lw::render {
 struct ResolutionGovernorOptions {
   double target_fps = 30;
   double min_scale = 0.5;
+  double reduced_max = 0.6;     // the largest scale below full size
+  double full_headroom = 1.6;   // from reduced_max back to full size above target x this
   double step_down = 0.1;
   double step_up = 0.05;
   double headroom = 1.3;   // step up only when the median frame rate is this far above the target

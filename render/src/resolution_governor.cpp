@@ -23,10 +23,15 @@ double ResolutionGovernor::frame(double seconds) {
   ++decisions_;
   // Steps land on multiples of 0.05, so the off-screen target is remade only at those sizes.
   auto snap = [](double s) { return std::round(s * 20.0) / 20.0; };
+  // Between full size and reduced_max the stretch costs more than the pixels save: full size
+  // steps to reduced_max, and reduced_max back to full size only with the headroom it costs.
+  const double top = std::max(options_.min_scale, options_.reduced_max);
   if (median_fps_ < options_.target_fps)
-    scale_ = std::max(options_.min_scale, snap(scale_ - options_.step_down));
-  else if (median_fps_ > options_.target_fps * options_.headroom)
-    scale_ = std::min(1.0, snap(scale_ + options_.step_up));
+    scale_ = scale_ >= 1.0 ? top : std::max(options_.min_scale, snap(scale_ - options_.step_down));
+  else if (scale_ >= top - 1e-9 && scale_ < 1.0)
+    scale_ = median_fps_ > options_.target_fps * options_.full_headroom ? 1.0 : scale_;
+  else if (scale_ < 1.0 && median_fps_ > options_.target_fps * options_.headroom)
+    scale_ = std::min(top, snap(scale_ + options_.step_up));
   return scale_;
 }
 

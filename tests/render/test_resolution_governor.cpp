@@ -16,20 +16,22 @@ double run(render::ResolutionGovernor& g, double fps, int windows) {
 }
 
 TEST(ResolutionGovernor, StepsDownUnderTheTargetToItsFloor) {
-  render::ResolutionGovernor g;  // 30 fps, floor 0.5, -0.1 a half second
+  render::ResolutionGovernor g;  // 30 fps; full size, then 0.6 down to 0.5 by 0.1 a half second
   EXPECT_DOUBLE_EQ(run(g, 60, 4), 1.0);
-  EXPECT_DOUBLE_EQ(run(g, 25, 1), 0.9);
+  EXPECT_DOUBLE_EQ(run(g, 25, 1), 0.6);  // no scale between 0.6 and 1
   EXPECT_NEAR(g.medianFps(), 25, 1e-9);
-  EXPECT_DOUBLE_EQ(run(g, 25, 1), 0.8);
+  EXPECT_DOUBLE_EQ(run(g, 25, 1), 0.5);
   EXPECT_DOUBLE_EQ(run(g, 20, 10), 0.5);
 }
 
 TEST(ResolutionGovernor, HoldsBetweenTargetAndHeadroomAndStepsBackUp) {
   render::ResolutionGovernor g;
-  EXPECT_DOUBLE_EQ(run(g, 20, 2), 0.8);
-  EXPECT_DOUBLE_EQ(run(g, 33, 10), 0.8);  // above 30, under 30 x 1.3: stays
-  EXPECT_DOUBLE_EQ(run(g, 45, 1), 0.85);
-  EXPECT_DOUBLE_EQ(run(g, 45, 6), 1.0);
+  EXPECT_DOUBLE_EQ(run(g, 20, 2), 0.5);
+  EXPECT_DOUBLE_EQ(run(g, 33, 10), 0.5);  // above 30, under 30 x 1.3: stays
+  EXPECT_DOUBLE_EQ(run(g, 45, 1), 0.55);
+  EXPECT_DOUBLE_EQ(run(g, 45, 1), 0.6);
+  EXPECT_DOUBLE_EQ(run(g, 45, 6), 0.6);   // full size costs more: only above 30 x 1.6
+  EXPECT_DOUBLE_EQ(run(g, 50, 1), 1.0);
 }
 
 TEST(ResolutionGovernor, OneSlowFrameDoesNotCount) {
