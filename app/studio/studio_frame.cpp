@@ -164,9 +164,8 @@ void handleViewportMouse(StudioState& s, const StudioInput& in, const StudioLayo
 // rasteriser more than the rest of the panel.
 ImTextureID scatterTexture(StudioLatentMap& map, const widgets::LatentMapView& view, ImVec2 size) {
   if (map.points.empty() || size.x < 16 || size.y < 16) return nullptr;
-  char key[160];
-  std::snprintf(key, sizeof key, "%p %zu %d %.0f %.0f", static_cast<const void*>(map.points.data()), map.points.size(), int(view.colour_by_stance),
-                std::floor(size.x), std::floor(size.y));
+  char key[96];
+  std::snprintf(key, sizeof key, "%d %d %.0f %.0f", map.revision, int(view.colour_by_stance), std::floor(size.x), std::floor(size.y));
   if (map.scatter_key != key || !map.scatter.id()) {
     const widgets::LatentScatterImage image = widgets::latentScatterImage(view, size);
     map.scatter.update(image.width, image.height, image.rgba);

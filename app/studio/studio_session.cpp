@@ -149,6 +149,7 @@ void buildLatentMap(StudioState& s, std::vector<Snapshot> poses) {
   s.latent.snapshots = std::move(poses);
   for (std::size_t i = 0; i < xs.size(); ++i)
     s.latent.points.push_back({float(p(Eigen::Index(i), 0)), float(p(Eigen::Index(i), 1)), s.latent.snapshots[i].stance, s.latent.snapshots[i].stable});
+  ++s.latent.revision;
 }
 
 }  // namespace
@@ -187,6 +188,7 @@ void loadStudio(StudioState& s) {
       s.latent.message = std::string("Cannot read the dataset: ") + e.what();
       s.latent.snapshots.clear();
       s.latent.points.clear();
+      ++s.latent.revision;
     }
   } else {
     s.latent.message = "The latent map needs a model.";

@@ -120,6 +120,7 @@ struct StudioLatentMap {
   std::string message;
   std::string notice;  // the map's poses were sampled now: why, and how to make the full set
   std::optional<Dataset> dataset;  // the dataset the poses came from (nearest_stable's poses in live physics)
+  int revision = 0;  // bumped whenever `points` change
   // The points drawn once into a texture, remade when what they look like changes (scatter_key).
   render::ImageTexture scatter;
   std::string scatter_key;

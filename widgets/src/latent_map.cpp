@@ -24,16 +24,21 @@ MapFrame mapFrame(const std::vector<LatentMapPoint>& pts, ImVec2 size) {
   for (const auto& p : pts) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   return {x0, y0, (size.x - 2 * kPad) / std::max(1e-6f, x1 - x0), (size.y - 2 * kPad) / std::max(1e-6f, y1 - y0), size.y};
 }
+// Where the scatter image goes in a map of `size`: inset from the rounded corners, whole pixels.
+LatentScatterImage scatterPlacement(ImVec2 size) {
+  LatentScatterImage image;
+  image.x = image.y = int(kScatterInset);
+  image.width = std::max(0, int(std::floor(size.x)) - 2 * int(kScatterInset));
+  image.height = std::max(0, int(std::floor(size.y)) - 2 * int(kScatterInset));
+  return image;
+}
 ImU32 pointColour(const LatentMapView& view, const LatentMapPoint& p) {
   return view.colour_by_stance ? stanceColour(p.stance, 0.75f) : stableColour(p.stable, 0.7f);
 }
 }  // namespace
 
 LatentScatterImage latentScatterImage(const LatentMapView& view, ImVec2 size) {
-  LatentScatterImage image;
-  image.x = image.y = int(kScatterInset);
-  image.width = std::max(0, int(std::floor(size.x)) - 2 * int(kScatterInset));
-  image.height = std::max(0, int(std::floor(size.y)) - 2 * int(kScatterInset));
+  LatentScatterImage image = scatterPlacement(size);
   image.rgba.assign(std::size_t(image.width) * std::size_t(image.height), kBackground);
   if (!view.points || view.points->empty()) return image;
   const MapFrame frame = mapFrame(*view.points, size);
@@ -89,8 +94,9 @@ LatentMapEvents latentMap(const char* id, const LatentMapView& view, ImVec2 size
   };
   dl->PushClipRect(origin, end, true);
   if (view.scatter_texture) {
-    const ImVec2 at(std::floor(origin.x) + kScatterInset, std::floor(origin.y) + kScatterInset);
-    dl->AddImage(view.scatter_texture, at, ImVec2(at.x + std::floor(size.x) - 2 * kScatterInset, at.y + std::floor(size.y) - 2 * kScatterInset));
+    const LatentScatterImage place = scatterPlacement(size);
+    const ImVec2 at(std::floor(origin.x) + float(place.x), std::floor(origin.y) + float(place.y));
+    dl->AddImage(view.scatter_texture, at, ImVec2(at.x + float(place.width), at.y + float(place.height)));
   }
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   float best = kPickRadiusPx * kPickRadiusPx;
