@@ -60,6 +60,7 @@ void runSimulate(SimulateCliOptions& o) {
   if (goal) {
     std::vector<Eigen::Isometry3d> bases;
     for (const SimulationRow& row : r.rows) bases.push_back(row.measured.base_in_world);
+    bases.push_back(r.rest_base_in_world);  // where it came to rest
     reached = reachedPose(bases, o.sim.ground);
     goal_error = goalError(*goal, reached);
     addGoalRecord(*goal, reached, goal_error, j);
@@ -68,8 +69,8 @@ void runSimulate(SimulateCliOptions& o) {
 
   std::printf("  %s; tracking RMS %.4f rad; max roll %.3f rad, pitch %.3f rad; attitude off the plan by %.3f rad at most\n",
               r.fell ? "FELL" : "stayed up", r.tracking_rms_rad, r.max_roll_rad, r.max_pitch_rad, r.attitude_error_max_rad);
-  std::printf("  walked %.1f mm in x (plan %.1f mm); heading %+.3f rad and %+.1f mm sideways off the plan\n", 1e3 * r.distance_m,
-              1e3 * r.plan_distance_m, r.heading_change_rad, 1e3 * r.lateral_drift_m);
+  std::printf("  walked %.1f mm in x at rest (%.1f at the last tick; plan %.1f mm); heading %+.3f rad and %+.1f mm sideways off the plan\n",
+              1e3 * r.distance_m, 1e3 * r.distance_at_last_tick_m, 1e3 * r.plan_distance_m, r.heading_change_rad, 1e3 * r.lateral_drift_m);
   if (goal)
     std::printf("  reached x %.3f m, y %.3f m, yaw %.3f rad: %.1f mm and %.3f rad from the goal\n", reached.x, reached.y, reached.yaw,
                 1e3 * goal_error.position_m, goal_error.yaw_rad);
@@ -91,6 +92,10 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--kd", o->choices.kd, "Joint PD damping, N m s / rad (default: tracking.swing_kd; ANYmal C 20)")->check(CLI::Range(0.0, 1e4));
   cmd->add_option("--dt", o->sim.dt_s, "Physics time step, s")->capture_default_str()->check(CLI::Range(1e-5, 0.05));
   cmd->add_option("--settle", o->sim.settle_seconds, "Seconds standing on the first pose before tracking")
+      ->capture_default_str()->check(CLI::Range(0.0, 60.0));
+  cmd->add_option("--end-hold", o->sim.end_hold_seconds,
+                  "Seconds holding the last pose after tracking; the end pose (distance, drift, the goal's reached pose) is measured at rest "
+                  "there (0: at the last tick)")
       ->capture_default_str()->check(CLI::Range(0.0, 60.0));
   cmd->add_option("--engine", o->choices.engine, "Physics engine: bullet or mujoco")->capture_default_str()->check(CLI::IsMember({"bullet", "mujoco"}));
   cmd->add_option("--tracking", o->choices.tracking,

@@ -46,6 +46,7 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
   j["fell"] = r.fell;
   j["distance_m"] = r.distance_m;
   j["plan_distance_m"] = r.plan_distance_m;
+  j["distance_at_last_tick_m"] = r.distance_at_last_tick_m;
   j["tracking_rms_rad"] = r.tracking_rms_rad;
   j["min_base_height_m"] = r.min_base_height_m;
   j["max_roll_rad"] = r.max_roll_rad;
@@ -85,6 +86,7 @@ nlohmann::json simulationJson(const SimulationResult& r, const SimulationOptions
   if (!o.ground.flat()) j["ground"] = groundJson(o.ground);
   j["dt"] = o.dt_s;
   j["settle_seconds"] = o.settle_seconds;
+  j["end_hold_seconds"] = o.end_hold_seconds;
   j["gravity_feedforward"] = o.gravity_feedforward;
   j["contact_on_n"] = o.contact_on_n;
   j["contact_off_n"] = o.contact_off_n;

@@ -261,9 +261,11 @@ py::dict simulateClosedLoop(const PyRobot& robot, const py::handle& plan, const 
 
 py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::string& engine, const std::string& tracking, double dt,
                   double settle, bool feedforward, double tick_hz, const py::object& controller, const py::object& push,
-                  const py::object& model, const std::optional<std::uint64_t>& randomize, double latency_ms, const py::kwargs& gains) {
+                  const py::object& model, const std::optional<std::uint64_t>& randomize, double latency_ms, double end_hold,
+                  const py::kwargs& gains) {
   if (!(dt >= 1e-5 && dt <= 0.05)) throw py::value_error("dt: expected 1e-5..0.05 s");
   if (!(settle >= 0 && settle <= 60)) throw py::value_error("settle: expected 0..60 s");
+  if (!(end_hold >= 0 && end_hold <= 60)) throw py::value_error("end_hold: expected 0..60 s");
   if (!(tick_hz > 0)) throw py::value_error("tick_hz: expected > 0");
   if (!(latency_ms >= 0 && latency_ms <= 1000)) throw py::value_error("latency_ms: expected 0..1000");
   if (!controller.is_none() && !gains.empty()) throw py::value_error("stance tracking keywords: the closed loop tracks no plan");
@@ -279,6 +281,7 @@ py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::strin
   SimulationOptions base;
   base.dt_s = dt;
   base.settle_seconds = settle;
+  base.end_hold_seconds = end_hold;
   SimulationOptions options = app::simulationOptions(robot.config(), choices, base);
   applySettingKeywords(stanceTrackingSettings(), gains, options.stance, "stance tracking");
   if (randomize) options.mismatch = drawModelMismatch(*randomize);
@@ -358,12 +361,13 @@ bool, stance (T,) int, base_position (T, 3) m and base_orientation (T, 4) w x y 
 Releases the GIL.)");
   m.def("simulate", &simulate, "robot"_a, "plan"_a = py::none(), "engine"_a = "bullet", "tracking"_a = "stance", "dt"_a = 1e-3, "settle"_a = 0.5,
         "feedforward"_a = false, "tick_hz"_a = 200.0, "controller"_a = py::none(), "push"_a = py::none(), "model"_a = py::none(),
-        "randomize"_a = py::none(), "latency_ms"_a = 0.0,
+        "randomize"_a = py::none(), "latency_ms"_a = 0.0, "end_hold"_a = 0.5,
         R"(Tracks a plan in physics as `latentwalk simulate` does (the Physics issue).
 
 plan: states x (T, 51) at tick_hz (plan_walk's "x"), plan_walk's dict, or a trajectory CSV path.
 engine: 'bullet' or 'mujoco'. tracking: 'stance' (anchored feet, plan forces, base feedback)
-or 'joint' (PD on every joint). dt: physics step, s. settle: seconds standing first.
+or 'joint' (PD on every joint). dt: physics step, s. settle: seconds standing first. end_hold:
+seconds holding the last pose, where the end pose (distance_m, the goal's reached) is measured.
 Returns a dict: sim.json's figures (fell, distance_m, slip_median_m, slip_max_m,
 contact_breaks, attitude_error_max_rad, real_time_factor, stance_phases_per_leg, ...) and
 sim.csv's columns as arrays (tick, t, base_x, ..., contact_LF, slip_LF, ...), both at the top

@@ -33,10 +33,11 @@ void summarise(SimulationResult& r, const Trajectory& trajectory) {
   for (const SimulationRow& row : rows) squared += (row.measured.q - row.q_planned).squaredNorm();
   r.tracking_rms_rad = std::sqrt(squared / double(rows.size() * kJoints));
   const Eigen::Isometry3d& first = rows.front().measured.base_in_world;
-  const Eigen::Isometry3d& last = rows.back().measured.base_in_world;
+  const Eigen::Isometry3d& last = r.rest_base_in_world;
   const Eigen::Isometry3d& plan_first = rows.front().plan_base_in_world;
   const Eigen::Isometry3d& plan_last = rows.back().plan_base_in_world;
   r.distance_m = last.translation().x() - first.translation().x();
+  r.distance_at_last_tick_m = rows.back().measured.base_in_world.translation().x() - first.translation().x();
   r.plan_distance_m = plan_last.translation().x() - plan_first.translation().x();
   r.lateral_drift_m = (last.translation().y() - first.translation().y()) - (plan_last.translation().y() - plan_first.translation().y());
   double roll, pitch, yaw0, yaw1, pyaw0, pyaw1;
@@ -85,6 +86,7 @@ void checkSimulationInput(const Trajectory& trajectory, const SimulationOptions&
     if (!(ticks[k].time > ticks[k - 1].time))
       throw std::invalid_argument("trajectory times must increase (tick " + std::to_string(ticks[k].tick) + ")");
   if (!(options.settle_seconds >= 0)) throw std::invalid_argument("settle time must not be negative");
+  if (!(options.end_hold_seconds >= 0) || options.end_hold_seconds > 60) throw std::invalid_argument("the end hold must be in [0, 60] s");
   if (!(options.contact_on_n > options.contact_off_n) || options.contact_off_n < 0)
     throw std::invalid_argument("the contact hysteresis needs on > off >= 0 N");
   if (!(options.contact_bridge_s >= 0) || options.contact_bridge_s > 1) throw std::invalid_argument("the contact dropout bridge must be in [0, 1] s");
@@ -120,6 +122,24 @@ SimulationRow simulationRow(const TrajectoryTick& tick, int k, const MeasuredSta
   }
   row.plan_base_in_world = controller.planBase(k);
   return row;
+}
+
+// What the tracker sees: the state itself, or (with latency) its base and feet some steps late.
+struct TrackerView {
+  LatencyBuffer latency;
+  MeasuredState seen;
+  bool delayed() const { return latency.delaySteps() > 0; }
+  void observe(const MeasuredState& m, const PhysicsEngine& engine) {
+    if (!delayed()) return;
+    latency.push(m, engine.appliedTorques());
+    seen = latency.delayedWithJointsOf(m);
+  }
+  const MeasuredState& of(const MeasuredState& m) const { return delayed() ? seen : m; }
+};
+
+std::unique_ptr<PhysicsEngine> simulationEngine(const RobotModel& model, const RobotConfig& config, const SimulationOptions& options) {
+  return options.mismatch ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s, options.ground)
+                          : makePhysicsEngine(options.engine, model, config, options.dt_s, options.ground);
 }
 
 }  // namespace
@@ -184,9 +204,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   const auto& ticks = trajectory.ticks;
   checkSimulationInput(trajectory, options);
   const auto wall_start = std::chrono::steady_clock::now();
-  const std::unique_ptr<PhysicsEngine> engine = options.mismatch
-                                                    ? makeMismatchedEngine(options.engine, model, config, *options.mismatch, options.dt_s, options.ground)
-                                                    : makePhysicsEngine(options.engine, model, config, options.dt_s, options.ground);
+  const std::unique_ptr<PhysicsEngine> engine = simulationEngine(model, config, options);
   const std::unique_ptr<PlanTracker> tracker = makePlanTracker(model, config, trajectory, options.tracking, options.stance, options.gains,
                                                                options.gravity_feedforward, options.ground);
   PlanTracker& controller = *tracker;
@@ -200,24 +218,19 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   MeasuredState m = engine->state();
   const Eigen::Vector3d settle_start = m.base_in_world.translation();
   watch(m);
-  // What the tracker sees: the state itself, or (with latency) its base and feet some steps late.
-  LatencyBuffer latency(int(std::lround(options.latency_s / options.dt_s)));
-  const bool delayed = latency.delaySteps() > 0;
-  MeasuredState seen = m;
-  auto observe = [&] {
-    if (!delayed) return;
-    latency.push(m, engine->appliedTorques());
-    seen = latency.delayedWithJointsOf(m);
-  };
-  observe();
-  controller.start(delayed ? seen : m);
-  const long settle_steps = std::lround(options.settle_seconds / options.dt_s);
-  for (long s = 0; s < settle_steps; ++s) {
-    engine->stepTorques(controller.torques(0, 1.0, delayed ? seen : m));
+  TrackerView view{LatencyBuffer(int(std::lround(options.latency_s / options.dt_s))), m};
+  view.observe(m, *engine);
+  controller.start(view.of(m));
+  // One engine step under the tracker's torques at tick k, fraction alpha of the way there.
+  auto step = [&](int k, double alpha) {
+    if (options.cancel && *options.cancel) throw SimulationCancelled();
+    engine->stepTorques(controller.torques(k, alpha, view.of(m)));
     m = engine->state();
-    observe();
+    view.observe(m, *engine);
     watch(m);
-  }
+  };
+  const long settle_steps = std::lround(options.settle_seconds / options.dt_s);
+  for (long s = 0; s < settle_steps; ++s) step(0, 1.0);
   result.settle_drift_m = (m.base_in_world.translation() - settle_start).norm();
 
   ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n, options.ground,
@@ -225,7 +238,14 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   contacts.reset(m);
   std::array<int, kLegs> phase_first{};
   auto endPhase = [&](int leg, double slip, int last_tick) {
-    result.stance_phases.push_back({leg, phase_first[std::size_t(leg)], last_tick, slip});
+    result.stance_phases.push_back({leg, phase_first[std::size_t(leg)], std::max(phase_first[std::size_t(leg)], last_tick), slip});
+  };
+  // The contacts after a step: a phase that ends closes at end_tick, one that begins opens at begin_tick.
+  auto updateContacts = [&](int begin_tick, int end_tick) {
+    const std::array<bool, kLegs> before = contacts.contact();
+    contacts.update(m, [&](int leg, double slip) { endPhase(leg, slip, end_tick); });
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (!before[std::size_t(leg)] && contacts.contact()[std::size_t(leg)]) phase_first[std::size_t(leg)] = begin_tick;
   };
   auto record = [&](std::size_t k, const Eigen::Vector4d& normal, const FootPositions& force) {
     result.rows.push_back(simulationRow(ticks[k], int(k), m, normal, force, contacts, controller));
@@ -233,28 +253,26 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   record(0, m.foot_normal_force_n, m.foot_force_in_world);
 
   for (std::size_t k = 1; k < ticks.size(); ++k) {
-    if (options.cancel && *options.cancel) throw SimulationCancelled();
-    const double span = ticks[k].time - ticks[k - 1].time;
-    const long steps = std::max(1L, std::lround(span / options.dt_s));
+    const long steps = std::max(1L, std::lround((ticks[k].time - ticks[k - 1].time) / options.dt_s));
     Eigen::Vector4d normal_sum = Eigen::Vector4d::Zero();
     FootPositions force_sum = FootPositions::Zero();
     for (long s = 1; s <= steps; ++s) {
-      engine->stepTorques(controller.torques(int(k), double(s) / double(steps), delayed ? seen : m));
-      m = engine->state();
-      observe();
+      step(int(k), double(s) / double(steps));
       normal_sum += m.foot_normal_force_n;
       force_sum += m.foot_force_in_world;
-      watch(m);
-      const std::array<bool, kLegs> before = contacts.contact();
-      contacts.update(m, [&](int leg, double slip) { endPhase(leg, slip, std::max(phase_first[std::size_t(leg)], int(k) - 1)); });
-      for (int leg = 0; leg < kLegs; ++leg)
-        if (!before[std::size_t(leg)] && contacts.contact()[std::size_t(leg)]) phase_first[std::size_t(leg)] = int(k);
+      updateContacts(int(k), int(k) - 1);
     }
     record(k, normal_sum / double(steps), force_sum / double(steps));
   }
+  // Holding the last tick until the robot is at rest: its feet still watched (a slide there is
+  // slip of the last stance phases), its base where the end pose is measured.
+  const long hold_steps = std::lround(options.end_hold_seconds / options.dt_s);
+  const int last_tick = int(ticks.size()) - 1;
+  for (long s = 0; s < hold_steps; ++s) step(last_tick, 1.0), updateContacts(last_tick, last_tick);
+  result.rest_base_in_world = m.base_in_world;
   for (int leg = 0; leg < kLegs; ++leg)
-    if (contacts.contact()[std::size_t(leg)]) endPhase(leg, contacts.slip()[leg], int(ticks.size()) - 1);
-  result.simulated_seconds = double(settle_steps) * options.dt_s + (ticks.back().time - ticks.front().time);
+    if (contacts.contact()[std::size_t(leg)]) endPhase(leg, contacts.slip()[leg], last_tick);
+  result.simulated_seconds = double(settle_steps + hold_steps) * options.dt_s + (ticks.back().time - ticks.front().time);
   summarise(result, trajectory);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -33,6 +33,12 @@ struct SimulationOptions {
   JointPdGains gains;  // joint PD of TrackingMode::JointPd
   StanceTrackingGains stance;
   double settle_seconds = 0.5;      // standing on the first pose before tracking starts
+  // After the last tick the tracker holds it this long and the walk's end pose (distance, drift,
+  // heading, the goal's reached pose) is measured there, where the robot has come to rest: at
+  // the last tick it is still moving, its base a smoothing lag behind the plan's (16 mm on the
+  // default walk of seed 1, which rests 1 mm past the plan's end; docs/experiments.md, "The
+  // standing legs' PD inside the distribution"). 0: measured at the last tick.
+  double end_hold_seconds = 0.5;
   GroundPlane ground;               // the engine's ground (ground_plane.h): level by default
   // JointPd only: add gravityFeedforwardTorques of the planned pose. Off by default because on
   // statically unstable poses (evaluate's episode starts) its min-norm forces pull on the
@@ -97,10 +103,12 @@ struct SimulationResult {
   double min_base_height_m = 0;     // base frame origin, every step of settle and tracking
   double max_roll_rad = 0, max_pitch_rad = 0;
   double attitude_error_max_rad = 0;  // largest |roll - plan roll| or |pitch - plan pitch| at a tick
-  double distance_m = 0;            // base x at the last tick - base x at the first tick
+  double distance_m = 0;            // base x at rest (after end_hold_seconds) - base x at the first tick
+  double distance_at_last_tick_m = 0;  // base x at the last tick - base x at the first tick
+  Eigen::Isometry3d rest_base_in_world = Eigen::Isometry3d::Identity();  // the base at rest (the last tick's without a hold)
   double plan_distance_m = 0;       // the same in the plan
-  double heading_change_rad = 0;    // yaw change over the run minus the plan's
-  double lateral_drift_m = 0;       // base y travel minus the plan's
+  double heading_change_rad = 0;    // yaw change over the run (to rest) minus the plan's
+  double lateral_drift_m = 0;       // base y travel (to rest) minus the plan's
   std::vector<StancePhase> stance_phases;
   double slip_median_m = 0, slip_p95_m = 0, slip_max_m = 0;  // over stance phases
   double foot_slip_m = 0;           // summed over stance phases

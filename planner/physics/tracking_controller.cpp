@@ -327,23 +327,47 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   const Eigen::Matrix3d plan_rotation = base_ref.linear();
   const double min_normal_n = gains_.min_normal_load * model_.total_mass * config_.gravity;
   std::vector<WrenchFoot> wrench_feet;
-  for (const int leg : standing) {
+  std::vector<Eigen::Vector3d> pd_force(standing.size(), Eigen::Vector3d::Zero());  // world, pd_in_distribution
+  Wrench asked = wrench;
+  for (std::size_t i = 0; i < standing.size(); ++i) {
+    const int leg = standing[i];
     WrenchFoot foot;
     foot.lever_m = m.base_in_world * Eigen::Vector3d(feet.col(leg)) - com;
     foot.weight = std::max(1e-3, schedule_.load_share[std::size_t(k)][std::size_t(leg)]);
     foot.nominal_n = foot.weight * (plan_rotation * s.lambda_in_base.col(leg));
     double pd_pull = 0;  // how far the standing leg's joint PD pulls its foot's normal force down
-    if (gains_.least_load_counts_pd && landed_[std::size_t(leg)])  // a foot still in the air has the swing PD
-      pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, pd.segment<3>(kJointsPerLeg * leg), ground_);
+    const bool landed = landed_[std::size_t(leg)];  // a foot still in the air has the swing PD
+    const Eigen::Vector3d leg_pd = pd.segment<3>(kJointsPerLeg * leg);
+    if (gains_.pd_in_distribution && landed) {
+      // The PD's force joins the foot's nominal force and its pull the wrench: the solve then
+      // shares the total among the feet (least load and cone on the total).
+      if (const auto f_pd = jointPdGroundForce(kinematics.jacobians[std::size_t(leg)], rotation, leg_pd)) {
+        // Counted up to a cap: near a stretched leg a small torque maps to a large force, which the
+        // other feet would be asked to balance (Go1 fell on its turn without it).
+        const double limit = gains_.pd_in_distribution_cap * model_.total_mass * config_.gravity;
+        const Eigen::Vector3d counted = f_pd->norm() > limit ? Eigen::Vector3d(*f_pd * (limit / f_pd->norm())) : *f_pd;
+        pd_force[i] = counted;
+        foot.nominal_n += counted;
+        asked.head<3>() += counted;
+        asked.tail<3>() += foot.lever_m.cross(counted);
+      }
+    } else if (gains_.least_load_counts_pd && landed) {
+      pd_pull = jointPdNormalPull(kinematics.jacobians[std::size_t(leg)], rotation, leg_pd, ground_);
+    }
     foot.least_normal_n = (min_normal_n + pd_pull) * schedule_.load_share[std::size_t(k)][std::size_t(leg)];
+    // A landed foot keeps a contact's worth of load until the plan lifts it: its load ramps to 0,
+    // and a foot unloaded a tick before its lift reads as a lost contact.
+    if (landed) foot.least_normal_n = std::max(foot.least_normal_n, gains_.lift_contact_load * config_.tracking.contact_off_n);
     wrench_feet.push_back(foot);
   }
-  const std::vector<Eigen::Vector3d> forces =
-      distributeWrench(wrench, wrench_feet, {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient, ground_});
+  const std::vector<Eigen::Vector3d> forces = distributeWrench(
+      asked, wrench_feet,
+      {gains_.force_regularisation, gains_.friction_margin * config_.friction_coefficient, ground_, gains_.friction_active_set});
   ContactForces forces_in_base = ContactForces::Zero();
   for (std::size_t i = 0; i < standing.size(); ++i) {
     const int leg = standing[i];
-    forces_in_base.col(leg) = rotation.transpose() * forces[i];
+    // The feed-forward's share: what the leg's PD does not already make.
+    forces_in_base.col(leg) = rotation.transpose() * (forces[i] - pd_force[i]);
     if (gains_.pd_friction_share_min < 1 && landed_[std::size_t(leg)])
       pd.segment<3>(kJointsPerLeg * leg) *=
           std::max(gains_.pd_friction_share_min, jointPdShareWithinFriction(kinematics.jacobians[std::size_t(leg)], rotation,

@@ -131,12 +131,16 @@ const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
        "a plan foot about to lift stands until it rises this far above the others' ground, m"},
       {"lift_search_ticks", "--lift-search", &G::lift_search_ticks, 0, 400,
        "how many ticks before the plan's lift (20 mm up) a rising foot may stop standing"},
+      {"touchdown_search_ticks", "--touchdown-search", &G::touchdown_search_ticks, 0, 400,
+       "how many ticks before the plan's touch-down flag a foot already near the others' ground may stand"},
+      {"touchdown_height_m", "--touchdown-height", &G::touchdown_height_m, 0, 0.05,
+       "a plan foot about to touch down may stand (see --touchdown-search) from where it is this close to the others' ground, m"},
       {"support_margin_m", "--support-margin", &G::support_margin_m, 0, 0.1,
        "while a foot is unloaded, the base reference keeps the plan's centre of mass this far (m) inside the other feet's triangle "
        "(0: off)"},
       {"support_shift_ticks", "--support-shift", &G::support_shift_ticks, 0, 200, "ticks either side over which that shift is held and then averaged"},
       {"least_load_counts_pd", "--least-load-counts-pd,!--no-least-load-counts-pd", &G::least_load_counts_pd, 0, 0,
-       "a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force (default on)"},
+       "a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force (default on; only without --pd-in-distribution)"},
       {"foot_placement_gain", "--foot-placement", &G::foot_placement_gain, 0, 1,
        "share of a swing foot's lift-off error (against the plan) corrected by its touch-down (0: off)"},
       {"touchdown_speed_mps", "--touchdown-speed", &G::touchdown_speed_mps, 0, 10,
@@ -146,6 +150,16 @@ const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
       {"pd_friction_share_min", "--pd-friction-share", &G::pd_friction_share_min, 0, 1,
        "a standing leg's joint PD is scaled down, to no less than this share, where it would push its foot's force outside the "
        "friction cone (1: never)"},
+      {"friction_active_set", "--friction-active-set,!--no-friction-active-set", &G::friction_active_set, 0, 0,
+       "the force distribution holds a foot it would push out of its friction cone at the cone's edge and asks the other feet for the "
+       "rest of the wrench"},
+      {"pd_in_distribution", "--pd-in-distribution,!--no-pd-in-distribution", &G::pd_in_distribution, 0, 0,
+       "a standing leg's joint PD is counted inside the force distribution (its pull on the base shared among the feet within their "
+       "cones)"},
+      {"pd_in_distribution_cap", "--pd-in-distribution-cap", &G::pd_in_distribution_cap, 0, 10,
+       "the PD's ground force is counted in the distribution up to this share of the robot's weight"},
+      {"lift_contact_load", "--lift-contact-load", &G::lift_contact_load, 0, 10,
+       "a landed standing foot keeps at least this many times the contact-off force up to its lift (0: off)"},
   };
   return table;
 }
@@ -181,6 +195,14 @@ TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& pla
         const double h = height[std::size_t(t)][std::size_t(leg)], above = height[std::size_t(t + 1)][std::size_t(leg)];
         if (!(h > gains.standing_height_m && h < above)) break;
         out.standing[std::size_t(t)][std::size_t(leg)] = false;
+      }
+    }
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int down = 1; down < n; ++down) {
+      if (!(!out.standing[std::size_t(down - 1)][std::size_t(leg)] && out.standing[std::size_t(down)][std::size_t(leg)])) continue;
+      for (int t = down - 1; t >= 0 && down - t <= gains.touchdown_search_ticks; --t) {
+        if (out.standing[std::size_t(t)][std::size_t(leg)] || !(height[std::size_t(t)][std::size_t(leg)] <= gains.touchdown_height_m)) break;
+        out.standing[std::size_t(t)][std::size_t(leg)] = true;
       }
     }
   out.load_share = loadShares(out.standing, gains.load_ramp_ticks);

@@ -45,6 +45,14 @@ struct StanceTrackingGains {
   // lift_search_ticks before the judge's lift at 20 mm).
   double standing_height_m = 0.002;
   int lift_search_ticks = 40;
+  // And a plan foot about to touch down stands from where it comes within touchdown_height_m of
+  // the others' ground, up to this many ticks before its trajectory contact flag (the decoded
+  // foot may hover: seed 2's right hind foot hung 7 mm up for 43 ticks before its flag, the
+  // engine's foot, under a base a few millimetres lower, landed 18 ticks early and the swing legs'
+  // stiff PD pressed it in until it bounced; 0: at the flag). It is then lowered at
+  // touchdown_speed_mps.
+  int touchdown_search_ticks = 60;
+  double touchdown_height_m = 0.008;
   // While a foot sheds its load, swings or takes it up, the base reference moves the plan's
   // centre of mass at least this far inside each edge of the other three feet's triangle (0:
   // off). The plan's support term keeps 30 mm from where its schedule fades a contact, but the
@@ -55,7 +63,7 @@ struct StanceTrackingGains {
   int support_shift_ticks = 45;
   // Whether a standing foot's least load also makes up for the share of its normal force that
   // the standing leg's joint PD pulls away (measured: 10-15 N on the foot diagonal to a lifting
-  // one).
+  // one). Only where pd_in_distribution is off (that counts the whole of the PD's force).
   bool least_load_counts_pd = true;
   // Foot placement: a swing foot lands this share of the way from where its lift-off displacement
   // would put it to where the plan has it (in the engine's world), the correction blended in over
@@ -77,6 +85,24 @@ struct StanceTrackingGains {
   // with it: up 10 degrees Go1 fell (docs/experiments.md, "The standing PD within the cone"). The
   // least load counts the PD before it is scaled.
   double pd_friction_share_min = 1;
+  // Whether the force distribution holds a foot it would push outside its friction cone at the
+  // cone's edge and asks the other standing feet for the rest of the wrench (else the excess is
+  // clipped and lost).
+  bool friction_active_set = true;
+  // Whether a landed standing leg's joint PD is counted inside the force distribution: the ground
+  // force its torques make (-J^-T tau_pd) is added to its foot's nominal force and its pull on
+  // the base to the wrench, and the feed-forward makes up the difference to the distributed force,
+  // so that the PD's pull on the base is kept but shared among the feet within their cones (with
+  // friction_active_set) instead of passing a lightly loaded foot's. Replaces least_load_counts_pd.
+  bool pd_in_distribution = true;
+  // The PD's ground force is counted up to this share of the robot's weight (its direction kept;
+  // the rest acts on top as before): near a stretched leg a small torque maps to a large force
+  // that the other feet were asked to balance, and Go1 fell on its turn on the spot.
+  double pd_in_distribution_cap = 0.5;
+  // A landed standing foot's least load is at least this many times the config's contact-off
+  // force (tracking.contact_off_n) up to the plan's lift, where its load share ramps to 0 (0: off).
+  // Without it the foot carried under 1 N on the tick before its lift and read as a lost contact.
+  double lift_contact_load = 2;
 };
 
 // The settings of StanceTrackingGains, declared once (settings.h): `latentwalk simulate`'s flags,

@@ -47,14 +47,20 @@ struct WrenchDistributionOptions {
   // The ground: on a slope, "normal" (the least load, the cone's axis) is its normal; the
   // problem is solved in the ground's frame and the forces turned back into the world.
   GroundPlane ground;
+  // Whether a foot the solve leaves outside its cone is held at its clipped force and the rest of
+  // the wrench solved again over the other feet (an active set, the worst foot first, at most
+  // once per foot), rather than clipped after the solve with its excess lost.
+  bool friction_active_set = false;
 };
 
 // f = f0 + W G^T (G W G^T + eps I)^-1 (wrench - G f0) over the feet, eps = regularisation *
 // trace / 6; a foot left under its least normal load is held there and the wrench solved again
 // over the rest (at most once per foot); then each force is clipped to its least load and its
 // friction cone. A wrench the feet can make inside their cones comes back exactly (with 0
-// regularisation); one they cannot comes back as its least-squares share, clipped. Returns one
-// force per foot, world.
+// regularisation); one they cannot comes back as its least-squares share, clipped. With
+// friction_active_set, a foot outside its cone is held at its clipped force first and the other
+// feet take up what it cannot (so the wrench comes back whole where the others' cones allow it).
+// Returns one force per foot, world.
 std::vector<Eigen::Vector3d> distributeWrench(const Wrench& wrench, const std::vector<WrenchFoot>& feet,
                                               const WrenchDistributionOptions& options);
 

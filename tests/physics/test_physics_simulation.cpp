@@ -274,7 +274,8 @@ TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
   for (int k = kLift; k < kLand; ++k) plan.ticks[std::size_t(k)].state.contact[kLiftedLeg] = false;
   StanceTrackingGains off;
   off.support_margin_m = 0;
-  StanceTrackingGains on;
+  off.touchdown_search_ticks = 0;  // the lifted foot stays on the ground in this plan
+  StanceTrackingGains on = off;
   on.support_margin_m = 0.02;
   const TrackingController plain(test::robotModel(), test::robotConfig(), plan, off);
   const TrackingController shifted(test::robotModel(), test::robotConfig(), plan, on);
@@ -384,7 +385,7 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
   const auto landing = [&](double height, const MeasuredState& at_touch_down) {
     StanceTrackingGains g;
     g.landing_height_m = height;
-    g.least_load_counts_pd = false;  // the feet's forces then do not depend on the PD
+    g.least_load_counts_pd = g.pd_in_distribution = false;  // the feet's forces then do not depend on the PD
     TrackingController c(robot, test::robotConfig(), plan, g);
     c.start(m);
     for (int k = 1; k < kLand; ++k) c.torques(k, 1.0, k < kLift ? m : in_air);
@@ -485,6 +486,56 @@ TEST(PhysicsSimulation, StandingPdShareKeepsTheFootInsideTheFrictionCone) {
   slope.pitch_rad = 0.2;
   const Eigen::Vector3d n = slope.normal(), t = Eigen::Vector3d::UnitY().cross(n).normalized();
   EXPECT_NEAR(jointPdShareWithinFriction(j, r, Eigen::Vector3d(-20 * t), 20 * n, 0.5, slope), 0.5, 1e-5);
+}
+
+TEST(PhysicsSimulation, JointPdInTheDistributionKeepsEveryStandingFootInsideItsCone) {
+  // The nominal pose held; the engine's base 3 cm to the left of the plan's with the feet where
+  // they stood. The standing legs' PD and the base's wrench both pull it back: added on top of the
+  // distribution (the default) the feet's forces leave their cones; counted inside it, with the
+  // friction active set, every foot's force (what the torques ask of the ground) stays inside.
+  const RobotModel& robot = test::robotModel();
+  const RobotConfig& config = test::robotConfig();
+  const Snapshot s = nominal();
+  const Trajectory plan = heldPose(s, 20, 200);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  base.translation() = s.base_position_in_world;
+  FootPositions feet;
+  forwardKinematics(robot, s.q, feet);
+  MeasuredState m;
+  m.q = s.q;
+  m.base_in_world = base;
+  for (int leg = 0; leg < kLegs; ++leg) m.feet_in_world.col(leg) = base * Eigen::Vector3d(feet.col(leg));
+  MeasuredState pushed = m;
+  pushed.base_in_world.translation().y() += 0.03;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const auto q = inverseKinematicsLeg(robot, leg, pushed.base_in_world.inverse() * Eigen::Vector3d(m.feet_in_world.col(leg)));
+    ASSERT_TRUE(q.has_value());
+    pushed.q.segment<3>(kJointsPerLeg * leg) = *q;
+  }
+  // The ground force on each foot that torques tau ask for: -J^-T (tau - the legs' own weight).
+  LegJacobians jacobians;
+  forwardKinematics(robot, pushed.q, feet, &jacobians);
+  const Eigen::Matrix3d rotation = pushed.base_in_world.linear();
+  const JointVector legs_weight = contactFeedforwardTorques(robot, config, pushed.q, rotation, ContactForces::Zero());
+  const double mu = StanceTrackingGains{}.friction_margin * config.friction_coefficient;
+  const auto worst_friction_ratio = [&](bool in_distribution) {
+    StanceTrackingGains g;
+    g.pd_in_distribution = g.friction_active_set = in_distribution;
+    TrackingController c(robot, config, plan, g);
+    c.start(m);
+    const JointVector tau = c.torques(5, 1.0, pushed);
+    double worst = 0;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const Eigen::Vector3d t = (tau - legs_weight).segment<3>(kJointsPerLeg * leg);
+      const Eigen::Vector3d f = rotation * Eigen::Vector3d(-jacobians[std::size_t(leg)].transpose().partialPivLu().solve(t));
+      EXPECT_GT(f.z(), 0) << "leg " << leg;
+      worst = std::max(worst, f.head<2>().norm() / (mu * f.z()));
+    }
+    return worst;
+  };
+  EXPECT_GT(worst_friction_ratio(false), 1.05) << "on top of the distribution the PD pushes a foot out of its cone";
+  EXPECT_LE(worst_friction_ratio(true), 1 + 1e-6);
 }
 
 TEST(PhysicsSimulation, SimCsvRoundTrips) {

@@ -45,8 +45,16 @@ Trajectory oneStepPlan(int rise_ticks = 0) {
   return plan;
 }
 
+// Gains for oneStepPlan() without a rise: its LF "swings" on the ground, which the touch-down
+// search would read as standing early.
+StanceTrackingGains flatSwingGains() {
+  StanceTrackingGains gains;
+  gains.touchdown_search_ticks = 0;
+  return gains;
+}
+
 TEST(TrackingSchedule, StandsWhereThePlanSaysWhenNoFootRisesEarly) {
-  const TrackingSchedule s = trackingSchedule(test::robotModel(), oneStepPlan(), StanceTrackingGains{});
+  const TrackingSchedule s = trackingSchedule(test::robotModel(), oneStepPlan(), flatSwingGains());
   ASSERT_EQ(s.standing.size(), std::size_t(kTicks));
   for (int k = 0; k < kTicks; ++k) {
     EXPECT_EQ(s.standing[std::size_t(k)][LF], !(k >= kLiftTick && k < kTouchTick)) << "tick " << k;
@@ -67,8 +75,40 @@ TEST(TrackingSchedule, AFootRisingBeforeItsLiftStopsStandingWhereItStartsToRise)
   for (int k = 30; k < kLiftTick; ++k) EXPECT_EQ(bool(short_search.standing[std::size_t(k)][LF]), k < kLiftTick - 2) << "tick " << k;
 }
 
+TEST(TrackingSchedule, AFootHoveringBeforeItsTouchDownStandsFromWhereItComesNear) {
+  // LF swings 4 cm up and hangs 6 mm above the others' ground over the 8 ticks before its flag.
+  constexpr int kHover = 8;
+  Trajectory plan = oneStepPlan();
+  FootPositions feet;
+  forwardKinematics(test::robotModel(), plan.ticks.front().state.q, feet);
+  for (int k = kLiftTick; k < kTouchTick; ++k) {
+    FootPositions raised = feet;
+    raised(2, LF) += k >= kTouchTick - kHover ? 0.006 : 0.04;
+    const auto q = inverseKinematics(test::robotModel(), raised);
+    ASSERT_TRUE(q.has_value());
+    plan.ticks[std::size_t(k)].state.q = *q;
+  }
+  const auto standing_from = [&](int search, double height) {
+    StanceTrackingGains gains;
+    gains.touchdown_search_ticks = search;
+    gains.touchdown_height_m = height;
+    const TrackingSchedule s = trackingSchedule(test::robotModel(), plan, gains);
+    int first = kTouchTick;
+    while (first > kLiftTick && s.standing[std::size_t(first - 1)][LF]) --first;
+    for (int k = first; k < kTicks; ++k) EXPECT_TRUE(s.standing[std::size_t(k)][LF]) << "tick " << k;
+    return first;
+  };
+  EXPECT_EQ(standing_from(0, 0.008), kTouchTick) << "no search: at the flag";
+  EXPECT_EQ(standing_from(60, 0.008), kTouchTick - kHover) << "from where it hangs within 8 mm";
+  EXPECT_EQ(standing_from(3, 0.008), kTouchTick - 3) << "no further back than the search";
+  EXPECT_EQ(standing_from(60, 0.004), kTouchTick) << "6 mm up is not within 4 mm";
+  StanceTrackingGains bad;
+  bad.touchdown_height_m = -0.001;
+  EXPECT_THROW(checkStanceTrackingGains(bad), std::invalid_argument);
+}
+
 TEST(TrackingSchedule, TheLoadShareRampsAfterTouchDownAndBeforeLiftOff) {
-  StanceTrackingGains gains;
+  StanceTrackingGains gains = flatSwingGains();
   gains.load_ramp_ticks = 10;
   const TrackingSchedule s = trackingSchedule(test::robotModel(), oneStepPlan(), gains);
   EXPECT_DOUBLE_EQ(s.load_share[0][LF], 1.0) << "the first stance counts as long";
@@ -83,7 +123,7 @@ TEST(TrackingSchedule, TheLoadShareRampsAfterTouchDownAndBeforeLiftOff) {
 }
 
 TEST(TrackingSchedule, SwingProgressRisesThroughEachSwingAndIsZeroStanding) {
-  const TrackingSchedule s = trackingSchedule(test::robotModel(), oneStepPlan(), StanceTrackingGains{});
+  const TrackingSchedule s = trackingSchedule(test::robotModel(), oneStepPlan(), flatSwingGains());
   const int swing = kTouchTick - kLiftTick;
   for (int k = 0; k < kTicks; ++k) {
     const double p = s.swing_progress[std::size_t(k)][LF];
@@ -161,7 +201,7 @@ TEST(TrackingSchedule, EverySettingOfTheTableIsCheckedAgainstItsOwnRange) {
       EXPECT_NE(std::string(e.what()).find(setting.key), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(keys.size(), 20u) << "StanceTrackingGains' settings less its standing-leg PD";
+  EXPECT_EQ(keys.size(), 26u) << "StanceTrackingGains' settings less its standing-leg PD";
 }
 
 }  // namespace

@@ -118,6 +118,44 @@ TEST(WrenchDistribution, OnASlopeTheConesAndLeastLoadsFollowItsNormal) {
   EXPECT_LT((netGroundWrench(feet, level_cones) - asked).norm(), 1e-6);
 }
 
+TEST(WrenchDistribution, TheFrictionActiveSetHandsWhatALightFootCannotHoldToTheOthers) {
+  // Three feet carry the weight, the fourth (LF) only 20 N, and a 120 N push along y is asked:
+  // the least-squares correction gives every foot about the same share of it, 30 N, which LF's
+  // cone (mu 0.5: 10 N) cannot hold. Clipped after the solve, LF's excess is lost and the push
+  // comes back short; with the active set LF is held at its cone's edge and the others make up
+  // the rest, so the wrench comes back whole, every force inside its cone.
+  const double mu = 0.5;
+  std::vector<WrenchFoot> feet = fourStandingFeet();
+  feet[0].nominal_n = Eigen::Vector3d(0, 0, 20);
+  for (int i = 1; i < 4; ++i) feet[std::size_t(i)].nominal_n = Eigen::Vector3d(0, 0, 160);
+  Wrench asked = netGroundWrench(feet, {feet[0].nominal_n, feet[1].nominal_n, feet[2].nominal_n, feet[3].nominal_n});
+  asked(1) += 120;
+  asked(3) -= -0.5 * 120;  // the push acts at the feet, 0.5 m under the CoM: its moment about x
+  WrenchDistributionOptions options{0.0, mu, {}};
+  const auto clipped = distributeWrench(asked, feet, options);
+  EXPECT_LT(netGroundWrench(feet, clipped)(1), 120 - 5) << "clipped after the solve, the push comes back short";
+  options.friction_active_set = true;
+  const auto held = distributeWrench(asked, feet, options);
+  EXPECT_LT((netGroundWrench(feet, held) - asked).norm(), 1e-6);
+  for (const Eigen::Vector3d& f : held) EXPECT_LE(f.head<2>().norm(), mu * f.z() + 1e-9);
+  EXPECT_NEAR(held[0].head<2>().norm(), mu * held[0].z(), 1e-9) << "the light foot is held at its cone's edge";
+  // Where no foot leaves its cone the active set changes nothing.
+  Wrench gentle = asked;
+  gentle(1) = 10, gentle(3) = 5;
+  options.friction_active_set = false;
+  const auto plain = distributeWrench(gentle, feet, options);
+  options.friction_active_set = true;
+  const auto same = distributeWrench(gentle, feet, options);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(plain[i], same[i]);
+  // A wrench no cone can hold: every foot pinned at its edge, nothing left to solve, no NaN.
+  Wrench impossible = asked;
+  impossible(1) = 5000;
+  for (const Eigen::Vector3d& f : distributeWrench(impossible, feet, options)) {
+    EXPECT_TRUE(f.allFinite());
+    EXPECT_LE(f.head<2>().norm(), mu * f.z() + 1e-9);
+  }
+}
+
 TEST(WrenchDistribution, NoFeetNoForces) { EXPECT_TRUE(distributeWrench(Wrench::Zero(), {}, {}).empty()); }
 
 TEST(WrenchDistribution, BasePoseWrenchCarriesTheWeightAndPushesBackTowardsTheReference) {

@@ -130,6 +130,10 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     earlier.stance.touchdown_speed_mps = 0;
     earlier.stance.landing_height_m = 0;
     earlier.stance.min_normal_load = 0.03;
+    earlier.stance.pd_in_distribution = false;
+    earlier.stance.friction_active_set = false;
+    earlier.stance.touchdown_search_ticks = 0;
+    earlier.stance.lift_contact_load = 0;
     const SimulationResult before = simulateTrajectory(robot, config, trajectory, earlier);
     EXPECT_FALSE(before.fell) << name;
 #ifdef LATENTWALK_REFERENCE_BUILD
