@@ -215,6 +215,20 @@ def test_simulate_takes_the_stance_trackers_settings(robot, plan):
         lw.simulate(robot, plan["x"], min_normal_load="0.1")
 
 
+def test_simulate_measures_the_end_pose_at_rest(robot, plan):
+    """The walk is still moving at its last tick: held there 0.5 s (the default) the robot comes to
+    rest nearer the plan's end; end_hold=0 measures at the last tick."""
+    rest = lw.simulate(robot, plan["x"])
+    last = lw.simulate(robot, plan["x"], end_hold=0.0)
+    assert rest["end_hold_seconds"] == 0.5 and last["end_hold_seconds"] == 0.0
+    assert last["distance_m"] == last["distance_at_last_tick_m"]
+    assert rest["distance_at_last_tick_m"] == pytest.approx(last["distance_m"], abs=1e-12)
+    assert abs(rest["distance_m"] - rest["plan_distance_m"]) < abs(last["distance_m"] - last["plan_distance_m"])
+    np.testing.assert_array_equal(rest["columns"]["base_x"], last["columns"]["base_x"])  # the ticks are the same
+    with pytest.raises(ValueError, match="end_hold: expected 0..60 s"):
+        lw.simulate(robot, plan["x"], end_hold=-1.0)
+
+
 def test_push_takes_the_controllers_settings_as_keywords(model):
     """The closed-loop controllers' settings are push_trials' keywords, named as `latentwalk push`'s
     flags and checked against the table's ranges before any trial runs."""

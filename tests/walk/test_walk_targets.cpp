@@ -103,6 +103,8 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_LE(sim.slip_max_m, 0.015) << name;
     EXPECT_NEAR(sim.distance_m, g.distance, 0.10 * g.distance) << name << ": walked " << sim.distance_m << " m, the plan " << g.distance;
     EXPECT_NEAR(sim.plan_distance_m, g.distance, 1e-9) << name;
+    // Measured at rest (after the 0.5 s hold), nearer the plan's end than at the still-moving last tick.
+    EXPECT_LT(std::abs(sim.distance_m - g.distance), std::abs(sim.distance_at_last_tick_m - g.distance)) << name;
     EXPECT_LE(std::abs(sim.heading_change_rad), 0.05) << name;
     EXPECT_LE(std::abs(sim.lateral_drift_m), 0.05) << name;
     EXPECT_LE(sim.attitude_error_max_rad, 0.02) << name;
