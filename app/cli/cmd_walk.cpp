@@ -127,7 +127,10 @@ void addWalkCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("walk", "Plan a walk as a whole trajectory in latent space (Eqs. 5-9)");
   o->model.addFlags(*cmd);
   o->windows_option =
-      cmd->add_option("--windows", o->walk.windows, "Windows of 400 ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
+      cmd->add_option("--windows", o->walk.windows, "Windows of --window-ticks ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--window-ticks", o->walk.ticks_per_window, "Ticks per window at 200 Hz (four stance transitions, two steps): the cadence")
+      ->capture_default_str()
+      ->check(CLI::Range(80, 2000));
   cmd->add_option("--goal", o->goal,
                   "Walk to X Y YAW (m forward, m left, rad to the left, in the start's frame); the planner picks the step per cycle "
                   "and, without --duration, the windows. Without --model, a model of that step is made (once, about 25 s) and kept "
