@@ -58,7 +58,7 @@ void runSimulate(SimulateCliOptions& o) {
   GroundPose reached;
   GoalError goal_error;
   if (goal) {
-    std::vector<Eigen::Isometry3d> bases;
+    std::vector<Eigen::Isometry3d> bases{r.start_base_in_world};  // from where it was put down
     for (const SimulationRow& row : r.rows) bases.push_back(row.measured.base_in_world);
     bases.push_back(r.rest_base_in_world);  // where it came to rest
     reached = reachedPose(bases, o.sim.ground);

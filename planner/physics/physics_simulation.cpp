@@ -32,7 +32,7 @@ void summarise(SimulationResult& r, const Trajectory& trajectory) {
   double squared = 0;
   for (const SimulationRow& row : rows) squared += (row.measured.q - row.q_planned).squaredNorm();
   r.tracking_rms_rad = std::sqrt(squared / double(rows.size() * kJoints));
-  const Eigen::Isometry3d& first = rows.front().measured.base_in_world;
+  const Eigen::Isometry3d& first = r.start_base_in_world;
   const Eigen::Isometry3d& last = r.rest_base_in_world;
   const Eigen::Isometry3d& plan_first = rows.front().plan_base_in_world;
   const Eigen::Isometry3d& plan_last = rows.back().plan_base_in_world;
@@ -216,6 +216,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   const Snapshot& first = ticks.front().state;
   engine->setState(first.q, baseOnGround(model, first, options.ground));
   MeasuredState m = engine->state();
+  result.start_base_in_world = m.base_in_world;
   const Eigen::Vector3d settle_start = m.base_in_world.translation();
   watch(m);
   TrackerView view{LatencyBuffer(int(std::lround(options.latency_s / options.dt_s))), m};

@@ -103,8 +103,11 @@ struct SimulationResult {
   double min_base_height_m = 0;     // base frame origin, every step of settle and tracking
   double max_roll_rad = 0, max_pitch_rad = 0;
   double attitude_error_max_rad = 0;  // largest |roll - plan roll| or |pitch - plan pitch| at a tick
-  double distance_m = 0;            // base x at rest (after end_hold_seconds) - base x at the first tick
-  double distance_at_last_tick_m = 0;  // base x at the last tick - base x at the first tick
+  // Where the robot was put down, before the settle: the tracker aligns the plan to it, so the
+  // walk's distance, drift and heading are measured from it (a settle that creeps counts).
+  Eigen::Isometry3d start_base_in_world = Eigen::Isometry3d::Identity();
+  double distance_m = 0;            // base x at rest (after end_hold_seconds) - base x where it was put down
+  double distance_at_last_tick_m = 0;  // base x at the last tick - base x where it was put down
   Eigen::Isometry3d rest_base_in_world = Eigen::Isometry3d::Identity();  // the base at rest (the last tick's without a hold)
   double plan_distance_m = 0;       // the same in the plan
   double heading_change_rad = 0;    // yaw change over the run (to rest) minus the plan's
