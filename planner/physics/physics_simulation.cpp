@@ -217,7 +217,6 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   engine->setState(first.q, baseOnGround(model, first, options.ground));
   MeasuredState m = engine->state();
   result.start_base_in_world = m.base_in_world;
-  const Eigen::Vector3d settle_start = m.base_in_world.translation();
   watch(m);
   TrackerView view{LatencyBuffer(int(std::lround(options.latency_s / options.dt_s))), m};
   view.observe(m, *engine);
@@ -232,7 +231,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   };
   const long settle_steps = std::lround(options.settle_seconds / options.dt_s);
   for (long s = 0; s < settle_steps; ++s) step(0, 1.0);
-  result.settle_drift_m = (m.base_in_world.translation() - settle_start).norm();
+  result.settle_drift_m = (m.base_in_world.translation() - result.start_base_in_world.translation()).norm();
 
   ContactTracker contacts(model.foot_radius, options.contact_on_n, options.contact_off_n, options.ground,
                           int(std::lround(options.contact_bridge_s / options.dt_s)));

@@ -366,12 +366,14 @@ JointVector TrackingController::feedforward(const JointVector& q, const Measured
   ContactForces forces_in_base = ContactForces::Zero();
   for (std::size_t i = 0; i < standing.size(); ++i) {
     const int leg = standing[i];
-    // The feed-forward's share: what the leg's PD does not already make.
-    forces_in_base.col(leg) = rotation.transpose() * (forces[i] - pd_force[i]);
+    // The feed-forward's share: what the leg's PD does not already make (with pd_friction_share,
+    // the PD is scaled against it, not against the total that already holds the PD's force).
+    const Eigen::Vector3d feedforward_force = forces[i] - pd_force[i];
+    forces_in_base.col(leg) = rotation.transpose() * feedforward_force;
     if (gains_.pd_friction_share_min < 1 && landed_[std::size_t(leg)])
       pd.segment<3>(kJointsPerLeg * leg) *=
           std::max(gains_.pd_friction_share_min, jointPdShareWithinFriction(kinematics.jacobians[std::size_t(leg)], rotation,
-                                                                            pd.segment<3>(kJointsPerLeg * leg), forces[i],
+                                                                            pd.segment<3>(kJointsPerLeg * leg), feedforward_force,
                                                                             config_.friction_coefficient, ground_));
   }
   return contactFeedforwardTorques(model_, config_, kinematics, rotation, forces_in_base);
