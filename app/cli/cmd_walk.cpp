@@ -90,8 +90,14 @@ void runWalk(WalkCliOptions& o) {
   const StepCommand first_step = firstStepOfWalk(o.walk, goal);
   models.of(first_step, o.walk.ground);  // made now when it is not at hand, before the walk's bar
   making.reset();
-  std::printf("Planning %d windows of %d ticks (%d iterations each) with %s\n", o.walk.windows, o.walk.ticks_per_window,
-              o.walk.iterations, models.pathOf(first_step, o.walk.ground).c_str());
+  char iterations[120];
+  if (warmStartedWindow(o.walk, o.walk.windows - 1))
+    std::snprintf(iterations, sizeof iterations, "%d iterations each, from the third %d from the window a gait cycle before",
+                  o.walk.iterations, o.walk.warm_iterations);
+  else
+    std::snprintf(iterations, sizeof iterations, "%d iterations each", o.walk.iterations);
+  std::printf("Planning %d windows of %d ticks (%s) with %s\n", o.walk.windows, o.walk.ticks_per_window, iterations,
+              models.pathOf(first_step, o.walk.ground).c_str());
   const GoalTolerance& tolerance = o.tolerance;
   if (goal)
     std::printf("Goal: x %.3f m, y %.3f m, yaw %.3f rad in %.0f s (re-aimed up to %d time%s if it misses by over %.0f mm or %.2f rad)\n",
@@ -99,9 +105,9 @@ void runWalk(WalkCliOptions& o) {
                 tolerance.replans == 1 ? "" : "s", 1e3 * tolerance.position_m, tolerance.yaw_rad);
   std::fflush(stdout);
   const int plans = goal ? 1 + tolerance.replans : 1;
-  ProgressBar bar("walk", long(plans) * o.walk.windows * o.walk.iterations, "iterations");
+  ProgressBar bar("walk", long(plans) * iterationsBefore(o.walk, o.walk.windows), "iterations");
   const PlannedWalk walk = planRobotWalk(robot, models, o.walk,
-                                         [&](int window, int it) { bar.update(long(window) * o.walk.iterations + it); }, goal, tolerance);
+                                         [&](int window, int it) { bar.update(walkIterationsDone(o.walk, window, it)); }, goal, tolerance);
   bar.finish();
   const WalkPlan& plan = walk.plan;
   const WalkGeometry& g = walk.geometry;
@@ -144,6 +150,10 @@ void addWalkCommand(CLI::App& app) {
   o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--iterations", o->walk.iterations, "Optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--warm-iterations", o->walk.warm_iterations,
+                  "Iterations of a window started from the solution a gait cycle (two windows) before it, from the third window on; "
+                  "0 starts every window cold with --iterations")
+      ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));
   cmd->add_option("--step", o->walk.step, "Step size (normalised: the first step per tick)")->capture_default_str()->check(CLI::Range(1e-9, 10.0));

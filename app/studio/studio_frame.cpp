@@ -340,7 +340,7 @@ void walkSection(StudioState& s, float w) {
     if (const char* making = s.job->making.load(); planning && making)
       std::snprintf(label, sizeof label, "a model of this goal: %s", making);
     else if (planning)
-      std::snprintf(label, sizeof label, "planning: window %ld of %d", std::min<long>(s.job->windows, s.job->done / std::max(1, WalkOptions{}.iterations) + 1),
+      std::snprintf(label, sizeof label, "planning: window %d of %d", std::min(s.job->windows, s.job->window.load() + 1),
                     s.job->windows);
     else
       std::snprintf(label, sizeof label, "tracking in Bullet ...");

@@ -412,7 +412,7 @@ void startWalkPlanning(StudioState& s) {
     }
     job->windows = options.windows;
   }
-  job->total = long(options.windows) * options.iterations * (goal ? 1 + tolerance.replans : 1);
+  job->total = iterationsBefore(options, options.windows) * (goal ? 1 + tolerance.replans : 1);
   job->ground = options.ground;
   StudioJob* j = job.get();
   const LoadedRobot& robot = s.robot;
@@ -438,7 +438,8 @@ void startWalkPlanning(StudioState& s) {
             if (j->cancel) throw JobCancelled{};
             j->making = nullptr;
             j->total = planning_total;
-            j->done = long(window) * options.iterations + iteration;
+            j->done = walkIterationsDone(options, window, iteration);
+            j->window = window % std::max(1, options.windows);
           },
           goal, tolerance);
       char line[200];

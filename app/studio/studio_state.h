@@ -92,6 +92,7 @@ struct StudioJob {
   enum class Kind { PlanWalk, Simulate } kind = Kind::PlanWalk;
   std::thread worker;
   std::atomic<long> done{0}, total{1};
+  std::atomic<int> window{0};  // the window being planned (from 0)
   // Planning with a model of the goal's command that the cache lacks: it is made first (stage
   // "generate" or "train", done of total), then planned with.
   std::atomic<const char*> making{nullptr};

@@ -11,6 +11,14 @@ struct WalkOptions {
   int ticks_per_window = 400;  // 2 s at 200 Hz: four stance transitions
   double tick_hz = 200.0;
   int iterations = 200;        // per window
+  // Windows a gait cycle apart (two: kStances / kTransitionsPerWindow) start in the same stance
+  // and ask for the same motion: from the third window on, a window starts from the solution
+  // two windows before it, moved over its first transition to begin where the last window ended,
+  // and takes warm_iterations iterations with its step scaled by warm_step_fraction
+  // (docs/experiments.md, "The warm-started window"). 0 starts every window cold, from copies
+  // of the last window's last z, with `iterations`.
+  int warm_iterations = 0;
+  double warm_step_fraction = 0.5;
   enum class Optimiser { NormalisedDecaying, PlainGd } optimiser = Optimiser::NormalisedDecaying;
   double step = 2e-2;          // normalised: first step (decays linearly to 0); plain: step size
   // Normalised: heavy-ball momentum on the normalised directions (a steady direction moves up

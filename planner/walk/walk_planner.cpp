@@ -151,7 +151,7 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
   const WindowForward forward = forwardWindow(model, z, ws);
   const WalkSchedule schedule{int(z.cols()), first_stance, last_window};
   const WalkWindow window =
-      makeWalkWindow(robot, windowInputs(model.standardizer, forward, q_before_1, q_before_2, schedule), o, with_feet);
+      makeWalkWindow(robot, windowInputs(model.standardizer, forward, q_before_1, q_before_2, schedule), o, with_feet, &ws.pool);
   WalkGradient gradient(window.ticks);
   const double loss = sumWalkTerms(terms, window, gradient, term_values);
   if (!grad_z) return loss;
@@ -160,10 +160,40 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
   return loss;
 }
 
+namespace {
+constexpr int kWindowsPerGaitCycle = kStances / kTransitionsPerWindow;
+
+// A warm window's first Z: the solution a gait cycle before, offset to start at the last
+// window's last z, the offset fading out over the first transition.
+MatF warmStart(const MatF& cycle_before, const Eigen::VectorXf& z_last, int fade_ticks) {
+  MatF z = cycle_before;
+  const Eigen::VectorXf offset = z_last - cycle_before.col(0);
+  for (int t = 0; t < std::min<int>(fade_ticks, int(z.cols())); ++t) z.col(t) += (1.0f - float(t) / float(fade_ticks)) * offset;
+  return z;
+}
+}  // namespace
+
+bool warmStartedWindow(const WalkOptions& o, int window) { return o.warm_iterations > 0 && window >= kWindowsPerGaitCycle; }
+
+int windowIterations(const WalkOptions& o, int window) { return warmStartedWindow(o, window) ? o.warm_iterations : o.iterations; }
+
+long iterationsBefore(const WalkOptions& o, int window) {
+  long n = 0;
+  for (int w = 0; w < window; ++w) n += windowIterations(o, w);
+  return n;
+}
+
+long walkIterationsDone(const WalkOptions& o, int window, int iteration) {
+  const int windows = std::max(1, o.windows);
+  return long(window / windows) * iterationsBefore(o, windows) + iterationsBefore(o, window % windows) + iteration;
+}
+
 WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& o,
                   const std::function<void(int, int)>& progress) {
   if (o.windows < 1 || o.windows > 100) throw std::invalid_argument("the number of windows must be 1..100");
   if (o.ticks_per_window < 8) throw std::invalid_argument("a window needs at least 8 ticks");
+  if (o.warm_iterations < 0 || !(o.warm_step_fraction > 0 && o.warm_step_fraction <= 10))
+    throw std::invalid_argument("the warm start's iterations must be 0 or more and its step fraction in (0, 10]");
   if (o.hold_fraction < 0 || o.end_hold_fraction < 0 || o.hold_fraction + o.end_hold_fraction > 0.9)
     throw std::invalid_argument("the hold and the end hold must be non-negative and add up to at most 0.9 of a transition");
   const auto t0 = std::chrono::steady_clock::now();
@@ -179,20 +209,24 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
   JointVector q1 = decoded_start.head<kJoints>(), q2 = decoded_start.head<kJoints>();
   const int per_transition = o.ticks_per_window / kTransitionsPerWindow;
   WalkWorkspace workspace(o.threads);
+  std::vector<MatF> solved;  // each window's Z, for the warm starts a gait cycle later
   for (int w = 0; w < o.windows; ++w) {
     const int first_stance = (kTransitionsPerWindow * w) % kStances;
     const bool last_window = w + 1 == o.windows;
     const double end_hold = last_window ? o.end_hold_fraction : 0.0;
-    MatF z = z_last.replicate(1, o.ticks_per_window);
+    const bool warm = warmStartedWindow(o, w);
+    MatF z = warm ? warmStart(solved[std::size_t(w) - kWindowsPerGaitCycle], z_last, per_transition)
+                  : MatF(z_last.replicate(1, o.ticks_per_window));
+    const int iterations = windowIterations(o, w);
     MatF grad, velocity = MatF::Zero(z.rows(), z.cols());
     double loss = 0;
-    for (int it = 0; it < o.iterations; ++it) {
+    for (int it = 0; it < iterations; ++it) {
       loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window, &workspace);
       if (o.optimiser == WalkOptions::Optimiser::PlainGd) {
-        z -= float(o.step) * grad;
+        z -= float((warm ? o.warm_step_fraction : 1.0) * o.step) * grad;
       } else {
         const float norm = grad.norm();
-        const double step = o.step * (1.0 - double(it) / o.iterations);
+        const double step = (warm ? o.warm_step_fraction : 1.0) * o.step * (1.0 - double(it) / iterations);
         if (norm > 0) velocity = float(o.momentum) * velocity + grad / norm;
         z -= float(step * std::sqrt(double(z.cols()))) * velocity;
       }
@@ -202,7 +236,7 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
     std::vector<WalkTermValue> term_values;
     plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr, last_window, &workspace, &term_values));
     plan.loss_terms_per_window.push_back(std::move(term_values));
-    plan.iterations_per_window.push_back(o.iterations);
+    plan.iterations_per_window.push_back(iterations);
     (void)loss;
     const MatF x = decode(model.latent, z);
     const MatF stab = predictorLogits(model.latent.stability, z), stance = predictorLogits(model.latent.stance, z);
@@ -219,6 +253,7 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
       plan.ticks.push_back(tick);
     }
     z_last = z.col(o.ticks_per_window - 1);
+    solved.push_back(z);
     q1 = st.invert(x.col(o.ticks_per_window - 1).cast<double>()).head<kJoints>();
     q2 = st.invert(x.col(o.ticks_per_window - 2).cast<double>()).head<kJoints>();
   }

@@ -52,6 +52,16 @@ std::string walkRobotName(const std::string& metrics_json_path);
 // The start pose: the mean stable training pose of stance 0.
 FeatureVector walkStartPose(const Dataset& data);
 
+// Whether window `window` (from 0) starts from the solution a gait cycle before it
+// (WalkOptions::warm_iterations), the iterations it takes, and the iterations of the windows
+// before it (of the whole walk for window == options.windows): a progress bar's count.
+bool warmStartedWindow(const WalkOptions& options, int window);
+int windowIterations(const WalkOptions& options, int window);
+long iterationsBefore(const WalkOptions& options, int window);
+// The iterations done at `iteration` of `window`, where windows past the walk's count are a
+// later plan's (a goal's re-aims number them on: plan * windows + window).
+long walkIterationsDone(const WalkOptions& options, int window, int iteration);
+
 WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& options,
                   const std::function<void(int window, int iteration)>& progress = {});
 

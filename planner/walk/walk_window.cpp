@@ -132,7 +132,7 @@ void WalkGradient::applyFootGradients(const WalkWindow& window) {
     }
 }
 
-WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs in, const WalkOptions& o, bool with_feet) {
+WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs in, const WalkOptions& o, bool with_feet, WorkerPool* pool) {
   WalkWindow w;
   w.schedule = in.schedule;
   w.ticks = in.schedule.ticks;
@@ -162,13 +162,20 @@ WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs in, const Wa
     w.jacobians.resize(std::size_t(n));
     w.com.resize(std::size_t(n));
     w.com_jacobian.resize(std::size_t(n));
-    BodyPoses poses;
-    for (int t = 0; t < n; ++t) {
-      forwardKinematics(robot, w.q[std::size_t(t)], w.feet[std::size_t(t)], &w.jacobians[std::size_t(t)]);
-      bodyPoses(robot, w.q[std::size_t(t)], poses);
-      w.com[std::size_t(t)] = centerOfMass(robot, poses);
-      w.com_jacobian[std::size_t(t)] = centerOfMassJacobian(robot, poses);
-    }
+    const int blocks = pool ? pool->threads() : 1;
+    const auto kinematics = [&](int b) {
+      BodyPoses poses;
+      for (int t = n * b / blocks; t < n * (b + 1) / blocks; ++t) {
+        forwardKinematics(robot, w.q[std::size_t(t)], w.feet[std::size_t(t)], &w.jacobians[std::size_t(t)]);
+        bodyPoses(robot, w.q[std::size_t(t)], poses);
+        w.com[std::size_t(t)] = centerOfMass(robot, poses);
+        w.com_jacobian[std::size_t(t)] = centerOfMassJacobian(robot, poses);
+      }
+    };
+    if (pool)
+      pool->run(kinematics);
+    else
+      kinematics(0);
   }
   return w;
 }

@@ -11,6 +11,7 @@
 #include "robot_model.h"
 #include "stance.h"
 #include "walk_options.h"
+#include "worker_pool.h"
 
 namespace lw {
 
@@ -84,7 +85,10 @@ struct WalkGradient {
   void applyFootGradients(const WalkWindow& window);
 };
 
-WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs inputs, const WalkOptions& options, bool with_feet);
+// With a pool, the feet's kinematics are shared among its threads (in blocks of ticks: the
+// same numbers as on one thread).
+WalkWindow makeWalkWindow(const RobotModel& robot, WalkWindowInputs inputs, const WalkOptions& options, bool with_feet,
+                          WorkerPool* pool = nullptr);
 
 // The stance target of tick t within a window that starts in `first_stance`: hold the
 // current stance for hold_fraction of each transition, then ramp linearly to the next (in the

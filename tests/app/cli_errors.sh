@@ -34,6 +34,7 @@ expect 2 "latentwalk: error:" -- bogus-command
 expect 2 "latentwalk: error:" -- generate --samples -5
 expect 2 "latentwalk: error:" -- walk --windows 0
 expect 2 "latentwalk: error:" -- walk --window-ticks 10
+expect 2 "latentwalk: error:" -- walk --warm-iterations -1
 expect 2 "latentwalk: error: --render-scale" -- studio --headless --render-scale 2
 expect 2 "latentwalk: error: --target-fps" -- studio --headless --target-fps -1
 expect 2 "latentwalk: error: --goal" -- walk --goal 1 2 --out "$work/walk1"

@@ -264,6 +264,17 @@ def test_plan_walk_takes_the_step_and_the_slope(model):
     assert lean == pytest.approx(np.degrees(np.arccos(np.cos(np.radians(8)) * np.cos(np.radians(2)))), abs=3.0)  # decoded: within a few degrees
 
 
+def test_plan_walk_warm_starts_a_window_a_gait_cycle_later(model):
+    """warm_iterations reaches the planner: from the third window on each takes that many
+    iterations (metrics' per-window count), the first two the full count; 0 is every window cold."""
+    warm = model.plan_walk(windows=4, iterations=4, warm_iterations=2)
+    assert list(warm["iterations"]) == [4, 4, 2, 2]
+    cold = model.plan_walk(windows=3, iterations=4)
+    assert list(cold["iterations"]) == [4, 4, 4]
+    with pytest.raises(ValueError, match="warm_iterations"):
+        model.plan_walk(windows=3, iterations=4, warm_iterations=-1)
+
+
 def test_plan_walk_takes_a_goal_or_a_velocity(model):
     """A goal sets the windows and the step and is reported beside the pose reached (few
     iterations: what is planned and recorded, not how well)."""

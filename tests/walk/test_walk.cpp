@@ -110,6 +110,44 @@ TEST(Walk, SamePlanTwice) {
   EXPECT_THROW(planWalk(test::smallModel(), test::robotModel(), start, o), std::invalid_argument);
 }
 
+TEST(Walk, AWindowAGaitCycleLaterStartsFromTheWindowBeforeIt) {
+  // Four 40-tick windows: windows 0 and 2 (and 1 and 3) start in the same stance. With a warm
+  // start, windows 2 and 3 begin from the solutions of 0 and 1 and take warm_iterations.
+  WalkOptions o;
+  o.windows = 4;
+  o.ticks_per_window = 40;
+  o.iterations = 20;
+  o.warm_iterations = 1;
+  o.warm_step_fraction = 1e-6;  // one all but empty step: window 2 is window 0's solution, moved
+  o.start_ramp_ticks = 0;        // window 0 as decoded, without the offset to the real start
+  const FeatureVector start = walkNominalFeatures();
+  const WalkPlan warm = planWalk(test::smallModel(), test::robotModel(), start, o);
+  EXPECT_EQ(warm.iterations_per_window, (std::vector<int>{20, 20, 1, 1}));
+  EXPECT_FALSE(warmStartedWindow(o, 1));
+  EXPECT_TRUE(warmStartedWindow(o, 2));
+  EXPECT_EQ(iterationsBefore(o, 4), 42);
+  EXPECT_EQ(walkIterationsDone(o, 2, 1), 41);
+  EXPECT_EQ(walkIterationsDone(o, 4 + 1, 7), 42 + 20 + 7) << "a goal's second plan counts on from the first";
+  // After the first transition (where the offset to the last window's end fades out) window 2
+  // decodes what window 0 did, and its first tick follows window 1's last as any tick follows
+  // the one before.
+  const auto q = [&](int t) -> JointVector { return warm.ticks[std::size_t(t)].x.head<kJoints>(); };
+  double replay = 0, joint_step = 0, start_step = (q(80) - q(79)).cwiseAbs().maxCoeff();
+  for (int t = 10; t < 40; ++t) replay = std::max(replay, (q(80 + t) - q(t)).cwiseAbs().maxCoeff());
+  for (int t = 1; t < 160; ++t)
+    if (t != 80) joint_step = std::max(joint_step, (q(t) - q(t - 1)).cwiseAbs().maxCoeff());
+  EXPECT_LT(replay, 1e-4);
+  EXPECT_LT(start_step, 2 * joint_step + 1e-3);
+  // Without the warm start every window takes `iterations` and window 2 is optimised anew.
+  o.warm_iterations = 0;
+  const WalkPlan cold = planWalk(test::smallModel(), test::robotModel(), start, o);
+  EXPECT_EQ(cold.iterations_per_window, (std::vector<int>{20, 20, 20, 20}));
+  EXPECT_EQ(iterationsBefore(o, 4), 80);
+  for (int t = 0; t < 80; ++t) EXPECT_EQ(cold.ticks[std::size_t(t)].x, warm.ticks[std::size_t(t)].x) << "the first cycle is the same";
+  o.warm_iterations = -1;
+  EXPECT_THROW(planWalk(test::smallModel(), test::robotModel(), start, o), std::invalid_argument);
+}
+
 TEST(Walk, JudgeSeesALiftedFootAndKeepsTheBaseStill) {
   // The nominal pose, then LF lifted by 60 mm (IK), then put down again: stances 0 3 4.
   const RobotModel& m = test::robotModel();
