@@ -175,6 +175,38 @@ nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& tr
           {"towr_seconds_per_metre", kTowrSecondsPerMetre}, {"windows", options.windows}, {"threads", options.threads}};
 }
 
+// TOWR's walk straight at 1.5 s a window (docs/experiments.md, "TOWR's walk planned in half a
+// second"): the 0.40 m step's model, 4 windows of 300 ticks, 130 iterations at step 0.03, the last
+// two warm-started with 40, as `walk --step-length 0.40 --windows 4 --window-ticks 300
+// --iterations 130 --step 0.03 --warm-iterations 40`; planned o.walk_repeats times.
+nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models, const BenchOptions& o) {
+  WalkOptions options;
+  applyRobotToWalk(options, robot.config);
+  options.command.forward_m = 0.40;
+  options.windows = 4;
+  options.ticks_per_window = 300;
+  options.iterations = 130;
+  options.step = 0.03;
+  options.warm_iterations = 40;
+  models.of(options.command, options.ground);
+  std::vector<double> seconds;
+  PlannedWalk walk;
+  for (int r = 0; r < o.walk_repeats; ++r) {
+    walk = planRobotWalk(robot, models, options, {}, std::nullopt);
+    seconds.push_back(walk.plan.seconds);
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const double median = seconds[seconds.size() / 2], distance = walk.geometry.distance;
+  const double per_metre = distance > 1e-6 ? median / distance : 0.0;
+  std::printf("TOWR's walk at 1.5 s a window (`walk --step-length 0.40 --windows 4 --window-ticks 300 --iterations 130 --step 0.03 "
+              "--warm-iterations 40`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
+              "(TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
+              o.walk_repeats, median, seconds.front(), distance, per_metre, 100 * walk.geometry.stable_fraction_lp, 0.905 / 0.6);
+  return {{"plan_seconds_median", median}, {"plan_seconds_lowest", seconds.front()}, {"distance_m", distance},
+          {"seconds_per_metre", per_metre}, {"stable_fraction_lp", walk.geometry.stable_fraction_lp},
+          {"stances_in_order", walk.geometry.stances_in_order}, {"model", walk.metrics.value("model", "")}};
+}
+
 // TOWR's walk (0.6 m in 6 s) planned o.walk_repeats times as `walk --goal 0.6 0 0 --duration 6`
 // plans it: with the model of its step (made first when the cache lacks it) and its re-aims; every
 // plan's seconds count. Empty JSON unless --towr-walk.
@@ -206,7 +238,8 @@ nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
               "(TOWR: %.2f s/m)\n", options.windows, walk.goal->plans, median, distance, per_metre, 1e3 * walk.goal->error.position_m,
               0.905 / 0.6);
   return {{"plan_seconds_median", median}, {"distance_m", distance}, {"seconds_per_metre", per_metre}, {"plans", walk.goal->plans},
-          {"goal_error_m", walk.goal->error.position_m}, {"model", walk.metrics.value("model", "")}, {"windows", options.windows}};
+          {"goal_error_m", walk.goal->error.position_m}, {"model", walk.metrics.value("model", "")}, {"windows", options.windows},
+          {"at_faster_cadence", timeTowrCadenceWalk(robot, models, o)}};
 }
 
 // The walk in o.trajectory simulated in both engines, printed and as JSON rows (the Physics
@@ -361,8 +394,9 @@ void addBenchCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
   cmd->add_flag("--towr-walk", options->towr_walk,
-               "Also plan TOWR's walk, 0.6 m in 6 s (`walk --goal 0.6 0 0 --duration 6`), --walk-repeats times, with the model of its "
-               "step from --model-cache (made first when absent, about 26 s)");
+               "Also plan TOWR's walk, 0.6 m in 6 s (`walk --goal 0.6 0 0 --duration 6`), and straight at 1.5 s a window with the 0.40 m "
+               "step's model and warm starts, --walk-repeats times each, with the models of their steps from --model-cache (made first "
+               "when absent, about 26 s each)");
   options->command_model.addFlags(*cmd);
   options->robot.addFlags(*cmd);
   options->model.addFlags(*cmd);
