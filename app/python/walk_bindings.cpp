@@ -111,16 +111,27 @@ app::WalkTarget walkTargetArgument(const py::object& goal, const py::object& vel
   return target;
 }
 
-py::dict planWalkDict(const PyModel& m, int windows, int iterations, int warm_iterations, int threads, const py::object& slope,
+// The optimiser's and the cadence's settings of plan_walk, as `walk --iterations --warm-iterations
+// --step --window-ticks`.
+struct PyWalkSchedule {
+  int iterations = 200, warm_iterations = 0, window_ticks = 400;
+  double step = WalkOptions{}.step;
+};
+
+py::dict planWalkDict(const PyModel& m, int windows, const PyWalkSchedule& schedule, int threads, const py::object& slope,
                       const py::object& step_length, const app::WalkTarget& walk_target, const py::dict& weights) {
   if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
-  if (iterations < 1) throw py::value_error("iterations: expected at least 1");
-  if (warm_iterations < 0) throw py::value_error("warm_iterations: expected 0 or more");
+  if (schedule.iterations < 1) throw py::value_error("iterations: expected at least 1");
+  if (schedule.warm_iterations < 0) throw py::value_error("warm_iterations: expected 0 or more");
+  if (schedule.window_ticks < 80 || schedule.window_ticks > 2000) throw py::value_error("window_ticks: expected 80..2000");
+  if (!(schedule.step > 0 && schedule.step <= 10)) throw py::value_error("step: expected a number in (0, 10]");
   if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
   WalkOptions o;
   o.windows = windows;
-  o.iterations = iterations;
-  o.warm_iterations = warm_iterations;
+  o.iterations = schedule.iterations;
+  o.warm_iterations = schedule.warm_iterations;
+  o.ticks_per_window = schedule.window_ticks;
+  o.step = schedule.step;
   o.threads = threads;
   app::WalkFromConfig given;
   for (const auto& [key, value] : weights) {
@@ -333,7 +344,8 @@ ground (docs/experiments.md "One model per slope"), read from cache_dir, or made
 (`generate` with `samples` poses, `train` for `epochs`; about 25 s on 2 cores) and kept.
 Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)");
   py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
-  model.def("plan_walk", [](const PyModel& mo, const py::object& windows_arg, int iterations, int warm_iterations, int threads, const py::object& slope,
+  model.def("plan_walk", [](const PyModel& mo, const py::object& windows_arg, int iterations, int warm_iterations, int window_ticks,
+                            double step, int threads, const py::object& slope,
                             const py::object& step_length, const py::object& goal, const py::object& velocity, const py::object& duration,
                             const py::kwargs& weights) {
     if (!windows_arg.is_none() && (!py::isinstance<py::int_>(windows_arg) || py::isinstance<py::bool_>(windows_arg)))
@@ -341,14 +353,18 @@ Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)
     if (!windows_arg.is_none() && !(goal.is_none() && velocity.is_none() && duration.is_none()))
       throw py::value_error("windows: a goal's windows come from its duration (or its steps); give one of them");
     const int windows = windows_arg.is_none() ? 3 : windows_arg.cast<int>();
-    return planWalkDict(mo, windows, iterations, warm_iterations, threads, slope, step_length, walkTargetArgument(goal, velocity, duration),
-                        weights);
-  }, "windows"_a = py::none(), "iterations"_a = 200, "warm_iterations"_a = 0, "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
+    return planWalkDict(mo, windows, PyWalkSchedule{iterations, warm_iterations, window_ticks, step}, threads, slope, step_length,
+                        walkTargetArgument(goal, velocity, duration), weights);
+  }, "windows"_a = py::none(), "iterations"_a = 200, "warm_iterations"_a = 0, "window_ticks"_a = 400, "step"_a = WalkOptions{}.step,
+     "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
      "velocity"_a = py::none(), "duration"_a = py::none(),
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps; warm_iterations=N starts each window from the third on from the one a gait cycle
-before and optimises it N steps, as `walk --warm-iterations`. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
+before and optimises it N steps, as `walk --warm-iterations`; window_ticks (the cadence, as
+`walk --window-ticks`) and step (the optimiser's first step, as `walk --step`). TOWR's walk:
+plan_walk(windows=4, window_ticks=300, iterations=130, step=0.03, warm_iterations=40) with
+command_model(robot, step_length=0.40)'s model. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
 slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope`; step_length: m per
 foot per cycle, as `walk --step-length` (default: the robot config's). goal=(x, y, yaw) (m, m,
 rad in the start's frame) or velocity=(vx, vy, wz) with duration=seconds, as `walk --goal /

@@ -275,6 +275,19 @@ def test_plan_walk_warm_starts_a_window_a_gait_cycle_later(model):
         model.plan_walk(windows=3, iterations=4, warm_iterations=-1)
 
 
+def test_plan_walk_takes_the_cadence_and_the_step(model):
+    """window_ticks sets the windows' length (the cadence) and step the optimiser's first step, as
+    `walk --window-ticks --step`: a 120-tick window plans 120 ticks, and another step another plan."""
+    short = model.plan_walk(windows=1, iterations=3, window_ticks=120)
+    assert len(short["t"]) == 120 and short["ticks"] == 120
+    bigger = model.plan_walk(windows=1, iterations=3, window_ticks=120, step=0.06)
+    assert not np.array_equal(short["x"], bigger["x"])
+    with pytest.raises(ValueError, match="window_ticks"):
+        model.plan_walk(windows=1, iterations=3, window_ticks=10)
+    with pytest.raises(ValueError, match="step"):
+        model.plan_walk(windows=1, iterations=3, step=0.0)
+
+
 def test_plan_walk_takes_a_goal_or_a_velocity(model):
     """A goal sets the windows and the step and is reported beside the pose reached (few
     iterations: what is planned and recorded, not how well)."""
