@@ -363,8 +363,8 @@ each) from the standing pose, each a whole latent trajectory optimised for `iter
 steps; warm_iterations=N starts each window from the third on from the one a gait cycle
 before and optimises it N steps, as `walk --warm-iterations`; window_ticks (the cadence, as
 `walk --window-ticks`) and step (the optimiser's first step, as `walk --step`). TOWR's walk:
-plan_walk(windows=4, window_ticks=300, iterations=130, step=0.03, warm_iterations=40) with
-command_model(robot, step_length=0.40)'s model. Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
+command_model(robot, step_length=0.40).plan_walk(step_length=0.40, windows=4, window_ticks=300,
+iterations=130, step=0.03, warm_iterations=40). Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
 slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope`; step_length: m per
 foot per cycle, as `walk --step-length` (default: the robot config's). goal=(x, y, yaw) (m, m,
 rad in the start's frame) or velocity=(vx, vy, wz) with duration=seconds, as `walk --goal /
