@@ -34,6 +34,7 @@ struct BenchOptions {
   int simulate_repeats = 5;
   int walk_repeats = 3;  // plans of the default walk (0: none)
   bool towr_walk = false;  // also TOWR's walk, 0.6 m in 6 s, with the model of its step
+  int walk_iterations = 0;  // iterations per window of the timed walks (0: each walk's own)
   CommandModelOptions command_model;
 };
 
@@ -159,6 +160,7 @@ nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& tr
   if (o.walk_repeats < 1) return nlohmann::json::object();
   WalkOptions options;
   applyRobotToWalk(options, robot.config);
+  if (o.walk_iterations > 0) options.iterations = o.walk_iterations;
   std::vector<double> seconds;
   double distance = 0;
   for (int r = 0; r < o.walk_repeats; ++r) {
@@ -169,8 +171,9 @@ nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& tr
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2], per_metre = distance > 1e-6 ? median / distance : 0.0;
   constexpr double kTowrSecondsPerMetre = 0.905 / 0.6;  // TOWR: 0.6 m (8 swings) in 0.87-0.94 s
-  std::printf("walk plan, %d windows on %d threads: %.2f s for %.3f m = %.2f s per metre walked (TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
-              options.windows, options.threads, median, distance, per_metre, kTowrSecondsPerMetre);
+  std::printf("walk plan, %d windows of %d iterations on %d threads: %.2f s for %.3f m = %.2f s per metre walked (TOWR: %.2f s/m, "
+              "0.6 m in 0.87-0.94 s)\n",
+              options.windows, options.iterations, options.threads, median, distance, per_metre, kTowrSecondsPerMetre);
   return {{"plan_seconds_median", median}, {"distance_m", distance}, {"seconds_per_metre", per_metre},
           {"towr_seconds_per_metre", kTowrSecondsPerMetre}, {"windows", options.windows}, {"threads", options.threads}};
 }
@@ -185,9 +188,9 @@ nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models,
   options.command.forward_m = 0.40;
   options.windows = 4;
   options.ticks_per_window = 300;
-  options.iterations = 130;
+  options.iterations = o.walk_iterations > 0 ? o.walk_iterations : 130;
   options.step = 0.03;
-  options.warm_iterations = 40;
+  options.warm_iterations = std::min(40, options.iterations);
   models.of(options.command, options.ground);
   std::vector<double> seconds;
   PlannedWalk walk;
@@ -198,10 +201,11 @@ nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models,
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2], distance = walk.geometry.distance;
   const double per_metre = distance > 1e-6 ? median / distance : 0.0;
-  std::printf("TOWR's walk at 1.5 s a window (`walk --step-length 0.40 --windows 4 --window-ticks 300 --iterations 130 --step 0.03 "
-              "--warm-iterations 40`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
+  std::printf("TOWR's walk at 1.5 s a window (`walk --step-length 0.40 --windows 4 --window-ticks 300 --iterations %d --step 0.03 "
+              "--warm-iterations %d`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
               "(TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
-              o.walk_repeats, median, seconds.front(), distance, per_metre, 100 * walk.geometry.stable_fraction_lp, 0.905 / 0.6);
+              options.iterations, options.warm_iterations, o.walk_repeats, median, seconds.front(), distance, per_metre,
+              100 * walk.geometry.stable_fraction_lp, 0.905 / 0.6);
   return {{"plan_seconds_median", median}, {"plan_seconds_lowest", seconds.front()}, {"distance_m", distance},
           {"seconds_per_metre", per_metre}, {"stable_fraction_lp", walk.geometry.stable_fraction_lp},
           {"stances_in_order", walk.geometry.stances_in_order}, {"model", walk.metrics.value("model", "")}};
@@ -214,6 +218,7 @@ nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
   if (!o.towr_walk || o.walk_repeats < 1) return nlohmann::json::object();
   WalkOptions options;
   applyRobotToWalk(options, robot.config);
+  if (o.walk_iterations > 0) options.iterations = o.walk_iterations;
   WalkTarget target;
   target.goal = GroundPose{0.6, 0.0, 0.0};
   target.duration_s = 6.0;
@@ -393,6 +398,9 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--walk-repeats", options->walk_repeats, "Plans of the default walk timed (seconds per metre walked; 0 skips them)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
+  cmd->add_option("--walk-iterations", options->walk_iterations,
+                  "Iterations per window of the timed walk plans (0: each walk's own: 200, TOWR's walk at 1.5 s a window 130)")
+      ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_flag("--towr-walk", options->towr_walk,
                "Also plan TOWR's walk, 0.6 m in 6 s (`walk --goal 0.6 0 0 --duration 6`), and straight at 1.5 s a window with the 0.40 m "
                "step's model and warm starts, --walk-repeats times each, with the models of their steps from --model-cache (made first "

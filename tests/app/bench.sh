@@ -4,7 +4,9 @@
 set -euo pipefail
 lw=$1 walk=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
-"$lw" bench --repeats 5 --simulate-repeats 1 --walk-repeats 1 --trajectory "$walk" --json "$out/bench.json" \
+# (20 iterations a window: what is timed and reported, not how well it walks; the sanitizer build
+# plans every walk about 20 times slower)
+"$lw" bench --repeats 5 --simulate-repeats 1 --walk-repeats 1 --walk-iterations 20 --trajectory "$walk" --json "$out/bench.json" \
   --towr-walk --model-cache "$out/models" --model-samples 800 --model-epochs 1 > "$out/stdout.txt"
 grep -q '^bullet ' "$out/stdout.txt" || { echo "no Bullet row in the table"; exit 1; }
 grep -q '^mujoco ' "$out/stdout.txt" || { echo "no MuJoCo row in the table"; exit 1; }
@@ -35,7 +37,7 @@ fast = towr["at_faster_cadence"]  # straight at 1.5 s a window, warm-started: ti
 assert fast["plan_seconds_median"] > 0 and fast["seconds_per_metre"] > 0 and fast["distance_m"] > 0, fast
 assert 0 <= fast["stable_fraction_lp"] <= 1 and "step0.400" in fast["model"], fast
 PY
-grep -q "^TOWR's walk at 1.5 s a window" "$out/stdout.txt" || { echo "no row for TOWR's walk at the faster cadence"; exit 1; }
+grep -q "^TOWR's walk at 1.5 s a window (.*--iterations 20 .*--warm-iterations 20" "$out/stdout.txt" || { echo "no row for TOWR's walk at the faster cadence"; exit 1; }
 "$lw" bench --repeats 5 --walk-repeats 0 --trajectory "$out/none.csv" > "$out/skipped.txt"
 grep -q "No walk at $out/none.csv" "$out/skipped.txt" || { echo "a missing walk is not reported"; exit 1; }
 if grep -q '^bullet ' "$out/skipped.txt"; then echo "a missing walk was timed"; exit 1; fi
