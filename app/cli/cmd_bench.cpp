@@ -24,6 +24,8 @@
 
 namespace lw::app {
 namespace {
+// TOWR's figure for its 0.6 m walk (8 swings) on this kind of 2-core machine: 0.87-0.94 s.
+constexpr double kTowrSecondsPerMetre = 0.905 / 0.6;
 
 struct BenchOptions {
   RobotOptions robot;
@@ -170,7 +172,6 @@ nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& tr
   }
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2], per_metre = distance > 1e-6 ? median / distance : 0.0;
-  constexpr double kTowrSecondsPerMetre = 0.905 / 0.6;  // TOWR: 0.6 m (8 swings) in 0.87-0.94 s
   std::printf("walk plan, %d windows of %d iterations on %d threads: %.2f s for %.3f m = %.2f s per metre walked (TOWR: %.2f s/m, "
               "0.6 m in 0.87-0.94 s)\n",
               options.windows, options.iterations, options.threads, median, distance, per_metre, kTowrSecondsPerMetre);
@@ -205,7 +206,7 @@ nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models,
               "--warm-iterations %d`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
               "(TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
               options.iterations, options.warm_iterations, o.walk_repeats, median, seconds.front(), distance, per_metre,
-              100 * walk.geometry.stable_fraction_lp, 0.905 / 0.6);
+              100 * walk.geometry.stable_fraction_lp, kTowrSecondsPerMetre);
   return {{"plan_seconds_median", median}, {"plan_seconds_lowest", seconds.front()}, {"distance_m", distance},
           {"seconds_per_metre", per_metre}, {"stable_fraction_lp", walk.geometry.stable_fraction_lp},
           {"stances_in_order", walk.geometry.stances_in_order}, {"model", walk.metrics.value("model", "")}};
@@ -241,7 +242,7 @@ nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
   const double per_metre = distance > 1e-6 ? median / distance : 0.0;
   std::printf("TOWR's walk (0.6 m in 6 s), %d windows, %d plans: %.2f s for %.3f m = %.2f s per metre walked, %.0f mm from the goal "
               "(TOWR: %.2f s/m)\n", options.windows, walk.goal->plans, median, distance, per_metre, 1e3 * walk.goal->error.position_m,
-              0.905 / 0.6);
+              kTowrSecondsPerMetre);
   return {{"plan_seconds_median", median}, {"distance_m", distance}, {"seconds_per_metre", per_metre}, {"plans", walk.goal->plans},
           {"goal_error_m", walk.goal->error.position_m}, {"model", walk.metrics.value("model", "")}, {"windows", options.windows},
           {"at_faster_cadence", timeTowrCadenceWalk(robot, models, o)}};

@@ -1,6 +1,7 @@
 #include "walk_planner.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -209,24 +210,26 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
   JointVector q1 = decoded_start.head<kJoints>(), q2 = decoded_start.head<kJoints>();
   const int per_transition = o.ticks_per_window / kTransitionsPerWindow;
   WalkWorkspace workspace(o.threads);
-  std::vector<MatF> solved;  // each window's Z, for the warm starts a gait cycle later
+  // The last gait cycle's windows' Z, by window modulo the cycle: a warm window starts from its slot.
+  std::array<MatF, kWindowsPerGaitCycle> cycle_before;
   for (int w = 0; w < o.windows; ++w) {
     const int first_stance = (kTransitionsPerWindow * w) % kStances;
     const bool last_window = w + 1 == o.windows;
     const double end_hold = last_window ? o.end_hold_fraction : 0.0;
     const bool warm = warmStartedWindow(o, w);
-    MatF z = warm ? warmStart(solved[std::size_t(w) - kWindowsPerGaitCycle], z_last, per_transition)
-                  : MatF(z_last.replicate(1, o.ticks_per_window));
+    MatF& slot = cycle_before[std::size_t(w % kWindowsPerGaitCycle)];
+    MatF z = warm ? warmStart(slot, z_last, per_transition) : MatF(z_last.replicate(1, o.ticks_per_window));
     const int iterations = windowIterations(o, w);
+    const double step_scale = warm ? o.warm_step_fraction : 1.0;
     MatF grad, velocity = MatF::Zero(z.rows(), z.cols());
     double loss = 0;
     for (int it = 0; it < iterations; ++it) {
       loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window, &workspace);
       if (o.optimiser == WalkOptions::Optimiser::PlainGd) {
-        z -= float((warm ? o.warm_step_fraction : 1.0) * o.step) * grad;
+        z -= float(step_scale * o.step) * grad;
       } else {
         const float norm = grad.norm();
-        const double step = (warm ? o.warm_step_fraction : 1.0) * o.step * (1.0 - double(it) / iterations);
+        const double step = step_scale * o.step * (1.0 - double(it) / iterations);
         if (norm > 0) velocity = float(o.momentum) * velocity + grad / norm;
         z -= float(step * std::sqrt(double(z.cols()))) * velocity;
       }
@@ -253,7 +256,7 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
       plan.ticks.push_back(tick);
     }
     z_last = z.col(o.ticks_per_window - 1);
-    solved.push_back(z);
+    slot = z;
     q1 = st.invert(x.col(o.ticks_per_window - 1).cast<double>()).head<kJoints>();
     q2 = st.invert(x.col(o.ticks_per_window - 2).cast<double>()).head<kJoints>();
   }
