@@ -122,6 +122,12 @@ void runWalk(WalkCliOptions& o) {
     std::printf("  reached x %.3f m, y %.3f m, yaw %.3f rad: %.1f mm and %.3f rad from the goal (step per cycle %.3f m, %.3f m, %.3f rad; %d plan%s)\n",
                 w.reached.x, w.reached.y, w.reached.yaw, 1e3 * w.error.position_m, w.error.yaw_rad, w.command.forward_m,
                 w.command.lateral_m, w.command.yaw_rad, w.plans, w.plans == 1 ? "" : "s");
+    if (w.attempts.size() > 1)
+      for (std::size_t i = 0; i < w.attempts.size(); ++i) {
+        const GoalAttempt& a = w.attempts[i];
+        std::printf("    plan %zu: step %.3f m, %.3f m, %.3f rad per cycle: %.1f mm and %.3f rad from the goal\n", i + 1, a.command.forward_m,
+                    a.command.lateral_m, a.command.yaw_rad, 1e3 * a.error.position_m, a.error.yaw_rad);
+      }
   }
   std::printf("  planned in %.2f s; wrote %s/trajectory.csv and metrics.json\n", plan.seconds, o.out.c_str());
 }

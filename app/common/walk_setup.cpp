@@ -130,21 +130,28 @@ std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o)
 
 namespace {
 nlohmann::json poseJson(const GroundPose& p) { return {{"x_m", p.x}, {"y_m", p.y}, {"yaw_rad", p.yaw}}; }
+nlohmann::json errorJson(const GoalError& e) { return {{"position_m", e.position_m}, {"yaw_rad", e.yaw_rad}}; }
+nlohmann::json stepJson(const StepCommand& c) { return {{"forward_m", c.forward_m}, {"lateral_m", c.lateral_m}, {"yaw_rad", c.yaw_rad}}; }
 
 }  // namespace
 
 void addGoalRecord(const GroundPose& goal, const GroundPose& reached, const GoalError& error, nlohmann::json& record) {
   record["goal"] = poseJson(goal);
   record["reached"] = poseJson(reached);
-  record["goal_error"] = {{"position_m", error.position_m}, {"yaw_rad", error.yaw_rad}};
+  record["goal_error"] = errorJson(error);
 }
 
 namespace {
 // What metrics.json records of a walk to a goal.
 void addGoalMetrics(const GroundPose& goal, const GoalWalk& w, const WalkOptions& o, nlohmann::json& m) {
   addGoalRecord(goal, w.reached, w.error, m);
-  m["step_per_cycle"] = {{"forward_m", w.command.forward_m}, {"lateral_m", w.command.lateral_m}, {"yaw_rad", w.command.yaw_rad}};
+  m["step_per_cycle"] = stepJson(w.command);
   m["plans"] = w.plans;
+  nlohmann::json attempts = nlohmann::json::array();
+  for (const GoalAttempt& a : w.attempts)
+    attempts.push_back({{"step_per_cycle", stepJson(a.command)}, {"reached", poseJson(a.reached)}, {"goal_error", errorJson(a.error)},
+                        {"seconds", a.seconds}});
+  m["attempts"] = attempts;
   m["duration_s"] = o.windows * o.ticks_per_window / o.tick_hz;
 }
 }  // namespace

@@ -74,14 +74,17 @@ GoalError goalError(const GroundPose& goal, const GroundPose& reached) {
 
 namespace {
 // The step moved by what the plan fell short of (or overshot) per cycle, component by component:
-// the next plan's step is this one plus the wanted step minus the realised one, kept within twice
-// StepLimits (what the front ends refuse beyond: no dataset here draws such a step).
-StepCommand reaimed(const StepCommand& commanded, const StepCommand& wanted, const StepCommand& realised) {
+// the next plan's step is this one plus `gain` times the wanted step minus the realised one, kept
+// within twice StepLimits (what the front ends refuse beyond: no dataset here draws such a step).
+StepCommand reaimed(const StepCommand& commanded, const StepCommand& wanted, const StepCommand& realised, double gain) {
   const StepLimits l;
+  // Gain 1 is written as the undamped re-aim always was, so its steps (and their models' cache
+  // names) keep their last bits.
+  const auto moved = [gain](double c, double w, double r) { return gain == 1.0 ? c + w - r : c + gain * (w - r); };
   const auto within = [](double v, double limit) { return std::clamp(v, -2 * limit, 2 * limit); };
-  return {within(commanded.forward_m + wanted.forward_m - realised.forward_m, l.forward_m),
-          within(commanded.lateral_m + wanted.lateral_m - realised.lateral_m, l.lateral_m),
-          within(commanded.yaw_rad + wanted.yaw_rad - realised.yaw_rad, l.yaw_rad)};
+  return {within(moved(commanded.forward_m, wanted.forward_m, realised.forward_m), l.forward_m),
+          within(moved(commanded.lateral_m, wanted.lateral_m, realised.lateral_m), l.lateral_m),
+          within(moved(commanded.yaw_rad, wanted.yaw_rad, realised.yaw_rad), l.yaw_rad)};
 }
 }  // namespace
 
@@ -100,7 +103,11 @@ GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, co
   WalkOptions o = options;
   o.command = wanted;
   GoalWalk best;
+  std::vector<GoalAttempt> attempts;
   double seconds = 0;
+  // A re-aim that planned no closer halves the next one's correction: re-aimed from the same best
+  // plan by the same shortfall, it would plan the same step again.
+  double gain = 1.0;
   for (int plan = 0; plan <= std::max(0, tolerance.replans); ++plan) {
     GoalWalk w;
     w.plans = plan + 1;
@@ -112,14 +119,17 @@ GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, co
     w.geometry = judgePlan(robot, config, w.plan, o.tick_hz, o.ground);
     w.reached = reachedPose(w.geometry, o.ground);
     w.error = goalError(goal, w.reached);
+    attempts.push_back({w.command, w.reached, w.error, w.plan.seconds});
     const bool closer = plan == 0 || w.error.position_m + w.error.yaw_rad < best.error.position_m + best.error.yaw_rad;
     const int plans = w.plans;
     if (closer) best = std::move(w);
+    gain = closer ? 1.0 : gain / 2;
     best.plans = plans;
     best.plan.seconds = seconds;
     if (best.error.position_m <= tolerance.position_m && best.error.yaw_rad <= tolerance.yaw_rad) break;
-    o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles));
+    o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles), gain);
   }
+  best.attempts = std::move(attempts);
   return best;
 }
 

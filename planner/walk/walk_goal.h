@@ -4,6 +4,7 @@
 // walk reached, and the plan that re-aims its step once from what the first plan reached.
 #pragma once
 #include <functional>
+#include <vector>
 
 #include "walk_evaluation.h"
 #include "walk_planner.h"
@@ -52,6 +53,14 @@ GoalError goalError(const GroundPose& goal, const GroundPose& reached);
 // stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
 // `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
 // step minus the realised one, within twice StepLimits) and planned again; the closest plan wins.
+// A re-aim that came out no closer halves the next correction (from the best plan).
+// One plan of a walk to a goal: the step it was planned with, where it ended and how far off.
+struct GoalAttempt {
+  StepCommand command;
+  GroundPose reached;
+  GoalError error;
+  double seconds = 0;
+};
 struct GoalWalk {
   WalkPlan plan;  // its seconds: of every plan made
   WalkGeometry geometry;
@@ -59,6 +68,7 @@ struct GoalWalk {
   GroundPose reached;
   GoalError error;
   int plans = 0;
+  std::vector<GoalAttempt> attempts;  // every plan made, in order (the returned one among them)
 };
 struct GoalTolerance {
   double position_m = 0.05, yaw_rad = 0.1;

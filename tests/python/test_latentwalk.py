@@ -300,6 +300,10 @@ def test_plan_walk_takes_a_goal_or_a_velocity(model):
     error = np.hypot(reached["x_m"], reached["y_m"])
     assert turn["goal_error"]["position_m"] == pytest.approx(error)
     assert turn["goal_error"]["yaw_rad"] == pytest.approx(abs(np.pi / 2 - reached["yaw_rad"]))
+    # Every plan made, in order; the returned one among them.
+    assert len(turn["attempts"]) == turn["plans"]
+    assert turn["goal_error"] in [a["goal_error"] for a in turn["attempts"]]
+    assert turn["attempts"][0]["step_per_cycle"]["yaw_rad"] == pytest.approx(np.pi / 2 / 3)
     ahead = model.plan_walk(iterations=5, velocity=(0.05, 0.0, 0.0), duration=4.0)
     assert ahead["windows"] == 2 and ahead["duration_s"] == pytest.approx(4.0)
     assert ahead["goal"]["x_m"] == pytest.approx(0.2)  # 0.05 m/s for 4 s

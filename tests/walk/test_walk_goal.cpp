@@ -254,6 +254,15 @@ TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
   EXPECT_EQ(second.plans, 2);
   EXPECT_LE(second.error.position_m + second.error.yaw_rad, first.error.position_m + first.error.yaw_rad);
   EXPECT_GT(second.plan.seconds, 0);
+  // Every plan is kept in order (metrics.json's attempts): the first is the one-plan walk, the
+  // returned one is among them, and their seconds add up to the walk's.
+  ASSERT_EQ(first.attempts.size(), 1u);
+  ASSERT_EQ(second.attempts.size(), 2u);
+  EXPECT_EQ(second.attempts[0].error.position_m, first.error.position_m);
+  EXPECT_EQ(second.attempts[0].command.yaw_rad, first.command.yaw_rad);
+  EXPECT_EQ(second.attempts[1].command.yaw_rad == second.command.yaw_rad ? second.attempts[1].error.yaw_rad : second.attempts[0].error.yaw_rad,
+            second.error.yaw_rad);
+  EXPECT_NEAR(second.attempts[0].seconds + second.attempts[1].seconds, second.plan.seconds, 1e-12);
   if (second.command.forward_m != first.command.forward_m) {
     // The second plan won: its step is the first's plus the shortfall per cycle.
     const StepCommand realised = stepTowards(first.reached, 0.5);
@@ -281,6 +290,27 @@ TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
   EXPECT_NEAR(asked[1].yaw_rad, within(2 * wanted.yaw_rad - realised.yaw_rad, limits.yaw_rad), 1e-12);
   EXPECT_EQ(family.plan.ticks.size(), second.plan.ticks.size());
   EXPECT_EQ(family.error.position_m, second.error.position_m);
+  // When a re-aim plans no closer, the next one is re-aimed from the better plan by half the
+  // shortfall (never the losing step again). The re-aimed plans get a model whose decoder's last
+  // layer is zero: every code decodes to the mean pose, so those plans stand still.
+  TrainedModel frozen = test::smallModel();
+  frozen.latent.decoder.layers.back().weight.setZero();
+  std::vector<StepCommand> steps;
+  GoalTolerance twice_more{0, 0, 2};
+  const GoalWalk third = planWalkToGoal(
+      [&](const StepCommand& step) -> const TrainedModel& {
+        steps.push_back(step);
+        return steps.size() == 1 ? test::smallModel() : frozen;
+      },
+      test::robotModel(), test::robotConfig(), features(*stand), o, goal, twice_more);
+  ASSERT_EQ(third.attempts.size(), 3u);
+  const GoalAttempt &a1 = third.attempts[0], &a2 = third.attempts[1], &a3 = third.attempts[2];
+  ASSERT_LT(a1.error.position_m + a1.error.yaw_rad, a2.error.position_m + a2.error.yaw_rad);  // the standing plan lost
+  EXPECT_EQ(third.error.position_m, a1.error.position_m);
+  EXPECT_NEAR(a2.command.yaw_rad, within(2 * wanted.yaw_rad - realised.yaw_rad, limits.yaw_rad), 1e-12);
+  EXPECT_NEAR(a3.command.forward_m, within(wanted.forward_m + 0.5 * (wanted.forward_m - realised.forward_m), limits.forward_m), 1e-12);
+  EXPECT_NEAR(a3.command.yaw_rad, within(wanted.yaw_rad + 0.5 * (wanted.yaw_rad - realised.yaw_rad), limits.yaw_rad), 1e-12);
+  EXPECT_NE(a3.command.yaw_rad, a2.command.yaw_rad);
 }
 
 TEST(WalkGoal, RenderReadsTheGoalBesideTheTrajectory) {
