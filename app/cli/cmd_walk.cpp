@@ -151,7 +151,8 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--velocity", o->velocity, "Walk at VX VY WZ (m/s, m/s, rad/s) for --duration seconds")->expected(3);
   cmd->add_option("--replans", o->tolerance.replans,
                   "With a goal: plans again, the step re-aimed by the shortfall (and, without --model, with a model of the re-aimed "
-                  "step), up to N times while the plan misses by over 5 cm or 0.1 rad")
+                  "step; a re-aim that comes out no closer is planned again with the closest plan's model, then re-aimed by half), "
+                  "up to N times while the plan misses by over 5 cm or 0.1 rad; metrics.json's attempts lists every plan")
       ->capture_default_str()->check(CLI::Range(0, 5));
   o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();

@@ -149,8 +149,8 @@ void addGoalMetrics(const GroundPose& goal, const GoalWalk& w, const WalkOptions
   m["plans"] = w.plans;
   nlohmann::json attempts = nlohmann::json::array();
   for (const GoalAttempt& a : w.attempts)
-    attempts.push_back({{"step_per_cycle", stepJson(a.command)}, {"reached", poseJson(a.reached)}, {"goal_error", errorJson(a.error)},
-                        {"seconds", a.seconds}});
+    attempts.push_back({{"step_per_cycle", stepJson(a.command)}, {"model_of_step", stepJson(a.model_step)}, {"reached", poseJson(a.reached)},
+                        {"goal_error", errorJson(a.error)}, {"seconds", a.seconds}});
   m["attempts"] = attempts;
   m["duration_s"] = o.windows * o.ticks_per_window / o.tick_hz;
 }
@@ -176,7 +176,7 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, WalkModels& models, const Wa
     });
     w.plan = w.goal->plan;
     w.geometry = w.goal->geometry;
-    model_path = models.pathOf(w.goal->command, options.ground);
+    model_path = models.pathOf(w.goal->model_step, options.ground);
   } else {
     w.plan = planWalk(models.of(options.command, options.ground), robot.model, start, options, progress);
     w.geometry = judgePlan(robot.model, robot.config, w.plan, options.tick_hz, options.ground);

@@ -105,29 +105,39 @@ GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, co
   GoalWalk best;
   std::vector<GoalAttempt> attempts;
   double seconds = 0;
-  // A re-aim that planned no closer halves the next one's correction: re-aimed from the same best
-  // plan by the same shortfall, it would plan the same step again.
+  const TrainedModel* best_model = nullptr;
+  // A re-aim that planned no closer with a model of its own step is planned again with the best
+  // plan's model; one that planned no closer with the best plan's model halves the next
+  // correction (re-aimed from the same best plan by the same shortfall, it would plan the same
+  // step again).
+  bool retry_with_best_model = false;
   double gain = 1.0;
   for (int plan = 0; plan <= std::max(0, tolerance.replans); ++plan) {
     GoalWalk w;
     w.plans = plan + 1;
     w.command = o.command;
-    w.plan = planWalk(model_of(o.command), robot, start, o, [&](int window, int it) {
+    w.model_step = retry_with_best_model ? best.model_step : o.command;
+    const TrainedModel& model = retry_with_best_model ? *best_model : model_of(o.command);
+    w.plan = planWalk(model, robot, start, o, [&](int window, int it) {
       if (progress) progress(plan, window, it);
     });
     seconds += w.plan.seconds;
     w.geometry = judgePlan(robot, config, w.plan, o.tick_hz, o.ground);
     w.reached = reachedPose(w.geometry, o.ground);
     w.error = goalError(goal, w.reached);
-    attempts.push_back({w.command, w.reached, w.error, w.plan.seconds});
+    attempts.push_back({w.command, w.model_step, w.reached, w.error, w.plan.seconds});
     const bool closer = plan == 0 || w.error.position_m + w.error.yaw_rad < best.error.position_m + best.error.yaw_rad;
     const int plans = w.plans;
-    if (closer) best = std::move(w);
-    gain = closer ? 1.0 : gain / 2;
+    retry_with_best_model = !closer && &model != best_model;
+    gain = closer ? 1.0 : retry_with_best_model ? gain : gain / 2;
+    if (closer) {
+      best = std::move(w);
+      best_model = &model;
+    }
     best.plans = plans;
     best.plan.seconds = seconds;
     if (best.error.position_m <= tolerance.position_m && best.error.yaw_rad <= tolerance.yaw_rad) break;
-    o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles), gain);
+    if (!retry_with_best_model) o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles), gain);
   }
   best.attempts = std::move(attempts);
   return best;

@@ -53,10 +53,14 @@ GoalError goalError(const GroundPose& goal, const GroundPose& reached);
 // stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
 // `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
 // step minus the realised one, within twice StepLimits) and planned again; the closest plan wins.
-// A re-aim that came out no closer halves the next correction (from the best plan).
-// One plan of a walk to a goal: the step it was planned with, where it ended and how far off.
+// A re-aim that came out no closer with a model of its own step is planned again with the best
+// plan's model (a family's model of another step may turn or step less than the model that came
+// closest, asked for the re-aimed step); one that came out no closer with the best plan's model
+// halves the next correction.
+// One plan of a walk to a goal: the step it was planned with, the step whose model planned it,
+// where it ended and how far off.
 struct GoalAttempt {
-  StepCommand command;
+  StepCommand command, model_step;
   GroundPose reached;
   GoalError error;
   double seconds = 0;
@@ -64,7 +68,8 @@ struct GoalAttempt {
 struct GoalWalk {
   WalkPlan plan;  // its seconds: of every plan made
   WalkGeometry geometry;
-  StepCommand command;  // the step the returned plan was planned with
+  StepCommand command;     // the step the returned plan was planned with
+  StepCommand model_step;  // the step whose model planned it (ModelOfStep's argument)
   GroundPose reached;
   GoalError error;
   int plans = 0;

@@ -290,9 +290,9 @@ TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
   EXPECT_NEAR(asked[1].yaw_rad, within(2 * wanted.yaw_rad - realised.yaw_rad, limits.yaw_rad), 1e-12);
   EXPECT_EQ(family.plan.ticks.size(), second.plan.ticks.size());
   EXPECT_EQ(family.error.position_m, second.error.position_m);
-  // When a re-aim plans no closer, the next one is re-aimed from the better plan by half the
-  // shortfall (never the losing step again). The re-aimed plans get a model whose decoder's last
-  // layer is zero: every code decodes to the mean pose, so those plans stand still.
+  // A re-aim that plans no closer with a model of its own step is planned again, the same step,
+  // with the best plan's model. The re-aimed step's model here has a zero last decoder layer:
+  // every code decodes to the mean pose, so its plan stands still and loses.
   TrainedModel frozen = test::smallModel();
   frozen.latent.decoder.layers.back().weight.setZero();
   std::vector<StepCommand> steps;
@@ -304,13 +304,26 @@ TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
       },
       test::robotModel(), test::robotConfig(), features(*stand), o, goal, twice_more);
   ASSERT_EQ(third.attempts.size(), 3u);
+  EXPECT_EQ(steps.size(), 2u);  // the third plan asked for no model: it took the first's
   const GoalAttempt &a1 = third.attempts[0], &a2 = third.attempts[1], &a3 = third.attempts[2];
   ASSERT_LT(a1.error.position_m + a1.error.yaw_rad, a2.error.position_m + a2.error.yaw_rad);  // the standing plan lost
-  EXPECT_EQ(third.error.position_m, a1.error.position_m);
   EXPECT_NEAR(a2.command.yaw_rad, within(2 * wanted.yaw_rad - realised.yaw_rad, limits.yaw_rad), 1e-12);
-  EXPECT_NEAR(a3.command.forward_m, within(wanted.forward_m + 0.5 * (wanted.forward_m - realised.forward_m), limits.forward_m), 1e-12);
-  EXPECT_NEAR(a3.command.yaw_rad, within(wanted.yaw_rad + 0.5 * (wanted.yaw_rad - realised.yaw_rad), limits.yaw_rad), 1e-12);
-  EXPECT_NE(a3.command.yaw_rad, a2.command.yaw_rad);
+  EXPECT_EQ(a2.model_step.yaw_rad, a2.command.yaw_rad);
+  EXPECT_EQ(a3.command.yaw_rad, a2.command.yaw_rad);
+  EXPECT_EQ(a3.command.forward_m, a2.command.forward_m);
+  EXPECT_EQ(a3.model_step.yaw_rad, a1.model_step.yaw_rad);
+  EXPECT_EQ(a3.model_step.yaw_rad, wanted.yaw_rad);
+  EXPECT_EQ(third.model_step.yaw_rad, third.error.yaw_rad == a3.error.yaw_rad ? a3.model_step.yaw_rad : a1.model_step.yaw_rad);
+  // With one model a losing re-aim halves the next correction (never the losing step again):
+  // every plan of the frozen model stands still, so none is closer than the first.
+  const GoalWalk still = planWalkToGoal(frozen, test::robotModel(), test::robotConfig(), features(*stand), o, goal, twice_more);
+  ASSERT_EQ(still.attempts.size(), 3u);
+  const StepCommand stood = stepTowards(still.attempts[0].reached, 0.5);
+  const GoalAttempt &s2 = still.attempts[1], &s3 = still.attempts[2];
+  EXPECT_NEAR(s2.command.yaw_rad, within(2 * wanted.yaw_rad - stood.yaw_rad, limits.yaw_rad), 1e-12);
+  EXPECT_NEAR(s3.command.forward_m, within(wanted.forward_m + 0.5 * (wanted.forward_m - stood.forward_m), limits.forward_m), 1e-12);
+  EXPECT_NEAR(s3.command.yaw_rad, within(wanted.yaw_rad + 0.5 * (wanted.yaw_rad - stood.yaw_rad), limits.yaw_rad), 1e-12);
+  EXPECT_NE(s3.command.yaw_rad, s2.command.yaw_rad);
 }
 
 TEST(WalkGoal, RenderReadsTheGoalBesideTheTrajectory) {
