@@ -42,17 +42,21 @@ struct StanceTrackingGains {
   double min_normal_load = 0.04;
   // A plan foot stands while its trajectory contact flag is set, but for the ticks before a lift
   // in which it already rises (above standing_height_m over the others' ground, up to
-  // lift_search_ticks before the judge's lift at 20 mm).
-  double standing_height_m = 0.002;
+  // lift_search_ticks before the judge's lift at 20 mm). 4 mm, not 2: ANYmal B's arc lifted its
+  // left front foot at 2 mm, and the engine's foot, behind the slowly rising plan, touched down
+  // again and slid 13.5 mm (docs/experiments.md, "Standing a little longer at both ends").
+  double standing_height_m = 0.004;
   int lift_search_ticks = 40;
   // And a plan foot about to touch down stands from where it comes within touchdown_height_m of
   // the others' ground, up to this many ticks before its trajectory contact flag (the decoded
   // foot may hover: seed 2's right hind foot hung 7 mm up for 43 ticks before its flag, the
   // engine's foot, under a base a few millimetres lower, landed 18 ticks early and the swing legs'
   // stiff PD pressed it in until it bounced; 0: at the flag). It is then lowered at
-  // touchdown_speed_mps.
+  // touchdown_speed_mps. 15 mm, not 8: Go1's right front foot, turning on the spot, landed 9
+  // ticks before a plan foot still 8-10 mm up stood and bounced off at the switch (a contact
+  // break); TOWR's long steps at 1.5 s a window broke 2-3 contacts in MuJoCo the same way.
   int touchdown_search_ticks = 60;
-  double touchdown_height_m = 0.008;
+  double touchdown_height_m = 0.015;
   // While a foot sheds its load, swings or takes it up, the base reference moves the plan's
   // centre of mass at least this far inside each edge of the other three feet's triangle (0:
   // off). The plan's support term keeps 30 mm from where its schedule fades a contact, but the

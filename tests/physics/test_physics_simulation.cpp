@@ -349,6 +349,7 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
     StanceTrackingGains g;
     g.foot_placement_gain = gain;
     g.touchdown_speed_mps = speed;
+    g.touchdown_search_ticks = 0;  // stands at the flag: the swing hangs 10 mm up, near enough to stand early
     TrackingController c(robot, test::robotConfig(), plan, g);
     c.start(m);
     std::vector<Eigen::Vector3d> out{c.footTargets().col(kLeg)};
@@ -385,6 +386,7 @@ TEST(PhysicsSimulation, SwingFootLandsTowardsThePlanAndSoftly) {
   const auto landing = [&](double height, const MeasuredState& at_touch_down) {
     StanceTrackingGains g;
     g.landing_height_m = height;
+    g.touchdown_search_ticks = 0;
     g.least_load_counts_pd = g.pd_in_distribution = false;  // the feet's forces then do not depend on the PD
     TrackingController c(robot, test::robotConfig(), plan, g);
     c.start(m);

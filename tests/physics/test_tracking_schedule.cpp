@@ -66,6 +66,7 @@ TEST(TrackingSchedule, StandsWhereThePlanSaysWhenNoFootRisesEarly) {
 
 TEST(TrackingSchedule, AFootRisingBeforeItsLiftStopsStandingWhereItStartsToRise) {
   StanceTrackingGains gains;
+  gains.standing_height_m = 0.002;
   const TrackingSchedule s = trackingSchedule(test::robotModel(), oneStepPlan(6), gains);
   // Rising 3 mm a tick from tick 34: above standing_height_m (2 mm) from tick 34 on.
   for (int k = 30; k < kLiftTick; ++k) EXPECT_EQ(bool(s.standing[std::size_t(k)][LF]), k < kLiftTick - 6) << "tick " << k;

@@ -136,6 +136,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     earlier.stance.friction_active_set = false;
     earlier.stance.touchdown_search_ticks = 0;
     earlier.stance.lift_contact_load = 0;
+    earlier.stance.standing_height_m = 0.002;
     const SimulationResult before = simulateTrajectory(robot, config, trajectory, earlier);
     EXPECT_FALSE(before.fell) << name;
 #ifdef LATENTWALK_REFERENCE_BUILD
