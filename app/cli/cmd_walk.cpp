@@ -125,8 +125,11 @@ void runWalk(WalkCliOptions& o) {
     if (w.attempts.size() > 1)
       for (std::size_t i = 0; i < w.attempts.size(); ++i) {
         const GoalAttempt& a = w.attempts[i];
-        std::printf("    plan %zu: step %.3f m, %.3f m, %.3f rad per cycle: %.1f mm and %.3f rad from the goal\n", i + 1, a.command.forward_m,
-                    a.command.lateral_m, a.command.yaw_rad, 1e3 * a.error.position_m, a.error.yaw_rad);
+        const bool own = a.model_step.forward_m == a.command.forward_m && a.model_step.lateral_m == a.command.lateral_m &&
+                         a.model_step.yaw_rad == a.command.yaw_rad;
+        std::printf("    plan %zu: step %.3f m, %.3f m, %.3f rad per cycle%s: %.1f mm and %.3f rad from the goal\n", i + 1, a.command.forward_m,
+                    a.command.lateral_m, a.command.yaw_rad, own ? "" : " (the closest plan's model)", 1e3 * a.error.position_m,
+                    a.error.yaw_rad);
       }
   }
   std::printf("  planned in %.2f s; wrote %s/trajectory.csv and metrics.json\n", plan.seconds, o.out.c_str());
@@ -151,8 +154,8 @@ void addWalkCommand(CLI::App& app) {
   cmd->add_option("--velocity", o->velocity, "Walk at VX VY WZ (m/s, m/s, rad/s) for --duration seconds")->expected(3);
   cmd->add_option("--replans", o->tolerance.replans,
                   "With a goal: plans again, the step re-aimed by the shortfall (and, without --model, with a model of the re-aimed "
-                  "step; a re-aim that comes out no closer is planned again with the closest plan's model, then re-aimed by half), "
-                  "up to N times while the plan misses by over 5 cm or 0.1 rad; metrics.json's attempts lists every plan")
+                  "step), up to N times while the plan misses by over 5 cm or 0.1 rad; a re-aim that comes out no closer is retried "
+                  "with the closest plan's model, else the next correction is halved; metrics.json's attempts lists every plan")
       ->capture_default_str()->check(CLI::Range(0, 5));
   o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();

@@ -63,7 +63,8 @@ std::string ensureCommandModel(const LoadedRobot& robot, const DrawRanges& range
 // The models a walk plans its steps with: one model for every step (--model, a Python Model), or
 // a model per step: the shipped model where it knows the step and the ground, else the step's
 // own from the cache (made there first), each read once. A re-aimed step (planWalkToGoal) asks
-// again and gets the model of the re-aimed step. Used from one thread.
+// again and gets the model of the re-aimed step (a re-aim that came out no closer is retried with
+// the closest plan's model, which it keeps). Used from one thread.
 class WalkModels {
  public:
   WalkModels(const TrainedModel& model, std::string path) : fixed_(&model), fixed_path_(std::move(path)) {}

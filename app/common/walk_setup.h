@@ -77,9 +77,10 @@ struct PlannedWalk {
 // metrics. The options must have been through applyRobotToWalk.
 // With a goal, the plan is planWalkToGoal's (its re-aimed plans count on in `progress`'s windows:
 // plan p's window w is p * windows + w), and metrics.json gains the goal, the step per cycle, the
-// pose reached and the error.
+// pose reached, the error and every plan made (attempts).
 // With WalkModels, each plan's step is planned with its model (a re-aimed step with the model of
-// that step), and metrics.json names the model of the plan kept.
+// that step, or, retried after it came out no closer, with the closest plan's model), and
+// metrics.json names the model of the plan kept.
 PlannedWalk planRobotWalk(const LoadedRobot& robot, WalkModels& models, const WalkOptions& options,
                           const std::function<void(int window, int iteration)>& progress = {},
                           const std::optional<GroundPose>& goal = std::nullopt, const GoalTolerance& tolerance = {});

@@ -1,7 +1,7 @@
 // A walk pointed at a goal (the Walk issue): the goal as a pose on the ground in the start's
 // frame, the constant step per gait cycle that reaches it (the SE(2) logarithm of the goal over
 // the cycles), the number of windows a duration or the step limits ask for, the pose a judged
-// walk reached, and the plan that re-aims its step once from what the first plan reached.
+// walk reached, and the plan that re-aims its step from what the closest plan so far reached.
 #pragma once
 #include <functional>
 #include <vector>
@@ -49,14 +49,6 @@ struct GoalError {
 };
 GoalError goalError(const GroundPose& goal, const GroundPose& reached);
 
-// A walk planned towards `goal` over options.windows windows: the first plan takes the step
-// stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
-// `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
-// step minus the realised one, within twice StepLimits) and planned again; the closest plan wins.
-// A re-aim that came out no closer with a model of its own step is planned again with the best
-// plan's model (a family's model of another step may turn or step less than the model that came
-// closest, asked for the re-aimed step); one that came out no closer with the best plan's model
-// halves the next correction.
 // One plan of a walk to a goal: the step it was planned with, the step whose model planned it,
 // where it ended and how far off.
 struct GoalAttempt {
@@ -80,8 +72,17 @@ struct GoalTolerance {
   int replans = 2;
 };
 // The model a step is planned with: one for every step, or a model of each step (a family of
-// models, one per command: app/common/command_model.h), asked again for a re-aimed step.
+// models, one per command: app/common/command_model.h), asked again for a re-aimed step (unless
+// it is retried with the closest plan's model).
 using ModelOfStep = std::function<const TrainedModel&(const StepCommand& step)>;
+// A walk planned towards `goal` over options.windows windows: the first plan takes the step
+// stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
+// `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
+// step minus the realised one, times a gain of 1 or less, within twice StepLimits) and planned again; the closest plan wins.
+// A re-aim that came out no closer with a model of its own step is planned again with the best
+// plan's model (a family's model of another step may turn or step less than the model that came
+// closest, asked for the re-aimed step); one that came out no closer with the best plan's model
+// halves the next correction.
 GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, const RobotConfig& config, const FeatureVector& start,
                         const WalkOptions& options, const GroundPose& goal, const GoalTolerance& tolerance = {},
                         const std::function<void(int plan, int window, int iteration)>& progress = {});

@@ -313,7 +313,12 @@ TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
   EXPECT_EQ(a3.command.forward_m, a2.command.forward_m);
   EXPECT_EQ(a3.model_step.yaw_rad, a1.model_step.yaw_rad);
   EXPECT_EQ(a3.model_step.yaw_rad, wanted.yaw_rad);
-  EXPECT_EQ(third.model_step.yaw_rad, third.error.yaw_rad == a3.error.yaw_rad ? a3.model_step.yaw_rad : a1.model_step.yaw_rad);
+  // The retry is the small model's plan of the second step: the one-model walk's second plan.
+  EXPECT_EQ(a3.error.position_m, second.attempts[1].error.position_m);
+  EXPECT_EQ(a3.error.yaw_rad, second.attempts[1].error.yaw_rad);
+  EXPECT_EQ(third.plans, 3);
+  EXPECT_EQ(third.model_step.yaw_rad, wanted.yaw_rad);  // the first's or the retry's model: the first step's
+  EXPECT_NEAR(third.plan.seconds, a1.seconds + a2.seconds + a3.seconds, 1e-12);
   // With one model a losing re-aim halves the next correction (never the losing step again):
   // every plan of the frozen model stands still, so none is closer than the first.
   const GoalWalk still = planWalkToGoal(frozen, test::robotModel(), test::robotConfig(), features(*stand), o, goal, twice_more);
