@@ -125,10 +125,8 @@ void runWalk(WalkCliOptions& o) {
     if (w.attempts.size() > 1)
       for (std::size_t i = 0; i < w.attempts.size(); ++i) {
         const GoalAttempt& a = w.attempts[i];
-        const bool own = a.model_step.forward_m == a.command.forward_m && a.model_step.lateral_m == a.command.lateral_m &&
-                         a.model_step.yaw_rad == a.command.yaw_rad;
         std::printf("    plan %zu: step %.3f m, %.3f m, %.3f rad per cycle%s: %.1f mm and %.3f rad from the goal\n", i + 1, a.command.forward_m,
-                    a.command.lateral_m, a.command.yaw_rad, own ? "" : " (the closest plan's model)", 1e3 * a.error.position_m,
+                    a.command.lateral_m, a.command.yaw_rad, a.model_step == a.command ? "" : " (the closest plan's model)", 1e3 * a.error.position_m,
                     a.error.yaw_rad);
       }
   }

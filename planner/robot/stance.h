@@ -32,6 +32,7 @@ struct StepCommand {
   double lateral_m = 0;
   double yaw_rad = 0;
   bool straight() const { return lateral_m == 0 && yaw_rad == 0; }
+  bool operator==(const StepCommand&) const = default;
 };
 // Where a foot stands along the ground (x forward, y left) relative to the feet's centre when it
 // is `offset_steps` (nominalFootOffsetSteps) into its stance under `command`: its nominal place

@@ -78,7 +78,8 @@ using ModelOfStep = std::function<const TrainedModel&(const StepCommand& step)>;
 // A walk planned towards `goal` over options.windows windows: the first plan takes the step
 // stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
 // `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
-// step minus the realised one, times a gain of 1 or less, within twice StepLimits) and planned again; the closest plan wins.
+// step minus the realised one, times a gain of 1 or less, within twice StepLimits) and planned
+// again; the closest plan wins.
 // A re-aim that came out no closer with a model of its own step is planned again with the best
 // plan's model (a family's model of another step may turn or step less than the model that came
 // closest, asked for the re-aimed step); one that came out no closer with the best plan's model
