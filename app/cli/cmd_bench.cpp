@@ -180,18 +180,20 @@ nlohmann::json timeWalkPlanning(const LoadedRobot& robot, const TrainedModel& tr
 }
 
 // TOWR's walk straight at 1.5 s a window (docs/experiments.md, "TOWR's walk planned in half a
-// second"): the 0.40 m step's model, 4 windows of 300 ticks, 130 iterations at step 0.03, the last
-// two warm-started with 40, as `walk --step-length 0.40 --windows 4 --window-ticks 300
-// --iterations 130 --step 0.03 --warm-iterations 40`; planned o.walk_repeats times.
+// second", "Decoding at knots"): the 0.40 m step's model, 4 windows of 300 ticks, 100 iterations
+// at step 0.03, the last two warm-started with 40, decoded every third tick, as `walk
+// --step-length 0.40 --windows 4 --window-ticks 300 --iterations 100 --step 0.03
+// --warm-iterations 40 --knot-ticks 3`; planned o.walk_repeats times.
 nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models, const BenchOptions& o) {
   WalkOptions options;
   applyRobotToWalk(options, robot.config);
   options.command.forward_m = 0.40;
   options.windows = 4;
   options.ticks_per_window = 300;
-  options.iterations = o.walk_iterations > 0 ? o.walk_iterations : 130;
+  options.iterations = o.walk_iterations > 0 ? o.walk_iterations : 100;
   options.step = 0.03;
   options.warm_iterations = std::min(40, options.iterations);
+  options.knot_ticks = 3;
   models.of(options.command, options.ground);
   std::vector<double> seconds;
   PlannedWalk walk;
@@ -203,7 +205,7 @@ nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models,
   const double median = seconds[seconds.size() / 2], distance = walk.geometry.distance;
   const double per_metre = distance > 1e-6 ? median / distance : 0.0;
   std::printf("TOWR's walk at 1.5 s a window (`walk --step-length 0.40 --windows 4 --window-ticks 300 --iterations %d --step 0.03 "
-              "--warm-iterations %d`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
+              "--warm-iterations %d --knot-ticks 3`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
               "(TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
               options.iterations, options.warm_iterations, o.walk_repeats, median, seconds.front(), distance, per_metre,
               100 * walk.geometry.stable_fraction_lp, kTowrSecondsPerMetre);
@@ -223,6 +225,7 @@ nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
   WalkTarget target;
   target.goal = GroundPose{0.6, 0.0, 0.0};
   target.duration_s = 6.0;
+  target.pick_cadence = true;
   const std::optional<GroundPose> goal = resolveWalkTarget(target, options);
   CommandModelOptions c = o.command_model;
   c.on_make = [](const std::string& path) {
@@ -400,7 +403,7 @@ void addBenchCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
   cmd->add_option("--walk-iterations", options->walk_iterations,
-                  "Iterations per window of the timed walk plans (0: each walk's own: 200, TOWR's walk at 1.5 s a window 130)")
+                  "Iterations per window of the timed walk plans (0: each walk's own: 200, TOWR's walk at 1.5 s a window 100)")
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_flag("--towr-walk", options->towr_walk,
                "Also plan TOWR's walk, 0.6 m in 6 s (`walk --goal 0.6 0 0 --duration 6`), and straight at 1.5 s a window with the 0.40 m "

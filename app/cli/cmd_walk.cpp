@@ -36,6 +36,7 @@ struct WalkCliOptions {
   CommandModelOptions command_model;  // the cache of models made for a command
   GoalTolerance tolerance;  // --replans
   CLI::Option* windows_option = nullptr;
+  CLI::Option* window_ticks_option = nullptr;
   CLI::Option* duration_option = nullptr;
 };
 
@@ -45,6 +46,7 @@ std::optional<GroundPose> walkGoal(WalkCliOptions& o) {
   if (o.goal.size() == 3) target.goal = GroundPose{o.goal[0], o.goal[1], o.goal[2]};
   if (o.velocity.size() == 3) target.velocity = GroundPose{o.velocity[0], o.velocity[1], o.velocity[2]};
   if (o.duration_option->count() > 0) target.duration_s = o.duration_s;
+  target.pick_cadence = o.window_ticks_option->count() == 0;
   if (o.windows_option->count() > 0 && (target.duration_s || target.goal || target.velocity))
     throw std::invalid_argument("--windows and a --duration or --goal: a goal's windows come from its --duration (or its steps)");
   if ((target.goal || target.velocity) && o.given.step_length) throw std::invalid_argument("--step-length and a --goal or --velocity: the goal sets the step");
@@ -141,7 +143,9 @@ void addWalkCommand(CLI::App& app) {
   o->model.addFlags(*cmd);
   o->windows_option =
       cmd->add_option("--windows", o->walk.windows, "Windows of --window-ticks ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
-  cmd->add_option("--window-ticks", o->walk.ticks_per_window, "Ticks per window at 200 Hz (four stance transitions, two steps): the cadence")
+  o->window_ticks_option = cmd->add_option("--window-ticks", o->walk.ticks_per_window,
+                                           "Ticks per window at 200 Hz (four stance transitions, two steps): the cadence (default 400; "
+                                           "a --goal or --velocity with a --duration that needs over 0.2 m a gait cycle at 400 walks at 300)")
       ->capture_default_str()
       ->check(CLI::Range(80, 2000));
   cmd->add_option("--goal", o->goal,
@@ -155,13 +159,17 @@ void addWalkCommand(CLI::App& app) {
                   "step), up to N times while the plan misses by over 5 cm or 0.1 rad; a re-aim that comes out no closer is retried "
                   "with the closest plan's model, else the next correction is halved; metrics.json's attempts lists every plan")
       ->capture_default_str()->check(CLI::Range(0, 5));
-  o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to 2 s windows), instead of --windows")->check(CLI::Range(1.0, 200.0));
+  o->duration_option = cmd->add_option("--duration", o->duration_s, "Seconds of walking (rounded to whole windows: 2 s, 1.5 s for a long step), instead of --windows")->check(CLI::Range(1.0, 200.0));
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--iterations", o->walk.iterations, "Optimiser iterations per window")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--warm-iterations", o->walk.warm_iterations,
                   "Iterations of a window started from the solution a gait cycle (two windows) before it, from the third window on; "
                   "0 starts every window cold with --iterations")
       ->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--knot-ticks", o->walk.knot_ticks,
+                  "Decode the latent trajectory every N ticks (and at each window's last) and interpolate between: the networks run "
+                  "on 1/N of the ticks; 1 decodes every tick")
+      ->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));
   cmd->add_option("--step", o->walk.step, "Step size (normalised: the first step per tick)")->capture_default_str()->check(CLI::Range(1e-9, 10.0));

@@ -114,6 +114,11 @@ std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o)
                                                   o.windows * kCyclesPerWindow);
   const StepLimits limits;
   if (!t.duration_s) o.windows = windowsForGoal(goal, limits);
+  const bool long_step = std::abs(stepTowards(goal, o.windows * kCyclesPerWindow).forward_m) > limits.forward_m;
+  if (t.duration_s && t.pick_cadence && long_step && o.ticks_per_window == WalkOptions{}.ticks_per_window) {
+    o.ticks_per_window = kLongStepWindowTicks;
+    o.windows = std::clamp(int(std::lround(*t.duration_s * o.tick_hz / o.ticks_per_window)), 1, 100);
+  }
   // Refused: a step more than twice the limits (no dataset here draws one).
   const StepCommand step = stepTowards(goal, o.windows * kCyclesPerWindow);
   if (std::abs(step.forward_m) > 2 * limits.forward_m || std::abs(step.lateral_m) > 2 * limits.lateral_m ||
@@ -205,6 +210,8 @@ PlannedWalk planRobotWalk(const LoadedRobot& robot, WalkModels& models, const Wa
   m["loss_per_window"] = w.plan.loss_per_window;
   m["loss_terms"] = nlohmann::json::parse(lossTermsJson(w.plan));
   m["windows"] = options.windows;
+  m["window_ticks"] = options.ticks_per_window;
+  if (options.knot_ticks > 1) m["knot_ticks"] = options.knot_ticks;
   if (options.command.forward_m != robot.config.step_length) m["commanded_step_length_m"] = options.command.forward_m;
   m["ticks"] = w.plan.ticks.size();
   m["model"] = model_path;

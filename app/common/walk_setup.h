@@ -48,11 +48,17 @@ LoadedRobot loadRobotOfWalk(RobotOptions options, const std::string& csv, const 
 // a goal pose in the start's frame, or a velocity (m/s, m/s, rad/s) held for the duration; a
 // duration (s) sets the windows (2 s each), else a goal takes the fewest windows within
 // StepLimits. Neither goal nor velocity: the straight walk at the config's step.
+// With pick_cadence (the user gave no window length) a goal or velocity whose step per cycle at
+// the options' 2 s windows passes StepLimits' forward length is walked at kLongStepWindowTicks
+// a window: a faster cadence for a longer step (docs/experiments.md, "TOWR's goal at its
+// cadence").
 struct WalkTarget {
   std::optional<GroundPose> goal;
   std::optional<GroundPose> velocity;
   std::optional<double> duration_s;
+  bool pick_cadence = false;
 };
+constexpr int kLongStepWindowTicks = 300;  // 1.5 s at 200 Hz
 // Sets options.windows from the target and returns the goal to plan towards (nullopt: none).
 // Throws std::invalid_argument on a velocity without a duration, both a goal and a velocity, a
 // non-finite value, a duration outside 1..200 s, and a goal whose step per cycle passes twice

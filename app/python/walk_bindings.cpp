@@ -108,13 +108,14 @@ app::WalkTarget walkTargetArgument(const py::object& goal, const py::object& vel
       throw py::value_error("duration: expected seconds");
     target.duration_s = duration.cast<double>();
   }
+  target.pick_cadence = true;  // plan_walk's window_ticks=None, and command_model's
   return target;
 }
 
 // The optimiser's and the cadence's settings of plan_walk, as `walk --iterations --warm-iterations
-// --step --window-ticks`.
+// --step --window-ticks --knot-ticks`.
 struct PyWalkSchedule {
-  int iterations = 200, warm_iterations = 0, window_ticks = 400;
+  int iterations = 200, warm_iterations = 0, window_ticks = 400, knot_ticks = 1;
   double step = WalkOptions{}.step;
 };
 
@@ -125,12 +126,15 @@ py::dict planWalkDict(const PyModel& m, int windows, const PyWalkSchedule& sched
   if (schedule.warm_iterations < 0) throw py::value_error("warm_iterations: expected 0 or more");
   if (schedule.window_ticks < 80 || schedule.window_ticks > 2000) throw py::value_error("window_ticks: expected 80..2000");
   if (!(schedule.step > 0 && schedule.step <= 10)) throw py::value_error("step: expected a number in (0, 10]");
+  if (schedule.knot_ticks < 1 || schedule.knot_ticks > schedule.window_ticks / 4)
+    throw py::value_error("knot_ticks: expected 1 to a quarter of window_ticks");
   if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
   WalkOptions o;
   o.windows = windows;
   o.iterations = schedule.iterations;
   o.warm_iterations = schedule.warm_iterations;
   o.ticks_per_window = schedule.window_ticks;
+  o.knot_ticks = schedule.knot_ticks;
   o.step = schedule.step;
   o.threads = threads;
   app::WalkFromConfig given;
@@ -344,8 +348,8 @@ ground (docs/experiments.md "One model per slope"), read from cache_dir, or made
 (`generate` with `samples` poses, `train` for `epochs`; about 25 s on 2 cores) and kept.
 Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)");
   py::class_<PyModel> model = py::reinterpret_borrow<py::class_<PyModel>>(m.attr("Model"));
-  model.def("plan_walk", [](const PyModel& mo, const py::object& windows_arg, int iterations, int warm_iterations, int window_ticks,
-                            double step, int threads, const py::object& slope,
+  model.def("plan_walk", [](const PyModel& mo, const py::object& windows_arg, int iterations, int warm_iterations, const py::object& window_ticks_arg,
+                            int knot_ticks, double step, int threads, const py::object& slope,
                             const py::object& step_length, const py::object& goal, const py::object& velocity, const py::object& duration,
                             const py::kwargs& weights) {
     if (!windows_arg.is_none() && (!py::isinstance<py::int_>(windows_arg) || py::isinstance<py::bool_>(windows_arg)))
@@ -353,18 +357,25 @@ Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)
     if (!windows_arg.is_none() && !(goal.is_none() && velocity.is_none() && duration.is_none()))
       throw py::value_error("windows: a goal's windows come from its duration (or its steps); give one of them");
     const int windows = windows_arg.is_none() ? 3 : windows_arg.cast<int>();
-    return planWalkDict(mo, windows, PyWalkSchedule{iterations, warm_iterations, window_ticks, step}, threads, slope, step_length,
-                        walkTargetArgument(goal, velocity, duration), weights);
-  }, "windows"_a = py::none(), "iterations"_a = 200, "warm_iterations"_a = 0, "window_ticks"_a = 400, "step"_a = WalkOptions{}.step,
+    if (!window_ticks_arg.is_none() && (!py::isinstance<py::int_>(window_ticks_arg) || py::isinstance<py::bool_>(window_ticks_arg)))
+      throw py::value_error("window_ticks: expected a whole number");
+    const int window_ticks = window_ticks_arg.is_none() ? WalkOptions{}.ticks_per_window : window_ticks_arg.cast<int>();
+    app::WalkTarget target = walkTargetArgument(goal, velocity, duration);
+    target.pick_cadence = window_ticks_arg.is_none();
+    return planWalkDict(mo, windows, PyWalkSchedule{iterations, warm_iterations, window_ticks, knot_ticks, step}, threads, slope, step_length,
+                        target, weights);
+  }, "windows"_a = py::none(), "iterations"_a = 200, "warm_iterations"_a = 0, "window_ticks"_a = py::none(), "knot_ticks"_a = 1, "step"_a = WalkOptions{}.step,
      "threads"_a = 2, "slope"_a = py::none(), "step_length"_a = py::none(), "goal"_a = py::none(),
      "velocity"_a = py::none(), "duration"_a = py::none(),
      R"(Plans a walk as `latentwalk walk` does (paper III-D): windows of 400 ticks (two steps
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps; warm_iterations=N starts each window from the third on from the one a gait cycle
 before and optimises it N steps, as `walk --warm-iterations`; window_ticks (the cadence, as
-`walk --window-ticks`) and step (the optimiser's first step, as `walk --step`). TOWR's walk:
+`walk --window-ticks`; None: 400, or 300 for a goal or velocity with a duration that needs over
+0.2 m a gait cycle at 400), knot_ticks=N decodes every N-th tick and interpolates between, as
+`walk --knot-ticks`, and step (the optimiser's first step, as `walk --step`). TOWR's walk:
 command_model(robot, step_length=0.40).plan_walk(step_length=0.40, windows=4, window_ticks=300,
-iterations=130, step=0.03, warm_iterations=40). Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
+iterations=100, step=0.03, warm_iterations=40, knot_ticks=3). Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).
 slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope`; step_length: m per
 foot per cycle, as `walk --step-length` (default: the robot config's). goal=(x, y, yaw) (m, m,
 rad in the start's frame) or velocity=(vx, vy, wz) with duration=seconds, as `walk --goal /

@@ -19,6 +19,11 @@ struct WalkOptions {
   // of the last window's last z, with `iterations`.
   int warm_iterations = 0;
   double warm_step_fraction = 0.5;
+  // Decode Z at every knot_ticks-th tick (and the window's last) and interpolate the decoded
+  // state and the predictors' logits linearly between (docs/experiments.md, "Decoding at
+  // knots"): the networks, most of a gradient evaluation, run on 1 / knot_ticks of the ticks,
+  // while the terms still read every tick. 1 decodes every tick (the paper's walk).
+  int knot_ticks = 1;
   enum class Optimiser { NormalisedDecaying, PlainGd } optimiser = Optimiser::NormalisedDecaying;
   double step = 2e-2;          // normalised: first step (decays linearly to 0); plain: step size
   // Normalised: heavy-ball momentum on the normalised directions (a steady direction moves up

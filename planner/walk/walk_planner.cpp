@@ -87,7 +87,45 @@ void forEachColumnBlock(WalkWorkspace& ws, int n, const BlockFn& fn) {
   });
 }
 
-WindowForward forwardWindow(const TrainedModel& model, const MatF& z, WalkWorkspace& ws) {
+// The ticks a window's Z is decoded at (WalkOptions::knot_ticks: every k-th and the last) and,
+// per tick, the knot before it and the weight of the knot after it in the linear interpolation.
+struct KnotMap {
+  std::vector<int> knots, left;
+  std::vector<float> weight;
+};
+std::optional<KnotMap> knotMap(int n, int k) {
+  if (k <= 1 || n < 2) return std::nullopt;
+  KnotMap m;
+  for (int t = 0; t < n; t += k) m.knots.push_back(t);
+  if (m.knots.back() != n - 1) m.knots.push_back(n - 1);
+  const int segments = int(m.knots.size()) - 1;
+  for (int t = 0; t < n; ++t) {
+    const int j = std::min(t / k, segments - 1), a = m.knots[std::size_t(j)], b = m.knots[std::size_t(j + 1)];
+    m.left.push_back(j);
+    m.weight.push_back(float(t - a) / float(b - a));
+  }
+  return m;
+}
+// Knot values (rows x knots) at every tick, and a per-tick gradient back onto the knots.
+MatF atEveryTick(const KnotMap& m, const MatF& at_knots) {
+  MatF out(at_knots.rows(), Eigen::Index(m.left.size()));
+  for (std::size_t t = 0; t < m.left.size(); ++t) {
+    const Eigen::Index j = m.left[t];
+    out.col(Eigen::Index(t)) = (1.0f - m.weight[t]) * at_knots.col(j) + m.weight[t] * at_knots.col(j + 1);
+  }
+  return out;
+}
+MatF ontoKnots(const KnotMap& m, const MatF& per_tick) {
+  MatF out = MatF::Zero(per_tick.rows(), Eigen::Index(m.knots.size()));
+  for (std::size_t t = 0; t < m.left.size(); ++t) {
+    const Eigen::Index j = m.left[t];
+    out.col(j) += (1.0f - m.weight[t]) * per_tick.col(Eigen::Index(t));
+    out.col(j + 1) += m.weight[t] * per_tick.col(Eigen::Index(t));
+  }
+  return out;
+}
+
+WindowForward forwardColumns(const TrainedModel& model, const MatF& z, WalkWorkspace& ws) {
   const int n = int(z.cols());
   WindowForward f{MatF(kFeatureDim, n), MatF(1, n), MatF(kStanceOutputs, n)};
   forEachColumnBlock(ws, n, [&](int b, int c0, int cols) {
@@ -97,6 +135,15 @@ WindowForward forwardWindow(const TrainedModel& model, const MatF& z, WalkWorksp
     f.stance.middleCols(c0, cols) = nn::forward(model.latent.stance, zb, ws.stance[std::size_t(b)]);
   });
   return f;
+}
+
+// Every tick's decoded state and logits: Z decoded at each tick, or at the knots and interpolated.
+WindowForward forwardWindow(const TrainedModel& model, const MatF& z, WalkWorkspace& ws, const std::optional<KnotMap>& knots) {
+  if (!knots) return forwardColumns(model, z, ws);
+  MatF z_knots(z.rows(), Eigen::Index(knots->knots.size()));
+  for (std::size_t j = 0; j < knots->knots.size(); ++j) z_knots.col(Eigen::Index(j)) = z.col(knots->knots[j]);
+  const WindowForward f = forwardColumns(model, z_knots, ws);
+  return {atEveryTick(*knots, f.x), atEveryTick(*knots, f.stability), atEveryTick(*knots, f.stance)};
 }
 
 // The window the terms read: q and the gravity direction in SI units, the predictors' logits.
@@ -122,8 +169,10 @@ WalkWindowInputs windowInputs(const Standardizer& st, const WindowForward& f, co
   return in;
 }
 
-// Back through the networks: the terms' gradient with respect to q and the logits onto Z.
-void backwardWindow(const TrainedModel& model, const Standardizer& st, const WalkGradient& g, WalkWorkspace& ws, MatF& grad_z, int latent) {
+// Back through the networks: the terms' gradient with respect to q and the logits onto Z (onto
+// its knots, the other columns' gradient 0, when it was decoded at knots).
+void backwardWindow(const TrainedModel& model, const Standardizer& st, const WalkGradient& g, WalkWorkspace& ws, MatF& grad_z, int latent,
+                    const std::optional<KnotMap>& knots) {
   const int n = int(g.q.size());
   MatF d_x = MatF::Zero(kFeatureDim, n), d_stab(1, n), d_stance(kStanceOutputs, n);
   for (int t = 0; t < n; ++t) {
@@ -131,14 +180,25 @@ void backwardWindow(const TrainedModel& model, const Standardizer& st, const Wal
     d_stab(0, t) = float(g.stability_logit[std::size_t(t)]);
     for (int k = 0; k < kStanceOutputs; ++k) d_stance(k, t) = float(g.stance_logits[std::size_t(t)][std::size_t(k)]);
   }
-  grad_z.resize(latent, n);
-  forEachColumnBlock(ws, n, [&](int b, int c0, int cols) {
+  if (knots) {
+    d_x = ontoKnots(*knots, d_x);
+    d_stab = ontoKnots(*knots, d_stab);
+    d_stance = ontoKnots(*knots, d_stance);
+  }
+  const int columns = int(d_x.cols());
+  MatF at_knots;
+  MatF& grad = knots ? at_knots : grad_z;
+  grad.resize(latent, columns);
+  forEachColumnBlock(ws, columns, [&](int b, int c0, int cols) {
     MatF g_dec, g_stab, g_stance;
     nn::backward(model.latent.decoder, ws.decoder[std::size_t(b)], MatF(d_x.middleCols(c0, cols)), nullptr, &g_dec);
     nn::backward(model.latent.stability, ws.stability[std::size_t(b)], MatF(d_stab.middleCols(c0, cols)), nullptr, &g_stab);
     nn::backward(model.latent.stance, ws.stance[std::size_t(b)], MatF(d_stance.middleCols(c0, cols)), nullptr, &g_stance);
-    grad_z.middleCols(c0, cols) = g_dec + g_stab + g_stance;
+    grad.middleCols(c0, cols) = g_dec + g_stab + g_stance;
   });
+  if (!knots) return;
+  grad_z = MatF::Zero(latent, n);
+  for (std::size_t j = 0; j < knots->knots.size(); ++j) grad_z.col(knots->knots[j]) = grad.col(Eigen::Index(j));
 }
 }  // namespace
 
@@ -149,7 +209,8 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
   WalkWorkspace& ws = workspace ? *workspace : own.emplace(o.threads);
   const std::vector<WalkTerm> terms = walkTerms(o);
   const bool with_feet = std::any_of(terms.begin(), terms.end(), [](const WalkTerm& t) { return t.needs_feet && t.weight > 0; });
-  const WindowForward forward = forwardWindow(model, z, ws);
+  const std::optional<KnotMap> knots = knotMap(int(z.cols()), o.knot_ticks);
+  const WindowForward forward = forwardWindow(model, z, ws, knots);
   const WalkSchedule schedule{int(z.cols()), first_stance, last_window};
   const WalkWindow window =
       makeWalkWindow(robot, windowInputs(model.standardizer, forward, q_before_1, q_before_2, schedule), o, with_feet, &ws.pool);
@@ -157,7 +218,7 @@ double walkWindowLoss(const TrainedModel& model, const RobotModel& robot, const 
   const double loss = sumWalkTerms(terms, window, gradient, term_values);
   if (!grad_z) return loss;
   gradient.applyFootGradients(window);
-  backwardWindow(model, model.standardizer, gradient, ws, *grad_z, int(z.rows()));
+  backwardWindow(model, model.standardizer, gradient, ws, *grad_z, int(z.rows()), knots);
   return loss;
 }
 
@@ -189,14 +250,28 @@ long walkIterationsDone(const WalkOptions& o, int window, int iteration) {
   return long(window / windows) * iterationsBefore(o, windows) + iterationsBefore(o, window % windows) + iteration;
 }
 
-WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& o,
-                  const std::function<void(int, int)>& progress) {
+namespace {
+void checkWalkOptions(const WalkOptions& o) {
   if (o.windows < 1 || o.windows > 100) throw std::invalid_argument("the number of windows must be 1..100");
   if (o.ticks_per_window < 8) throw std::invalid_argument("a window needs at least 8 ticks");
+  if (o.knot_ticks < 1 || o.knot_ticks > o.ticks_per_window / 4)
+    throw std::invalid_argument("the knots must lie 1 to a quarter of a window's ticks apart");
   if (o.warm_iterations < 0 || !(o.warm_step_fraction > 0 && o.warm_step_fraction <= 10))
     throw std::invalid_argument("the warm start's iterations must be 0 or more and its step fraction in (0, 10]");
   if (o.hold_fraction < 0 || o.end_hold_fraction < 0 || o.hold_fraction + o.end_hold_fraction > 0.9)
     throw std::invalid_argument("the hold and the end hold must be non-negative and add up to at most 0.9 of a transition");
+}
+
+// A finished window's decoded state and logits at every tick (as the loss saw them).
+WindowForward decodedWindow(const TrainedModel& model, const MatF& z, WalkWorkspace& ws, const std::optional<KnotMap>& knots) {
+  if (knots) return forwardWindow(model, z, ws, knots);
+  return {decode(model.latent, z), predictorLogits(model.latent.stability, z), predictorLogits(model.latent.stance, z)};
+}
+}  // namespace
+
+WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& o,
+                  const std::function<void(int, int)>& progress) {
+  checkWalkOptions(o);
   const auto t0 = std::chrono::steady_clock::now();
   WalkPlan plan;
   const Standardizer& st = model.standardizer;
@@ -222,16 +297,18 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
     const int iterations = windowIterations(o, w);
     const double step_scale = warm ? o.warm_step_fraction : 1.0;
     MatF grad, velocity = MatF::Zero(z.rows(), z.cols());
-    double loss = 0;
+    // The normalised step moves each decoded column about `step` (the knots' only, at knots).
+    const std::optional<KnotMap> knots = knotMap(o.ticks_per_window, o.knot_ticks);
+    const double columns = knots ? double(knots->knots.size()) : double(z.cols());
     for (int it = 0; it < iterations; ++it) {
-      loss = walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window, &workspace);
+      walkWindowLoss(model, robot, z, q1, q2, first_stance, o, &grad, last_window, &workspace);
       if (o.optimiser == WalkOptions::Optimiser::PlainGd) {
         z -= float(step_scale * o.step) * grad;
       } else {
         const float norm = grad.norm();
         const double step = step_scale * o.step * (1.0 - double(it) / iterations);
         if (norm > 0) velocity = float(o.momentum) * velocity + grad / norm;
-        z -= float(step * std::sqrt(double(z.cols()))) * velocity;
+        z -= float(step * std::sqrt(columns)) * velocity;
       }
       if (!z.allFinite()) throw std::runtime_error("the walk optimisation diverged in window " + std::to_string(w + 1) + "; lower --step");
       if (progress) progress(w, it + 1);
@@ -240,9 +317,8 @@ WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const Feat
     plan.loss_per_window.push_back(walkWindowLoss(model, robot, z, q1, q2, first_stance, o, nullptr, last_window, &workspace, &term_values));
     plan.loss_terms_per_window.push_back(std::move(term_values));
     plan.iterations_per_window.push_back(iterations);
-    (void)loss;
-    const MatF x = decode(model.latent, z);
-    const MatF stab = predictorLogits(model.latent.stability, z), stance = predictorLogits(model.latent.stance, z);
+    const WindowForward decoded = decodedWindow(model, z, workspace, knots);
+    const MatF &x = decoded.x, &stab = decoded.stability, &stance = decoded.stance;
     for (int t = 0; t < o.ticks_per_window; ++t) {
       WalkTick tick;
       tick.x = st.invert(x.col(t).cast<double>());

@@ -26,18 +26,20 @@ awk -v v="$factor" 'BEGIN { exit !(v > 0) }' || { echo "latent_am (bullet) push 
 grep -q '^walk plan, 3 windows' "$out/stdout.txt" || { echo "no walk-planning row"; exit 1; }
 per_metre=$(tr -d '\n ' < "$out/bench.json" | grep -o '"seconds_per_metre":[0-9.eE+-]*' | cut -d: -f2)
 awk -v v="$per_metre" 'BEGIN { exit !(v > 0) }' || { echo "walk planning seconds per metre is '$per_metre'"; exit 1; }
-# TOWR's walk, planned with the model of its step (a small one here, made in the cache)
-grep -q "^TOWR's walk (0.6 m in 6 s), 3 windows" "$out/stdout.txt" || { echo "no row for TOWR's walk"; exit 1; }
-ls "$out"/models/anymal_c-step0.400-*.lwmodel > /dev/null || { echo "no model of TOWR's step in the cache"; exit 1; }
+# TOWR's walk, planned with the model of its step (a small one here, made in the cache): its
+# 0.4 m a cycle at 2 s windows picks the 1.5 s windows, 0.3 m a cycle
+grep -q "^TOWR's walk (0.6 m in 6 s), 4 windows" "$out/stdout.txt" || { echo "no row for TOWR's walk at 4 windows"; exit 1; }
+ls "$out"/models/anymal_c-step0.300-*.lwmodel > /dev/null || { echo "no model of TOWR's step in the cache"; exit 1; }
+ls "$out"/models/anymal_c-step0.400-*.lwmodel > /dev/null || { echo "no model of the faster cadence's step in the cache"; exit 1; }
 python3 - "$out/bench.json" <<'PY' || exit 1
 import json, sys
 towr = json.load(open(sys.argv[1]))["towr_walk"]
-assert towr["plans"] in (1, 2, 3), "TOWR's walk in bench.json: %s" % towr
+assert towr["plans"] in (1, 2, 3) and towr["windows"] == 4, "TOWR's walk in bench.json: %s" % towr
 fast = towr["at_faster_cadence"]  # straight at 1.5 s a window, warm-started: timed, walked, judged
 assert fast["plan_seconds_median"] > 0 and fast["seconds_per_metre"] > 0 and fast["distance_m"] > 0, fast
 assert 0 <= fast["stable_fraction_lp"] <= 1 and "step0.400" in fast["model"], fast
 PY
-grep -q "^TOWR's walk at 1.5 s a window (.*--iterations 20 .*--warm-iterations 20" "$out/stdout.txt" || { echo "no row for TOWR's walk at the faster cadence"; exit 1; }
+grep -q "^TOWR's walk at 1.5 s a window (.*--iterations 20 .*--warm-iterations 20 --knot-ticks 3" "$out/stdout.txt" || { echo "no row for TOWR's walk at the faster cadence"; exit 1; }
 "$lw" bench --repeats 5 --walk-repeats 0 --trajectory "$out/none.csv" > "$out/skipped.txt"
 grep -q "No walk at $out/none.csv" "$out/skipped.txt" || { echo "a missing walk is not reported"; exit 1; }
 if grep -q '^bullet ' "$out/skipped.txt"; then echo "a missing walk was timed"; exit 1; fi

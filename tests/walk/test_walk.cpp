@@ -42,6 +42,15 @@ void expectWindowGradientMatches(const WalkOptions& o, std::uint64_t seed) {
     EXPECT_NEAR(analytic, numeric, 0.03 * std::abs(numeric) + 1e-3) << "trial " << trial;
   }
 }
+
+// One window of 40 ticks, `iterations` steps.
+WalkOptions oneShortWindow(int iterations) {
+  WalkOptions o;
+  o.windows = 1;
+  o.ticks_per_window = 40;
+  o.iterations = iterations;
+  return o;
+}
 }  // namespace
 
 TEST(Walk, StanceTargetHoldsThenRampsToTheNextStance) {
@@ -66,6 +75,61 @@ TEST(Walk, LocomotionLossGradientMatchesFiniteDifferences) {
   o.threads = 1;
   o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = 0;
   expectWindowGradientMatches(o, 3);
+}
+
+TEST(Walk, KnotDecodedLossGradientMatchesFiniteDifferencesAndSkipsTheTicksBetween) {
+  // Decoded at ticks 0, 3, ..., 15 (and interpolated between): the gradient still matches, it
+  // is 0 on the columns between knots, and moving such a column leaves the loss as it was.
+  WalkOptions o;
+  o.ticks_per_window = 17;  // knots 0, 3, 6, 9, 12, 15 and the last, 16
+  o.knot_ticks = 3;
+  o.threads = 1;
+  o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = 0;
+  expectWindowGradientMatches(o, 5);
+
+  const TrainedModel& model = test::smallModel();
+  const FeatureVector start = walkNominalFeatures();
+  nn::Matrix<float> z = encodeMean(model.latent, nn::Matrix<float>(model.standardizer.apply(start).cast<float>())).replicate(1, 17);
+  Rng rng(6);
+  for (int c = 0; c < z.cols(); ++c)
+    for (int r = 0; r < z.rows(); ++r) z(r, c) += float(0.1 * rng.normal());
+  const JointVector q = start.head<kJoints>();
+  nn::Matrix<float> grad;
+  const double loss = walkWindowLoss(model, test::robotModel(), z, q, q, 0, o, &grad);
+  for (int c = 0; c < z.cols(); ++c) {
+    const bool knot = c % 3 == 0 || c == 16;
+    EXPECT_EQ(grad.col(c).isZero(0), !knot) << "column " << c;
+  }
+  nn::Matrix<float> moved = z;
+  moved.col(4).array() += 1.0f;
+  EXPECT_EQ(walkWindowLoss(model, test::robotModel(), moved, q, q, 0, o, nullptr), loss);
+  moved.col(3).array() += 1.0f;
+  EXPECT_NE(walkWindowLoss(model, test::robotModel(), moved, q, q, 0, o, nullptr), loss);
+}
+
+TEST(Walk, AKnotPlanIsLinearBetweenItsKnots) {
+  // Knots every 4 ticks of a 40-tick window: each tick between two knots is their linear blend
+  // (the start's offset ramps out linearly too), while a plan decoded at every tick is not.
+  WalkOptions o = oneShortWindow(8);
+  const FeatureVector start = walkNominalFeatures();
+  const auto largestBend = [&](const WalkPlan& plan) {
+    double bend = 0;
+    for (int a = 0; a + 4 < 40; a += 4)
+      for (int t = a + 1; t < a + 4; ++t) {
+        const double w = (t - a) / 4.0;
+        const FeatureVector blend = (1 - w) * plan.ticks[std::size_t(a)].x + w * plan.ticks[std::size_t(a + 4)].x;
+        bend = std::max(bend, (plan.ticks[std::size_t(t)].x - blend).head<kJoints>().cwiseAbs().maxCoeff());
+      }
+    return bend;
+  };
+  const WalkPlan every_tick = planWalk(test::smallModel(), test::robotModel(), start, o);
+  o.knot_ticks = 4;
+  const WalkPlan knots = planWalk(test::smallModel(), test::robotModel(), start, o);
+  ASSERT_EQ(knots.ticks.size(), 40u);
+  EXPECT_LT(largestBend(knots), 1e-5);
+  EXPECT_GT(largestBend(every_tick), 1e-4);
+  o.knot_ticks = 11;  // more than a quarter of the window
+  EXPECT_THROW(planWalk(test::smallModel(), test::robotModel(), start, o), std::invalid_argument);
 }
 
 TEST(Walk, WindowLossIsTheSameOnOneAndTwoThreadsAndWithAReusedWorkspace) {
@@ -97,10 +161,7 @@ TEST(Walk, WindowLossIsTheSameOnOneAndTwoThreadsAndWithAReusedWorkspace) {
 }
 
 TEST(Walk, SamePlanTwice) {
-  WalkOptions o;
-  o.windows = 1;
-  o.ticks_per_window = 40;
-  o.iterations = 5;
+  WalkOptions o = oneShortWindow(5);
   const FeatureVector start = walkNominalFeatures();
   const WalkPlan a = planWalk(test::smallModel(), test::robotModel(), start, o);
   const WalkPlan b = planWalk(test::smallModel(), test::robotModel(), start, o);

@@ -230,6 +230,42 @@ TEST(WalkGoal, FrontEndsTurnATargetIntoWindowsAndAGoal) {
   EXPECT_EQ(o.windows, 16);
 }
 
+TEST(WalkGoal, AGoalThatNeedsALongStepPicksTheFasterCadence) {
+  // TOWR's walk, 0.6 m in 6 s: at 2 s windows 0.4 m a cycle (past StepLimits' 0.2 m), so the
+  // front ends that pick the cadence walk it at 1.5 s windows (four of them, 0.3 m a cycle).
+  app::WalkTarget towr;
+  towr.goal = GroundPose{0.6, 0.0, 0.0};
+  towr.duration_s = 6.0;
+  WalkOptions kept;
+  app::resolveWalkTarget(towr, kept);
+  EXPECT_EQ(kept.ticks_per_window, 400);  // a window length the user gave (or a front end fixed)
+  EXPECT_EQ(kept.windows, 3);
+  towr.pick_cadence = true;
+  WalkOptions picked;
+  app::resolveWalkTarget(towr, picked);
+  EXPECT_EQ(picked.ticks_per_window, app::kLongStepWindowTicks);
+  EXPECT_EQ(picked.windows, 4);
+  EXPECT_NEAR(stepTowards(*towr.goal, picked.windows * kCyclesPerWindow).forward_m, 0.3, 1e-12);
+  // 0.2 m a cycle is within the limit: the 2 s windows stay; so does a user's own cadence.
+  app::WalkTarget near = towr;
+  near.goal = GroundPose{0.3, 0.0, 0.0};
+  WalkOptions slow;
+  app::resolveWalkTarget(near, slow);
+  EXPECT_EQ(slow.ticks_per_window, 400);
+  WalkOptions own;
+  own.ticks_per_window = 350;
+  app::resolveWalkTarget(towr, own);
+  EXPECT_EQ(own.ticks_per_window, 350);
+  // A velocity held for the duration the same way: 0.1 m/s is 0.4 m per 4 s cycle.
+  app::WalkTarget velocity;
+  velocity.velocity = GroundPose{0.1, 0.0, 0.0};
+  velocity.duration_s = 6.0;
+  velocity.pick_cadence = true;
+  WalkOptions v;
+  app::resolveWalkTarget(velocity, v);
+  EXPECT_EQ(v.ticks_per_window, app::kLongStepWindowTicks);
+}
+
 TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
   SelfCollisionChecker collisions(test::robotModel(), test::robotConfig().self_collision_excluded_pairs);
   SamplingContext ctx{test::robotModel(), test::robotConfig(), collisions};
