@@ -288,6 +288,24 @@ def test_plan_walk_takes_the_cadence_and_the_step(model):
         model.plan_walk(windows=1, iterations=3, step=0.0)
 
 
+def test_plan_walk_decodes_at_knots_and_picks_the_cadence(model):
+    """knot_ticks=N decodes every N-th tick (and a window's last) and interpolates between, as
+    `walk --knot-ticks`: the joints between two knots are their linear blend; a goal whose step
+    at 2 s windows passes 0.2 m a cycle walks at 1.5 s windows unless window_ticks is given."""
+    knots = model.plan_walk(windows=1, iterations=3, window_ticks=120, knot_ticks=4)
+    assert knots["knot_ticks"] == 4 and knots["window_ticks"] == 120
+    q = knots["x"][100:121, :12]  # past the start's 100-tick ramp
+    assert np.allclose(q[1:4], [0.75 * q[0] + 0.25 * q[4], 0.5 * q[0] + 0.5 * q[4], 0.25 * q[0] + 0.75 * q[4]], atol=1e-5)
+    every = model.plan_walk(windows=1, iterations=3, window_ticks=120)
+    assert "knot_ticks" not in every
+    with pytest.raises(ValueError, match="knot_ticks"):
+        model.plan_walk(windows=1, iterations=3, window_ticks=120, knot_ticks=31)
+    towr = model.plan_walk(iterations=2, goal=(0.6, 0.0, 0.0), duration=6)
+    assert towr["window_ticks"] == 300 and towr["windows"] == 4
+    kept = model.plan_walk(iterations=2, goal=(0.6, 0.0, 0.0), duration=6, window_ticks=400)
+    assert kept["window_ticks"] == 400 and kept["windows"] == 3
+
+
 def test_plan_walk_takes_a_goal_or_a_velocity(model):
     """A goal sets the windows and the step and is reported beside the pose reached (few
     iterations: what is planned and recorded, not how well)."""
