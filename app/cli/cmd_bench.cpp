@@ -211,7 +211,8 @@ nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models,
               100 * walk.geometry.stable_fraction_lp, kTowrSecondsPerMetre);
   return {{"plan_seconds_median", median}, {"plan_seconds_lowest", seconds.front()}, {"distance_m", distance},
           {"seconds_per_metre", per_metre}, {"stable_fraction_lp", walk.geometry.stable_fraction_lp},
-          {"stances_in_order", walk.geometry.stances_in_order}, {"model", walk.metrics.value("model", "")}};
+          {"stances_in_order", walk.geometry.stances_in_order}, {"model", walk.metrics.value("model", "")},
+          {"window_ticks", options.ticks_per_window}, {"knot_ticks", options.knot_ticks}, {"iterations", options.iterations}};
 }
 
 // TOWR's walk (0.6 m in 6 s) planned o.walk_repeats times as `walk --goal 0.6 0 0 --duration 6`
@@ -248,6 +249,7 @@ nlohmann::json timeTowrWalk(const LoadedRobot& robot, const BenchOptions& o) {
               kTowrSecondsPerMetre);
   return {{"plan_seconds_median", median}, {"distance_m", distance}, {"seconds_per_metre", per_metre}, {"plans", walk.goal->plans},
           {"goal_error_m", walk.goal->error.position_m}, {"model", walk.metrics.value("model", "")}, {"windows", options.windows},
+          {"window_ticks", options.ticks_per_window},
           {"at_faster_cadence", timeTowrCadenceWalk(robot, models, o)}};
 }
 

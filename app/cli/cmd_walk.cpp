@@ -84,6 +84,7 @@ void runWalk(WalkCliOptions& o) {
   o.walk.ground = groundFromDegrees(o.slope_deg);
   if (o.given.step_length && !std::isfinite(*o.given.step_length)) throw std::invalid_argument("--step-length: not a number");
   const std::optional<GroundPose> goal = walkGoal(o);
+  checkWalkOptions(o.walk);  // before a model is made for the walk
   ensureDirectory(o.out);
   std::optional<TrainedModel> given;
   if (!o.model.path.empty()) given = loadModel(o.model, robot.config);
@@ -98,7 +99,9 @@ void runWalk(WalkCliOptions& o) {
                   o.walk.iterations, o.walk.warm_iterations);
   else
     std::snprintf(iterations, sizeof iterations, "%d iterations each", o.walk.iterations);
-  std::printf("Planning %d windows of %d ticks (%s) with %s\n", o.walk.windows, o.walk.ticks_per_window, iterations,
+  char knots[48] = "";
+  if (o.walk.knot_ticks > 1) std::snprintf(knots, sizeof knots, ", decoded every %d ticks", o.walk.knot_ticks);
+  std::printf("Planning %d windows of %d ticks (%s%s) with %s\n", o.walk.windows, o.walk.ticks_per_window, iterations, knots,
               models.pathOf(first_step, o.walk.ground).c_str());
   const GoalTolerance& tolerance = o.tolerance;
   if (goal)
@@ -168,7 +171,7 @@ void addWalkCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--knot-ticks", o->walk.knot_ticks,
                   "Decode the latent trajectory every N ticks (and at each window's last) and interpolate between: the networks run "
-                  "on 1/N of the ticks; 1 decodes every tick")
+                  "on 1/N of the ticks; 1 decodes every tick; at most a quarter of --window-ticks")
       ->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_option("--optimiser", o->optimiser, "normalised (decaying step) or plain (gradient descent)")
       ->capture_default_str()->check(CLI::IsMember({"normalised", "plain"}));

@@ -106,18 +106,23 @@ std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o)
                                   std::to_string(std::lround(100 * window_s)) + " s (windows of " + std::to_string(std::lround(window_s)) + " s)");
     o.windows = std::clamp(int(std::lround(*t.duration_s / window_s)), 1, 100);
   }
-  const double cycle_s = window_s / kCyclesPerWindow;
   if (t.velocity && !t.duration_s) throw std::invalid_argument("a velocity needs a duration (--duration S)");
   if (!t.goal && !t.velocity) return std::nullopt;
-  const GroundPose goal = t.goal ? *t.goal
-                                 : poseAfterSteps({t.velocity->x * cycle_s, t.velocity->y * cycle_s, t.velocity->yaw * cycle_s},
-                                                  o.windows * kCyclesPerWindow);
+  // A velocity's goal: where it leads over the windows at the options' cadence.
+  const auto target_pose = [&t, &o] {
+    if (t.goal) return *t.goal;
+    const double cycle_s = o.ticks_per_window / o.tick_hz / kCyclesPerWindow;
+    return poseAfterSteps({t.velocity->x * cycle_s, t.velocity->y * cycle_s, t.velocity->yaw * cycle_s}, o.windows * kCyclesPerWindow);
+  };
+  GroundPose goal = target_pose();
   const StepLimits limits;
   if (!t.duration_s) o.windows = windowsForGoal(goal, limits);
   const bool long_step = std::abs(stepTowards(goal, o.windows * kCyclesPerWindow).forward_m) > limits.forward_m;
-  if (t.duration_s && t.pick_cadence && long_step && o.ticks_per_window == WalkOptions{}.ticks_per_window) {
+  const int quick_windows = t.duration_s ? int(std::lround(*t.duration_s * o.tick_hz / kLongStepWindowTicks)) : 0;
+  if (t.pick_cadence && long_step && o.ticks_per_window == WalkOptions{}.ticks_per_window && quick_windows >= 1 && quick_windows <= 100) {
     o.ticks_per_window = kLongStepWindowTicks;
-    o.windows = std::clamp(int(std::lround(*t.duration_s * o.tick_hz / o.ticks_per_window)), 1, 100);
+    o.windows = quick_windows;
+    goal = target_pose();
   }
   // Refused: a step more than twice the limits (no dataset here draws one).
   const StepCommand step = stepTowards(goal, o.windows * kCyclesPerWindow);

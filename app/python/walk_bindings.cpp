@@ -108,8 +108,16 @@ app::WalkTarget walkTargetArgument(const py::object& goal, const py::object& vel
       throw py::value_error("duration: expected seconds");
     target.duration_s = duration.cast<double>();
   }
-  target.pick_cadence = true;  // plan_walk's window_ticks=None, and command_model's
   return target;
+}
+
+// window_ticks= of plan_walk and command_model: None leaves the cadence to the target (400 ticks,
+// or 300 for a goal that needs a long step: WalkTarget::pick_cadence), a number sets it.
+int windowTicksArgument(const py::object& window_ticks, app::WalkTarget& target) {
+  target.pick_cadence = window_ticks.is_none();
+  if (window_ticks.is_none()) return WalkOptions{}.ticks_per_window;
+  if (!py::isinstance<py::int_>(window_ticks) || py::isinstance<py::bool_>(window_ticks)) throw py::value_error("window_ticks: expected a whole number");
+  return window_ticks.cast<int>();
 }
 
 // The optimiser's and the cadence's settings of plan_walk, as `walk --iterations --warm-iterations
@@ -126,8 +134,6 @@ py::dict planWalkDict(const PyModel& m, int windows, const PyWalkSchedule& sched
   if (schedule.warm_iterations < 0) throw py::value_error("warm_iterations: expected 0 or more");
   if (schedule.window_ticks < 80 || schedule.window_ticks > 2000) throw py::value_error("window_ticks: expected 80..2000");
   if (!(schedule.step > 0 && schedule.step <= 10)) throw py::value_error("step: expected a number in (0, 10]");
-  if (schedule.knot_ticks < 1 || schedule.knot_ticks > schedule.window_ticks / 4)
-    throw py::value_error("knot_ticks: expected 1 to a quarter of window_ticks");
   if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
   WalkOptions o;
   o.windows = windows;
@@ -150,6 +156,9 @@ py::dict planWalkDict(const PyModel& m, int windows, const PyWalkSchedule& sched
     else o.*term->weight_option = w;
   }
   const std::optional<GroundPose> goal = commandedWalk(m.robot.config(), slope, step_length, walk_target, given, o);
+  if (o.knot_ticks < 1 || o.knot_ticks > o.ticks_per_window / 4)  // against the cadence the goal picked
+    throw py::value_error("knot_ticks: expected 1.." + std::to_string(o.ticks_per_window / 4) + " (a quarter of the walk's " +
+                          std::to_string(o.ticks_per_window) + "-tick windows)");
   app::PlannedWalk walk;
   {
     py::gil_scoped_release release;
@@ -313,6 +322,29 @@ py::dict simulate(const PyRobot& robot, const py::handle& plan, const std::strin
   return out;
 }
 
+// command_model(): the Model a walk with this command plans with (see its docstring).
+PyModel commandModel(const py::object& robot_arg, const py::object& goal, const py::object& velocity, const py::object& duration,
+                     const py::object& slope, const py::object& step_length, const py::object& window_ticks, const std::string& cache_dir,
+                     int samples, int epochs) {
+  const PyRobot robot = robotArgument(robot_arg);
+  if (samples < 64) throw py::value_error("samples: expected at least 64");
+  if (epochs < 1) throw py::value_error("epochs: expected at least 1");
+  WalkOptions o;
+  app::WalkTarget target = walkTargetArgument(goal, velocity, duration);
+  o.ticks_per_window = windowTicksArgument(window_ticks, target);
+  if (o.ticks_per_window < 80 || o.ticks_per_window > 2000) throw py::value_error("window_ticks: expected 80..2000");
+  const std::optional<GroundPose> walk_goal = commandedWalk(robot.config(), slope, step_length, target, {}, o);
+  const std::optional<DrawRanges> ranges = app::walkCommandRanges(robot.config(), o, walk_goal);
+  std::string path;
+  if (ranges) {
+    app::CommandModelOptions c;
+    c.cache_dir = cache_dir, c.samples = samples, c.epochs = epochs;
+    py::gil_scoped_release release;
+    path = app::ensureCommandModel(*robot.loaded, *ranges, c);
+  }
+  return makeModel(path, py::cast(robot));
+}
+
 }  // namespace
 
 void bindWalk(py::module_& m) {
@@ -323,24 +355,8 @@ void bindWalk(py::module_& m) {
     for (const WalkTerm& term : walkTerms(WalkOptions{})) out[py::str(term.name)] = py::make_tuple(term.weight, term.description);
     return out;
   }, "The walk's loss terms: {name: (default weight, description)}; plan_walk takes <name>_weight=...");
-  m.def("command_model", [](const py::object& robot_arg, const py::object& goal, const py::object& velocity, const py::object& duration,
-                            const py::object& slope, const py::object& step_length, const std::string& cache_dir, int samples, int epochs) {
-    const PyRobot robot = robotArgument(robot_arg);
-    if (samples < 64) throw py::value_error("samples: expected at least 64");
-    if (epochs < 1) throw py::value_error("epochs: expected at least 1");
-    WalkOptions o;
-    const std::optional<GroundPose> walk_goal = commandedWalk(robot.config(), slope, step_length, walkTargetArgument(goal, velocity, duration), {}, o);
-    const std::optional<DrawRanges> ranges = app::walkCommandRanges(robot.config(), o, walk_goal);
-    std::string path;
-    if (ranges) {
-      app::CommandModelOptions c;
-      c.cache_dir = cache_dir, c.samples = samples, c.epochs = epochs;
-      py::gil_scoped_release release;
-      path = app::ensureCommandModel(*robot.loaded, *ranges, c);
-    }
-    return makeModel(path, py::cast(robot));
-  }, "robot"_a = py::none(), "goal"_a = py::none(), "velocity"_a = py::none(), "duration"_a = py::none(), "slope"_a = py::none(),
-     "step_length"_a = py::none(), "cache_dir"_a = "out/models", "samples"_a = 88000, "epochs"_a = 25,
+  m.def("command_model", &commandModel, "robot"_a = py::none(), "goal"_a = py::none(), "velocity"_a = py::none(), "duration"_a = py::none(), "slope"_a = py::none(),
+     "step_length"_a = py::none(), "window_ticks"_a = py::none(), "cache_dir"_a = "out/models", "samples"_a = 88000, "epochs"_a = 25,
      R"(The Model a walk with this command plans with, as `latentwalk walk` picks it without --model:
 the robot's shipped model for the straight walk on level ground at the config's step; for a goal
 (or velocity and duration), a slope or another step_length, a model trained on that one step and
@@ -357,11 +373,8 @@ Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)
     if (!windows_arg.is_none() && !(goal.is_none() && velocity.is_none() && duration.is_none()))
       throw py::value_error("windows: a goal's windows come from its duration (or its steps); give one of them");
     const int windows = windows_arg.is_none() ? 3 : windows_arg.cast<int>();
-    if (!window_ticks_arg.is_none() && (!py::isinstance<py::int_>(window_ticks_arg) || py::isinstance<py::bool_>(window_ticks_arg)))
-      throw py::value_error("window_ticks: expected a whole number");
-    const int window_ticks = window_ticks_arg.is_none() ? WalkOptions{}.ticks_per_window : window_ticks_arg.cast<int>();
     app::WalkTarget target = walkTargetArgument(goal, velocity, duration);
-    target.pick_cadence = window_ticks_arg.is_none();
+    const int window_ticks = windowTicksArgument(window_ticks_arg, target);
     return planWalkDict(mo, windows, PyWalkSchedule{iterations, warm_iterations, window_ticks, knot_ticks, step}, threads, slope, step_length,
                         target, weights);
   }, "windows"_a = py::none(), "iterations"_a = 200, "warm_iterations"_a = 0, "window_ticks"_a = py::none(), "knot_ticks"_a = 1, "step"_a = WalkOptions{}.step,

@@ -250,18 +250,19 @@ long walkIterationsDone(const WalkOptions& o, int window, int iteration) {
   return long(window / windows) * iterationsBefore(o, windows) + iterationsBefore(o, window % windows) + iteration;
 }
 
-namespace {
 void checkWalkOptions(const WalkOptions& o) {
   if (o.windows < 1 || o.windows > 100) throw std::invalid_argument("the number of windows must be 1..100");
   if (o.ticks_per_window < 8) throw std::invalid_argument("a window needs at least 8 ticks");
   if (o.knot_ticks < 1 || o.knot_ticks > o.ticks_per_window / 4)
-    throw std::invalid_argument("the knots must lie 1 to a quarter of a window's ticks apart");
+    throw std::invalid_argument("knot ticks " + std::to_string(o.knot_ticks) + ": expected 1.." + std::to_string(o.ticks_per_window / 4) +
+                                " (a quarter of a window's " + std::to_string(o.ticks_per_window) + " ticks)");
   if (o.warm_iterations < 0 || !(o.warm_step_fraction > 0 && o.warm_step_fraction <= 10))
     throw std::invalid_argument("the warm start's iterations must be 0 or more and its step fraction in (0, 10]");
   if (o.hold_fraction < 0 || o.end_hold_fraction < 0 || o.hold_fraction + o.end_hold_fraction > 0.9)
     throw std::invalid_argument("the hold and the end hold must be non-negative and add up to at most 0.9 of a transition");
 }
 
+namespace {
 // A finished window's decoded state and logits at every tick (as the loss saw them).
 WindowForward decodedWindow(const TrainedModel& model, const MatF& z, WalkWorkspace& ws, const std::optional<KnotMap>& knots) {
   if (knots) return forwardWindow(model, z, ws, knots);

@@ -62,6 +62,11 @@ long iterationsBefore(const WalkOptions& options, int window);
 // later plan's (a goal's re-aims number them on: plan * windows + window).
 long walkIterationsDone(const WalkOptions& options, int window, int iteration);
 
+// Throws std::invalid_argument for options planWalk cannot plan (windows outside 1..100, under 8
+// ticks a window, knots further apart than a quarter of a window, a negative warm start, holds
+// past 0.9 of a transition); front ends call it before they make a model.
+void checkWalkOptions(const WalkOptions& options);
+
 WalkPlan planWalk(const TrainedModel& model, const RobotModel& robot, const FeatureVector& start, const WalkOptions& options,
                   const std::function<void(int window, int iteration)>& progress = {});
 

@@ -304,6 +304,8 @@ def test_plan_walk_decodes_at_knots_and_picks_the_cadence(model):
     assert towr["window_ticks"] == 300 and towr["windows"] == 4
     kept = model.plan_walk(iterations=2, goal=(0.6, 0.0, 0.0), duration=6, window_ticks=400)
     assert kept["window_ticks"] == 400 and kept["windows"] == 3
+    with pytest.raises(ValueError, match="knot_ticks: expected 1..75"):  # a quarter of the 300 ticks the goal picked
+        model.plan_walk(iterations=2, goal=(0.6, 0.0, 0.0), duration=6, knot_ticks=76)
 
 
 def test_plan_walk_takes_a_goal_or_a_velocity(model):

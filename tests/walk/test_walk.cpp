@@ -112,14 +112,17 @@ TEST(Walk, AKnotPlanIsLinearBetweenItsKnots) {
   // (the start's offset ramps out linearly too), while a plan decoded at every tick is not.
   WalkOptions o = oneShortWindow(8);
   const FeatureVector start = walkNominalFeatures();
+  // Knots 0, 4, ..., 36 and the last tick, 39 (a shorter last segment).
   const auto largestBend = [&](const WalkPlan& plan) {
     double bend = 0;
-    for (int a = 0; a + 4 < 40; a += 4)
-      for (int t = a + 1; t < a + 4; ++t) {
-        const double w = (t - a) / 4.0;
-        const FeatureVector blend = (1 - w) * plan.ticks[std::size_t(a)].x + w * plan.ticks[std::size_t(a + 4)].x;
+    for (int a = 0; a < 39; a += 4) {
+      const int b = std::min(a + 4, 39);
+      for (int t = a + 1; t < b; ++t) {
+        const double w = double(t - a) / (b - a);
+        const FeatureVector blend = (1 - w) * plan.ticks[std::size_t(a)].x + w * plan.ticks[std::size_t(b)].x;
         bend = std::max(bend, (plan.ticks[std::size_t(t)].x - blend).head<kJoints>().cwiseAbs().maxCoeff());
       }
+    }
     return bend;
   };
   const WalkPlan every_tick = planWalk(test::smallModel(), test::robotModel(), start, o);

@@ -264,6 +264,20 @@ TEST(WalkGoal, AGoalThatNeedsALongStepPicksTheFasterCadence) {
   WalkOptions v;
   app::resolveWalkTarget(velocity, v);
   EXPECT_EQ(v.ticks_per_window, app::kLongStepWindowTicks);
+  // Over 5 s: three 1.5 s windows, so the velocity leads 0.45 m (not the 2 s windows' 0.6 m).
+  velocity.duration_s = 5.0;
+  WalkOptions five;
+  const auto five_goal = app::resolveWalkTarget(velocity, five);
+  ASSERT_TRUE(five_goal);
+  EXPECT_EQ(five.windows, 3);
+  EXPECT_NEAR(five_goal->x, 0.45, 1e-12);
+  // Past 100 of the faster windows (150 s) the walk keeps its 2 s windows and its whole duration.
+  velocity.velocity = GroundPose{0.09, 0.0, 0.0};
+  velocity.duration_s = 160.0;
+  WalkOptions long_walk;
+  EXPECT_NEAR(app::resolveWalkTarget(velocity, long_walk)->x, 14.4, 1e-9);
+  EXPECT_EQ(long_walk.ticks_per_window, 400);
+  EXPECT_EQ(long_walk.windows, 80);
 }
 
 TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
