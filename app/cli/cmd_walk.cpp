@@ -148,7 +148,8 @@ void addWalkCommand(CLI::App& app) {
       cmd->add_option("--windows", o->walk.windows, "Windows of --window-ticks ticks (two steps each)")->capture_default_str()->check(CLI::Range(1, 100));
   o->window_ticks_option = cmd->add_option("--window-ticks", o->walk.ticks_per_window,
                                            "Ticks per window at 200 Hz (four stance transitions, two steps): the cadence (default 400; "
-                                           "a --goal or --velocity with a --duration that needs over 0.2 m a gait cycle at 400 walks at 300)")
+                                           "a --goal or --velocity with a --duration that needs more than the robot's step limit a gait cycle at 400, "
+                                           "ANYmal's 0.2 m, walks at 300)")
       ->capture_default_str()
       ->check(CLI::Range(80, 2000));
   cmd->add_option("--goal", o->goal,

@@ -20,6 +20,7 @@ void applyRobotToWalk(WalkOptions& o, const RobotConfig& config, bool plain, con
   o.nominal_foot_x = config.nominal_foot_x;
   o.nominal_foot_y = config.nominal_foot_y;
   o.support_weight = given.support_weight.value_or(config.walk_support_weight);
+  o.step_limits.forward_m = config.walk_step_limit_forward_m;
   if (plain)
     o.ground_weight = o.slip_weight = o.clearance_weight = o.footprint_weight = o.sway_weight = o.support_weight = o.speed_limit_weight = 0;
 }
@@ -115,7 +116,7 @@ std::optional<GroundPose> resolveWalkTarget(const WalkTarget& t, WalkOptions& o)
     return poseAfterSteps({t.velocity->x * cycle_s, t.velocity->y * cycle_s, t.velocity->yaw * cycle_s}, o.windows * kCyclesPerWindow);
   };
   GroundPose goal = target_pose();
-  const StepLimits limits;
+  const StepLimits& limits = o.step_limits;
   if (!t.duration_s) o.windows = windowsForGoal(goal, limits);
   const bool long_step = std::abs(stepTowards(goal, o.windows * kCyclesPerWindow).forward_m) > limits.forward_m;
   const int quick_windows = t.duration_s ? int(std::lround(*t.duration_s * o.tick_hz / kLongStepWindowTicks)) : 0;

@@ -47,11 +47,11 @@ LoadedRobot loadRobotOfWalk(RobotOptions options, const std::string& csv, const 
 // Where a front end points a walk (`walk --goal / --velocity / --duration`, plan_walk(goal=...)):
 // a goal pose in the start's frame, or a velocity (m/s, m/s, rad/s) held for the duration; a
 // duration (s) sets the windows (of options.ticks_per_window, 2 s by default), else a goal takes
-// the fewest windows within StepLimits. Neither goal nor velocity: the straight walk at the
-// config's step.
+// the fewest windows within options.step_limits (the robot config's). Neither goal nor velocity:
+// the straight walk at the config's step.
 // With pick_cadence (the user gave no window length) a goal or velocity with a duration whose
-// step per cycle at the default 2 s windows passes StepLimits' forward length is walked at
-// kLongStepWindowTicks a window (a velocity's goal then over those windows' time): a faster
+// step per cycle at the default 2 s windows passes options.step_limits' forward length is walked
+// at kLongStepWindowTicks a window (a velocity's goal then over those windows' time): a faster
 // cadence for a longer step (docs/experiments.md, "TOWR's goal at its cadence"); not past 100
 // such windows (150 s).
 struct WalkTarget {
@@ -63,8 +63,8 @@ struct WalkTarget {
 constexpr int kLongStepWindowTicks = 300;  // 1.5 s at 200 Hz
 // Sets options.windows from the target and returns the goal to plan towards (nullopt: none).
 // Throws std::invalid_argument on a velocity without a duration, both a goal and a velocity, a
-// non-finite value, a duration outside half a window..100 windows (1..200 s at 2 s), and a goal whose step per cycle passes twice
-// StepLimits (or that no constant twist reaches).
+// non-finite value, a duration outside half a window..100 windows (1..200 s at 2 s), and a goal
+// whose step per cycle passes twice options.step_limits (or that no constant twist reaches).
 std::optional<GroundPose> resolveWalkTarget(const WalkTarget& target, WalkOptions& options);
 
 // The goal a walk was planned towards: the "goal" of the metrics.json beside `csv`, else nullopt.

@@ -384,8 +384,8 @@ Arguments as plan_walk's; pass the same ones to the returned model's plan_walk.)
 each) from the standing pose, each a whole latent trajectory optimised for `iterations`
 steps; warm_iterations=N starts each window from the third on from the one a gait cycle
 before and optimises it N steps, as `walk --warm-iterations`; window_ticks (the cadence, as
-`walk --window-ticks`; None: 400, or 300 for a goal or velocity with a duration that needs over
-0.2 m a gait cycle at 400), knot_ticks=N decodes every N-th tick and interpolates between, as
+`walk --window-ticks`; None: 400, or 300 for a goal or velocity with a duration that needs more
+than the robot's step limit, ANYmal's 0.2 m, a gait cycle at 400), knot_ticks=N decodes every N-th tick and interpolates between, as
 `walk --knot-ticks`, and step (the optimiser's first step, as `walk --step`). TOWR's walk:
 command_model(robot, step_length=0.40).plan_walk(step_length=0.40, windows=4, window_ticks=300,
 iterations=100, step=0.03, warm_iterations=40, knot_ticks=3). Loss weights as keywords: velocity_weight=..., slip_weight=... (walk_terms()).

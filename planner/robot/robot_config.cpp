@@ -200,6 +200,8 @@ RobotConfig parseRobotConfig(const std::string& json_text, const std::string& or
       c.swing_heights.push_back(h.get<double>());
     }
     if (root.contains("walk_support_weight")) c.walk_support_weight = number(root, "walk_support_weight", origin, 0.0, 1e9);
+    if (root.contains("walk_step_limit_forward_m"))
+      c.walk_step_limit_forward_m = number(root, "walk_step_limit_forward_m", origin, 0.01, 1.0);
     c.tracking = parseTracking(root, origin);
     c.self_collision_excluded_pairs = parseExcludedPairs(root, origin);
   } catch (const json::exception& e) {

@@ -44,6 +44,10 @@ struct RobotConfig {
   // caller leaves it < 0). Optional in the config ("walk_support_weight", default 3e4) and not
   // in the hash: it shapes plans, not datasets or models.
   double walk_support_weight = 3e4;
+  // The longest forward step per gait cycle a walk to a goal takes when no duration is given
+  // (StepLimits::forward_m). Optional ("walk_step_limit_forward_m", default ANYmal's 0.20 m) and
+  // not in the hash, like walk_support_weight.
+  double walk_step_limit_forward_m = 0.20;
   std::string name = "anymal_c";               // the config's file stem, --robot NAME
   std::string display_name = "ANYmal C";       // titles and captions
   std::string description_package = "anymal_c_simple_description";  // folder searched for

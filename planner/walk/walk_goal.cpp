@@ -76,8 +76,8 @@ namespace {
 // The step moved by what the plan fell short of (or overshot) per cycle, component by component:
 // the next plan's step is this one plus `gain` times the wanted step minus the realised one, kept
 // within twice StepLimits (what the front ends refuse beyond: no dataset here draws such a step).
-StepCommand reaimed(const StepCommand& commanded, const StepCommand& wanted, const StepCommand& realised, double gain) {
-  const StepLimits l;
+StepCommand reaimed(const StepCommand& commanded, const StepCommand& wanted, const StepCommand& realised, double gain,
+                    const StepLimits& l) {
   // Gain 1 is written as the undamped re-aim always was, so its steps (and their models' cache
   // names) keep their last bits.
   const auto moved = [gain](double c, double w, double r) { return gain == 1.0 ? c + w - r : c + gain * (w - r); };
@@ -137,7 +137,7 @@ GoalWalk planWalkToGoal(const ModelOfStep& model_of, const RobotModel& robot, co
     best.plans = plans;
     best.plan.seconds = seconds;
     if (best.error.position_m <= tolerance.position_m && best.error.yaw_rad <= tolerance.yaw_rad) break;
-    if (!retry_with_best_model) o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles), gain);
+    if (!retry_with_best_model) o.command = reaimed(best.command, wanted, stepTowards(best.reached, cycles), gain, options.step_limits);
   }
   best.attempts = std::move(attempts);
   return best;

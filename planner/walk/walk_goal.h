@@ -25,10 +25,6 @@ constexpr double kCyclesPerWindow = 0.5;
 GroundPose poseAfterSteps(const StepCommand& step, double cycles);
 StepCommand stepTowards(const GroundPose& goal, double cycles);
 
-// The largest step per cycle a walk is planned with when the user gives no duration.
-struct StepLimits {
-  double forward_m = 0.20, lateral_m = 0.10, yaw_rad = 0.5236;  // 30 degrees
-};
 // The fewest windows in which `goal` stays within `limits` per cycle (at least 1, at most 100).
 // A step more than twice its limit is refused by the front ends (walk_setup.h).
 int windowsForGoal(const GroundPose& goal, const StepLimits& limits);
@@ -78,7 +74,7 @@ using ModelOfStep = std::function<const TrainedModel&(const StepCommand& step)>;
 // A walk planned towards `goal` over options.windows windows: the first plan takes the step
 // stepTowards(goal); when it misses by more than `tolerance`, the step is re-aimed (up to
 // `replans` times) by what the plan fell short of per cycle (the best plan's step plus the wanted
-// step minus the realised one, times a gain of 1 or less, within twice StepLimits) and planned
+// step minus the realised one, times a gain of 1 or less, within twice options.step_limits) and planned
 // again; the closest plan wins.
 // A re-aim that came out no closer with a model of its own step is planned again with the best
 // plan's model (a family's model of another step may turn or step less than the model that came

@@ -6,6 +6,13 @@
 
 namespace lw {
 
+// The largest step per cycle a walk to a goal is planned with when the user gives no duration
+// (twice it is refused, and bounds a re-aim); the forward length is the robot config's
+// walk_step_limit_forward_m (ANYmal's 0.20 m by default; Go1 0.10 m).
+struct StepLimits {
+  double forward_m = 0.20, lateral_m = 0.10, yaw_rad = 0.5236;  // 30 degrees
+};
+
 struct WalkOptions {
   int windows = 3;
   int ticks_per_window = 400;  // 2 s at 200 Hz: four stance transitions
@@ -64,6 +71,7 @@ struct WalkOptions {
   double speed_limit_rad_s = 11.0;
   // The step per gait cycle: forward (the robot config's step_length), lateral and turn.
   StepCommand command;
+  StepLimits step_limits;
   double nominal_foot_x = 0.36;      // m (assets/robots/<robot>.json)
   double nominal_foot_y = 0.28;      // m (assets/robots/<robot>.json)
   double hold_fraction = 0.4;        // of each transition spent holding the current stance

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "asset_paths.h"
+#include "robot_config.h"
 #include "sampling.h"
 #include "test_support.h"
 #include "walk_goal.h"
@@ -278,6 +280,32 @@ TEST(WalkGoal, AGoalThatNeedsALongStepPicksTheFasterCadence) {
   EXPECT_NEAR(app::resolveWalkTarget(velocity, long_walk)->x, 14.4, 1e-9);
   EXPECT_EQ(long_walk.ticks_per_window, 400);
   EXPECT_EQ(long_walk.windows, 80);
+}
+
+TEST(WalkGoal, Go1sStepLimitTakesItsArcOverTwiceTheWindows) {
+  // Go1's config halves ANYmal's 0.20 m a cycle (walk_step_limit_forward_m), so its 1 m arc to
+  // 45 degrees (1.11 m along the arc) takes 23 windows, not 12; ANYmal C keeps 0.20 m.
+  const RobotConfig go1 = loadRobotConfig(robotConfigPath(app::assetsDirectory(), "go1"));
+  const RobotConfig anymal = loadRobotConfig(robotConfigPath(app::assetsDirectory(), "anymal_c"));
+  EXPECT_DOUBLE_EQ(go1.walk_step_limit_forward_m, 0.10);
+  EXPECT_DOUBLE_EQ(anymal.walk_step_limit_forward_m, 0.20);
+  app::WalkTarget arc;
+  arc.goal = GroundPose{0.707, 0.707, M_PI / 2};
+  WalkOptions small, big;
+  app::applyRobotToWalk(small, go1);
+  app::applyRobotToWalk(big, anymal);
+  app::resolveWalkTarget(arc, small);
+  app::resolveWalkTarget(arc, big);
+  EXPECT_EQ(small.windows, 23);
+  EXPECT_EQ(big.windows, 12);
+  EXPECT_LE(stepTowards(*arc.goal, small.windows * kCyclesPerWindow).forward_m, 0.10);
+  std::ifstream in(robotConfigPath(app::assetsDirectory(), "go1"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = R"("walk_step_limit_forward_m": {"value": 0.10)";
+  ASSERT_NE(text.find(key), std::string::npos);
+  EXPECT_NO_THROW(parseRobotConfig(text, "go1.json"));
+  text.replace(text.find(key), key.size(), R"("walk_step_limit_forward_m": {"value": 0)");
+  EXPECT_THROW(parseRobotConfig(text, "go1.json"), RobotConfigError);
 }
 
 TEST(WalkGoal, PlanningToAGoalReaimsOnceAndKeepsTheCloserPlan) {
