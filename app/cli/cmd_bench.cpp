@@ -205,9 +205,9 @@ nlohmann::json timeTowrCadenceWalk(const LoadedRobot& robot, WalkModels& models,
   const double median = seconds[seconds.size() / 2], distance = walk.geometry.distance;
   const double per_metre = distance > 1e-6 ? median / distance : 0.0;
   std::printf("TOWR's walk at 1.5 s a window (`walk --step-length 0.40 --windows 4 --window-ticks 300 --iterations %d --step 0.03 "
-              "--warm-iterations %d --knot-ticks 3`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
+              "--warm-iterations %d --knot-ticks %d`), %d plans: %.2f s (lowest %.2f) for %.3f m = %.2f s per metre walked, %.1f %% LP-stable "
               "(TOWR: %.2f s/m, 0.6 m in 0.87-0.94 s)\n",
-              options.iterations, options.warm_iterations, o.walk_repeats, median, seconds.front(), distance, per_metre,
+              options.iterations, options.warm_iterations, options.knot_ticks, o.walk_repeats, median, seconds.front(), distance, per_metre,
               100 * walk.geometry.stable_fraction_lp, kTowrSecondsPerMetre);
   return {{"plan_seconds_median", median}, {"plan_seconds_lowest", seconds.front()}, {"distance_m", distance},
           {"seconds_per_metre", per_metre}, {"stable_fraction_lp", walk.geometry.stable_fraction_lp},

@@ -112,12 +112,14 @@ app::WalkTarget walkTargetArgument(const py::object& goal, const py::object& vel
 }
 
 // window_ticks= of plan_walk and command_model: None leaves the cadence to the target (400 ticks,
-// or 300 for a goal that needs a long step: WalkTarget::pick_cadence), a number sets it.
+// or 300 for a goal that needs a long step: WalkTarget::pick_cadence), a number (80..2000) sets it.
 int windowTicksArgument(const py::object& window_ticks, app::WalkTarget& target) {
   target.pick_cadence = window_ticks.is_none();
   if (window_ticks.is_none()) return WalkOptions{}.ticks_per_window;
   if (!py::isinstance<py::int_>(window_ticks) || py::isinstance<py::bool_>(window_ticks)) throw py::value_error("window_ticks: expected a whole number");
-  return window_ticks.cast<int>();
+  const int ticks = window_ticks.cast<int>();
+  if (ticks < 80 || ticks > 2000) throw py::value_error("window_ticks: expected 80..2000");
+  return ticks;
 }
 
 // The optimiser's and the cadence's settings of plan_walk, as `walk --iterations --warm-iterations
@@ -132,7 +134,6 @@ py::dict planWalkDict(const PyModel& m, int windows, const PyWalkSchedule& sched
   if (windows < 1 || windows > 100) throw py::value_error("windows: expected 1..100");
   if (schedule.iterations < 1) throw py::value_error("iterations: expected at least 1");
   if (schedule.warm_iterations < 0) throw py::value_error("warm_iterations: expected 0 or more");
-  if (schedule.window_ticks < 80 || schedule.window_ticks > 2000) throw py::value_error("window_ticks: expected 80..2000");
   if (!(schedule.step > 0 && schedule.step <= 10)) throw py::value_error("step: expected a number in (0, 10]");
   if (threads < 1 || threads > kMaxThreads) throw py::value_error("threads: expected 1.." + std::to_string(kMaxThreads));
   WalkOptions o;
@@ -332,7 +333,6 @@ PyModel commandModel(const py::object& robot_arg, const py::object& goal, const 
   WalkOptions o;
   app::WalkTarget target = walkTargetArgument(goal, velocity, duration);
   o.ticks_per_window = windowTicksArgument(window_ticks, target);
-  if (o.ticks_per_window < 80 || o.ticks_per_window > 2000) throw py::value_error("window_ticks: expected 80..2000");
   const std::optional<GroundPose> walk_goal = commandedWalk(robot.config(), slope, step_length, target, {}, o);
   const std::optional<DrawRanges> ranges = app::walkCommandRanges(robot.config(), o, walk_goal);
   std::string path;
