@@ -206,6 +206,10 @@ set_tests_properties(Cli.ErrorPathsAndExitCodes PROPERTIES TIMEOUT 300)
 add_test(NAME Cli.WalkToAGoal
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/walk_goal.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-walk-goal)
 set_tests_properties(Cli.WalkToAGoal PROPERTIES TIMEOUT 300)
+# A robot config's stance tracker defaults (Go1's feet following) under simulate's flags (issue "Walk").
+add_test(NAME Cli.RobotStanceSettings
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_stance_settings.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-robot-stance-settings)
+set_tests_properties(Cli.RobotStanceSettings PROPERTIES TIMEOUT 300)
 # `latentwalk push` on a small sweep and its shards merged (issue "Closed loop").
 add_test(NAME Cli.PushRecoveryAndMergedShards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/push.sh $<TARGET_FILE:latentwalk> ${CMAKE_BINARY_DIR}/test-push)

@@ -34,10 +34,12 @@ struct SimulateCliOptions {
   std::vector<double> slope_deg;  // pitch [roll]; else the walk's metrics.json, else level
 };
 
-void runSimulate(SimulateCliOptions& o) {
+void runSimulate(SimulateCliOptions& o, const CLI::App& command) {
   LoadedRobot robot = loadRobotOfWalk(o.robot, o.trajectory);
   const Trajectory trajectory = readTrajectoryCsv(o.trajectory);
-  o.sim = simulationOptions(robot.config, o.choices, o.sim);
+  const StanceTrackingGains flags = o.sim.stance;
+  o.sim = simulationOptions(robot.config, o.choices, o.sim);  // the robot's stance settings over the flags' defaults
+  keepGivenSettingFlags(command, stanceTrackingSettings(), flags, o.sim.stance);
   if (o.randomize) o.sim.mismatch = drawModelMismatch(*o.randomize);
   o.sim.latency_s = 1e-3 * o.latency_ms;
   o.sim.contact_bridge_s = 1e-3 * o.contact_bridge_ms;
@@ -122,7 +124,7 @@ void addSimulateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--feedforward", o->choices.feedforward, "joint tracking only: add the planned pose's static (gravity) torques");
   o->robot.addFlags(*cmd);
-  cmd->callback([o] { runSimulate(*o); });
+  cmd->callback([o, cmd] { runSimulate(*o, *cmd); });
 }
 
 }  // namespace lw::app

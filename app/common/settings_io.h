@@ -38,6 +38,18 @@ void addSettingFlags(CLI::App& command, const std::vector<Setting<Options>>& tab
   }
 }
 
+// The settings whose flag was given on `command` copied from `flags` (the options the flags were
+// bound to) into `options`: a flag the user gave wins over a robot config's default applied since.
+template <class Options>
+void keepGivenSettingFlags(const CLI::App& command, const std::vector<Setting<Options>>& table, const Options& flags, Options& options) {
+  for (const Setting<Options>& setting : table) {
+    if (!*setting.flag) continue;
+    const std::string flag(setting.flag);
+    if (command.count(flag.substr(0, flag.find(','))) == 0) continue;
+    std::visit([&](auto field) { options.*field = flags.*field; }, setting.field);
+  }
+}
+
 // Every setting of the table under its key, as the options hold it.
 template <class Options>
 void addSettingsJson(nlohmann::json& record, const std::vector<Setting<Options>>& table, const Options& options) {

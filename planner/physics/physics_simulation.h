@@ -68,7 +68,9 @@ struct SimulationCancelled : std::runtime_error {
 };
 
 // The options with the robot's own tracking numbers (RobotConfig::tracking): joint PD gains of
-// both modes, contact force thresholds and fall height. The defaults above are ANYmal C's.
+// both modes, contact force thresholds, fall height and its stance tracker settings
+// (tracking.stance_settings; an unknown key or a value out of range throws
+// std::invalid_argument). The defaults above are ANYmal C's.
 SimulationOptions simulationOptionsFor(const RobotConfig& config);
 void applyTrackingConfig(SimulationOptions& options, const TrackingConfig& tracking);
 

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 
@@ -217,6 +216,7 @@ void TrackingController::computeSupportShift() {
 void TrackingController::start(const MeasuredState& m) {
   PlanTracker::start(m);
   reference_offset_ = m.base_in_world.translation() - schedule_.smoothed_base.front().translation();
+  feet_offset_.setZero();
   for (int leg = 0; leg < kLegs; ++leg)
     anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = landed_[std::size_t(leg)] = false;
   last_measured_ = &m;
@@ -278,12 +278,29 @@ JointVector TrackingController::referenceAt(int k) {
   for (int leg = 0; leg < kLegs; ++leg)
     foot_target_.col(leg) = has_target[std::size_t(leg)] ? target[std::size_t(leg)] : Eigen::Vector3d(last_measured_->feet_in_world.col(leg));
   has_foot_target_ = has_target;
+  followStandingFeet(k);
   base_reference_ = baseReference(k);
   const Eigen::Isometry3d base_inverse = base_reference_.inverse();
   for (int leg = 0; leg < kLegs; ++leg)
     if (has_target[std::size_t(leg)])
       if (const auto ik = inverseKinematicsLeg(model_, leg, base_inverse * target[std::size_t(leg)])) q.segment<3>(kJointsPerLeg * leg) = *ik;
   return q;
+}
+
+void TrackingController::followStandingFeet(int k) {
+  if (!(gains_.feet_following > 0)) return;
+  const Eigen::Isometry3d plan_base = planBaseRaw(plan_.ticks[std::size_t(k)].state);
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  double weight = 0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!planStanding(k, leg) || !anchored_[std::size_t(leg)]) continue;
+    const double w = schedule_.load_share[std::size_t(k)][std::size_t(leg)];
+    const Eigen::Vector3d plan_foot = plan_base * Eigen::Vector3d(schedule_.plan_feet[std::size_t(k)].col(leg)) + base_offset_;
+    offset += w * (anchor_.col(leg) - plan_foot).head<2>();
+    weight += w;
+  }
+  // With no loaded foot (all in the air, or all just landed) the last offset holds.
+  if (weight > 1e-6) feet_offset_.head<2>() = gains_.feet_following * offset / weight;
 }
 
 Eigen::Isometry3d TrackingController::baseReference(int k) const {
@@ -297,7 +314,7 @@ Eigen::Isometry3d TrackingController::baseReference(int k) const {
   const double yaw = std::atan2(heading_source(1, 0), heading_source(0, 0)) - std::atan2(tilt(1, 0), tilt(0, 0));
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
-  base.translation() = schedule_.smoothed_base[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_;
+  base.translation() = schedule_.smoothed_base[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_ + feet_offset_;
   if (!gains_.attitude_from_gravity) base.linear() = schedule_.smoothed_base[std::size_t(k)].linear();
   return base;
 }

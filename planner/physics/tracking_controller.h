@@ -84,10 +84,13 @@ class TrackingController final : public PlanTracker {
   // a standing foot (above it while a touch-down is lowered), the swing of one in the air, the
   // measured foot of one with no target yet.
   const FootPositions& footTargets() const { return foot_target_; }
+  // The base pose the last reference computed asks for (world).
+  const Eigen::Isometry3d& baseTarget() const { return base_reference_; }
 
  private:
   JointVector referenceAt(int k);
   Eigen::Isometry3d baseReference(int k) const;
+  void followStandingFeet(int k);  // feet_offset_ at tick k, from the anchors of the standing feet
   void computeSupportShift();
   JointVector feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
                           const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k, JointVector& pd);
@@ -104,6 +107,7 @@ class TrackingController final : public PlanTracker {
   }
   std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
+  Eigen::Vector3d feet_offset_ = Eigen::Vector3d::Zero();       // horizontal, StanceTrackingGains::feet_following
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
   std::array<bool, kLegs> landed_{};  // standing in the plan, and within landing_height_m of the ground since its touch-down

@@ -139,6 +139,9 @@ const std::vector<StanceTrackingSetting>& stanceTrackingSettings() {
        "while a foot is unloaded, the base reference keeps the plan's centre of mass this far (m) inside the other feet's triangle "
        "(0: off)"},
       {"support_shift_ticks", "--support-shift", &G::support_shift_ticks, 0, 200, "ticks either side over which that shift is held and then averaged"},
+      {"feet_following", "--feet-following", &G::feet_following, 0, 1,
+       "share of the standing feet's mean offset from the plan's (load-weighted, horizontal) by which the base reference follows "
+       "them (0: off; the default is the robot config's, tracking.stance_settings: Go1 0.5)"},
       {"least_load_counts_pd", "--least-load-counts-pd,!--no-least-load-counts-pd", &G::least_load_counts_pd, 0, 0,
        "a standing foot's least load also makes up for what the standing leg's joint PD pulls from its normal force (default on; only without --pd-in-distribution)"},
       {"foot_placement_gain", "--foot-placement", &G::foot_placement_gain, 0, 1,

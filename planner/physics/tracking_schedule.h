@@ -65,6 +65,17 @@ struct StanceTrackingGains {
   // The shift is held this many ticks either side of where it is asked for and then averaged
   // over as many, so that it is in place before the foot sheds its load.
   int support_shift_ticks = 45;
+  // The base reference follows the engine's standing feet: it moves by this share of their mean
+  // horizontal offset from the plan's feet at the same tick (each weighted by its load share), so
+  // that the centre of mass stands in the engine's support triangle where the plan has it in its
+  // own (0: off; the plan's world then maps to the engine's by the first tick's offset alone).
+  // The plan's standing feet slide (a few mm a stance, up to 43 mm on Go1's arc) and the engine's
+  // do not: on Go1's arc the diagonal under the centre of mass stood 17 mm from the plan's towards
+  // the third foot, which carried nothing and lost its contact. Following the feet where the
+  // plan had them at touch-down instead does not help (7 breaks). The cost: a walk whose plan is
+  // carried forward by its sliding feet comes up shorter (docs/experiments.md, "Following the
+  // feet"). Off by default; Go1's config sets 0.5 (RobotConfig::tracking.stance_settings).
+  double feet_following = 0;
   // Whether a standing foot's least load also makes up for the share of its normal force that
   // the standing leg's joint PD pulls away (measured: 10-15 N on the foot diagonal to a lifting
   // one). Only where pd_in_distribution is off (that counts the whole of the PD's force).

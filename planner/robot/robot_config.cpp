@@ -100,6 +100,12 @@ TrackingConfig parseTracking(const json& root, const std::string& origin) {
   if (!(t.contact_off_n < t.contact_on_n))
     throw RobotConfigError(where + ": 'contact_off_n' must be below 'contact_on_n' (the contact hysteresis)");
   t.fall_height_m = number(tracking, "fall_height_m", where, 0.0, 5.0);
+  if (tracking.contains("stance_settings")) {
+    const json& settings = tracking["stance_settings"];
+    if (!settings.is_object()) throw RobotConfigError(where + ": 'stance_settings' must be an object");
+    for (const auto& [key, value] : settings.items())
+      t.stance_settings.emplace_back(key, number(settings, key, where + " stance_settings", -1e9, 1e9));
+  }
   return t;
 }
 

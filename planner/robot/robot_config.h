@@ -37,6 +37,12 @@ struct TrackingConfig {
   double standing_kp = 300, standing_kd = 8;  // standing legs, under the feed-forward forces
   double contact_on_n = 20, contact_off_n = 5;
   double fall_height_m = 0.2;
+  // This robot's defaults for settings of the stance tracker, by their key in its settings table
+  // (stanceTrackingSettings(), tracking_schedule.h): "tracking": {"stance_settings": {"<key>":
+  // {"value": x, "source": "..."}}}. Optional; not in the hash (it shapes tracking, not datasets
+  // or models). Checked where they are applied (applyTrackingConfig): an unknown key or a value
+  // out of its range is refused there.
+  std::vector<std::pair<std::string, double>> stance_settings;
 };
 
 struct RobotConfig {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -31,6 +32,18 @@ double settingValue(const Setting<Options>& setting, const Options& options) {
 template <class Options>
 bool isSwitch(const Setting<Options>& setting) {
   return std::holds_alternative<bool Options::*>(setting.field);
+}
+
+// Sets the setting named `key` to `value` (a switch: value != 0); false where the table has no
+// such key. The range is not checked here (checkSettings).
+template <class Options>
+bool setSetting(const std::vector<Setting<Options>>& table, Options& options, const std::string& key, double value) {
+  for (const Setting<Options>& setting : table) {
+    if (key != setting.key) continue;
+    std::visit([&](auto field) { options.*field = static_cast<std::remove_reference_t<decltype(options.*field)>>(value); }, setting.field);
+    return true;
+  }
+  return false;
 }
 
 // Throws std::invalid_argument naming the first number out of its range: "<group>: <key> must be

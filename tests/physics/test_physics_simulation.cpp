@@ -311,6 +311,72 @@ TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
   }
 }
 
+// With feet following, the base reference moves by that share of the standing feet's mean offset
+// from the plan's, each foot weighted by its load share: a foot in the air does not count.
+TEST(PhysicsSimulation, BaseReferenceFollowsTheStandingFeet) {
+  const RobotModel& robot = test::robotModel();
+  const Snapshot s = nominal();
+  Trajectory plan = heldPose(s, 200, 200.0);
+  constexpr int kLeg = 3, kLift = 100, kLand = 140;  // RH in the air for ticks 100-139
+  for (int k = kLift; k < kLand; ++k) plan.ticks[std::size_t(k)].state.contact[kLeg] = false;
+  FootPositions feet;
+  forwardKinematics(robot, s.q, feet);
+  // The engine's base is 5 cm ahead of the plan's world; its feet stand 10 mm ahead and 20 mm to
+  // the right of where the plan has them under that base, RH 50 mm further ahead and to the left.
+  const Eigen::Vector3d drift(0.01, -0.02, 0), rh_extra(0.05, 0.05, 0);
+  MeasuredState m;
+  m.q = s.q;
+  m.base_in_world = Eigen::Isometry3d::Identity();
+  m.base_in_world.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  m.base_in_world.translation() = s.base_position_in_world + Eigen::Vector3d(0.05, 0, 0);
+  for (int leg = 0; leg < kLegs; ++leg) m.feet_in_world.col(leg) = m.base_in_world * Eigen::Vector3d(feet.col(leg)) + drift;
+  m.feet_in_world.col(kLeg) += rh_extra;
+  m.feet_in_world.row(2).setConstant(robot.foot_radius);
+
+  const auto baseTargets = [&](double following) {
+    StanceTrackingGains g;
+    g.feet_following = following;
+    g.touchdown_search_ticks = 0;  // the lifted foot stays on the ground in this plan
+    TrackingController c(robot, test::robotConfig(), plan, g);
+    c.start(m);
+    std::vector<Eigen::Vector3d> out{c.baseTarget().translation()};
+    for (int k = 1; k < int(plan.ticks.size()); ++k) {
+      c.torques(k, 1.0, m);
+      out.push_back(c.baseTarget().translation());
+    }
+    return out;
+  };
+  const auto off = baseTargets(0), half = baseTargets(0.5), full = baseTargets(1);
+  const Eigen::Vector3d four_feet = drift + rh_extra / 4;  // every foot fully loaded
+  EXPECT_NEAR((half[50] - off[50] - 0.5 * four_feet).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((full[50] - off[50] - four_feet).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((full[kLift + 20] - off[kLift + 20] - drift).norm(), 0.0, 1e-9);  // RH in the air
+  // Shedding its load before the lift, RH counts by its share: between the two.
+  const double shedding = (full[kLift - 10] - off[kLift - 10] - drift).norm();
+  EXPECT_GT(shedding, 1e-3);
+  EXPECT_LT(shedding, (rh_extra / 4).norm() - 1e-3);
+  StanceTrackingGains bad;
+  bad.feet_following = 1.5;
+  EXPECT_THROW(TrackingController(robot, test::robotConfig(), plan, bad), std::invalid_argument);
+}
+
+// A robot config's stance settings (tracking.stance_settings) set the tracker's defaults by their
+// keys in the settings table; a key the table lacks or a value out of its range is refused.
+TEST(PhysicsSimulation, RobotConfigSetsItsStanceTrackerDefaults) {
+  RobotConfig config = test::robotConfig();
+  EXPECT_EQ(simulationOptionsFor(config).stance.feet_following, 0.0);
+  config.tracking.stance_settings = {{"feet_following", 0.5}, {"touchdown_search_ticks", 30}, {"friction_active_set", 0}};
+  const SimulationOptions o = simulationOptionsFor(config);
+  EXPECT_EQ(o.stance.feet_following, 0.5);
+  EXPECT_EQ(o.stance.touchdown_search_ticks, 30);
+  EXPECT_FALSE(o.stance.friction_active_set);
+  EXPECT_EQ(o.stance.base_position_kp, StanceTrackingGains{}.base_position_kp);  // the rest as the table has them
+  config.tracking.stance_settings = {{"feet_folowing", 0.5}};
+  EXPECT_THROW(simulationOptionsFor(config), std::invalid_argument);
+  config.tracking.stance_settings = {{"feet_following", 2}};
+  EXPECT_THROW(simulationOptionsFor(config), std::invalid_argument);
+}
+
 // A swing foot that lifted off 10 mm to the side of the plan's foot lands the foot-placement
 // gain's share of the way back to the plan's; a foot the plan sets down 10 mm above the ground
 // is lowered onto it at the touch-down speed, not in one tick.

@@ -202,7 +202,7 @@ TEST(TrackingSchedule, EverySettingOfTheTableIsCheckedAgainstItsOwnRange) {
       EXPECT_NE(std::string(e.what()).find(setting.key), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(keys.size(), 26u) << "StanceTrackingGains' settings less its standing-leg PD";
+  EXPECT_EQ(keys.size(), 27u) << "StanceTrackingGains' settings less its standing-leg PD";
 }
 
 }  // namespace
