@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "asset_paths.h"
+#include "physics_simulation.h"
 #include "robot_path.h"
 
 namespace lw::app {
@@ -57,6 +58,13 @@ LoadedRobot loadRobot(const RobotOptions& options) {
     config_path = robotConfigPath(assetsDirectory(), robot);  // a name; unknown names get one line listing the known ones
   }
   RobotConfig config = loadRobotConfig(config_path);
+  // Its stance tracker defaults name settings of the physics layer's table: checked here, so that
+  // a typo is one error naming the file when the robot loads, not a failure after hours of work.
+  try {
+    simulationOptionsFor(config);
+  } catch (const std::invalid_argument& e) {
+    throw RobotConfigError(config_path + ": " + e.what());
+  }
   if (dir.empty() && options.config_path.empty() && config.name != robot)
     throw RobotConfigError(config_path + " says \"robot\": \"" + config.name + "\"; a config's robot must be its file name");
   // A name and a config file for another robot: say so rather than pick one (the shipped model

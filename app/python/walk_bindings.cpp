@@ -420,7 +420,8 @@ level and in "columns".
 randomize: a seed of model mismatch (masses, CoMs, friction, motors); latency_ms: the tracker
 sees the base and contacts this late. The stance tracker's settings are keywords named as
 `latentwalk simulate`'s flags (base_kp=, min_normal_load=, foot_placement=, ...):
-lw.stance_tracking_settings() lists them with their defaults, ranges and units.
+lw.stance_tracking_settings() lists them with the table's defaults, ranges and units (a robot
+config may set its own defaults, tracking.stance_settings: Go1's feet_following is 0.5).
 Closed loop (the Closed loop issue): controller='latent_am' | 'hold' | 'input_am' (model=lw.Model()
 for the AM ones) stands the robot on plan (one state x, or None for the nominal stance), pushes
 it with push=(impulse_mps, direction_rad[, duration_s]) and returns the trial's figures (fell,

@@ -191,15 +191,8 @@ void applyTrackingConfig(SimulationOptions& o, const TrackingConfig& t) {
   o.contact_on_n = t.contact_on_n;
   o.contact_off_n = t.contact_off_n;
   o.fall_height_m = t.fall_height_m;
-  if (t.stance_settings.empty()) return;
-  const std::string where = "robot config: tracking.stance_settings: ";
   for (const auto& [key, value] : t.stance_settings)
-    if (!setSetting(stanceTrackingSettings(), o.stance, key, value)) throw std::invalid_argument(where + "no stance tracking setting '" + key + "'");
-  try {
-    checkStanceTrackingGains(o.stance);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + e.what());
-  }
+    setSetting(stanceTrackingSettings(), o.stance, key, value, "tracking.stance_settings");
 }
 
 SimulationOptions simulationOptionsFor(const RobotConfig& config) {

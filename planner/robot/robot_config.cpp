@@ -103,8 +103,10 @@ TrackingConfig parseTracking(const json& root, const std::string& origin) {
   if (tracking.contains("stance_settings")) {
     const json& settings = tracking["stance_settings"];
     if (!settings.is_object()) throw RobotConfigError(where + ": 'stance_settings' must be an object");
-    for (const auto& [key, value] : settings.items())
-      t.stance_settings.emplace_back(key, number(settings, key, where + " stance_settings", -1e9, 1e9));
+    for (const auto& [key, value] : settings.items()) {
+      const json& v = entry(settings, key, where);
+      t.stance_settings.emplace_back(key, v.is_boolean() ? double(v.get<bool>()) : number(settings, key, where + " stance_settings", -1e9, 1e9));
+    }
   }
   return t;
 }

@@ -34,16 +34,27 @@ bool isSwitch(const Setting<Options>& setting) {
   return std::holds_alternative<bool Options::*>(setting.field);
 }
 
-// Sets the setting named `key` to `value` (a switch: value != 0); false where the table has no
-// such key. The range is not checked here (checkSettings).
+// Sets the setting named `key` to `value` (a switch: value != 0). Throws std::invalid_argument
+// naming it ("<group>: ...") where the table has no such key, a number is out of its range or a
+// whole-number setting is given a fraction.
 template <class Options>
-bool setSetting(const std::vector<Setting<Options>>& table, Options& options, const std::string& key, double value) {
+void setSetting(const std::vector<Setting<Options>>& table, Options& options, const std::string& key, double value, const char* group) {
   for (const Setting<Options>& setting : table) {
     if (key != setting.key) continue;
+    char text[240];
+    const bool whole = std::holds_alternative<int Options::*>(setting.field);
+    if (!isSwitch(setting) && !(value >= setting.min && value <= setting.max)) {
+      std::snprintf(text, sizeof text, "%s: %s must be in [%g, %g], not %g", group, setting.key, setting.min, setting.max, value);
+      throw std::invalid_argument(text);
+    }
+    if (whole && value != double(static_cast<long long>(value))) {
+      std::snprintf(text, sizeof text, "%s: %s must be a whole number, not %g", group, setting.key, value);
+      throw std::invalid_argument(text);
+    }
     std::visit([&](auto field) { options.*field = static_cast<std::remove_reference_t<decltype(options.*field)>>(value); }, setting.field);
-    return true;
+    return;
   }
-  return false;
+  throw std::invalid_argument(std::string(group) + ": no setting '" + key + "'");
 }
 
 // Throws std::invalid_argument naming the first number out of its range: "<group>: <key> must be

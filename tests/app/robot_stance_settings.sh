@@ -2,7 +2,8 @@
 # A robot config's stance tracker defaults (tracking.stance_settings; Go1 follows its standing
 # feet with feet_following 0.5, ANYmal C keeps the table's 0): `simulate` runs with them, a flag
 # the user gives wins over them, a flag not given leaves them, and a config naming no setting of
-# the table or a value out of its range is refused with one error line.
+# the table, a value out of its range or a fraction for a whole number is refused with one error
+# line naming the file, when the robot loads.
 #   usage: robot_stance_settings.sh LATENTWALK WORKDIR
 set -euo pipefail
 cli="$1"
@@ -42,5 +43,6 @@ PY
   [ ! -e "$work/bad_sim/sim.json" ]
   echo "ok: refused: $(grep . "$work/stderr")"
 }
-bad '{"no_such_setting": {"value": 1}}' "no stance tracking setting 'no_such_setting'"
-bad '{"feet_following": {"value": 2}}' "tracking.stance_settings: stance tracking: feet_following must be in \[0, 1\], not 2"
+bad '{"no_such_setting": {"value": 1}}' "bad.json: tracking.stance_settings: no setting 'no_such_setting'"
+bad '{"feet_following": {"value": 2}}' "bad.json: tracking.stance_settings: feet_following must be in \[0, 1\], not 2"
+bad '{"touchdown_search_ticks": {"value": 30.5}}' "bad.json: tracking.stance_settings: touchdown_search_ticks must be a whole number, not 30.5"

@@ -375,6 +375,10 @@ TEST(PhysicsSimulation, RobotConfigSetsItsStanceTrackerDefaults) {
   EXPECT_THROW(simulationOptionsFor(config), std::invalid_argument);
   config.tracking.stance_settings = {{"feet_following", 2}};
   EXPECT_THROW(simulationOptionsFor(config), std::invalid_argument);
+  config.tracking.stance_settings = {{"touchdown_search_ticks", 30.5}};
+  EXPECT_THROW(simulationOptionsFor(config), std::invalid_argument);
+  config.tracking.stance_settings = {{"touchdown_search_ticks", -0.5}};  // not cast to 0 first
+  EXPECT_THROW(simulationOptionsFor(config), std::invalid_argument);
 }
 
 // A swing foot that lifted off 10 mm to the side of the plan's foot lands the foot-placement
