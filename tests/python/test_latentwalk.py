@@ -187,6 +187,19 @@ def test_simulate_is_the_cli_simulate(robot, plan, walk_dir, engine):
     assert not sim["fell"] and sim["slip_max_m"] < 0.015
 
 
+def test_simulate_takes_a_robots_own_stance_tracker_defaults():
+    """A robot config's tracking.stance_settings are simulate's defaults for that robot (Go1 follows
+    its standing feet, feet_following 0.5, where the table has 0), and a keyword given wins."""
+    go1 = lw.Robot("go1")
+    plan = lw.Model(robot=go1).plan_walk(windows=1, iterations=5)
+    assert lw.stance_tracking_settings()["feet_following"][0] == 0.0
+    default = lw.simulate(go1, plan["x"], settle=0.1, end_hold=0.1)
+    off = lw.simulate(go1, plan["x"], settle=0.1, end_hold=0.1, feet_following=0.0)
+    assert default["stance_tracking"]["feet_following"] == 0.5
+    assert off["stance_tracking"]["feet_following"] == 0.0
+    assert not np.array_equal(default["columns"]["base_x"], off["columns"]["base_x"])
+
+
 def test_simulate_takes_the_stance_trackers_settings(robot, plan):
     """The stance tracker's settings are simulate's keywords, named as the CLI's flags, recorded
     in the result's stance_tracking and checked against their ranges."""
