@@ -278,7 +278,7 @@ JointVector TrackingController::referenceAt(int k) {
   for (int leg = 0; leg < kLegs; ++leg)
     foot_target_.col(leg) = has_target[std::size_t(leg)] ? target[std::size_t(leg)] : Eigen::Vector3d(last_measured_->feet_in_world.col(leg));
   has_foot_target_ = has_target;
-  followStandingFeet(k);
+  followStandingFeet(k, plan_base);
   base_reference_ = baseReference(k);
   const Eigen::Isometry3d base_inverse = base_reference_.inverse();
   for (int leg = 0; leg < kLegs; ++leg)
@@ -287,9 +287,8 @@ JointVector TrackingController::referenceAt(int k) {
   return q;
 }
 
-void TrackingController::followStandingFeet(int k) {
+void TrackingController::followStandingFeet(int k, const Eigen::Isometry3d& plan_base) {
   if (!(gains_.feet_following > 0)) return;
-  const Eigen::Isometry3d plan_base = planBaseRaw(plan_.ticks[std::size_t(k)].state);
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();
   double weight = 0;
   for (int leg = 0; leg < kLegs; ++leg) {

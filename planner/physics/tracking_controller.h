@@ -90,7 +90,8 @@ class TrackingController final : public PlanTracker {
  private:
   JointVector referenceAt(int k);
   Eigen::Isometry3d baseReference(int k) const;
-  void followStandingFeet(int k);  // feet_offset_ at tick k, from the anchors of the standing feet
+  // feet_offset_ at tick k, from the anchors of the standing feet and the plan's raw base there.
+  void followStandingFeet(int k, const Eigen::Isometry3d& plan_base);
   void computeSupportShift();
   JointVector feedforward(const JointVector& q, const MeasuredState& m, const Eigen::Isometry3d& base_ref,
                           const Eigen::Vector3d& v_ref, const Eigen::Vector3d& omega_ref, int k, JointVector& pd);

@@ -40,8 +40,9 @@ struct TrackingConfig {
   // This robot's defaults for settings of the stance tracker, by their key in its settings table
   // (stanceTrackingSettings(), tracking_schedule.h): "tracking": {"stance_settings": {"<key>":
   // {"value": x, "source": "..."}}}. Optional; not in the hash (it shapes tracking, not datasets
-  // or models). Checked where they are applied (applyTrackingConfig): an unknown key or a value
-  // out of its range is refused there.
+  // or models). Checked by the physics layer, which owns the table (applyTrackingConfig; the
+  // front ends' loadRobot applies them once on load): an unknown key or a value out of its range
+  // is refused.
   std::vector<std::pair<std::string, double>> stance_settings;
 };
 

@@ -34,20 +34,32 @@ bool isSwitch(const Setting<Options>& setting) {
   return std::holds_alternative<bool Options::*>(setting.field);
 }
 
-// Sets the setting named `key` to `value` (a switch: value != 0). Throws std::invalid_argument
-// naming it ("<group>: ...") where the table has no such key, a number is out of its range or a
-// whole-number setting is given a fraction.
+// Throws std::invalid_argument "<group>: <key> must be in [min, max], not value" where a number
+// setting's `value` is outside its range (a switch has none).
+template <class Options>
+void checkSettingRange(const Setting<Options>& setting, double value, const char* group) {
+  if (isSwitch(setting) || (value >= setting.min && value <= setting.max)) return;
+  char text[240];
+  std::snprintf(text, sizeof text, "%s: %s must be in [%g, %g], not %g", group, setting.key, setting.min, setting.max, value);
+  throw std::invalid_argument(text);
+}
+
+// Throws std::invalid_argument naming the first number out of its range (checkSettingRange).
+template <class Options>
+void checkSettings(const std::vector<Setting<Options>>& table, const Options& options, const char* group) {
+  for (const Setting<Options>& setting : table) checkSettingRange(setting, settingValue(setting, options), group);
+}
+
+// Sets the setting named `key` to `value` (a switch: value != 0), checked before it is cast:
+// throws std::invalid_argument naming it ("<group>: ...") where the table has no such key, a
+// number is out of its range or a whole-number setting is given a fraction.
 template <class Options>
 void setSetting(const std::vector<Setting<Options>>& table, Options& options, const std::string& key, double value, const char* group) {
   for (const Setting<Options>& setting : table) {
     if (key != setting.key) continue;
-    char text[240];
-    const bool whole = std::holds_alternative<int Options::*>(setting.field);
-    if (!isSwitch(setting) && !(value >= setting.min && value <= setting.max)) {
-      std::snprintf(text, sizeof text, "%s: %s must be in [%g, %g], not %g", group, setting.key, setting.min, setting.max, value);
-      throw std::invalid_argument(text);
-    }
-    if (whole && value != double(static_cast<long long>(value))) {
+    checkSettingRange(setting, value, group);
+    if (std::holds_alternative<int Options::*>(setting.field) && value != double(static_cast<long long>(value))) {
+      char text[240];
       std::snprintf(text, sizeof text, "%s: %s must be a whole number, not %g", group, setting.key, value);
       throw std::invalid_argument(text);
     }
@@ -55,21 +67,6 @@ void setSetting(const std::vector<Setting<Options>>& table, Options& options, co
     return;
   }
   throw std::invalid_argument(std::string(group) + ": no setting '" + key + "'");
-}
-
-// Throws std::invalid_argument naming the first number out of its range: "<group>: <key> must be
-// in [min, max], not value".
-template <class Options>
-void checkSettings(const std::vector<Setting<Options>>& table, const Options& options, const char* group) {
-  for (const Setting<Options>& setting : table) {
-    if (isSwitch(setting)) continue;
-    const double value = settingValue(setting, options);
-    if (!(value >= setting.min && value <= setting.max)) {
-      char text[240];
-      std::snprintf(text, sizeof text, "%s: %s must be in [%g, %g], not %g", group, setting.key, setting.min, setting.max, value);
-      throw std::invalid_argument(text);
-    }
-  }
 }
 
 }  // namespace lw
