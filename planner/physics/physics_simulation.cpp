@@ -142,6 +142,7 @@ std::unique_ptr<PhysicsEngine> simulationEngine(const RobotModel& model, const R
                           : makePhysicsEngine(options.engine, model, config, options.dt_s, options.ground);
 }
 
+
 }  // namespace
 
 double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius, const GroundPlane& ground) {
@@ -201,13 +202,30 @@ SimulationOptions simulationOptionsFor(const RobotConfig& config) {
   return o;
 }
 
+Trajectory withEndHold(const Trajectory& trajectory, double hold_seconds) {
+  Trajectory held = trajectory;
+  const auto& ticks = trajectory.ticks;
+  if (ticks.empty() || !(hold_seconds > 0)) return held;
+  const double spacing = ticks.size() > 1 ? ticks.back().time - ticks[ticks.size() - 2].time : 0.0;
+  const double tick_s = spacing > 0 ? spacing : hold_seconds;  // one tick: a single held tick
+  const long count = std::lround(std::ceil(hold_seconds / tick_s - 1e-9));
+  for (long i = 1; i <= count; ++i) {
+    TrajectoryTick tick = ticks.back();
+    tick.tick += int(i);
+    tick.time += double(i) * tick_s;
+    held.ticks.push_back(tick);
+  }
+  return held;
+}
+
 SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& config, const Trajectory& trajectory,
                                     const SimulationOptions& options) {
   const auto& ticks = trajectory.ticks;
   checkSimulationInput(trajectory, options);
   const auto wall_start = std::chrono::steady_clock::now();
   const std::unique_ptr<PhysicsEngine> engine = simulationEngine(model, config, options);
-  const std::unique_ptr<PlanTracker> tracker = makePlanTracker(model, config, trajectory, options.tracking, options.stance, options.gains,
+  const Trajectory tracked = withEndHold(trajectory, options.end_hold_seconds);  // its ramps finish, its shifts settle
+  const std::unique_ptr<PlanTracker> tracker = makePlanTracker(model, config, tracked, options.tracking, options.stance, options.gains,
                                                                options.gravity_feedforward, options.ground);
   PlanTracker& controller = *tracker;
   SimulationResult result;
@@ -254,23 +272,23 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   };
   record(0, m.foot_normal_force_n, m.foot_force_in_world);
 
-  for (std::size_t k = 1; k < ticks.size(); ++k) {
-    const long steps = std::max(1L, std::lround((ticks[k].time - ticks[k - 1].time) / options.dt_s));
+  // Then the held ticks (not recorded), to rest: feet watched (slip of the last phases), base where the end pose is measured.
+  const int last_tick = int(ticks.size()) - 1;
+  long hold_steps = 0;
+  for (std::size_t k = 1; k < tracked.ticks.size(); ++k) {
+    const bool held = k >= ticks.size();
+    const long steps = std::max(1L, std::lround((tracked.ticks[k].time - tracked.ticks[k - 1].time) / options.dt_s));
     Eigen::Vector4d normal_sum = Eigen::Vector4d::Zero();
     FootPositions force_sum = FootPositions::Zero();
     for (long s = 1; s <= steps; ++s) {
       step(int(k), double(s) / double(steps));
       normal_sum += m.foot_normal_force_n;
       force_sum += m.foot_force_in_world;
-      updateContacts(int(k), int(k) - 1);
+      held ? updateContacts(last_tick, last_tick) : updateContacts(int(k), int(k) - 1);
     }
-    record(k, normal_sum / double(steps), force_sum / double(steps));
+    if (held) hold_steps += steps;
+    else record(k, normal_sum / double(steps), force_sum / double(steps));
   }
-  // Holding the last tick until the robot is at rest: its feet still watched (a slide there is
-  // slip of the last stance phases), its base where the end pose is measured.
-  const long hold_steps = std::lround(options.end_hold_seconds / options.dt_s);
-  const int last_tick = int(ticks.size()) - 1;
-  for (long s = 0; s < hold_steps; ++s) step(last_tick, 1.0), updateContacts(last_tick, last_tick);
   result.rest_base_in_world = m.base_in_world;
   for (int leg = 0; leg < kLegs; ++leg)
     if (contacts.contact()[std::size_t(leg)]) endPhase(leg, contacts.slip()[leg], last_tick);

@@ -126,8 +126,13 @@ struct SimulationResult {
 };
 
 
+// The trajectory with its last tick held for hold_seconds more, at its last tick spacing (a
+// one-tick trajectory: one tick, hold_seconds on). The tracker reads a simulation's end hold so.
+Trajectory withEndHold(const Trajectory& trajectory, double hold_seconds);
+
 // Starts the robot on the ground at the first tick, settles standing on that pose, then tracks
-// the plan (times from the trajectory's t). Slip, per contact phase of the engine: the integral
+// the plan (times from the trajectory's t) and holds its last pose for the end hold (the tracker
+// reads it as held ticks: withEndHold). Slip, per contact phase of the engine: the integral
 // of the horizontal speed of the foot sphere's material point at the contact,
 // v_centre + omega_shank x (-r z), over the phase (rolling is not slip). Throws
 // std::invalid_argument on non-increasing times.

@@ -216,6 +216,14 @@ void TrackingController::computeSupportShift() {
 void TrackingController::start(const MeasuredState& m) {
   PlanTracker::start(m);
   reference_offset_ = m.base_in_world.translation() - schedule_.smoothed_base.front().translation();
+  // How far the smoothed base leads the plan's at the first tick (its centred mean runs ahead
+  // of a plan that sets off): the reference starts where the engine's base is and takes this
+  // lead back over the first smoothing window, else the whole walk is short by it
+  // (docs/experiments.md, "Where the reference starts and ends").
+  const int half = gains_.base_smoothing_ticks, n = int(plan_.ticks.size());
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int t = -half; t <= half; ++t) sum += plan_.ticks[std::size_t(std::clamp(t, 0, n - 1))].state.base_position_in_world;
+  start_lead_ = sum / double(2 * half + 1) - plan_.ticks.front().state.base_position_in_world;
   feet_offset_.setZero();
   for (int leg = 0; leg < kLegs; ++leg)
     anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = landed_[std::size_t(leg)] = false;
@@ -244,33 +252,16 @@ JointVector TrackingController::referenceAt(int k) {
         anchored_[std::size_t(leg)] = true;
       }
       target[std::size_t(leg)] = anchor_.col(leg);
-      // Lowered from the last tick's target, if it had one (a foot in the air since the first tick
-      // has none, and goes to the ground at once).
-      if (gains_.touchdown_speed_mps > 0 && k > 0 && has_foot_target_[std::size_t(leg)]) {
-        const double dt = std::max(0.0, plan_.ticks[std::size_t(k)].time - plan_.ticks[std::size_t(k - 1)].time);
-        const double step = gains_.touchdown_speed_mps * dt;
-        setHeight(target[std::size_t(leg)], std::max(heightOf(anchor_.col(leg)), heightOf(foot_target_.col(leg)) - step));
-      }
+      setHeight(target[std::size_t(leg)], loweredHeight(k, leg, heightOf(anchor_.col(leg))));
       lift_anchor_.col(leg) = anchor_.col(leg);
       plan_lift_foot_.col(leg) = plan_foot_world;
       has_lift_anchor_[std::size_t(leg)] = has_target[std::size_t(leg)] = true;
     } else {
       anchored_[std::size_t(leg)] = false;
-      // In the air: the plan's swing as a displacement from where the foot lifted, so the
-      // reference is continuous at lift-off and the step has the plan's length.
       if (!has_lift_anchor_[std::size_t(leg)]) continue;
-      // Along the ground the plan's displacement; up, the plan's height over the ground of its
-      // other feet (a long plan's own world drifts up or down, the engine's ground is flat).
-      target[std::size_t(leg)] = lift_anchor_.col(leg) + (plan_foot_world - plan_lift_foot_.col(leg));
-      if (gains_.foot_placement_gain > 0) {
-        // Blended in over the swing (smoothstep): the lift-off's error, horizontal only.
-        const double p = schedule_.swing_progress[std::size_t(k)][std::size_t(leg)], blend = p * p * (3 - 2 * p);
-        // The plan's raw base and feet map to the engine's world by base_offset_ (the base
-        // reference, a smoothed base, by reference_offset_: the two differ by the smoothing at the
-        // first tick, about 5 mm along the walk for the default one).
-        const Eigen::Vector3d error = plan_lift_foot_.col(leg) + base_offset_ - lift_anchor_.col(leg);
-        target[std::size_t(leg)].head<2>() += gains_.foot_placement_gain * blend * error.head<2>();
-      }
+      target[std::size_t(leg)] = swingTarget(k, leg, plan_foot_world);
+      // Up, the plan's height over the ground of its other feet (a long plan's own world drifts
+      // up or down, the engine's ground is flat).
       setHeight(target[std::size_t(leg)], model_.foot_radius + std::max(0.0, schedule_.plan_height[std::size_t(k)][std::size_t(leg)]));
       has_target[std::size_t(leg)] = true;
     }
@@ -285,6 +276,29 @@ JointVector TrackingController::referenceAt(int k) {
     if (has_target[std::size_t(leg)])
       if (const auto ik = inverseKinematicsLeg(model_, leg, base_inverse * target[std::size_t(leg)])) q.segment<3>(kJointsPerLeg * leg) = *ik;
   return q;
+}
+
+Eigen::Vector3d TrackingController::swingTarget(int k, int leg, const Eigen::Vector3d& plan_foot_world) const {
+  // The plan's swing as a displacement from where the foot lifted, so the reference is
+  // continuous at lift-off and the step has the plan's length.
+  Eigen::Vector3d target = lift_anchor_.col(leg) + (plan_foot_world - plan_lift_foot_.col(leg));
+  if (gains_.foot_placement_gain > 0) {
+    // Blended in over the swing (smoothstep): the lift-off's error, horizontal only.
+    const double p = schedule_.swing_progress[std::size_t(k)][std::size_t(leg)], blend = p * p * (3 - 2 * p);
+    // The plan's raw base and feet map to the engine's world by base_offset_ (the base
+    // reference, a smoothed base, by reference_offset_ and the start lead it takes back).
+    const Eigen::Vector3d error = plan_lift_foot_.col(leg) + base_offset_ - lift_anchor_.col(leg);
+    target.head<2>() += gains_.foot_placement_gain * blend * error.head<2>();
+  }
+  return target;
+}
+
+double TrackingController::loweredHeight(int k, int leg, double ground_height) const {
+  // Lowered from the last tick's target, if it had one (a foot in the air since the first tick
+  // has none, and goes to the ground at once).
+  if (!(gains_.touchdown_speed_mps > 0) || k == 0 || !has_foot_target_[std::size_t(leg)]) return ground_height;
+  const double dt = std::max(0.0, plan_.ticks[std::size_t(k)].time - plan_.ticks[std::size_t(k - 1)].time);
+  return std::max(ground_height, heightOf(foot_target_.col(leg)) - gains_.touchdown_speed_mps * dt);
 }
 
 void TrackingController::followStandingFeet(int k, const Eigen::Isometry3d& plan_base) {
@@ -313,7 +327,9 @@ Eigen::Isometry3d TrackingController::baseReference(int k) const {
   const double yaw = std::atan2(heading_source(1, 0), heading_source(0, 0)) - std::atan2(tilt(1, 0), tilt(0, 0));
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
-  base.translation() = schedule_.smoothed_base[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_ + feet_offset_;
+  const double lead_taken = std::min(1.0, double(k) / double(2 * gains_.base_smoothing_ticks + 1));
+  base.translation() = schedule_.smoothed_base[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_ +
+                       lead_taken * start_lead_ + feet_offset_;
   if (!gains_.attitude_from_gravity) base.linear() = schedule_.smoothed_base[std::size_t(k)].linear();
   return base;
 }

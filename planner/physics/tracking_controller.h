@@ -1,7 +1,8 @@
 // Tracking a planned walk on a physics engine as legged robots are tracked (the Physics issue):
 //  - a kinematically consistent reference: each standing foot stays where it touched down in
 //    the engine, the base follows the plan's rigid fit (smoothed, its height over the plan's own
-//    ground, offset to where the engine started),
+//    ground, offset to where the engine started, the smoothing's lead there taken back over the
+//    first window; the end hold read as held ticks of the last pose, withEndHold),
 //    standing legs' joints come from inverse kinematics of the anchored feet seen from that
 //    base, swing legs follow the decoded plan, each step placed back towards the plan's foot,
 //    and a foot set down above the ground lowered onto it at a bounded speed;
@@ -90,6 +91,11 @@ class TrackingController final : public PlanTracker {
  private:
   JointVector referenceAt(int k);
   Eigen::Isometry3d baseReference(int k) const;
+  // A foot's target in the air at tick k (along the ground): the plan's swing from where it
+  // lifted, placed back towards the plan's foot.
+  Eigen::Vector3d swingTarget(int k, int leg, const Eigen::Vector3d& plan_foot_world) const;
+  // A standing foot's height at tick k, lowered from the last target at touchdown_speed_mps down to ground_height.
+  double loweredHeight(int k, int leg, double ground_height) const;
   // feet_offset_ at tick k, from the anchors of the standing feet and the plan's raw base there.
   void followStandingFeet(int k, const Eigen::Isometry3d& plan_base);
   void computeSupportShift();
@@ -109,6 +115,7 @@ class TrackingController final : public PlanTracker {
   std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   Eigen::Vector3d feet_offset_ = Eigen::Vector3d::Zero();       // horizontal, StanceTrackingGains::feet_following
+  Eigen::Vector3d start_lead_ = Eigen::Vector3d::Zero();        // the smoothed base ahead of the plan's at the first tick
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
   std::array<bool, kLegs> landed_{};  // standing in the plan, and within landing_height_m of the ground since its touch-down

@@ -311,6 +311,75 @@ TEST(PhysicsSimulation, SupportShiftMovesTheCentreOfMassIntoTheTriangle) {
   }
 }
 
+// The base reference starts where the engine's base is and, over the first smoothing window,
+// takes back how far the smoothed base leads a plan that sets off: past it, the reference has
+// travelled as far as the plan's raw base (else every walk came up short by that lead).
+TEST(PhysicsSimulation, BaseReferenceTakesBackTheSmoothingLeadAtTheStart) {
+  const RobotModel& robot = test::robotModel();
+  const Snapshot s = nominal();
+  Trajectory plan = heldPose(s, 300, 200.0);
+  for (int k = 0; k < 300; ++k) plan.ticks[std::size_t(k)].state.base_position_in_world.x() += 0.0005 * k;  // 0.1 m/s from the first tick
+  StanceTrackingGains g;
+  g.support_margin_m = 0;
+  const int window = 2 * g.base_smoothing_ticks + 1;
+  MeasuredState m;
+  m.q = s.q;
+  m.base_in_world = Eigen::Isometry3d::Identity();
+  m.base_in_world.linear() = s.base_orientation_in_world.normalized().toRotationMatrix();
+  m.base_in_world.translation() = s.base_position_in_world + Eigen::Vector3d(0.3, -0.2, 0);  // the engine's world is elsewhere
+  FootPositions feet;
+  forwardKinematics(robot, s.q, feet);
+  for (int leg = 0; leg < kLegs; ++leg) m.feet_in_world.col(leg) = m.base_in_world * Eigen::Vector3d(feet.col(leg));
+  m.feet_in_world.row(2).setConstant(robot.foot_radius);
+  TrackingController c(robot, test::robotConfig(), plan, g);
+  c.start(m);
+  const double start_x = m.base_in_world.translation().x();
+  EXPECT_NEAR(c.baseTarget().translation().x(), start_x, 1e-12);
+  std::vector<double> travelled{0.0};
+  for (int k = 1; k < 200; ++k) {
+    c.torques(k, 1.0, m);
+    travelled.push_back(c.baseTarget().translation().x() - start_x);
+  }
+  const double lead = 0.0005 * (g.base_smoothing_ticks * (g.base_smoothing_ticks + 1) / 2) / window;  // the centred mean's, at tick 0
+  ASSERT_GT(lead, 0.004);  // 5 mm: the test means something only if the lead is large
+  for (int k : {window, 120, 199}) EXPECT_NEAR(travelled[std::size_t(k)], 0.0005 * k, 1e-9) << k;
+  // Inside the window: ahead of where the smoothed base alone would put it, not yet the plan's.
+  EXPECT_GT(travelled[40], 0.0005 * 40 - lead + 1e-3);
+  EXPECT_LT(travelled[40], 0.0005 * 40 + lead);
+  for (int k = 1; k < 200; ++k) EXPECT_GT(travelled[std::size_t(k)], travelled[std::size_t(k - 1)]) << k;  // never backwards
+}
+
+// A simulation's end hold is read by the tracker as the last pose held (withEndHold): a foot
+// that landed just before the plan's end takes up its whole load, and the support shift asked
+// for while it did settles to zero (frozen at the last tick, it held the base off the plan's).
+TEST(PhysicsSimulation, EndHoldLetsTheLastLandingSettle) {
+  const Snapshot s = nominal();
+  Trajectory plan = heldPose(s, 300, 200.0);
+  constexpr int kLiftedLeg = 3, kLift = 250, kLand = 280;
+  for (int k = kLift; k < kLand; ++k) plan.ticks[std::size_t(k)].state.contact[kLiftedLeg] = false;
+  const Trajectory held = withEndHold(plan, 0.5);
+  ASSERT_EQ(held.ticks.size(), 400u);
+  for (std::size_t k = 300; k < 400; ++k) {
+    EXPECT_NEAR(held.ticks[k].time, double(k) / 200.0, 1e-12);
+    EXPECT_EQ(held.ticks[k].tick, int(k));
+    EXPECT_EQ(held.ticks[k].state.q, plan.ticks.back().state.q);
+    EXPECT_EQ(held.ticks[k].state.contact, plan.ticks.back().state.contact);
+  }
+  EXPECT_EQ(withEndHold(plan, 0).ticks.size(), 300u);
+  const Trajectory one = withEndHold(heldPose(s, 1, 200.0), 0.5);
+  ASSERT_EQ(one.ticks.size(), 2u);
+  EXPECT_NEAR(one.ticks[1].time, 0.5, 1e-12);
+
+  StanceTrackingGains g;
+  g.support_margin_m = 0.02;  // this pose needs the shift (SupportShiftMovesTheCentreOfMassIntoTheTriangle)
+  g.support_shift_ticks = 20;
+  g.touchdown_search_ticks = 0;  // the lifted foot stays on the ground in this plan
+  const TrackingController frozen(test::robotModel(), test::robotConfig(), plan, g);
+  const TrackingController holding(test::robotModel(), test::robotConfig(), held, g);
+  EXPECT_GT(frozen.supportShift(299).norm(), 1e-3);
+  EXPECT_EQ(holding.supportShift(399).norm(), 0.0);
+}
+
 // With feet following, the base reference moves by that share of the standing feet's mean offset
 // from the plan's, each foot weighted by its load share: a foot in the air does not count.
 TEST(PhysicsSimulation, BaseReferenceFollowsTheStandingFeet) {

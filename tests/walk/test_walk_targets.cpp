@@ -93,6 +93,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     for (std::size_t t = 0; t < g.contact.size(); ++t)
       plan_phases += g.contact[t][leg] && (t == 0 || !g.contact[t - 1][leg]);
   ASSERT_EQ(plan_phases, 10u);
+  int breaks_before = 0, breaks_now = 0;
   for (PhysicsEngineKind engine : {PhysicsEngineKind::Bullet, PhysicsEngineKind::Mujoco}) {
     SimulationOptions options;
     options.engine = engine;
@@ -139,10 +140,14 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     earlier.stance.standing_height_m = 0.002;
     const SimulationResult before = simulateTrajectory(robot, config, trajectory, earlier);
     EXPECT_FALSE(before.fell) << name;
-#ifdef LATENTWALK_REFERENCE_BUILD
-    EXPECT_GT(before.contact_breaks, sim.contact_breaks) << name;
-#endif
+    breaks_before += before.contact_breaks;
+    breaks_now += sim.contact_breaks;
   }
+#ifdef LATENTWALK_REFERENCE_BUILD
+  // Over both engines (MuJoCo's earlier tracker keeps its contacts since the tracker reads the end
+  // hold as held ticks: docs/experiments.md, "Where the reference starts and ends").
+  EXPECT_GT(breaks_before, breaks_now);
+#endif
   // Bullet's sliding under joint-only tracking (116 mm in one stance phase before) is gone.
   SimulationOptions joint_bullet;
   joint_bullet.tracking = TrackingMode::JointPd;
