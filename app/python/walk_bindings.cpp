@@ -393,7 +393,7 @@ slope: degrees of pitch (uphill ahead) or (pitch, roll), as `walk --slope`; step
 foot per cycle, as `walk --step-length` (default: the robot config's). goal=(x, y, yaw) (m, m,
 rad in the start's frame) or velocity=(vx, vy, wz) with duration=seconds, as `walk --goal /
 --velocity / --duration`: the planner picks the step per cycle (and, for a goal without a
-duration, the windows) and re-aims it up to twice, with this model; the dict then has goal,
+duration, the windows) and re-aims it up to four times, with this model; the dict then has goal,
 reached, goal_error, step_per_cycle and attempts (every plan's step, model_of_step, reached pose,
 error and seconds). The shipped models know the straight walk on level
 ground: for a slope, a turn or another step, plan with command_model(robot, slope=..., goal=...)

@@ -202,17 +202,18 @@ SimulationOptions simulationOptionsFor(const RobotConfig& config) {
   return o;
 }
 
-Trajectory withEndHold(const Trajectory& trajectory, double hold_seconds) {
+Trajectory withEndHold(const Trajectory& trajectory, double hold_seconds, double min_spacing_s) {
   Trajectory held = trajectory;
   const auto& ticks = trajectory.ticks;
   if (ticks.empty() || !(hold_seconds > 0)) return held;
-  const double spacing = ticks.size() > 1 ? ticks.back().time - ticks[ticks.size() - 2].time : 0.0;
-  const double tick_s = spacing > 0 ? spacing : hold_seconds;  // one tick: a single held tick
-  const long count = std::lround(std::ceil(hold_seconds / tick_s - 1e-9));
+  const double last_spacing = ticks.size() > 1 ? ticks.back().time - ticks[ticks.size() - 2].time : hold_seconds;
+  // As many ticks as fit at about the last spacing (at least min_spacing_s apart), spread evenly
+  // over exactly hold_seconds.
+  const long count = std::max(1L, std::lround(hold_seconds / std::max({last_spacing, min_spacing_s, 1e-9})));
   for (long i = 1; i <= count; ++i) {
     TrajectoryTick tick = ticks.back();
     tick.tick += int(i);
-    tick.time += double(i) * tick_s;
+    tick.time += hold_seconds * double(i) / double(count);
     held.ticks.push_back(tick);
   }
   return held;
@@ -224,7 +225,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   checkSimulationInput(trajectory, options);
   const auto wall_start = std::chrono::steady_clock::now();
   const std::unique_ptr<PhysicsEngine> engine = simulationEngine(model, config, options);
-  const Trajectory tracked = withEndHold(trajectory, options.end_hold_seconds);  // its ramps finish, its shifts settle
+  const Trajectory tracked = withEndHold(trajectory, options.end_hold_seconds, options.dt_s);  // its ramps finish, shifts settle
   const std::unique_ptr<PlanTracker> tracker = makePlanTracker(model, config, tracked, options.tracking, options.stance, options.gains,
                                                                options.gravity_feedforward, options.ground);
   PlanTracker& controller = *tracker;
@@ -272,7 +273,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
   };
   record(0, m.foot_normal_force_n, m.foot_force_in_world);
 
-  // Then the held ticks (not recorded), to rest: feet watched (slip of the last phases), base where the end pose is measured.
+  // The plan's ticks (recorded), then the held ones to rest: feet watched (slip of the last phases), base measured.
   const int last_tick = int(ticks.size()) - 1;
   long hold_steps = 0;
   for (std::size_t k = 1; k < tracked.ticks.size(); ++k) {

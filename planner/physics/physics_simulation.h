@@ -126,9 +126,12 @@ struct SimulationResult {
 };
 
 
-// The trajectory with its last tick held for hold_seconds more, at its last tick spacing (a
-// one-tick trajectory: one tick, hold_seconds on). The tracker reads a simulation's end hold so.
-Trajectory withEndHold(const Trajectory& trajectory, double hold_seconds);
+// The trajectory with its last tick held for hold_seconds more: ticks at about its last tick
+// spacing (at least min_spacing_s apart; a one-tick trajectory gets one), spread evenly over the
+// hold. The tracker reads a simulation's end hold so: the load ramps finish, the support shift and
+// the base smoothing settle, and the reference's velocity goes to zero (the last tick's was held
+// before). A plan that ends with a foot in the air keeps it there, its swing running on.
+Trajectory withEndHold(const Trajectory& trajectory, double hold_seconds, double min_spacing_s = 0);
 
 // Starts the robot on the ground at the first tick, settles standing on that pose, then tracks
 // the plan (times from the trajectory's t) and holds its last pose for the end hold (the tracker

@@ -65,7 +65,7 @@ struct GoalWalk {
 };
 struct GoalTolerance {
   double position_m = 0.05, yaw_rad = 0.1;
-  int replans = 2;
+  int replans = 4;  // ANYmal B's arc: 53 mm after two, 32 mm after four (docs/experiments.md)
 };
 // The model a step is planned with: one for every step, or a model of each step (a family of
 // models, one per command: app/common/command_model.h), asked again for a re-aimed step (unless

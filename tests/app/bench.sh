@@ -34,7 +34,7 @@ ls "$out"/models/anymal_c-step0.400-*.lwmodel > /dev/null || { echo "no model of
 python3 - "$out/bench.json" <<'PY' || exit 1
 import json, sys
 towr = json.load(open(sys.argv[1]))["towr_walk"]
-assert towr["plans"] in (1, 2, 3) and towr["windows"] == 4 and towr["window_ticks"] == 300, "TOWR's walk in bench.json: %s" % towr
+assert towr["plans"] in range(1, 6) and towr["windows"] == 4 and towr["window_ticks"] == 300, "TOWR's walk in bench.json: %s" % towr
 fast = towr["at_faster_cadence"]  # straight at 1.5 s a window, warm-started: timed, walked, judged
 assert fast["plan_seconds_median"] > 0 and fast["seconds_per_metre"] > 0 and fast["distance_m"] > 0, fast
 assert 0 <= fast["stable_fraction_lp"] <= 1 and "step0.400" in fast["model"] and fast["knot_ticks"] == 3, fast

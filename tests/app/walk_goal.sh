@@ -33,7 +33,7 @@ assert m["goal"] == {"x_m": 0.05, "y_m": 0.0, "yaw_rad": 0.2}, m["goal"]
 r, e = m["reached"], m["goal_error"]
 assert abs(e["position_m"] - math.hypot(r["x_m"] - 0.05, r["y_m"])) < 1e-9, (r, e)
 assert abs(e["yaw_rad"] - abs(0.2 - r["yaw_rad"])) < 1e-9, (r, e)
-assert m["plans"] in (1, 2, 3) and m["step_per_cycle"]["yaw_rad"] != 0, m
+assert m["plans"] in range(1, 6) and m["step_per_cycle"]["yaw_rad"] != 0, m
 assert "/models/anymal_c-" in m["model"], m["model"]
 print("ok: metrics.json", r, e)
 PY

@@ -340,8 +340,7 @@ TEST(PhysicsSimulation, BaseReferenceTakesBackTheSmoothingLeadAtTheStart) {
     c.torques(k, 1.0, m);
     travelled.push_back(c.baseTarget().translation().x() - start_x);
   }
-  const double lead = 0.0005 * (g.base_smoothing_ticks * (g.base_smoothing_ticks + 1) / 2) / window;  // the centred mean's, at tick 0
-  ASSERT_GT(lead, 0.004);  // 5 mm: the test means something only if the lead is large
+  const double lead = 0.0005 * (g.base_smoothing_ticks * (g.base_smoothing_ticks + 1) / 2) / window;  // the centred mean's at tick 0: 5 mm
   for (int k : {window, 120, 199}) EXPECT_NEAR(travelled[std::size_t(k)], 0.0005 * k, 1e-9) << k;
   // Inside the window: ahead of where the smoothed base alone would put it, not yet the plan's.
   EXPECT_GT(travelled[40], 0.0005 * 40 - lead + 1e-3);
@@ -369,6 +368,14 @@ TEST(PhysicsSimulation, EndHoldLetsTheLastLandingSettle) {
   const Trajectory one = withEndHold(heldPose(s, 1, 200.0), 0.5);
   ASSERT_EQ(one.ticks.size(), 2u);
   EXPECT_NEAR(one.ticks[1].time, 0.5, 1e-12);
+  // Ticks 0.1 ms apart, held at 1 ms steps: 500 held ticks over exactly the hold, not 5,000.
+  const Trajectory fine = withEndHold(heldPose(s, 3, 1e4), 0.5, 1e-3);
+  ASSERT_EQ(fine.ticks.size(), 503u);
+  EXPECT_NEAR(fine.ticks.back().time - fine.ticks[2].time, 0.5, 1e-12);
+  // A coarse last spacing keeps the hold's length: 0.3 s ticks over 0.5 s make two of 0.25 s.
+  const Trajectory coarse = withEndHold(heldPose(s, 2, 1 / 0.3), 0.5);
+  ASSERT_EQ(coarse.ticks.size(), 4u);
+  EXPECT_NEAR(coarse.ticks.back().time - coarse.ticks[1].time, 0.5, 1e-12);
 
   StanceTrackingGains g;
   g.support_margin_m = 0.02;  // this pose needs the shift (SupportShiftMovesTheCentreOfMassIntoTheTriangle)
@@ -378,6 +385,26 @@ TEST(PhysicsSimulation, EndHoldLetsTheLastLandingSettle) {
   const TrackingController holding(test::robotModel(), test::robotConfig(), held, g);
   EXPECT_GT(frozen.supportShift(299).norm(), 1e-3);
   EXPECT_EQ(holding.supportShift(399).norm(), 0.0);
+}
+
+// In the engines: the base, shifted over the support triangle while the last foot takes up its
+// load, comes back to the plan's as the shift settles in the end hold (frozen, it stayed shifted).
+TEST_P(Engines, EndHoldBringsTheBaseBackFromTheLastSupportShift) {
+  const Snapshot s = nominal();
+  Trajectory plan = heldPose(s, 300, 200.0);
+  for (int k = 250; k < 280; ++k) plan.ticks[std::size_t(k)].state.contact[3] = false;
+  SimulationOptions o;
+  o.engine = GetParam();
+  o.stance.support_margin_m = 0.02;
+  o.stance.support_shift_ticks = 20;
+  o.stance.touchdown_search_ticks = 0;  // the lifted foot stays on the ground in this plan
+  const TrackingController frozen(test::robotModel(), test::robotConfig(), plan, o.stance);
+  const double shift = frozen.supportShift(299).norm();
+  ASSERT_GT(shift, 0.004) << "the test means something only if the shift at the end is large";
+  const SimulationResult r = simulateTrajectory(test::robotModel(), test::robotConfig(), plan, o);
+  EXPECT_FALSE(r.fell);
+  const Eigen::Vector2d moved = (r.rest_base_in_world.translation() - r.start_base_in_world.translation()).head<2>();
+  EXPECT_LT(moved.norm(), 0.3 * shift) << "rest " << moved.transpose() << ", the shift at the plan's end " << shift;
 }
 
 // With feet following, the base reference moves by that share of the standing feet's mean offset

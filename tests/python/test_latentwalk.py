@@ -327,7 +327,7 @@ def test_plan_walk_takes_a_goal_or_a_velocity(model):
     turn = model.plan_walk(iterations=5, goal=(0.0, 0.0, np.pi / 2))
     assert turn["windows"] == 6  # 90 degrees at 30 per cycle, two windows per cycle
     assert turn["goal"] == {"x_m": 0.0, "y_m": 0.0, "yaw_rad": pytest.approx(np.pi / 2)}
-    assert 1 <= turn["plans"] <= 3  # the first and up to two re-aimed plans
+    assert 1 <= turn["plans"] <= 5  # the first and up to four re-aimed plans
     assert turn["step_per_cycle"]["yaw_rad"] != 0
     reached = turn["reached"]
     error = np.hypot(reached["x_m"], reached["y_m"])

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 
 #include "hashing.h"
@@ -142,6 +143,7 @@ TEST(WalkTargets, DefaultWalkMeetsThePlanAndPhysicsTargets) {
     EXPECT_FALSE(before.fell) << name;
     breaks_before += before.contact_breaks;
     breaks_now += sim.contact_breaks;
+    std::cout << name << ": contact breaks " << sim.contact_breaks << ", the earlier tracker's " << before.contact_breaks << "\n";
   }
 #ifdef LATENTWALK_REFERENCE_BUILD
   // Over both engines (MuJoCo's earlier tracker keeps its contacts since the tracker reads the end
