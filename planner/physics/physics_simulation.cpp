@@ -142,7 +142,6 @@ std::unique_ptr<PhysicsEngine> simulationEngine(const RobotModel& model, const R
                           : makePhysicsEngine(options.engine, model, config, options.dt_s, options.ground);
 }
 
-
 }  // namespace
 
 double contactPointSlide(const MeasuredState& before, const MeasuredState& after, int leg, double radius, const GroundPlane& ground) {
@@ -285,7 +284,7 @@ SimulationResult simulateTrajectory(const RobotModel& model, const RobotConfig& 
       step(int(k), double(s) / double(steps));
       normal_sum += m.foot_normal_force_n;
       force_sum += m.foot_force_in_world;
-      held ? updateContacts(last_tick, last_tick) : updateContacts(int(k), int(k) - 1);
+      updateContacts(held ? last_tick : int(k), held ? last_tick : int(k) - 1);
     }
     if (held) hold_steps += steps;
     else record(k, normal_sum / double(steps), force_sum / double(steps));

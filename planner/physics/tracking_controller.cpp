@@ -216,14 +216,6 @@ void TrackingController::computeSupportShift() {
 void TrackingController::start(const MeasuredState& m) {
   PlanTracker::start(m);
   reference_offset_ = m.base_in_world.translation() - schedule_.smoothed_base.front().translation();
-  // How far the smoothed base leads the plan's at the first tick (its centred mean runs ahead
-  // of a plan that sets off): the reference starts where the engine's base is and takes this
-  // lead back over the first smoothing window, else the whole walk is short by it
-  // (docs/experiments.md, "Where the reference starts and ends").
-  const int half = gains_.base_smoothing_ticks, n = int(plan_.ticks.size());
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (int t = -half; t <= half; ++t) sum += plan_.ticks[std::size_t(std::clamp(t, 0, n - 1))].state.base_position_in_world;
-  start_lead_ = sum / double(2 * half + 1) - plan_.ticks.front().state.base_position_in_world;
   feet_offset_.setZero();
   for (int leg = 0; leg < kLegs; ++leg)
     anchored_[std::size_t(leg)] = has_lift_anchor_[std::size_t(leg)] = has_foot_target_[std::size_t(leg)] = landed_[std::size_t(leg)] = false;
@@ -327,9 +319,10 @@ Eigen::Isometry3d TrackingController::baseReference(int k) const {
   const double yaw = std::atan2(heading_source(1, 0), heading_source(0, 0)) - std::atan2(tilt(1, 0), tilt(0, 0));
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
+  // The smoothing's lead at the first tick, taken back over the first window (else the whole walk is short by it).
   const double lead_taken = std::min(1.0, double(k) / double(2 * gains_.base_smoothing_ticks + 1));
   base.translation() = schedule_.smoothed_base[std::size_t(k)].translation() + support_shift_[std::size_t(k)] + reference_offset_ +
-                       lead_taken * start_lead_ + feet_offset_;
+                       lead_taken * schedule_.start_lead + feet_offset_;
   if (!gains_.attitude_from_gravity) base.linear() = schedule_.smoothed_base[std::size_t(k)].linear();
   return base;
 }

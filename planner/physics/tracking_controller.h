@@ -115,7 +115,6 @@ class TrackingController final : public PlanTracker {
   std::vector<Eigen::Vector3d> support_shift_;    // added to the smoothed base's position (horizontal)
   Eigen::Vector3d reference_offset_ = Eigen::Vector3d::Zero();  // smoothed, ground-relative plan base -> engine world
   Eigen::Vector3d feet_offset_ = Eigen::Vector3d::Zero();       // horizontal, StanceTrackingGains::feet_following
-  Eigen::Vector3d start_lead_ = Eigen::Vector3d::Zero();        // the smoothed base ahead of the plan's at the first tick
   FootPositions anchor_ = FootPositions::Zero();  // world, standing feet
   std::array<bool, kLegs> anchored_{};
   std::array<bool, kLegs> landed_{};  // standing in the plan, and within landing_height_m of the ground since its touch-down

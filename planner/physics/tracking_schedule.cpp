@@ -53,10 +53,11 @@ std::vector<std::array<double, kLegs>> swingProgress(const std::vector<std::arra
   return swing_progress;
 }
 
-std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Trajectory& plan, const TrackingSchedule& schedule,
-                                             const StanceTrackingGains& gains, const GroundPlane& plane) {
+// The schedule's smoothed_base and start_lead.
+void smoothBases(const RobotModel& model, const Trajectory& plan, TrackingSchedule& schedule, const StanceTrackingGains& gains,
+                 const GroundPlane& plane) {
   const int n = int(plan.ticks.size());
-  std::vector<Eigen::Isometry3d> smoothed_base;
+  std::vector<Eigen::Isometry3d>& smoothed_base = schedule.smoothed_base;
   // The plan's ground under its standing feet, per tick: a long plan's feet drift up or down in
   // its own world, the engine's ground stays at z = 0, so the reference height is the plan's
   // height above its own ground.
@@ -90,12 +91,13 @@ std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Traj
                                (2 * gains.base_smoothing_ticks + 1);
   }
   smoothed_base.resize(std::size_t(n));
+  const auto drift = [&](int k) {
+    return plane.flat() ? Eigen::Vector3d(0, 0, ground[std::size_t(k)]) : Eigen::Vector3d(ground[std::size_t(k)] * plane.normal());
+  };
   for (int k = 0; k < n; ++k) {
     const Eigen::Quaterniond reference(plan.ticks[std::size_t(k)].state.base_orientation_in_world.normalized());
-    const Eigen::Vector3d position = centredMean(k, gains.base_smoothing_ticks, [&](std::size_t t) {
-      const Eigen::Vector3d drift = plane.flat() ? Eigen::Vector3d(0, 0, ground[std::size_t(k)]) : Eigen::Vector3d(ground[std::size_t(k)] * plane.normal());
-      return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - drift);
-    });
+    const Eigen::Vector3d position = centredMean(
+        k, gains.base_smoothing_ticks, [&](std::size_t t) { return Eigen::Vector3d(plan.ticks[t].state.base_position_in_world - drift(k)); });
     const Eigen::Vector4d orientation = centredMean(k, gains.attitude_smoothing_ticks, [&](std::size_t t) {
       Eigen::Quaterniond q = plan.ticks[t].state.base_orientation_in_world.normalized();
       if (q.dot(reference) < 0) q.coeffs() = -q.coeffs();
@@ -106,7 +108,7 @@ std::vector<Eigen::Isometry3d> smoothedBases(const RobotModel& model, const Traj
     pose.linear() = Eigen::Quaterniond(orientation / (2 * gains.attitude_smoothing_ticks + 1)).normalized().toRotationMatrix();
     smoothed_base[std::size_t(k)] = pose;
   }
-  return smoothed_base;
+  schedule.start_lead = smoothed_base.front().translation() - (plan.ticks.front().state.base_position_in_world - drift(0));
 }
 }  // namespace
 
@@ -210,7 +212,7 @@ TrackingSchedule trackingSchedule(const RobotModel& model, const Trajectory& pla
     }
   out.load_share = loadShares(out.standing, gains.load_ramp_ticks);
   out.swing_progress = swingProgress(out.standing);
-  out.smoothed_base = smoothedBases(model, plan, out, gains, plane);
+  smoothBases(model, plan, out, gains, plane);
   return out;
 }
 

@@ -145,6 +145,10 @@ struct TrackingSchedule {
   // (the first and last poses held beyond the ends), its height over the plan's own ground under
   // the standing feet (smoothed the same way), its attitude a mean over attitude_smoothing_ticks.
   std::vector<Eigen::Isometry3d> smoothed_base;
+  // How far the smoothed base leads the plan's own (ground-relative) base at the first tick: its
+  // centred mean runs ahead of a plan that sets off. The stance tracker takes it back over the
+  // first smoothing window (docs/experiments.md, "Where the reference starts and ends").
+  Eigen::Vector3d start_lead = Eigen::Vector3d::Zero();
 };
 
 // A plan tick's base pose as the plan has it (its world, not smoothed).
